@@ -1,0 +1,1 @@
+"""Closed-loop SAVGS scheme builders (installed as savgs_drake.diagrams)."""

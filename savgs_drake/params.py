@@ -1,0 +1,228 @@
+"""Typed, validated model parameters loaded from the YAML files in ``systems/models``.
+
+Every default cites the thesis table it comes from (seed = C. Cheng, PhD thesis, Imperial College
+London, 2018). All values are SI: lengths in m, masses in kg, stiffness N/m, damping N s/m.
+
+Loading goes through Drake's :func:`pydrake.common.yaml.yaml_load_typed`, which rejects unknown keys;
+:meth:`validate` then checks every value against its allowed range and raises
+:class:`ParameterError` naming the key, the value and the range.
+
+Axis convention (stated once for the whole toolbox): Drake's world, x forward, y left, z up, gravity
+along -z. The thesis uses SAE axes (z down); signs are converted only where results are compared with
+the thesis or reported.
+"""
+
+import dataclasses as dc
+import math
+from importlib import resources
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load_typed
+
+GRAVITY_M_PER_S2 = 9.81
+
+HARDPOINT_NAMES = ("A", "B", "C", "D", "E", "G", "H")
+"""Hardpoints of seed Fig 3.3 given as data (F and I are derived, see :class:`Hardpoints`)."""
+
+
+class ParameterError(ValueError):
+    """A parameter is outside its allowed range; the message names key, value and range."""
+
+
+def _check(key: str, value: float, low: float, high: float, *, low_open=False, high_open=False):
+    ok_low = value > low if low_open else value >= low
+    ok_high = value < high if high_open else value <= high
+    if not (math.isfinite(value) and ok_low and ok_high):
+        lo = "(" if low_open else "["
+        hi = ")" if high_open else "]"
+        raise ParameterError(f"{key} = {value!r} is outside the allowed range {lo}{low}, {high}{hi}")
+
+
+def _positive(key, value, high=math.inf):
+    _check(key, value, 0.0, high, low_open=True, high_open=math.isinf(high))
+
+
+@dc.dataclass
+class Hardpoints:
+    """Suspension hardpoints of one left-hand corner, seed Fig 3.3, as [y, z] in metres.
+
+    Frame: the corner design frame S, fixed to the sprung body, x forward, y outward (left), z up,
+    origin on the ground directly below the wheel centre with the tyre undeflected and the suspension
+    at its design position. The right-hand corner is the mirror image (y -> -y).
+
+    The thesis publishes no coordinates: these are ours, calibrated (``savgs-drake calibrate``) so that
+    the equivalent properties at the 90 deg trim reproduce seed 6.1.2 (see docs in README).
+    F (strut top eye, the single-link tip) follows from G, the link length and the link angle;
+    I (tyre contact point) lies one tyre radius below H.
+    """
+
+    A: list[float] = dc.field(default_factory=lambda: [-0.50, 0.15])
+    """Lower wishbone, chassis pivot."""
+    B: list[float] = dc.field(default_factory=lambda: [-0.10, 0.17])
+    """Lower wishbone, hub (lower ball joint)."""
+    C: list[float] = dc.field(default_factory=lambda: [-0.44, 0.47])
+    """Upper wishbone, chassis pivot."""
+    D: list[float] = dc.field(default_factory=lambda: [-0.14, 0.50])
+    """Upper wishbone, hub (upper ball joint)."""
+    E: list[float] = dc.field(default_factory=lambda: [-0.22, 0.164])
+    """Strut bottom eye on the lower wishbone."""
+    G: list[float] = dc.field(default_factory=lambda: [-0.30, 0.60])
+    """Single-link pivot on the chassis."""
+    H: list[float] = dc.field(default_factory=lambda: [0.0, 0.341])
+    """Wheel centre, centre of the unsprung mass."""
+
+    def validate(self, prefix="hardpoints_m"):
+        for name in HARDPOINT_NAMES:
+            p = getattr(self, name)
+            if len(p) != 2:
+                raise ParameterError(f"{prefix}.{name} = {p!r} must be a pair [y, z]")
+            for i, c in enumerate(p):
+                _check(f"{prefix}.{name}[{i}]", float(c), -2.0, 2.0)
+        if self.H[1] <= 0:
+            raise ParameterError(f"{prefix}.H[1] = {self.H[1]!r} must be > 0 (wheel centre height)")
+
+
+@dc.dataclass
+class Tyre:
+    """Vertical tyre: linear spring and damper between road and contact point (seed Table 3.5)."""
+
+    stiffness_N_per_m: float = 275_000.0
+    """k_t, Table 3.5: 275 N/mm front and rear."""
+    damping_Ns_per_m: float = 300.0
+    """c_t, Table 3.5."""
+    radius_m: float = 0.341
+    """Unloaded radius, chapter 4 (rigid-ring geometric filter radius)."""
+
+    def validate(self, prefix="tyre"):
+        _positive(f"{prefix}.stiffness_N_per_m", self.stiffness_N_per_m, 1e8)
+        _check(f"{prefix}.damping_Ns_per_m", self.damping_Ns_per_m, 0.0, 1e6)
+        _positive(f"{prefix}.radius_m", self.radius_m, 2.0)
+
+
+@dc.dataclass
+class Damper:
+    """Strut damper.
+
+    ``linear``: F = -c v with ``linear_Ns_per_m`` (the thesis's linear analysis, Table 3.4).
+    ``nonlinear``: a digressive force-velocity curve, F = -s (c0 v_k tanh(v / v_k) + c_hs v),
+    the shape of seed Fig 3.6 (maximum slope c0 at low speed, then a blow-off slope c_hs); the scale s
+    = linear_Ns_per_m / (linear_fraction c0) keeps the curve consistent with the calibrated linear
+    coefficient (c = 0.41 c0 in the thesis, Table 3.4).
+    """
+
+    linear_Ns_per_m: float = 5735.0
+    """Effective linear coefficient of our geometry, calibrated to c_eq (seed 6.1.2)."""
+    thesis_linear_Ns_per_m: float = 9937.0
+    """Table 3.5 coefficient (rear), kept for reference: it over-predicts c_eq with our geometry."""
+    c0_Ns_per_m: float = 24236.0
+    """Maximum slope of the nonlinear curve, Fig 3.6 caption (rear)."""
+    linear_fraction: float = 0.41
+    """c = 0.41 c0, Table 3.4."""
+    knee_speed_m_per_s: float = 0.13
+    """Blow-off knee of the digressive curve (ours: Fig 3.6 has no numbers)."""
+    high_speed_slope_ratio: float = 0.15
+    """c_hs / c0 above the knee (ours)."""
+
+    def validate(self, prefix="damper"):
+        _positive(f"{prefix}.linear_Ns_per_m", self.linear_Ns_per_m, 1e6)
+        _positive(f"{prefix}.thesis_linear_Ns_per_m", self.thesis_linear_Ns_per_m, 1e6)
+        _positive(f"{prefix}.c0_Ns_per_m", self.c0_Ns_per_m, 1e6)
+        _check(f"{prefix}.linear_fraction", self.linear_fraction, 0.0, 1.0, low_open=True)
+        _positive(f"{prefix}.knee_speed_m_per_s", self.knee_speed_m_per_s, 10.0)
+        _check(f"{prefix}.high_speed_slope_ratio", self.high_speed_slope_ratio, 0.0, 1.0)
+
+
+@dc.dataclass
+class SingleLink:
+    """The SAVGS single link (seed Table 3.6)."""
+
+    length_m: float = 0.011
+    """G-F length, Table 3.6: 15.0 mm front, 11.0 mm rear (the text's 'cm' in 7.2 is a typo)."""
+    inertia_kg_m2: float = 0.16
+    """SL equivalent inertia about G including the reflected rotor and gearbox, Table 3.6."""
+    mass_kg: float = 0.2
+    """Link body mass (ours; the 6 kg actuator of Table 3.6 is part of the sprung mass)."""
+    trim_angle_deg: float = 90.0
+    """Delta theta_SL at the design trim (seed 3.1.6)."""
+    velocity_servo_damping_Nms_per_rad: float = 2000.0
+    """Implicit damping of the ideal link-velocity drive used for synthesis models (seed 4.2 (a))."""
+
+    def validate(self, prefix="link"):
+        _positive(f"{prefix}.length_m", self.length_m, 0.2)
+        _positive(f"{prefix}.inertia_kg_m2", self.inertia_kg_m2, 100.0)
+        _positive(f"{prefix}.mass_kg", self.mass_kg, 100.0)
+        _check(f"{prefix}.trim_angle_deg", self.trim_angle_deg, 0.0, 180.0)
+        _positive(f"{prefix}.velocity_servo_damping_Nms_per_rad",
+                  self.velocity_servo_damping_Nms_per_rad, 1e7)
+
+
+@dc.dataclass
+class Corner:
+    """One SAVGS corner: masses, spring, damper, tyre, link and hardpoints."""
+
+    name: str = "rear"
+    sprung_mass_kg: float = 313.0
+    """Sprung mass carried by this corner (chapter 4 rear quarter car: 313 kg)."""
+    unsprung_mass_kg: float = 53.0
+    """Unsprung mass at H (chapter 4: 53 kg; Table 3.5 full car: 62.5 kg)."""
+    wishbone_mass_kg: float = 0.5
+    """Mass of each wishbone (ours: the thesis's linkage is massless; a small mass keeps Drake's
+    mass matrix regular and adds about 0.3 kg to the effective unsprung mass)."""
+    spring_stiffness_N_per_m: float = 158_000.0
+    """k_s, Table 3.5 (front 92 N/mm, rear 158 N/mm)."""
+    sprung_cm_m: list[float] = dc.field(default_factory=lambda: [-0.6, 0.45])
+    """Reference point of the sprung mass in frame S [y, z], used for suspension deflection."""
+    damper: Damper = dc.field(default_factory=Damper)
+    tyre: Tyre = dc.field(default_factory=Tyre)
+    link: SingleLink = dc.field(default_factory=SingleLink)
+    hardpoints_m: Hardpoints = dc.field(default_factory=Hardpoints)
+
+    def validate(self) -> "Corner":
+        if self.name not in ("front", "rear"):
+            raise ParameterError(f"name = {self.name!r} is not one of ['front', 'rear']")
+        _positive("sprung_mass_kg", self.sprung_mass_kg, 5000.0)
+        _positive("unsprung_mass_kg", self.unsprung_mass_kg, 500.0)
+        _positive("wishbone_mass_kg", self.wishbone_mass_kg, 50.0)
+        _positive("spring_stiffness_N_per_m", self.spring_stiffness_N_per_m, 1e7)
+        if len(self.sprung_cm_m) != 2:
+            raise ParameterError(f"sprung_cm_m = {self.sprung_cm_m!r} must be a pair [y, z]")
+        self.damper.validate()
+        self.tyre.validate()
+        self.link.validate()
+        self.hardpoints_m.validate()
+        return self
+
+    @property
+    def supported_mass_kg(self) -> float:
+        """Everything the tyre carries: sprung, unsprung, both wishbones and the link."""
+        return (self.sprung_mass_kg + self.unsprung_mass_kg + 2 * self.wishbone_mass_kg
+                + self.link.mass_kg)
+
+
+def models_dir() -> Path:
+    """The folder of model data (SDF template, YAML) shipped with ``savgs_drake.systems``."""
+    return Path(str(resources.files("savgs_drake.systems") / "models"))
+
+
+def load_corner(corner: str | Path = "rear") -> Corner:
+    """Load and validate a corner: ``"front"``, ``"rear"`` or a path to a YAML file."""
+    if isinstance(corner, str) and corner in ("front", "rear"):
+        path = models_dir() / f"corner_{corner}.yaml"
+    elif isinstance(corner, str | Path) and Path(corner).suffix in (".yaml", ".yml"):
+        path = Path(corner)
+    else:
+        raise ParameterError(f"corner = {corner!r} is not one of ['front', 'rear'] or a .yaml path")
+    try:
+        params = yaml_load_typed(schema=Corner, filename=str(path))
+    except RuntimeError as err:  # unknown keys and type mismatches
+        raise ParameterError(f"{path.name}: {err}") from err
+    return params.validate()
+
+
+def load_corner_from_string(text: str) -> Corner:
+    """Load and validate a corner from YAML text (handy in tests and notebooks)."""
+    try:
+        params = yaml_load_typed(schema=Corner, data=text)
+    except RuntimeError as err:
+        raise ParameterError(str(err)) from err
+    return params.validate()

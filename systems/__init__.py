@@ -1,0 +1,1 @@
+"""SAVGS corner and vehicle Drake Systems (installed as savgs_drake.systems)."""

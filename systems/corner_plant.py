@@ -1,0 +1,303 @@
+"""One SAVGS corner as a Drake Diagram: MultibodyPlant from SDF, strut, tyre and sensors.
+
+.. pydrake_system::
+
+    name: SAVGS corner
+    input_ports:
+    - road_height_m
+    - road_height_rate_m_per_s
+    - external_force_N
+    - link_torque_Nm  (link_drive="torque") | link_rate_rad_per_s  (link_drive="velocity")
+    output_ports:
+    - sprung_acceleration_m_per_s2
+    - sprung_height_m
+    - suspension_deflection_m
+    - suspension_deflection_rate_m_per_s
+    - tyre_deflection_m
+    - tyre_force_N
+    - link_angle_rad
+    - link_speed_rad_per_s
+    - strut_length_m
+    - strut_rate_m_per_s
+    - strut_force_N
+    - state
+
+The topology is the SDF template ``models/savgs_corner.sdf`` (sprung mass on a vertical slider,
+lower and upper wishbones, hub closing the loop with a ball constraint at D, single link at G); the
+numbers come from the corner YAML. Loop constraints need a discrete plant with the SAP solver.
+
+``link_angle_rad`` is Delta theta_SL (0 with the link pointing from G towards E, where the strut is
+shortest). ``external_force_N`` acts upward on the sprung mass. In ``velocity`` drive the link
+joint carries a large implicit damping b and the actuation is b * link_rate + holding torque: an
+ideal velocity source (seed 4.2 (a)); the holding torque lives in the ``link_holding_torque``
+ConstantVectorSource and is set by :func:`savgs_drake.trim.trim`.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+from string import Template
+
+import numpy as np
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    ExternallyAppliedSpatialForceMultiplexer,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain
+
+from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
+from savgs_drake.systems.strut import DAMPER_MODELS, Strut
+from savgs_drake.systems.suspension_sensor import SuspensionSensor
+from savgs_drake.systems.tyre import Tyre
+
+LINK_DRIVES = ("torque", "velocity")
+DEFAULT_TIME_STEP_S = 1e-3
+JOINTS = ("heave", "lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot",
+          "single_link_pivot")
+
+
+def _yz(p):
+    """A planar [y, z] hardpoint as a 3-vector in frame S (x = 0)."""
+    return np.array([0.0, float(p[0]), float(p[1])])
+
+
+@dc.dataclass(frozen=True)
+class CornerGeometry:
+    """Hardpoints in frame S (3-vectors) and the points derived from them.
+
+    ``F0`` is the link tip with the joint at zero (link pointing from G towards E); ``I`` the tyre
+    contact point below H.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    E: np.ndarray
+    G: np.ndarray
+    H: np.ndarray
+    F0: np.ndarray
+    I: np.ndarray
+
+    @staticmethod
+    def from_params(params: Corner) -> CornerGeometry:
+        hp = params.hardpoints_m
+        pts = {name: _yz(getattr(hp, name)) for name in ("A", "B", "C", "D", "E", "G", "H")}
+        u0 = pts["E"] - pts["G"]
+        u0 /= np.linalg.norm(u0)
+        F0 = pts["G"] + params.link.length_m * u0
+        I = pts["H"] - np.array([0.0, 0.0, params.tyre.radius_m])
+        return CornerGeometry(F0=F0, I=I, **pts)
+
+    def link_tip(self, angle_rad: float) -> np.ndarray:
+        """F in frame S for link angle Delta theta_SL = ``angle_rad`` (rotation about +x at G)."""
+        c, s = math.cos(angle_rad), math.sin(angle_rad)
+        d = self.F0 - self.G
+        return self.G + np.array([0.0, c * d[1] - s * d[2], s * d[1] + c * d[2]])
+
+
+def render_sdf(params: Corner, *, link_drive: str = "torque") -> str:
+    """The corner SDF text: the template filled with this corner's numbers."""
+    g = CornerGeometry.from_params(params)
+    lw_len = np.linalg.norm(g.B - g.A)
+    uw_len = np.linalg.norm(g.D - g.C)
+    mw = params.wishbone_mass_kg
+    damping = params.link.velocity_servo_damping_Nms_per_rad if link_drive == "velocity" else 0.0
+    values = dict(
+        model_name=f"savgs_corner_{params.name}",
+        sprung_mass=params.sprung_mass_kg,
+        cm_y=params.sprung_cm_m[0], cm_z=params.sprung_cm_m[1],
+        wishbone_mass=mw,
+        lw_cm_y=(g.A[1] + g.B[1]) / 2, lw_cm_z=(g.A[2] + g.B[2]) / 2, lw_ixx=mw * lw_len**2 / 12,
+        uw_cm_y=(g.C[1] + g.D[1]) / 2, uw_cm_z=(g.C[2] + g.D[2]) / 2, uw_ixx=mw * uw_len**2 / 12,
+        unsprung_mass=params.unsprung_mass_kg,
+        # Hub and wheel about the longitudinal axis: a disc of tyre radius about its diameter.
+        hub_ixx=params.unsprung_mass_kg * params.tyre.radius_m**2 / 4,
+        link_mass=params.link.mass_kg,
+        link_inertia=params.link.inertia_kg_m2,
+        link_effort=1e5,
+        link_damping=damping,
+    )
+    for name in ("A", "B", "C", "D", "G", "H"):
+        p = getattr(g, name)
+        values[f"{name}_y"], values[f"{name}_z"] = p[1], p[2]
+    template = Template((models_dir() / "savgs_corner.sdf").read_text())
+    return template.substitute({k: repr(float(v)) if not isinstance(v, str) else v
+                                for k, v in values.items()})
+
+
+@dc.dataclass
+class CornerHandles:
+    """What callers of :func:`make_corner_plant` need besides the Diagram."""
+
+    params: Corner
+    geometry: CornerGeometry
+    plant: object
+    strut: object
+    tyre: object
+    sensor: object
+    link_drive: str
+    damper_model: str
+    time_step_s: float
+    spring_free_length_m: float
+    design_strut_force_N: float
+    q_index: dict
+    v_index: dict
+    holding_torque_source: object = None
+
+    def body_index(self, name):
+        return self.plant.GetBodyByName(name).index()
+
+
+def design_static_balance(plant, geometry: CornerGeometry, params: Corner, angle_rad: float):
+    """Static balance of the ideal (rigid-loop) corner in the design pose at link angle ``angle_rad``.
+
+    The tyre carries the whole supported weight at I. Unknowns: strut compression force F_SD, link
+    torque and the ball-joint force at D; the balance of generalised forces (virtual work, with
+    Drake's gravity forces and point Jacobians) is solved in least squares.
+    Returns ``(F_SD, link_torque, residual_norm)``.
+    """
+    context = plant.CreateDefaultContext()
+    q = np.zeros(plant.num_positions())
+    q[plant.GetJointByName("single_link_pivot").position_start()] = angle_rad
+    plant.SetPositions(context, q)
+    world = plant.world_frame()
+
+    def jac(body, p):
+        return plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV, plant.GetBodyByName(body).body_frame(), p, world, world)
+
+    F = geometry.link_tip(angle_rad)
+    u = (F - geometry.E) / np.linalg.norm(F - geometry.E)
+    weight = params.supported_mass_kg * GRAVITY_M_PER_S2
+    known = plant.CalcGravityGeneralizedForces(context) + jac("hub", geometry.I).T @ [0, 0, weight]
+    # F is fixed to the link; its position in the link frame is F0 (joint at zero = frame S).
+    col_strut = jac("single_link", geometry.F0).T @ u - jac("lower_wishbone", geometry.E).T @ u
+    col_torque = np.zeros(plant.num_velocities())
+    col_torque[plant.GetJointByName("single_link_pivot").velocity_start()] = 1.0
+    J_ball = jac("hub", geometry.D) - jac("upper_wishbone", geometry.D)
+    M = np.column_stack([col_strut, col_torque, J_ball[1:].T])
+    x, *_ = np.linalg.lstsq(M, -known, rcond=None)
+    residual = float(np.linalg.norm(M @ x + known))
+    return float(x[0]), float(x[1]), residual
+
+
+def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_model: str = "linear",
+                      time_step_s: float = DEFAULT_TIME_STEP_S, builder: DiagramBuilder = None):
+    """Build the corner Diagram. Returns ``(diagram, handles)``.
+
+    ``link_drive``: ``torque`` (input ``link_torque_Nm``) or ``velocity`` (ideal velocity drive,
+    input ``link_rate_rad_per_s``). ``damper_model``: ``linear`` or ``nonlinear``.
+    The spring free length is chosen so that the design pose is the static equilibrium with the
+    link at its trim angle (the thesis's nominal equilibrium, seed 3.1.6).
+    """
+    if link_drive not in LINK_DRIVES:
+        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
+    if damper_model not in DAMPER_MODELS:
+        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
+    if not (0.0 < time_step_s <= 5e-3):
+        raise ValueError(f"time_step_s = {time_step_s!r} is outside the allowed range (0, 0.005]")
+    params.validate()
+    geometry = CornerGeometry.from_params(params)
+    own_builder = builder is None
+    builder = builder or DiagramBuilder()
+    plant, _ = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
+    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
+    Parser(plant).AddModelsFromString(render_sdf(params, link_drive=link_drive), "sdf")
+    plant.SetUseSampledOutputPorts(False)  # Linearize needs direct-feedthrough outputs
+    plant.Finalize()
+
+    trim_angle = math.radians(params.link.trim_angle_deg)
+    f_sd, _, _ = design_static_balance(plant, geometry, params, trim_angle)
+    l_design = float(np.linalg.norm(geometry.link_tip(trim_angle) - geometry.E))
+    free_length = l_design + f_sd / params.spring_stiffness_N_per_m
+
+    body = {n: plant.GetBodyByName(n).index() for n in
+            ("chassis", "lower_wishbone", "hub", "single_link")}
+    strut = builder.AddNamedSystem("strut", Strut(
+        params.spring_stiffness_N_per_m, free_length, params.damper, damper_model,
+        body["lower_wishbone"], geometry.E, body["single_link"], geometry.F0))
+    tyre = builder.AddNamedSystem("tyre", Tyre(params.tyre, body["hub"], geometry.H))
+    sensor = builder.AddNamedSystem("suspension_sensor", SuspensionSensor(
+        body["chassis"], _yz(params.sprung_cm_m), body["hub"], geometry.H))
+    for s in (strut, tyre, sensor):
+        builder.Connect(plant.get_body_poses_output_port(), s.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        s.GetInputPort("body_spatial_velocities"))
+    mux = builder.AddNamedSystem("spatial_force_mux", ExternallyAppliedSpatialForceMultiplexer(2))
+    builder.Connect(strut.GetOutputPort("spatial_force"), mux.get_input_port(0))
+    builder.Connect(tyre.GetOutputPort("spatial_force"), mux.get_input_port(1))
+    builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
+
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    q_index = {j: plant.GetJointByName(j).position_start() for j in JOINTS}
+    v_index = {j: plant.GetJointByName(j).velocity_start() for j in JOINTS}
+
+    def selector(rows, width):
+        return MatrixGain(np.eye(width)[rows, :].reshape(len(rows), width))
+
+    ext = builder.AddNamedSystem("external_force_map",
+                                 MatrixGain(np.eye(nv)[:, [v_index["heave"]]]))
+    builder.Connect(ext.get_output_port(), plant.get_applied_generalized_force_input_port())
+
+    accel = builder.AddNamedSystem("sprung_acceleration", selector([v_index["heave"]], nv))
+    builder.Connect(plant.get_generalized_acceleration_output_port(), accel.get_input_port())
+    nx = nq + nv
+    height = builder.AddNamedSystem("sprung_height", selector([q_index["heave"]], nx))
+    angle = builder.AddNamedSystem("link_angle", selector([q_index["single_link_pivot"]], nx))
+    speed = builder.AddNamedSystem(
+        "link_speed", selector([nq + v_index["single_link_pivot"]], nx))
+    for s in (height, angle, speed):
+        builder.Connect(plant.get_state_output_port(), s.get_input_port())
+
+    holding = None
+    if own_builder:
+        builder.ExportInput(tyre.GetInputPort("road_height_m"), "road_height_m")
+        builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"),
+                            "road_height_rate_m_per_s")
+        builder.ExportInput(ext.get_input_port(), "external_force_N")
+    if link_drive == "torque":
+        if own_builder:
+            builder.ExportInput(plant.get_actuation_input_port(), "link_torque_Nm")
+    else:
+        b = params.link.velocity_servo_damping_Nms_per_rad
+        gain = builder.AddNamedSystem("link_velocity_servo", Gain(b, 1))
+        holding = builder.AddNamedSystem("link_holding_torque", ConstantVectorSource([0.0]))
+        adder = builder.AddNamedSystem("link_torque", Adder(2, 1))
+        builder.Connect(gain.get_output_port(), adder.get_input_port(0))
+        builder.Connect(holding.get_output_port(), adder.get_input_port(1))
+        builder.Connect(adder.get_output_port(), plant.get_actuation_input_port())
+        if own_builder:
+            builder.ExportInput(gain.get_input_port(), "link_rate_rad_per_s")
+    if own_builder:
+        for port, name in [
+            (accel.get_output_port(), "sprung_acceleration_m_per_s2"),
+            (height.get_output_port(), "sprung_height_m"),
+            (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
+            (sensor.GetOutputPort("suspension_deflection_rate_m_per_s"),
+             "suspension_deflection_rate_m_per_s"),
+            (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
+            (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
+            (angle.get_output_port(), "link_angle_rad"),
+            (speed.get_output_port(), "link_speed_rad_per_s"),
+            (strut.GetOutputPort("strut_length_m"), "strut_length_m"),
+            (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
+            (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
+            (plant.get_state_output_port(), "state"),
+        ]:
+            builder.ExportOutput(port, name)
+    handles = CornerHandles(
+        params=params, geometry=geometry, plant=plant, strut=strut, tyre=tyre, sensor=sensor,
+        link_drive=link_drive, damper_model=damper_model, time_step_s=time_step_s,
+        spring_free_length_m=free_length, design_strut_force_N=f_sd, q_index=q_index,
+        v_index=v_index, holding_torque_source=holding)
+    diagram = builder.Build() if own_builder else None
+    if diagram is not None:
+        diagram.set_name(f"savgs_corner_{params.name}")
+    return diagram, handles
