@@ -123,6 +123,15 @@ class CornerKinematics:
         self._set(q)
         return self._point("hub", self.g.H)
 
+    def points(self, q):
+        """World [y, z] of every named point (A..I, F) in configuration ``q``."""
+        self._set(q)
+        g = self.g
+        where = {"A": ("chassis", g.A), "C": ("chassis", g.C), "G": ("chassis", g.G),
+                 "B": ("hub", g.B), "D": ("hub", g.D), "H": ("hub", g.H), "I": ("hub", g.I),
+                 "E": ("lower_wishbone", g.E), "F": ("single_link", g.F0)}
+        return {name: self._point(body, p)[1:] for name, (body, p) in where.items()}
+
     def first_derivatives(self, q):
         """d l_SD/d theta_LW, d z_H/d theta_LW (rel. chassis) and d l_SD/d theta_SL on the manifold."""
         self._set(q)

@@ -226,3 +226,148 @@ def load_corner_from_string(text: str) -> Corner:
     except RuntimeError as err:
         raise ParameterError(str(err)) from err
     return params.validate()
+
+
+@dc.dataclass
+class Vehicle:
+    """The GT car of seed Table 3.5 (full-car quantities; corners are in their own files)."""
+
+    sprung_mass_kg: float = 1325.0
+    """m_s, Table 3.5."""
+    unsprung_mass_front_kg: float = 62.5
+    """m_u_f, Table 3.5."""
+    unsprung_mass_rear_kg: float = 62.5
+    """m_u_r, Table 3.5."""
+    wheelbase_m: float = 2.6
+    """l, Table 3.5."""
+    cm_height_m: float = 0.424
+    """h_CM, Table 3.5."""
+    front_weight_fraction: float = 0.57
+    """Weight distribution F/R 57/43, Table 3.5."""
+    track_front_m: float = 1.669
+    """t_f, Table 3.5."""
+    track_rear_m: float = 1.615
+    """t_r, Table 3.5."""
+    spring_stiffness_front_N_per_m: float = 92_000.0
+    """k_s_f, Table 3.5 (92 N/mm)."""
+    spring_stiffness_rear_N_per_m: float = 158_000.0
+    """k_s_r, Table 3.5 (158 N/mm)."""
+    damping_front_Ns_per_m: float = 5321.0
+    """c_s_f for linear analyses, Table 3.5."""
+    damping_rear_Ns_per_m: float = 9937.0
+    """c_s_r for linear analyses, Table 3.5."""
+    tyre_stiffness_N_per_m: float = 275_000.0
+    """k_t, Table 3.5 (275 N/mm)."""
+    tyre_damping_Ns_per_m: float = 300.0
+    """c_t, Table 3.5."""
+    Ixx_kg_m2: float = 300.0
+    """Chassis roll inertia, Table 3.5."""
+    Iyy_kg_m2: float = 1500.0
+    """Chassis pitch inertia, Table 3.5."""
+    Izz_kg_m2: float = 1500.0
+    """Chassis yaw inertia, Table 3.5."""
+
+    def validate(self) -> "Vehicle":
+        for f in dc.fields(self):
+            value = getattr(self, f.name)
+            if f.name == "front_weight_fraction":
+                _check(f.name, value, 0.0, 1.0, low_open=True, high_open=True)
+            elif f.name.startswith("damping") or f.name.startswith("tyre_damping"):
+                _check(f.name, value, 0.0, 1e6)
+            else:
+                _positive(f.name, value, 1e7)
+        return self
+
+    @property
+    def corner_sprung_mass_front_kg(self) -> float:
+        return self.sprung_mass_kg * self.front_weight_fraction / 2
+
+    @property
+    def corner_sprung_mass_rear_kg(self) -> float:
+        return self.sprung_mass_kg * (1 - self.front_weight_fraction) / 2
+
+
+@dc.dataclass
+class Actuator:
+    """PMSM (Kollmorgen AKM33H), gearbox (Danaher UT075-40) and converters, seed Table 3.6."""
+
+    pole_pairs: int = 4
+    """Number of pole pairs, Table 3.6."""
+    resistance_ohm: float = 0.91
+    """dq resistance, Table 3.6."""
+    inductance_H: float = 2.05e-3
+    """dq inductance, Table 3.6 (2.05 mH)."""
+    magnet_flux_Vs_per_rad: float = 61.8e-3
+    """Flux linkage due to the rotor magnets, Table 3.6 (61.8 mVs/rad)."""
+    stray_loss_Vs_per_rad: float = 4.6e-3
+    """Stray losses coefficient, Table 3.6 (4.6 mVs/rad)."""
+    core_resistance_ohm: float = 250.0
+    """Core (iron) loss parallel resistance, Table 3.6."""
+    static_friction_Nm: float = 0.026
+    """Motor static friction, Table 3.6."""
+    winding_damping_Nms_per_rad: float = 3.8e-5
+    """Winding (damping) coefficient, Table 3.6."""
+    gear_ratio: float = 40.0
+    """Gearbox ratio, Table 3.6."""
+    gear_efficiency: float = 0.90
+    """Gearbox efficiency, Table 3.6."""
+    gear_max_torque_Nm: float = 205.0
+    """Gearbox maximum acceleration torque, Table 3.6."""
+    gear_static_torque_Nm: float = 97.0
+    """Gearbox static output torque, Table 3.6."""
+    gear_max_speed_rpm: float = 137.5
+    """Gearbox maximum output speed, Table 3.6."""
+    current_continuous_A: float = 8.0
+    """Maximum continuous phase current amplitude, Table 3.6."""
+    current_peak_A: float = 21.0
+    """Maximum peak phase current amplitude, Table 3.6."""
+    dc_voltage_V: float = 320.0
+    """Maximum DC voltage, Table 3.6."""
+    dcdc_efficiency: float = 0.95
+    """DC-DC converter efficiency, Table 3.6."""
+    dcac_efficiency: float = 0.98
+    """DC-AC converter efficiency, Table 3.6."""
+    actuator_mass_kg: float = 6.0
+    """Actuator mass (part of the sprung mass), Table 3.6."""
+
+    def validate(self) -> "Actuator":
+        if not isinstance(self.pole_pairs, int) or self.pole_pairs < 1:
+            raise ParameterError(f"pole_pairs = {self.pole_pairs!r} is outside the allowed "
+                                 "range [1, 100] (integer)")
+        for f in dc.fields(self):
+            value = getattr(self, f.name)
+            if f.name == "pole_pairs":
+                continue
+            if f.name.endswith("efficiency"):
+                _check(f.name, value, 0.0, 1.0, low_open=True)
+            elif f.name in ("static_friction_Nm", "winding_damping_Nms_per_rad",
+                            "stray_loss_Vs_per_rad"):
+                _check(f.name, value, 0.0, 1e3)
+            else:
+                _positive(f.name, value, 1e6)
+        if self.current_continuous_A > self.current_peak_A:
+            raise ParameterError(
+                f"current_continuous_A = {self.current_continuous_A!r} must not exceed "
+                f"current_peak_A = {self.current_peak_A!r}")
+        return self
+
+
+def _load(schema, name_or_path, stem):
+    if isinstance(name_or_path, str | Path) and Path(name_or_path).suffix in (".yaml", ".yml"):
+        path = Path(name_or_path)
+    else:
+        path = models_dir() / f"{stem}.yaml"
+    try:
+        return yaml_load_typed(schema=schema, filename=str(path)).validate()
+    except RuntimeError as err:
+        raise ParameterError(f"{path.name}: {err}") from err
+
+
+def load_vehicle(path: str | Path | None = None) -> Vehicle:
+    """Load and validate the GT vehicle (``systems/models/vehicle_gt.yaml`` by default)."""
+    return _load(Vehicle, path, "vehicle_gt")
+
+
+def load_actuator(path: str | Path | None = None) -> Actuator:
+    """Load and validate the actuator (``systems/models/actuator.yaml`` by default)."""
+    return _load(Actuator, path, "actuator")

@@ -49,11 +49,11 @@ from pydrake.multibody.plant import (
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain
-
-from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
 from savgs_drake.systems.strut import DAMPER_MODELS, Strut
 from savgs_drake.systems.suspension_sensor import SuspensionSensor
 from savgs_drake.systems.tyre import Tyre
+
+from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
 
 LINK_DRIVES = ("torque", "velocity")
 DEFAULT_TIME_STEP_S = 1e-3

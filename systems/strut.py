@@ -4,8 +4,6 @@ import numpy as np
 from pydrake.math import tanh
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-
-from savgs_drake.params import Damper
 from savgs_drake.systems._scalar import (
     SCALARS,
     point_force,
@@ -14,6 +12,8 @@ from savgs_drake.systems._scalar import (
     spatial_forces_value,
     velocities_value,
 )
+
+from savgs_drake.params import Damper
 
 DAMPER_MODELS = ("linear", "nonlinear")
 

@@ -3,7 +3,6 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-
 from savgs_drake.systems._scalar import SCALARS, point_velocity, poses_value, velocities_value
 
 

@@ -3,8 +3,6 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-
-from savgs_drake.params import Tyre as TyreParams
 from savgs_drake.systems._scalar import (
     SCALARS,
     point_force,
@@ -13,6 +11,8 @@ from savgs_drake.systems._scalar import (
     spatial_forces_value,
     velocities_value,
 )
+
+from savgs_drake.params import Tyre as TyreParams
 
 
 @TemplateSystem.define("Tyre_", T_list=SCALARS)

@@ -1,0 +1,20 @@
+# SAVGS actuator, seed Table 3.6 (SI units: 2.05 mH -> 2.05e-3 H, 61.8 mVs/rad -> 61.8e-3 Vs/rad).
+pole_pairs: 4
+resistance_ohm: 0.91
+inductance_H: 2.05e-3
+magnet_flux_Vs_per_rad: 61.8e-3
+stray_loss_Vs_per_rad: 4.6e-3
+core_resistance_ohm: 250.0
+static_friction_Nm: 0.026
+winding_damping_Nms_per_rad: 3.8e-5
+gear_ratio: 40.0
+gear_efficiency: 0.90
+gear_max_torque_Nm: 205.0
+gear_static_torque_Nm: 97.0
+gear_max_speed_rpm: 137.5
+current_continuous_A: 8.0
+current_peak_A: 21.0
+dc_voltage_V: 320.0
+dcdc_efficiency: 0.95
+dcac_efficiency: 0.98
+actuator_mass_kg: 6.0
