@@ -9,8 +9,8 @@
    continuous frequency below ``cutoff_hz``, 100 Hz by default) and fast ones (SAP loop-constraint
    compliance, the velocity servo); the fast part is residualised (its static gain stays in D).
 4. The slow part goes to continuous time through the matrix logarithm of the zero-order-hold block
-   matrix; road height then becomes a state driven by the road height rate input, and a minimal
-   realisation removes the unobservable common-mode integrator.
+   matrix; road height then becomes a state driven by the road height rate input, and
+   the unobservable common-mode integrator (road, body and wheel heaving together) is dropped.
 """
 
 import dataclasses as dc
@@ -124,6 +124,20 @@ def _augment_road_integrator(A, B, C, D):
     return Aa, Ba, Ca, D[:, 1:].copy()
 
 
+def drop_unobservable_integrators(A, B, C, D, rel_tol=1e-9):
+    """Remove exact integrators (eigenvalue 0) that no output sees, e.g. the common heave of road,
+    body and wheel once road height is a state. Raises if such an integrator is observable."""
+    scale = max(1.0, np.linalg.norm(A))
+    T, Q, k = sla.schur(A, output="real", sort=lambda x: abs(complex(x)) < rel_tol * scale)
+    if k == 0:
+        return A, B, C, D
+    V = Q[:, :k]
+    if np.linalg.norm(C @ V) > 1e-6 * np.linalg.norm(C):
+        raise ArithmeticError("an observable integrator cannot be dropped")
+    Bz = Q.T @ B
+    return T[k:, k:], Bz[k:], (C @ Q)[:, k:], D
+
+
 def reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz=100.0):
     """Keep the modes below ``cutoff_hz`` of a discrete model and return it in continuous time.
 
@@ -162,10 +176,10 @@ def reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz=100.0):
     return L[:n_slow, :n_slow], L[:n_slow, n_slow:], C1, D, n_fast
 
 
-def linearise(corner: str | Corner = "rear", angle_deg: float = 90.0, *,
-              cutoff_hz: float = 100.0, time_step_s: float = LINEARISATION_TIME_STEP_S) -> LinearCorner:
-    """Linearise the corner about the trim at ``angle_deg``; see the module docstring."""
-    params = load_corner(corner) if isinstance(corner, str) else corner
+def trimmed_harness(params: Corner, angle_deg: float = 90.0, *,
+                    time_step_s: float = LINEARISATION_TIME_STEP_S):
+    """The velocity-driven corner wrapped with one vector input ``u`` (``CORNER_INPUTS``) and one
+    vector output ``y`` (``OUTPUT_NAMES``), its context at the trim, and the corner handles."""
     builder = DiagramBuilder()
     corner_diagram, handles = make_corner_plant(params, link_drive="velocity",
                                                 damper_model="linear", time_step_s=time_step_s)
@@ -183,14 +197,21 @@ def linearise(corner: str | Corner = "rear", angle_deg: float = 90.0, *,
     zero_inputs(harness, context)
     trim_context(harness, context, handles, angle_deg,
                  holding_torque_setter(corner_diagram, handles))
+    return harness, context, handles
+
+
+def linearise(corner: str | Corner = "rear", angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
+              time_step_s: float = LINEARISATION_TIME_STEP_S) -> LinearCorner:
+    """Linearise the corner about the trim at ``angle_deg``; see the module docstring."""
+    params = load_corner(corner) if isinstance(corner, str) else corner
+    harness, context, _ = trimmed_harness(params, angle_deg, time_step_s=time_step_s)
     lin = Linearize(harness, context, equilibrium_check_tolerance=1e-6)
     Ad, Bd, Cd, Dd = lin.A(), lin.B(), lin.C(), lin.D()
     h = time_step_s
     A, B, C, D, _ = reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz)
     A, B, C, D = _augment_road_integrator(A, B, C, D)
-    sys_min = control.minreal(control.ss(A, B, C, D), tol=1e-6, verbose=False)
-    discrete = (Ad, Bd, Cd, Dd, h)
-    return LinearCorner(corner=params.name, angle_deg=float(angle_deg), A=np.asarray(sys_min.A),
-                        B=np.asarray(sys_min.B), C=np.asarray(sys_min.C),
-                        D=np.asarray(sys_min.D), inputs=list(INPUT_NAMES),
-                        outputs=list(OUTPUT_NAMES), discrete=discrete, cutoff_hz=cutoff_hz)
+    A, B, C, D = drop_unobservable_integrators(A, B, C, D)
+    return LinearCorner(corner=params.name, angle_deg=float(angle_deg), A=A, B=B, C=C, D=D,
+                        inputs=list(INPUT_NAMES),
+                        outputs=list(OUTPUT_NAMES), discrete=(Ad, Bd, Cd, Dd, h),
+                        cutoff_hz=cutoff_hz)

@@ -17,9 +17,15 @@ QCL_MODES = [
     {"frequency_hz": 12.06, "damping_ratio": 0.197},
 ]
 
-# QCL, seed 4.3.1 (lines 1513-1530), AutoSim coordinates. Inputs: road height rate [cm/s],
-# external force [N], link speed [rad/s]; outputs: tyre deflection [cm], sprung acceleration
-# [m/s^2], suspension deflection [cm] (Table 4.1 units).
+# QCL, seed 4.3.1 (lines 1513-1530), AutoSim coordinates (compare transfer functions, not states).
+# Inputs: road height rate, external force [N], link speed [rad/s]; outputs: tyre deflection,
+# sprung acceleration [m/s^2], suspension deflection.
+#
+# Units. Table 4.1 says deflections and road height are in cm. Read that way, five of the nine
+# channels sit 35-56 dB away from our linearisation (1-10 Hz medians), e.g. acceleration per road
+# rate +35 dB; read as SI (m, m/s), seven of nine agree within 5 dB and only the force column is
+# off (-16 dB). ``qcl()`` therefore defaults to the SI reading; ``qcl(units="table4.1")`` gives the
+# literal Table 4.1 reading. Both are scaled explicitly here, never elsewhere.
 QCL_A = np.array([[-1.227, 10.54, 0, 0], [-10.54, -1.227, 0, 0],
                   [0, 0, -14.91, 74.28], [0, 0, -74.28, -14.91]])
 QCL_B = np.array([[-9.104, -0.001107, 0.1716], [-46.1, 0.0008234, 0.8578],
@@ -28,15 +34,19 @@ QCL_C = np.array([[0.0005323, -0.003532, 0.0006099, 0.002529],
                   [0.3827, -2.429, 0.5959, -0.1897],
                   [0.002177, 0.01821, 0.0005254, 0.002592]])
 QCL_D = np.array([[0, 0, 0], [0.05637, 0.002535, -0.06168], [0, 0, 0]])
-QCL_INPUT_UNITS_TO_SI = np.array([1e-2, 1.0, 1.0])
-"""Multiply a physical SI input by 1/this to get the QCL input: road rate in cm/s."""
-QCL_OUTPUT_UNITS_TO_SI = np.array([1e-2, 1.0, 1e-2])
-"""Multiply a QCL output by this to get SI (cm -> m for the deflections)."""
+QCL_UNITS = ("si", "table4.1")
 
 
-def qcl_si():
-    """The QCL as (A, B, C, D) with SI inputs and outputs (units scaled explicitly)."""
-    B = QCL_B / QCL_INPUT_UNITS_TO_SI[np.newaxis, :]
-    C = QCL_C * QCL_OUTPUT_UNITS_TO_SI[:, np.newaxis]
-    D = (QCL_D / QCL_INPUT_UNITS_TO_SI[np.newaxis, :]) * QCL_OUTPUT_UNITS_TO_SI[:, np.newaxis]
+def qcl(units: str = "si"):
+    """The QCL as (A, B, C, D) with SI inputs and outputs, under the chosen reading of its units."""
+    if units not in QCL_UNITS:
+        raise ValueError(f"units = {units!r} is not one of {list(QCL_UNITS)}")
+    if units == "si":
+        return QCL_A.copy(), QCL_B.copy(), QCL_C.copy(), QCL_D.copy()
+    cm = 1e-2
+    u_scale = np.array([cm, 1.0, 1.0])      # SI input = QCL input * u_scale (cm/s -> m/s)
+    y_scale = np.array([cm, 1.0, cm])       # SI output = QCL output * y_scale (cm -> m)
+    B = QCL_B / u_scale[np.newaxis, :]
+    C = QCL_C * y_scale[:, np.newaxis]
+    D = QCL_D / u_scale[np.newaxis, :] * y_scale[:, np.newaxis]
     return QCL_A.copy(), B, C, D

@@ -1,0 +1,136 @@
+"""The ``savgs-drake`` command line.
+
+Subcommands (``--json`` prints machine-readable output with stable keys):
+
+* ``report [--out DIR]``: the main job, trim and linearisation of both corners, table + plots;
+* ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
+* ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
+* ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
+* ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
+* ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
+
+Bad arguments exit with status 2 and a one-line reason.
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from savgs_drake.params import ParameterError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _angle(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--angle-deg = {text!r} is not a number") from None
+    if not 0.0 <= value <= 180.0:
+        raise argparse.ArgumentTypeError(
+            f"--angle-deg = {value!r} is outside the allowed range [0, 180]")
+    return value
+
+
+def _parser():
+    p = _Parser(prog="savgs-drake", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def corner_cmd(name, help_text):
+        s = sub.add_parser(name, help=help_text)
+        s.add_argument("--corner", choices=["front", "rear"], default="rear")
+        s.add_argument("--angle-deg", type=_angle, default=90.0,
+                       help="single-link angle Delta theta_SL in degrees, 0..180 (default 90)")
+        s.add_argument("--json", action="store_true", help="print JSON")
+        return s
+
+    r = sub.add_parser("report", help="trim and linearisation report of both corners (main job)")
+    r.add_argument("--out", type=Path, default=Path("out/corners"), help="output folder")
+    r.add_argument("--angle-deg", type=_angle, default=90.0)
+    r.add_argument("--json", action="store_true")
+    corner_cmd("equivalent", "equivalent properties from the plant kinematics")
+    corner_cmd("trim", "static equilibrium with the link held at an angle")
+    lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model")
+    lin.add_argument("--save", type=Path, help="write A, B, C, D and names to this .npz file")
+    cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
+    cal.add_argument("--corner", choices=["front", "rear"], default="rear")
+    cal.add_argument("--json", action="store_true")
+    sdf = sub.add_parser("sdf", help="print the rendered corner SDF")
+    sdf.add_argument("--corner", choices=["front", "rear"], default="rear")
+    return p
+
+
+def _print(args, data, text):
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(text)
+
+
+def _run(args):
+    if args.command == "report":
+        from savgs_drake.report import write_report
+
+        out = write_report(args.out, args.angle_deg,
+                           progress=(lambda m: print(m, file=sys.stderr)))
+        _print(args, out["summaries"], out["table"] + f"\n\nwritten to {args.out}/")
+    elif args.command == "equivalent":
+        from savgs_drake.kinematics import equivalent_properties
+        from savgs_drake.params import load_corner
+        from savgs_drake.systems.corner_plant import make_corner_plant
+
+        _, handles = make_corner_plant(load_corner(args.corner))
+        eq = equivalent_properties(handles, args.angle_deg).as_json()
+        _print(args, eq, "\n".join(f"{k}: {v}" for k, v in eq.items() if "table" not in k))
+    elif args.command == "trim":
+        from savgs_drake.trim import trim
+
+        res = trim(args.corner, args.angle_deg).as_json()
+        _print(args, res, "\n".join(f"{k}: {v}" for k, v in res.items()))
+    elif args.command == "linearise":
+        from savgs_drake.linearise import linearise
+
+        if args.save is not None and not args.save.parent.is_dir():
+            raise ParameterError(f"--save = {str(args.save)!r}: folder does not exist")
+        lin = linearise(args.corner, args.angle_deg)
+        if args.save is not None:
+            lin.save(args.save)
+        data = lin.as_json()
+        modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.3f}"
+                          for m in data["modes"])
+        _print(args, data, f"{data['n_states']} states\ninputs {data['inputs']}\n"
+                           f"outputs {data['outputs']}\nmodes:\n{modes}")
+    elif args.command == "calibrate":
+        from savgs_drake.calibration import calibrate
+        from savgs_drake.params import load_corner
+
+        res = calibrate(load_corner(args.corner))
+        hp = res.params.hardpoints_m
+        data = {"corner": args.corner, "E": hp.E, "G": hp.G,
+                "damper_linear_Ns_per_m": res.params.damper.linear_Ns_per_m,
+                "alpha_m_per_rad": res.alpha_m_per_rad, "k_eq_N_per_m": res.k_eq_N_per_m,
+                "c_eq_Ns_per_m": res.c_eq_Ns_per_m, "installation_ratio": res.installation_ratio}
+        _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
+    elif args.command == "sdf":
+        from savgs_drake.params import load_corner
+        from savgs_drake.systems.corner_plant import render_sdf
+
+        print(render_sdf(load_corner(args.corner)))
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    try:
+        _run(args)
+    except (ParameterError, ValueError, RuntimeError) as err:
+        print(f"savgs-drake {args.command}: error: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

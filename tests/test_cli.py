@@ -1,0 +1,70 @@
+"""The savgs-drake command line: stable JSON keys, errors with a one-line reason."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from savgs_drake.cli import main
+
+
+def _json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_equivalent_json_keys(capsys):
+    data = _json(capsys, ["equivalent", "--corner", "front", "--json"])
+    assert set(data) == {"corner", "angle_deg", "installation_ratio", "alpha_m_per_rad",
+                         "k_eq_N_per_m", "c_eq_Ns_per_m", "alpha_table", "beta_table"}
+    assert set(data["alpha_table"]) == {"angle_deg", "alpha_m_per_rad"}
+    assert set(data["beta_table"]) == {"angle_deg", "beta_m"}
+    assert data["corner"] == "front" and data["angle_deg"] == 90.0
+
+
+def test_trim_json_keys(capsys):
+    data = _json(capsys, ["trim", "--corner", "rear", "--angle-deg", "60", "--json"])
+    assert set(data) == {"corner", "angle_deg", "link_torque_Nm", "tyre_force_N",
+                         "supported_weight_N", "residual"}
+    assert data["tyre_force_N"] == pytest.approx(data["supported_weight_N"])
+
+
+def test_linearise_json_and_save(capsys, tmp_path):
+    path = tmp_path / "lin.npz"
+    data = _json(capsys, ["linearise", "--corner", "rear", "--json", "--save", str(path)])
+    assert set(data) == {"corner", "angle_deg", "n_states", "inputs", "outputs", "modes"}
+    assert data["inputs"] == ["road_height_rate_m_per_s", "external_force_N", "link_rate_rad_per_s"]
+    assert data["outputs"][:3] == ["tyre_deflection_m", "sprung_acceleration_m_per_s2",
+                                   "suspension_deflection_m"]
+    assert all(set(m) == {"frequency_hz", "damping_ratio"} for m in data["modes"])
+    saved = np.load(path)
+    assert saved["A"].shape == (data["n_states"], data["n_states"])
+    assert {"A", "B", "C", "D", "inputs", "outputs"} <= set(saved.files)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["trim", "--angle-deg", "200"], "--angle-deg = 200.0 is outside the allowed range [0, 180]"),
+    (["trim", "--corner", "middle"], "invalid choice: 'middle'"),
+    (["equivalent", "--angle-deg", "abc"], "--angle-deg = 'abc' is not a number"),
+    (["linearise", "--save", "/no/such/folder/x.npz"], "folder does not exist"),
+])
+def test_bad_arguments_exit_nonzero_with_one_line(argv, needle):
+    proc = subprocess.run([sys.executable, "-m", "savgs_drake.cli", *argv],
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0]
+
+
+def test_report_writes_table_and_plots(tmp_path, capsys):
+    assert main(["report", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "k_eq (N/m)" in out
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.md", "metrics.json", "geometry.png", "alpha_beta.png", "bode_front.png",
+            "bode_rear.png"} <= names
+    assert not [n for n in names if "tmp" in n]
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert [m["corner"] for m in metrics] == ["front", "rear"]

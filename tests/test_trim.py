@@ -1,0 +1,48 @@
+"""Trim: static equilibrium of the corner with the link held at an angle."""
+
+import math
+
+import numpy as np
+import pytest
+
+from savgs_drake.trim import TrimError, holding_torque_setter, trim, trim_context, zero_inputs
+
+
+@pytest.mark.parametrize("angle", [0.0, 45.0, 90.0, 160.0])
+def test_tyre_carries_the_weight_and_residual_is_tiny(corner_name, angle):
+    res = trim(corner_name, angle)
+    assert res.residual < 1e-8
+    assert res.tyre_force_N == pytest.approx(res.supported_weight_N, rel=1e-9)
+
+
+def test_holding_torque_is_strut_force_times_lever(corner_params):
+    res = trim(corner_params["rear"], 90.0)
+    h = res.handles
+    ctx = h.strut.GetMyContextFromRoot(res.context)
+    f_sd = h.strut.GetOutputPort("strut_force_N").Eval(ctx)[0]
+    # Lever of the strut line about G at 90 deg, from the hardpoints.
+    F = h.geometry.link_tip(math.pi / 2)
+    E = h.geometry.E
+    u = (F - E) / np.linalg.norm(F - E)
+    lever = np.cross(F - h.geometry.G, u)[0]
+    # Gravity on the 0.2 kg link adds a few mN m.
+    assert res.link_torque_Nm == pytest.approx(-f_sd * lever, abs=0.05)
+
+
+def test_velocity_and_torque_drives_trim_alike():
+    a = trim("front", 120.0, link_drive="velocity")
+    b = trim("front", 120.0, link_drive="torque")
+    assert a.link_torque_Nm == pytest.approx(b.link_torque_Nm, rel=1e-9)
+
+
+def test_bad_angle_and_no_convergence_are_reported(corner_params):
+    with pytest.raises(ValueError, match=r"angle_deg = -5 is outside the allowed range \[0, 180\]"):
+        trim("rear", -5)
+    from savgs_drake.systems.corner_plant import make_corner_plant
+
+    diagram, handles = make_corner_plant(corner_params["rear"])
+    context = diagram.CreateDefaultContext()
+    zero_inputs(diagram, context)
+    with pytest.raises(TrimError, match="no static equilibrium"):
+        trim_context(diagram, context, handles, 90.0, holding_torque_setter(diagram, handles),
+                     max_iter=1, tol=0.0)
