@@ -85,7 +85,7 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
     x = np.concatenate([q[unknown], [torque]])
     scale = np.array([1e-6, 1e-6, 1e-6, 1e-6, 1e-3])
     r = residual(x)
-    for iteration in range(1, max_iter + 1):
+    for iteration in range(1, max_iter + 1):  # noqa: B007 (used after the loop)
         J = np.column_stack([(residual(x + dx) - residual(x - dx)) / (2 * dx[k])
                              for k, dx in enumerate(np.diag(scale))])
         step = np.linalg.lstsq(J, -r, rcond=None)[0]
