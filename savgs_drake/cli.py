@@ -6,6 +6,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
 * ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
+* ``actuator --corner {front,rear} [--profile full_car|chapter4] [--seed N]``: inner-loop
+  bandwidth and a standard aggressive run on the loaded corner (limits, energy balance);
 * ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
 * ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
 
@@ -36,6 +38,16 @@ def _angle(text):
     return value
 
 
+def _seed(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--seed = {text!r} is not an integer") from None
+    if not 0 <= value < 2**32:
+        raise argparse.ArgumentTypeError(f"--seed = {value} is outside the allowed range [0, 2^32)")
+    return value
+
+
 def _parser():
     p = _Parser(prog="savgs-drake", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -56,6 +68,14 @@ def _parser():
     corner_cmd("trim", "static equilibrium with the link held at an angle")
     lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model")
     lin.add_argument("--save", type=Path, help="write A, B, C, D and names to this .npz file")
+    act = sub.add_parser("actuator", help="actuator + inner loop on the loaded corner: "
+                         "bandwidth and a standard aggressive run")
+    act.add_argument("--corner", choices=["front", "rear"], default="rear")
+    act.add_argument("--profile", choices=["full_car", "chapter4"], default="full_car",
+                     help="limits: full_car (+500/-1500 W, 0..160 deg) or chapter4 (+-1500 W, 0..180 deg)")
+    act.add_argument("--seed", type=_seed, default=0, help="seed of the random-walk part")
+    act.add_argument("--plot", type=Path, help="write the torque-speed envelope plot here (.png)")
+    act.add_argument("--json", action="store_true")
     cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
     cal.add_argument("--corner", choices=["front", "rear"], default="rear")
     cal.add_argument("--json", action="store_true")
@@ -104,6 +124,13 @@ def _run(args):
                           for m in data["modes"])
         _print(args, data, f"{data['n_states']} states\ninputs {data['inputs']}\n"
                            f"outputs {data['outputs']}\nmodes:\n{modes}")
+    elif args.command == "actuator":
+        from savgs_drake.inner_loop import actuator_report
+
+        if args.plot is not None and not args.plot.parent.is_dir():
+            raise ParameterError(f"--plot = {str(args.plot)!r}: folder does not exist")
+        data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
+        _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
     elif args.command == "calibrate":
         from savgs_drake.calibration import calibrate
         from savgs_drake.params import load_corner

@@ -329,6 +329,9 @@ class Actuator:
     """DC-AC converter efficiency, Table 3.6."""
     actuator_mass_kg: float = 6.0
     """Actuator mass (part of the sprung mass), Table 3.6."""
+    thermal_window_s: float = 60.0
+    """Window over which the RMS phase current is held to the continuous rating (ours: the motor's
+    winding heats over minutes; shorter runs are held to the peak current only)."""
 
     def validate(self) -> "Actuator":
         if not isinstance(self.pole_pairs, int) or self.pole_pairs < 1:
@@ -371,3 +374,77 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
 def load_actuator(path: str | Path | None = None) -> Actuator:
     """Load and validate the actuator (``systems/models/actuator.yaml`` by default)."""
     return _load(Actuator, path, "actuator")
+
+
+@dc.dataclass
+class ActuatorLimits:
+    """Operating limits the inner loop must never break (seed 4.2, 4.4.1, 5.4.4)."""
+
+    torque_Nm: float = 200.0
+    """Link torque, +-200 N m (gearbox peak 205 N m, Table 3.6; seed 4.4.1)."""
+    link_speed_rad_per_s: float = 13.0
+    """Link speed, +-13 rad/s (gearbox 137.5 rpm = 14.4 rad/s; seed 4.4.1)."""
+    power_max_W: float = 500.0
+    """Electrical power drawn (driving), at most +500 W (seed 5.4.4)."""
+    power_min_W: float = -1500.0
+    """Electrical power regenerated, at least -1500 W (seed 5.4.4)."""
+    current_A: float = 21.0
+    """Phase current amplitude, peak (Table 3.6)."""
+    angle_min_deg: float = 0.0
+    """Link angle reference range, lower end (0 deg, seed 4.2)."""
+    angle_max_deg: float = 160.0
+    """Link angle reference range, upper end (180 deg in chapter 4, 160 deg from chapter 5 on)."""
+
+    def validate(self, prefix="limits"):
+        _positive(f"{prefix}.torque_Nm", self.torque_Nm, 1e4)
+        _positive(f"{prefix}.link_speed_rad_per_s", self.link_speed_rad_per_s, 100.0)
+        _positive(f"{prefix}.power_max_W", self.power_max_W, 1e5)
+        _check(f"{prefix}.power_min_W", self.power_min_W, -1e5, 0.0, high_open=True)
+        _positive(f"{prefix}.current_A", self.current_A, 1e3)
+        _check(f"{prefix}.angle_min_deg", self.angle_min_deg, 0.0, 180.0)
+        _check(f"{prefix}.angle_max_deg", self.angle_max_deg, self.angle_min_deg, 180.0,
+               low_open=True)
+
+
+@dc.dataclass
+class InnerLoop:
+    """Cascade position / speed / current controller of the single link (ours: the thesis takes
+    it from earlier work, seed Fig 4.2, and publishes no gains)."""
+
+    position_bandwidth_hz: float = 15.3
+    """Position loop gain K_theta / (2 pi). 15.3 Hz gives a measured small-signal link-velocity
+    bandwidth of ~18 Hz on the loaded corner (the thesis models the inner loop as a 17.8 Hz lag,
+    W_lp in seed 6.2.2; the sampled speed loop adds the difference)."""
+    speed_bandwidth_hz: float = 90.0
+    """Speed loop crossover (PI, integral corner at a fifth of it)."""
+    speed_integral_ratio: float = 0.2
+    """Integral corner frequency / speed bandwidth."""
+    speed_margin_rad_per_s: float = 1.0
+    """The speed reference stays this far inside the speed limit."""
+    braking_deceleration_rad_per_s2: float = 400.0
+    """Deceleration assumed when approaching the angle limits (sets the braking speed curve)."""
+    prediction_margin: float = 0.02
+    """Fraction by which the power limits are tightened at the predicted end-of-step speed (the
+    prediction uses a load torque estimated from the last step)."""
+    limits: ActuatorLimits = dc.field(default_factory=ActuatorLimits)
+
+    def validate(self) -> "InnerLoop":
+        _positive("position_bandwidth_hz", self.position_bandwidth_hz, 200.0)
+        _positive("speed_bandwidth_hz", self.speed_bandwidth_hz, 400.0)
+        _check("speed_integral_ratio", self.speed_integral_ratio, 0.0, 1.0)
+        _check("speed_margin_rad_per_s", self.speed_margin_rad_per_s, 0.0,
+               self.limits.link_speed_rad_per_s, high_open=True)
+        _positive("braking_deceleration_rad_per_s2", self.braking_deceleration_rad_per_s2, 1e5)
+        _check("prediction_margin", self.prediction_margin, 0.0, 0.5)
+        self.limits.validate()
+        return self
+
+
+def load_inner_loop(profile: str | Path = "full_car") -> InnerLoop:
+    """Load the inner-loop gains and limits: ``"full_car"`` (500 / -1500 W, 0..160 deg),
+    ``"chapter4"`` (+-1500 W, 0..180 deg) or a YAML path."""
+    if isinstance(profile, str) and profile in ("full_car", "chapter4"):
+        return _load(InnerLoop, None, f"inner_loop_{profile}")
+    if isinstance(profile, str | Path) and Path(profile).suffix in (".yaml", ".yml"):
+        return _load(InnerLoop, profile, "")
+    raise ParameterError(f"profile = {profile!r} is not one of ['full_car', 'chapter4'] or a .yaml path")

@@ -6,6 +6,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from savgs_drake.systems._scalar import (
     SCALARS,
+    declare_cached,
     point_force,
     point_velocity,
     poses_value,
@@ -63,6 +64,7 @@ def Strut_(T):
                           lower_body, np.asarray(p_LE, float), upper_body, np.asarray(p_UF, float))
             self.DeclareAbstractInputPort("body_poses", poses_value(T))
             self.DeclareAbstractInputPort("body_spatial_velocities", velocities_value(T))
+            self._cache = declare_cached(self, "kinematics", self._kinematics_calc)
             self.DeclareAbstractOutputPort(
                 "spatial_force", lambda: spatial_forces_value(T), self._calc_spatial_force)
             self.DeclareVectorOutputPort("strut_length_m", 1, self._calc_length)
@@ -73,6 +75,9 @@ def Strut_(T):
             Impl._construct(self, *other._args, converter=converter)
 
         def _kinematics(self, context):
+            return self._cache.Eval(context)
+
+        def _kinematics_calc(self, context):
             _, _, _, _, lower, p_LE, upper, p_UF = self._args
             poses = self.get_input_port(0).Eval(context)
             vels = self.get_input_port(1).Eval(context)

@@ -3,7 +3,13 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, point_velocity, poses_value, velocities_value
+from savgs_drake.systems._scalar import (
+    SCALARS,
+    declare_cached,
+    point_velocity,
+    poses_value,
+    velocities_value,
+)
 
 
 @TemplateSystem.define("SuspensionSensor_", T_list=SCALARS)
@@ -33,6 +39,7 @@ def SuspensionSensor_(T):
                           np.asarray(p_HubH, float))
             self.DeclareAbstractInputPort("body_poses", poses_value(T))
             self.DeclareAbstractInputPort("body_spatial_velocities", velocities_value(T))
+            self._cache = declare_cached(self, "kinematics", self._points_calc)
             self.DeclareVectorOutputPort("suspension_deflection_m", 1, self._calc_deflection)
             self.DeclareVectorOutputPort(
                 "suspension_deflection_rate_m_per_s", 1, self._calc_rate)
@@ -41,6 +48,9 @@ def SuspensionSensor_(T):
             Impl._construct(self, *other._args, converter=converter)
 
         def _points(self, context):
+            return self._cache.Eval(context)
+
+        def _points_calc(self, context):
             chassis, p_CS, hub, p_HH = self._args
             poses = self.get_input_port(0).Eval(context)
             vels = self.get_input_port(1).Eval(context)

@@ -5,10 +5,12 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from savgs_drake.systems._scalar import (
     SCALARS,
+    declare_cached,
     point_force,
     point_velocity,
     poses_value,
     spatial_forces_value,
+    to_body,
     velocities_value,
 )
 
@@ -51,6 +53,7 @@ def Tyre_(T):
             self.DeclareVectorInputPort("road_height_rate_m_per_s", 1)
             self.DeclareAbstractInputPort("body_poses", poses_value(T))
             self.DeclareAbstractInputPort("body_spatial_velocities", velocities_value(T))
+            self._cache = declare_cached(self, "kinematics", self._kinematics_calc)
             self.DeclareAbstractOutputPort(
                 "spatial_force", lambda: spatial_forces_value(T), self._calc_spatial_force)
             self.DeclareVectorOutputPort("tyre_deflection_m", 1, self._calc_deflection)
@@ -60,6 +63,9 @@ def Tyre_(T):
             Impl._construct(self, other._params, other._hub, other._p_HubH, converter=converter)
 
         def _kinematics(self, context):
+            return self._cache.Eval(context)
+
+        def _kinematics_calc(self, context):
             X_WB = self.GetInputPort("body_poses").Eval(context)[int(self._hub)]
             V_WB = self.GetInputPort("body_spatial_velocities").Eval(context)[int(self._hub)]
             p_WH, v_WH = point_velocity(X_WB, V_WB, self._p_HubH)
@@ -86,7 +92,7 @@ def Tyre_(T):
         def _calc_spatial_force(self, context, output):
             X_WB, p_WH, d, r = self._kinematics(context)
             p_WI = np.array([p_WH[0], p_WH[1], p_WH[2] - self._params.radius_m])
-            p_BI = X_WB.inverse().multiply(p_WI)
+            p_BI = to_body(X_WB, p_WI)
             f = self._force(d, r)
             output.set_value([point_force(T, self._hub, p_BI, [T(0.0), T(0.0), f])])
 

@@ -68,3 +68,11 @@ def test_report_writes_table_and_plots(tmp_path, capsys):
     assert not [n for n in names if "tmp" in n]
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert [m["corner"] for m in metrics] == ["front", "rear"]
+
+
+def test_actuator_json_keys(capsys):
+    data = _json(capsys, ["actuator", "--corner", "front", "--json"])
+    assert {"bandwidth_hz", "max_abs_torque_Nm", "max_abs_link_speed_rad_per_s", "max_power_W",
+            "min_power_W", "energy_balance_error", "limits_violated"} <= set(data)
+    assert data["limits_violated"] is False and data["energy_balance_error"] < 0.01
+    assert 16.0 < data["bandwidth_hz"] < 20.0

@@ -1,0 +1,178 @@
+"""Actuator operating points, limit checks and the torque-speed envelope (seed Figs 4.16, 5.14).
+
+:func:`add_actuator_logging` attaches Drake ``LogVectorOutput`` sinks to a diagram's actuator ports;
+:func:`operating_points` reads them back; :func:`check_limits` flags every breach of the limits;
+:func:`plot_envelope` draws torque against link speed with the envelope (torque, speed and the two
+electrical-power curves computed from the actuator's own loss model).
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.primitives import LogVectorOutput
+
+from savgs_drake.params import Actuator, ActuatorLimits
+from savgs_drake.systems.pmsm_actuator import PmsmModel
+
+LOGGED = ("link_torque_Nm", "link_speed_rad_per_s", "electrical_power_W", "q_current_A",
+          "phase_current_A",
+          "voltage_V", "link_angle_rad", "angle_reference_clamped_rad", "mechanical_power_W",
+          "losses_W")
+TOLERANCE = 1e-6
+"""Relative slack of the limit checks (the saturations land on the limits to rounding error)."""
+
+
+@dc.dataclass
+class OperatingPoints:
+    """Logged actuator signals of one run, SI (``losses_W`` has one row per loss term)."""
+
+    time_s: np.ndarray
+    signals: dict
+
+    def __getitem__(self, name):
+        return self.signals[name]
+
+
+@dc.dataclass
+class LimitReport:
+    max_abs_torque_Nm: float
+    max_abs_link_speed_rad_per_s: float
+    max_power_W: float
+    min_power_W: float
+    max_phase_current_A: float
+    rms_phase_current_A: float
+    max_voltage_V: float
+    link_angle_min_deg: float
+    link_angle_max_deg: float
+    violations: list
+
+    @property
+    def limits_violated(self) -> bool:
+        return bool(self.violations)
+
+    def as_json(self):
+        d = dc.asdict(self)
+        d["limits_violated"] = self.limits_violated
+        return d
+
+
+def add_actuator_logging(builder, system, publish_period_s=0.0, names=LOGGED):
+    """Log the named output ports of ``system`` (every simulator step when ``publish_period_s`` is 0)."""
+    return {n: LogVectorOutput(system.GetOutputPort(n), builder, publish_period_s) for n in names}
+
+
+def operating_points(loggers, context) -> OperatingPoints:
+    signals = {}
+    time_s = None
+    for name, logger in loggers.items():
+        log = logger.FindLog(context)
+        data = log.data()
+        signals[name] = data[0] if data.shape[0] == 1 else data
+        time_s = log.sample_times()
+    return OperatingPoints(np.asarray(time_s), signals)
+
+
+def check_limits(points: OperatingPoints, limits: ActuatorLimits, actuator: Actuator) -> LimitReport:
+    """Compare every logged sample with the limits; each breach is one line in ``violations``."""
+    T = np.abs(points["link_torque_Nm"])
+    w = np.abs(points["link_speed_rad_per_s"])
+    # The current is held over each step while the speed moves on: check the bus power at both
+    # ends of every step.
+    P = np.concatenate([points["electrical_power_W"], end_of_step_power(points, actuator)])
+    i = points["phase_current_A"]
+    v = points["voltage_V"]
+    theta = np.degrees(points["link_angle_rad"])
+    v_max = actuator.dc_voltage_V / np.sqrt(3.0)
+    checks = [
+        ("link torque", T, limits.torque_Nm, "N m"),
+        ("link speed", w, limits.link_speed_rad_per_s, "rad/s"),
+        ("electrical power (driving)", P, limits.power_max_W, "W"),
+        ("electrical power (regenerating)", -P, -limits.power_min_W, "W"),
+        ("phase current (peak)", i, limits.current_A, "A"),
+        ("phase voltage", v, v_max, "V"),
+    ]
+    violations = []
+    for name, values, bound, unit in checks:
+        over = values > bound * (1 + TOLERANCE)
+        if over.any():
+            k = int(np.argmax(over)) % len(points.time_s)
+            violations.append(f"{name} {values.max():.6g} {unit} exceeds {bound:.6g} {unit} "
+                              f"(first at t = {points.time_s[k]:.4f} s)")
+    rms = float(np.sqrt(np.mean(i**2)))
+    window_rms = windowed_rms(points.time_s, i, actuator.thermal_window_s)
+    if window_rms is not None and window_rms > actuator.current_continuous_A * (1 + TOLERANCE):
+        violations.append(f"phase current (rms over {actuator.thermal_window_s:g} s) "
+                          f"{window_rms:.4g} A exceeds the continuous rating "
+                          f"{actuator.current_continuous_A:.4g} A")
+    return LimitReport(
+        max_abs_torque_Nm=float(T.max()), max_abs_link_speed_rad_per_s=float(w.max()),
+        max_power_W=float(P.max()), min_power_W=float(P.min()), max_phase_current_A=float(i.max()),
+        rms_phase_current_A=rms, max_voltage_V=float(v.max()),
+        link_angle_min_deg=float(theta.min()), link_angle_max_deg=float(theta.max()),
+        violations=violations)
+
+
+def windowed_rms(t, x, window_s):
+    """Largest RMS of ``x`` over any window of ``window_s`` seconds; None for shorter runs."""
+    if t[-1] - t[0] < window_s:
+        return None
+    c = np.concatenate([[0.0], np.cumsum(x[:-1] ** 2 * np.diff(t))])
+    tt = t
+    j = np.searchsorted(tt, tt + window_s)
+    ok = j < len(tt)
+    mean_sq = (c[j[ok]] - c[ok]) / (tt[j[ok]] - tt[ok])
+    return float(np.sqrt(mean_sq.max()))
+
+
+def end_of_step_power(points: OperatingPoints, actuator: Actuator) -> np.ndarray:
+    """Bus power of each step's held current at the speed reached at the end of that step."""
+    model = PmsmModel(actuator)
+    i = points["q_current_A"][:-1]
+    w = points["link_speed_rad_per_s"][1:]
+    return np.array([model.evaluate(a, b).electrical_power_W for a, b in zip(i, w, strict=True)])
+
+
+def envelope(limits: ActuatorLimits, actuator: Actuator, n=201):
+    """The torque-speed envelope: for link speeds in +-w_max, the largest driving and braking link
+    torques inside the torque, current and electrical-power limits (from the loss model)."""
+    model = PmsmModel(actuator)
+    w = np.linspace(-limits.link_speed_rad_per_s, limits.link_speed_rad_per_s, n)
+    t_hi, t_lo = [], []
+    for wk in w:
+        lo, hi = model.current_limits(wk)
+        lo, hi = max(lo, -limits.current_A), min(hi, limits.current_A)
+        # Torque is monotonic in current; scan the admissible band finely at this speed.
+        i = np.linspace(lo, hi, 801)
+        p = np.array([model.evaluate(x, wk).electrical_power_W for x in i])
+        ok = (p <= limits.power_max_W) & (p >= limits.power_min_W)
+        t = np.array([model.evaluate(x, wk).link_torque_Nm for x in i[ok]])
+        t = np.clip(t, -limits.torque_Nm, limits.torque_Nm)
+        t_hi.append(t.max())
+        t_lo.append(t.min())
+    return w, np.array(t_lo), np.array(t_hi)
+
+
+def plot_envelope(points_list, limits: ActuatorLimits, actuator: Actuator, labels=None, ax=None):
+    """Torque against link speed for one or more runs, with the envelope (seed Fig 4.16)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4.5))
+    for k, pts in enumerate(points_list):
+        label = labels[k] if labels else None
+        ax.plot(pts["link_speed_rad_per_s"], pts["link_torque_Nm"], ".", ms=1.5, label=label)
+    w, lo, hi = envelope(limits, actuator)
+    ax.plot(w, hi, "k-", lw=1.2, label="envelope")
+    ax.plot(w, lo, "k-", lw=1.2)
+    ax.axvline(limits.link_speed_rad_per_s, color="k", ls="--", lw=0.8)
+    ax.axvline(-limits.link_speed_rad_per_s, color="k", ls="--", lw=0.8)
+    ax.set_xlabel("link speed (rad/s)")
+    ax.set_ylabel("link torque (N m)")
+    ax.set_title(f"torque-speed envelope: +-{limits.torque_Nm:.0f} N m, "
+                 f"{limits.power_max_W:.0f} / {limits.power_min_W:.0f} W")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, markerscale=6)
+    return ax
