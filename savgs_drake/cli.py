@@ -2,7 +2,11 @@
 
 Subcommands (``--json`` prints machine-readable output with stable keys):
 
-* ``report [--out DIR]``: the main job, trim and linearisation of both corners, table + plots;
+* ``reproduce chapter4 [--out DIR] [--seeds ...]``: the main job, chapter 4's quarter-car study,
+  passive beside QA-SAVGS: report.md, metrics.json, figures;
+* ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
+  force-random} [--seed N] [--duration S]``: one run and its metrics;
+* ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
 * ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
@@ -48,6 +52,16 @@ def _seed(text):
     return value
 
 
+def _duration(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--duration = {text!r} is not a number") from None
+    if not 0.5 <= value <= 600.0:
+        raise argparse.ArgumentTypeError(f"--duration = {value!r} is outside the allowed range [0.5, 600]")
+    return value
+
+
 def _parser():
     p = _Parser(prog="savgs-drake", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -76,6 +90,21 @@ def _parser():
     act.add_argument("--seed", type=_seed, default=0, help="seed of the random-walk part")
     act.add_argument("--plot", type=Path, help="write the torque-speed envelope plot here (.png)")
     act.add_argument("--json", action="store_true")
+    sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
+    sim.add_argument("--car", choices=["quarter"], default="quarter")
+    sim.add_argument("--scheme", choices=["passive", "qa-savgs"], default="qa-savgs")
+    sim.add_argument("--road", choices=["sine", "bump", "random", "force-sine", "force-random"],
+                     default="random")
+    sim.add_argument("--seed", type=_seed, default=0)
+    sim.add_argument("--duration", type=_duration, default=None,
+                     help="simulated seconds, 0.5..600 (default per road)")
+    sim.add_argument("--json", action="store_true")
+    rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
+    rep.add_argument("chapter", choices=["chapter4"])
+    rep.add_argument("--out", type=Path, default=Path("out/chapter4"))
+    rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
+                     help="random-road seeds (default 0 1 2)")
+    rep.add_argument("--json", action="store_true")
     cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
     cal.add_argument("--corner", choices=["front", "rear"], default="rear")
     cal.add_argument("--json", action="store_true")
@@ -131,6 +160,19 @@ def _run(args):
             raise ParameterError(f"--plot = {str(args.plot)!r}: folder does not exist")
         data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
+    elif args.command == "simulate":
+        from savgs_drake.quarter_car import run_case
+
+        m = run_case(args.scheme, args.road, seed=args.seed, duration_s=args.duration).metrics
+        _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
+    elif args.command == "reproduce":
+        from savgs_drake.reproduce import write_chapter4
+
+        data = write_chapter4(args.out, seeds=tuple(args.seeds),
+                              progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+        text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
+                         for c in data["checks"])
+        _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
     elif args.command == "calibrate":
         from savgs_drake.calibration import calibrate
         from savgs_drake.params import load_corner

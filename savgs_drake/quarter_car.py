@@ -1,0 +1,85 @@
+"""Run a quarter-car scheme and score it (the ``savgs-drake simulate --car quarter`` job)."""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from savgs_drake import metrics
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
+from savgs_drake.inner_loop import SimulationDiverged, energy_balance
+from savgs_drake.monitor import check_limits, operating_points
+from savgs_drake.params import load_actuator, load_inner_loop
+
+DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
+                     "suspension_deflection_m": 2.0}
+
+
+@dc.dataclass
+class QuarterCarRun:
+    config: QuarterCarConfig
+    time_s: np.ndarray
+    signals: dict
+    metrics: dict
+    design: object = None
+
+
+def simulate_quarter_car(config: QuarterCarConfig) -> QuarterCarRun:
+    """Simulate ``config`` from the 90 deg trim and compute every metric."""
+    diagram, handles = make_quarter_car_diagram(config)
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    sim = Simulator(diagram, context)
+    sim.AdvanceTo(config.road.duration_s)
+    points = operating_points(handles.loggers, context)
+    sig = points.signals
+    for name, values in sig.items():
+        if not np.all(np.isfinite(values)):
+            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} is not finite")
+    for name, bound in DIVERGENCE_BOUNDS.items():
+        if np.max(np.abs(sig[name] - sig[name][0])) > bound:
+            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} left +-{bound}")
+    t = points.time_s
+    m = metrics.ride_metrics(t, sig["sprung_acceleration_m_per_s2"], sig["tyre_deflection_m"],
+                             sig["suspension_deflection_m"], sig["link_angle_rad"])
+    m.update(_actuator_metrics(points, config, handles))
+    road = config.road
+    if road.kind == "sine":
+        t_from = t[-1] / 2
+        m["acc_amplitude_m_per_s2"] = metrics.fundamental_amplitude(
+            t, sig["sprung_acceleration_m_per_s2"], road.sine_frequency_hz, t_from)
+        m["tyre_deflection_amplitude_m"] = metrics.fundamental_amplitude(
+            t, sig["tyre_deflection_m"], road.sine_frequency_hz, t_from)
+        m["suspension_deflection_amplitude_m"] = metrics.fundamental_amplitude(
+            t, sig["suspension_deflection_m"], road.sine_frequency_hz, t_from)
+    if road.kind in ("bump", "force-sine"):
+        m["acc_settling_time_s"] = metrics.settling_time(t, sig["sprung_acceleration_m_per_s2"],
+                                                         road.start_s)
+    m.update(scheme=config.scheme, road=road.kind, seed=road.seed, duration_s=road.duration_s)
+    return QuarterCarRun(config, t, sig, m, handles.design)
+
+
+def _actuator_metrics(points, config, handles):
+    if handles.actuated is None:
+        # Passive: the link is a rigid bracket; no actuator, no power, nothing to violate.
+        return {"power_mean_W": 0.0, "power_peak_W": 0.0, "max_abs_torque_Nm": 0.0,
+                "max_abs_link_speed_rad_per_s": 0.0, "limits_violated": False, "violations": [],
+                "energy_balance_error": None}
+    actuator = load_actuator()
+    inner = load_inner_loop(config.inner_profile)
+    lim = check_limits(points, inner.limits, actuator)
+    p = points["electrical_power_W"]
+    return {"power_mean_W": float(np.mean(p)), "power_peak_W": float(np.max(p)),
+            "max_abs_torque_Nm": lim.max_abs_torque_Nm,
+            "max_abs_link_speed_rad_per_s": lim.max_abs_link_speed_rad_per_s,
+            "limits_violated": lim.limits_violated, "violations": lim.violations,
+            "energy_balance_error": energy_balance(points, actuator)["relative_error"]}
+
+
+def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
+             **road_kwargs) -> QuarterCarRun:
+    """Convenience: one scheme on one of the chapter-4 cases with its default duration."""
+    default = {"sine": 6.0, "bump": 4.0, "random": 10.0, "force-sine": 4.0, "force-random": 10.0}
+    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or default.get(road, 10.0),
+                    **road_kwargs)
+    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc))
