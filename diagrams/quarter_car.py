@@ -78,6 +78,8 @@ class QuarterCarConfig:
     corner: str = "rear"
     damper_model: str = "nonlinear"
     inner_profile: str = "chapter4"
+    hinf_weights: str = ""
+    """YAML of the H-infinity weights ('' = systems/models/hinf_quarter_car.yaml)."""
 
     def validate(self):
         if self.scheme not in SCHEMES:
@@ -113,12 +115,13 @@ class QuarterCarHandles:
 
 
 @functools.cache
-def quarter_car_design(corner: str = "rear"):
-    """The H-infinity design on our linearisation of ``corner`` at 90 deg (cached per process)."""
-    from savgs_drake.hinf import design_quarter_car
+def quarter_car_design(corner: str = "rear", weights: str = ""):
+    """The H-infinity design on our linearisation of ``corner`` at 90 deg with the weights file
+    ``weights`` ('' = default), cached per process."""
+    from savgs_drake.hinf import design_quarter_car, load_weights
     from savgs_drake.linearise import linearise
 
-    return design_quarter_car(linearise(corner, 90.0))
+    return design_quarter_car(linearise(corner, 90.0), load_weights(weights or None))
 
 
 def _add_sources(builder, road: RoadConfig):
@@ -171,13 +174,14 @@ def make_quarter_car_diagram(config: QuarterCarConfig):
         corner, ah = make_actuated_corner(params, load_actuator(), inner,
                                           damper_model=config.damper_model)
         builder.AddSystem(corner)
-        design = quarter_car_design(config.corner)
+        design = quarter_car_design(config.corner, config.hinf_weights)
         trim_outputs = [0.0, trim_suspension_deflection(params, config.damper_model)]
         ref = builder.AddSystem(make_hinf_link_reference(
             design.K, time_step_s=ah.corner.time_step_s, trim_outputs=trim_outputs,
             trim_angle_rad=math.radians(params.link.trim_angle_deg),
             angle_min_rad=math.radians(inner.limits.angle_min_deg),
-            angle_max_rad=math.radians(inner.limits.angle_max_deg)))
+            angle_max_rad=math.radians(inner.limits.angle_max_deg),
+            washout_hz=design.weights.link_washout_hz))
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
             builder.Connect(corner.GetOutputPort(name), ref.GetInputPort(name))
         builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),

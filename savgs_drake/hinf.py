@@ -82,6 +82,11 @@ class QuarterCarWeights:
     velocity, as seed 4.3; the FE design of seed 6.2.2 uses W_lp = 17.8 Hz)."""
     loop_delay_s: float = 0.0
     """Sampling delay of the implemented loop (first-order Pade) included in the synthesis plant."""
+    link_washout_hz: float = 0.0
+    """Corner of the washout that pulls the integrated link reference back to the trim angle
+    (theta_ref' = u - 2 pi f (theta_ref - theta_trim); ours, 0 = the thesis's pure integrator). In
+    the synthesis plant it replaces the slow drift mode of the velocity-held link (about -1e-3
+    rad/s), whose closeness to the imaginary axis otherwise ruins the conditioning of sb10ad."""
     gamma_max: float = 1000.0
     units: DesignUnits = dc.field(default_factory=DesignUnits)
 
@@ -96,6 +101,7 @@ class QuarterCarWeights:
         _positive("measurement_noise", self.measurement_noise, 1.0)
         _check("inner_loop_lag_hz", self.inner_loop_lag_hz, 0.0, 1e3)
         _check("loop_delay_s", self.loop_delay_s, 0.0, 0.05)
+        _check("link_washout_hz", self.link_washout_hz, 0.0, 5.0)
         _check("gamma_max", self.gamma_max, 1.0, 1e8)
         _positive("units.deflection_m", self.units.deflection_m, 1.0)
         _positive("units.road_rate_m_per_s", self.units.road_rate_m_per_s, 1.0)
@@ -161,8 +167,10 @@ def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
     Returns ``(P, G)``: P with inputs [w1, w2, n1, n2, u] and outputs [z1, z2, z3, z4, y1, y2];
     G the SI plant (with the inner-loop lag when ``inner_loop_lag_hz`` > 0)."""
     cm, cm_s = w.units.deflection_m, w.units.road_rate_m_per_s
-    G = actuation_model(control.ss(lin.A, lin.B[:, :3], lin.C[:3], lin.D[:3, :3]),
-                        w.inner_loop_lag_hz, w.loop_delay_s)
+    G = control.ss(lin.A, lin.B[:, :3], lin.C[:3], lin.D[:3, :3])
+    if w.link_washout_hz > 0:
+        G = with_link_washout(G, w.link_washout_hz)
+    G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s)
     # Thesis units: inputs [road rate cm/s, force N, link rate rad/s], outputs [cm, m/s^2, cm].
     Su = np.diag([cm_s * w.w_dist1, w.w_dist2, 1.0])
     Sy = np.diag([1 / cm, 1.0, 1 / cm])
@@ -197,6 +205,20 @@ def with_input_lag(G: control.StateSpace, k: int, lag_hz: float) -> control.Stat
     D = G.D.copy()
     D[:, k] = 0.0
     return control.ss(A, B, C, D)
+
+
+def with_link_washout(G: control.StateSpace, washout_hz: float) -> control.StateSpace:
+    """Move the slow real drift mode of the link (|lambda| < a tenth of the washout) to
+    -2 pi washout_hz, in modal coordinates (the washout of the implemented reference)."""
+    w = 2 * np.pi * washout_hz
+    lam, V = np.linalg.eig(G.A)
+    slow = [k for k, x in enumerate(lam) if abs(x.imag) < 1e-9 and abs(x.real) < 0.1 * w]
+    if len(slow) != 1:
+        raise ValueError(f"expected one slow link-drift mode, found {len(slow)}")
+    lam = lam.copy()
+    lam[slow[0]] = -w
+    A = (V @ np.diag(lam) @ np.linalg.inv(V)).real
+    return control.ss(A, G.B, G.C, G.D)
 
 
 def actuation_model(G: control.StateSpace, lag_hz: float, delay_s: float) -> control.StateSpace:

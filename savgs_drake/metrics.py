@@ -60,6 +60,8 @@ def fundamental_amplitude(t, x, f_hz, t_from):
 def settling_time(t, x, t_start, fraction=0.05):
     """Time after ``t_start`` after which |x| stays below ``fraction`` of its peak."""
     after = t >= t_start
+    if not after.any() or not np.any(x[after]):
+        return 0.0  # nothing happened after t_start: nothing to settle
     peak = np.max(np.abs(x[after]))
     above = np.nonzero(after & (np.abs(x) > fraction * peak))[0]
     return float(t[above[-1]] - t_start) if len(above) else 0.0

@@ -77,9 +77,9 @@ def _actuator_metrics(points, config, handles):
 
 
 def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
-             **road_kwargs) -> QuarterCarRun:
+             hinf_weights: str = "", **road_kwargs) -> QuarterCarRun:
     """Convenience: one scheme on one of the chapter-4 cases with its default duration."""
     default = {"sine": 6.0, "bump": 4.0, "random": 10.0, "force-sine": 4.0, "force-random": 10.0}
     rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or default.get(road, 10.0),
                     **road_kwargs)
-    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc))
+    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights))

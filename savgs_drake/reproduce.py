@@ -94,9 +94,9 @@ def _checks(summary):
     checks.append(("2 Hz sine: link within +-30 deg of trim", f"{lo:.1f}..{hi:.1f} deg",
                    lo >= 60.0 and hi <= 120.0))
     b = summary["bump"][0]
+    ta, tp = b["qa-savgs"]["acc_settling_time_s"], b["passive"]["acc_settling_time_s"]
     checks.append(("bump settles faster than passive (|a| < 5% of peak)",
-                   f"{b['qa-savgs']['acc_settling_time_s']:.2f} s vs {b['passive']['acc_settling_time_s']:.2f} s",
-                   b["qa-savgs"]["acc_settling_time_s"] < b["passive"]["acc_settling_time_s"]))
+                   f"{ta:.2f} s vs {tp:.2f} s", ta < tp))
     broken = [f"{c}" for c, rows in summary.items() for r in rows if r["qa-savgs"]["limits_violated"]]
     checks.append(("no actuator limit broken", "none" if not broken else ", ".join(broken), not broken))
     for case in ("bump", "random", "force-sine", "force-random"):
@@ -252,7 +252,8 @@ def _report_md(summary, checks, design, seeds):
              "`systems/models/hinf_quarter_car.yaml` (retuned, see its header; the thesis's are in "
              "`hinf_quarter_car_thesis.yaml`).", "",
              f"## Random road (approach 1, 30.6 m/s), seeds {list(seeds)} (seed Tables 4.2, 4.3)", "",
-             "| metric | seed | passive | QA-SAVGS | improvement | thesis passive | thesis SAVGS | thesis improvement |",
+             "| metric | seed | passive | QA-SAVGS | improvement | thesis passive | thesis SAVGS "
+             "| thesis improvement |",
              "|---|---|---|---|---|---|---|---|"]
     for row in summary["random"]:
         for key, (tp, ta, ti) in THESIS["random"].items():

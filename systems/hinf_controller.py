@@ -11,7 +11,8 @@
 
 Seed Fig 4.1: the controller K (from [sprung acceleration, suspension deflection] deviations from
 the trim to link rate) is followed by an integrator giving the link angle reference, saturated to
-the design range. Controller and integrator are discretised together with a zero-order hold at the
+the design range. An optional washout (ours) pulls the reference slowly back to the trim angle.
+Controller and integrator are discretised together with a zero-order hold at the
 plant step (exact for the held samples) into one Drake discrete ``AffineSystem`` whose offsets
 remove the trim values; a Drake ``Saturation`` follows. K is strictly proper, so the reference does
 not feed through from the measurements (no algebraic loop with the plant's acceleration output).
@@ -24,15 +25,17 @@ from pydrake.systems.primitives import AffineSystem, Multiplexer, Saturation
 
 
 def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_rad: float,
-                             angle_min_rad: float, angle_max_rad: float):
+                             angle_min_rad: float, angle_max_rad: float, washout_hz: float = 0.0):
     """``K``: python-control StateSpace, inputs [acc, deflection] (SI), output link rate (rad/s).
-    ``trim_outputs``: [acc, deflection] at the trim. Returns the Diagram."""
+    ``trim_outputs``: [acc, deflection] at the trim. ``washout_hz`` > 0 makes the integrator leak
+    back to the trim angle: theta_ref' = u - 2 pi washout_hz (theta_ref - theta_trim).
+    Returns the Diagram."""
     A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
     if np.abs(D).max() > 0:
         raise ValueError("the controller must be strictly proper (D = 0)")
     n, m = A.shape[0], B.shape[1]
     # Augment the integrator: theta_dot = C x.
-    Aa = np.block([[A, np.zeros((n, 1))], [C, np.zeros((1, 1))]])
+    Aa = np.block([[A, np.zeros((n, 1))], [C, -2 * np.pi * washout_hz * np.ones((1, 1))]])
     Ba = np.vstack([B, np.zeros((1, m))])
     M = np.zeros((n + 1 + m, n + 1 + m))
     M[:n + 1, :n + 1] = Aa * time_step_s

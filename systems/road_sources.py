@@ -34,6 +34,7 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
+from scipy.signal import lfilter
 
 
 class SineRoad(LeafSystem):
@@ -157,11 +158,10 @@ def ou_profile(seed: int, duration_s: float, p: RandomRoadApproach1):
     t = np.arange(n) * p.sample_s
     rng = np.random.default_rng(seed)
     phi = math.exp(-a * p.sample_s)
+    z0 = rng.standard_normal() * p.sigma_m  # stationary start
     noise = rng.standard_normal(n) * p.sigma_m * math.sqrt(1 - phi**2)
-    z = np.empty(n)
-    z[0] = rng.standard_normal() * p.sigma_m  # stationary start
-    for k in range(1, n):
-        z[k] = phi * z[k - 1] + noise[k]
+    noise[0] = 0.0
+    z, _ = lfilter([1.0], [1.0, -phi], noise, zi=[phi * z0])
     return t, z
 
 

@@ -76,3 +76,39 @@ def test_actuator_json_keys(capsys):
             "min_power_W", "energy_balance_error", "limits_violated"} <= set(data)
     assert data["limits_violated"] is False and data["energy_balance_error"] < 0.01
     assert 16.0 < data["bandwidth_hz"] < 20.0
+
+
+SIMULATE_KEYS = {"rci_m_per_s2", "max_abs_acc_m_per_s2", "rhi_m", "tyre_deflection_p2p_m",
+                 "wk_rms_m_per_s2", "link_angle_min_deg", "link_angle_max_deg", "power_mean_W",
+                 "max_abs_torque_Nm", "max_abs_link_speed_rad_per_s", "limits_violated"}
+
+
+@pytest.mark.parametrize("scheme", ["passive", "qa-savgs"])
+def test_simulate_json_keys(capsys, scheme):
+    data = _json(capsys, ["simulate", "--car", "quarter", "--scheme", scheme, "--road", "bump",
+                          "--duration", "1.5", "--json"])
+    assert SIMULATE_KEYS <= set(data)
+    assert data["scheme"] == scheme and data["road"] == "bump"
+
+
+def test_simulate_rejects_bad_duration():
+    proc = subprocess.run([sys.executable, "-m", "savgs_drake.cli", "simulate", "--duration", "0"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "--duration = 0.0 is outside the allowed range [0.5, 600]" in proc.stderr
+
+
+def test_reproduce_writes_report_metrics_and_figures(tmp_path):
+    from savgs_drake.reproduce import write_chapter4
+
+    short = {"sine": 2.0, "random": 2.0, "bump": 1.5, "force-sine": 1.5, "force-random": 2.0}
+    data = write_chapter4(tmp_path, seeds=(0,), progress=lambda m: None, durations=short)
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.md", "metrics.json", "fig4_6_singular_values.png", "fig4_7_controller_bode.png",
+            "fig4_8_sine.png", "fig4_10_random.png", "fig4_11_random_psd.png", "fig4_12_bump.png",
+            "fig4_13_force_sine.png", "fig4_15_force_random_psd.png", "fig4_16_envelope.png"} <= names
+    assert not [n for n in names if n.endswith(".tmp") or n.startswith("tmp")]
+    report = (tmp_path / "report.md").read_text()
+    assert "Tables 4.2, 4.3" in report and "1.433" in report  # thesis values beside ours
+    assert {c["check"] for c in data["checks"]} and all(isinstance(c["pass"], bool)
+                                                       for c in data["checks"])

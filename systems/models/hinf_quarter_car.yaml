@@ -1,41 +1,47 @@
-# QA-SAVGS H-infinity weights used by the toolbox: retuned on OUR plant (the thesis's own weights,
-# seed 4.3.3, are in hinf_quarter_car_thesis.yaml). Why: with the thesis weights the synthesised
-# controller is stable on the ideal-velocity plant but the loop goes unstable once the measured
-# 18 Hz inner-loop lag is in it, and it amplifies acceleration above 5 Hz. Changes, each beside the
-# thesis value: the inner-loop lag (18 Hz, measured; seed 6.2.2 uses W_lp = 17.8 Hz) and the 1.5 ms
-# sampling delay are part of the synthesis plant; W_perf are low-pass weights centred where each
-# objective lives; W_act3 rises 30x above 8 Hz so the controller rolls off before the wheel hop.
+# QA-SAVGS H-infinity weights used by the toolbox, retuned on OUR plant. The thesis's own weights
+# (seed 4.3.3) are in hinf_quarter_car_thesis.yaml; each value here is shown beside the thesis's.
+# Why retune: with the thesis weights the controller is stable on the ideal-velocity plant, but the
+# loop goes unstable once the measured 18 Hz inner-loop lag is in it (tests/test_hinf.py shows it),
+# and it amplifies body acceleration above 5 Hz. What changed:
+# * the synthesis plant carries the inner-loop lag (18 Hz, measured; seed 6.2.2 uses W_lp = 17.8 Hz)
+#   and the 1.5 ms sampling delay (first-order Pade);
+# * the integrated link reference leaks back to the trim with a 0.5 Hz washout (ours);
+# * W_perf are first-order low-pass weights centred where each objective lives;
+# * W_act3 rises 30x above 4 Hz so the controller rolls off before the wheel hop;
+# * W_act1, W_act2 (absorbed into the controller) are 60 Hz low-pass filters instead of the
+#   thesis's 30-190 Hz band-pass, whose zero at s = 0 hides the link angle from the controller.
 # Zero-pole-gain, in the thesis's design units (Table 4.1): deflections and road height in cm,
 # acceleration m/s^2, force N, link rate rad/s; `units` says how the SI plant is scaled.
-w_perf1:          # tyre deflection [cm]: 3 / (s / (2 pi 15) + 1)      (thesis 245 (0.001 s + 1) / (s + 314))
+w_perf1:          # tyre deflection [cm]: 3 / (s / (2 pi 15) + 1)         (thesis 245 (0.001 s + 1) / (s + 314))
   gain: 282.743
   zeros: []
   poles: [-94.2478]
-w_perf2:          # sprung acceleration: 1 / (s / (2 pi 2) + 1)        (thesis 351.86 (0.001 s + 1) / (s + 628))
+w_perf2:          # sprung acceleration: 1 / (s / (2 pi 2) + 1)           (thesis 351.86 (0.001 s + 1) / (s + 628))
   gain: 12.5664
   zeros: []
   poles: [-12.5664]
-w_perf3:          # suspension deflection [cm]: 0.1 / (s / (2 pi 5) + 1) (thesis 351.86 (0.001 s + 1) / (s + 314))
+w_perf3:          # suspension deflection [cm]: 0.1 / (s / (2 pi 5) + 1)  (thesis 351.86 (0.001 s + 1) / (s + 314))
   gain: 3.14159
   zeros: []
   poles: [-31.4159]
-w_act1:           # 3e5 s / ((s + 1200)^2 (s + 180))  (as the thesis)
-  gain: 3.0e5
-  zeros: [0.0]
-  poles: [-1200.0, -1200.0, -180.0]
-w_act2:           # 2e5 s / ((s + 1200)^2 (s + 180))  (as the thesis)
-  gain: 2.0e5
-  zeros: [0.0]
-  poles: [-1200.0, -1200.0, -180.0]
-w_act3:           # link rate: 0.1 (s / (2 pi 8) + 1) / (s / (2 pi 240) + 1)  (thesis 0.01)
+w_act1:           # acceleration measurement: 1 / (s / (2 pi 60) + 1)     (thesis 3e5 s / ((s + 1200)^2 (s + 180)))
+  gain: 376.991
+  zeros: []
+  poles: [-376.991]
+w_act2:           # deflection measurement: 1 / (s / (2 pi 60) + 1)       (thesis 2e5 s / ((s + 1200)^2 (s + 180)))
+  gain: 376.991
+  zeros: []
+  poles: [-376.991]
+w_act3:           # link rate: 0.1 (s / (2 pi 4) + 1) / (s / (2 pi 120) + 1)  (thesis 0.01)
   gain: 3.0
-  zeros: [-50.2655]
-  poles: [-1507.96]
+  zeros: [-25.1327]
+  poles: [-753.982]
 w_dist1: 0.7      # road height rate [cm/s] (as the thesis)
 w_dist2: 0.3      # external force [N] (as the thesis)
 measurement_noise: 1.0e-3   # ours: small noise on both measurements makes D21 full row rank
 inner_loop_lag_hz: 18.0     # ours, measured (savgs-drake actuator); thesis chapter 4: none
 loop_delay_s: 0.0015        # ours: one 1 ms sample + half a zero-order hold
+link_washout_hz: 0.5        # ours; thesis: pure integrator
 gamma_max: 1000.0           # upper end of the bounded gamma bisection (sb10ad, job 1)
 units:
   deflection_m: 0.01        # thesis deflection unit (cm) in m

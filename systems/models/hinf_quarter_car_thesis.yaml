@@ -35,3 +35,4 @@ units:
   road_rate_m_per_s: 0.01   # thesis road height rate unit (cm/s) in m/s
 inner_loop_lag_hz: 0.0      # seed 4.3: ideal link velocity
 loop_delay_s: 0.0
+link_washout_hz: 0.0         # seed 4.2: pure integrator

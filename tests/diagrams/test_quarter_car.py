@@ -1,0 +1,34 @@
+"""Quarter-car diagrams: both schemes start at rest at the trim; QA-SAVGS beats passive."""
+
+import numpy as np
+import pytest
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
+
+from savgs_drake.quarter_car import run_case, simulate_quarter_car
+
+
+@pytest.mark.parametrize("scheme", ["passive", "qa-savgs"])
+def test_scheme_rests_at_the_trim_on_a_still_load(scheme):
+    # force-sine before its start time: nothing excites the car.
+    cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="force-sine", duration_s=0.5,
+                                                          start_s=10.0))
+    run = simulate_quarter_car(cfg)
+    assert np.max(np.abs(run.signals["sprung_acceleration_m_per_s2"])) < 1e-3
+    assert run.metrics["link_angle_min_deg"] == pytest.approx(90.0, abs=0.01)
+
+
+def test_qa_savgs_improves_comfort_on_a_short_random_road():
+    p = run_case("passive", "random", seed=5, duration_s=4.0).metrics
+    a = run_case("qa-savgs", "random", seed=5, duration_s=4.0).metrics
+    assert a["rci_m_per_s2"] < p["rci_m_per_s2"]
+    assert not a["limits_violated"]
+    assert a["energy_balance_error"] < 0.01
+
+
+def test_bad_configuration_is_rejected():
+    with pytest.raises(ValueError, match="scheme = 'magic'"):
+        make_quarter_car_diagram(QuarterCarConfig(scheme="magic"))
+    with pytest.raises(ValueError, match="road = 'ice'"):
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")))
+    with pytest.raises(ValueError, match=r"duration_s = 0.1 is outside the allowed range \[0.5, 600\]"):
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)))

@@ -1,0 +1,102 @@
+"""Road and force sources: spectra against eq. 3.6, bump geometry, seeds."""
+
+import math
+
+import numpy as np
+import pytest
+from savgs_drake.systems.road_sources import (
+    ProfileRoad,
+    RandomRoadApproach1,
+    SineForce,
+    SineRoad,
+    SmoothedBump,
+    ou_profile,
+    random_force_profile,
+    random_road_profile,
+)
+from scipy import signal
+
+
+def _eval(system, t, port):
+    ctx = system.CreateDefaultContext()
+    ctx.SetTime(t)
+    return system.GetOutputPort(port).Eval(ctx)[0]
+
+
+def test_approach1_psd_matches_eq_3_6_within_2_db():
+    p = RandomRoadApproach1()
+    t, z = ou_profile(7, 400.0, p)
+    dt = t[1] - t[0]
+    f, pxx = signal.welch(z, fs=1 / dt, nperseg=int(20 / dt))
+    a = p.alpha_rad_s_per_m2 * p.speed_m_per_s
+    w = 2 * np.pi * f
+    theory = 4 * p.sigma_m**2 * a / (w**2 + a**2)  # one-sided per Hz of eq. 3.6
+    edges = 0.5 * 2.0 ** np.arange(0, 6)  # octave bands 0.5 .. 16 Hz, the last to 20 Hz
+    edges = np.append(edges[edges < 20], 20.0)
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        band = (f >= lo) & (f < hi)
+        err = 10 * np.log10(pxx[band].mean() / theory[band].mean())
+        assert abs(err) < 2.0, (lo, hi, err)
+    assert np.std(z) == pytest.approx(p.sigma_m, rel=0.1)
+
+
+def test_same_seed_same_profile_other_seed_differs():
+    t1, z1 = random_road_profile(3, 2.0)
+    t2, z2 = random_road_profile(3, 2.0)
+    _, z3 = random_road_profile(4, 2.0)
+    np.testing.assert_array_equal(z1, z2)
+    assert not np.allclose(z1, z3)
+    # numpy's PCG64 stream is the same on every platform: the first heights are fixed numbers.
+    _, raw = ou_profile(0, 0.001, RandomRoadApproach1())
+    np.testing.assert_allclose(raw[:2] * 1e3, REFERENCE_FIRST_HEIGHTS_MM, rtol=1e-12)
+
+
+# Regression reference: seed 0, first two samples, recorded once (numpy PCG64 + our OU recursion).
+REFERENCE_FIRST_HEIGHTS_MM = [0.94206095412635, 1.1527699778572558]
+
+
+def test_geometric_filter_only_lifts_and_smooths():
+    t, raw = ou_profile(1, 5.0, RandomRoadApproach1())
+    _, filt = random_road_profile(1, 5.0)
+    assert np.all(filt >= raw - 1e-15)  # the ring rides on the peaks
+    assert np.std(np.diff(filt)) < np.std(np.diff(raw))
+
+
+def test_smoothed_bump_height_width_duration():
+    bump = SmoothedBump(0.05, 2.0, 5.56, start_s=0.5)
+    assert bump.duration_s == pytest.approx(2.0 / 5.56)
+    assert _eval(bump, 0.49, "road_height_m") == 0.0
+    assert _eval(bump, 0.5 + bump.duration_s / 2, "road_height_m") == pytest.approx(0.05)
+    assert _eval(bump, 0.5 + bump.duration_s + 0.01, "road_height_m") == 0.0
+    t = 0.5 + 0.3 * bump.duration_s
+    h = 1e-6
+    rate = (_eval(bump, t + h, "road_height_m") - _eval(bump, t - h, "road_height_m")) / (2 * h)
+    assert _eval(bump, t, "road_height_rate_m_per_s") == pytest.approx(rate, rel=1e-6)
+
+
+def test_sine_road_and_force_sources():
+    road = SineRoad(0.01, 2.0)
+    assert _eval(road, 0.125, "road_height_m") == pytest.approx(0.01)
+    assert _eval(road, 0.0, "road_height_rate_m_per_s") == pytest.approx(0.01 * 4 * math.pi)
+    force = SineForce(2132.0, 2.8, start_s=0.5)
+    assert _eval(force, 0.5 + 0.25 / 2.8, "external_force_N") == pytest.approx(2132.0)
+    assert _eval(force, 0.5 + 1.01 / 2.8, "external_force_N") == 0.0
+    t, f = random_force_profile(2, 30.0)
+    assert np.sqrt(np.mean(f**2)) == pytest.approx(400.0)
+
+
+def test_profile_road_height_and_rate_are_consistent():
+    t = np.linspace(0, 1, 11)
+    z = t**2
+    road = ProfileRoad(t, z)
+    assert _eval(road, 0.55, "road_height_m") == pytest.approx(0.5**2 + (0.6**2 - 0.5**2) / 2)
+    assert _eval(road, 0.55, "road_height_rate_m_per_s") == pytest.approx((0.36 - 0.25) / 0.1)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(height_m=0.05, width_m=0.0, speed_m_per_s=5.0), "width_m = 0.0"),
+    (dict(height_m=0.05, width_m=2.0, speed_m_per_s=-1.0), "speed_m_per_s = -1.0"),
+])
+def test_bad_bump_parameters(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        SmoothedBump(**kwargs)
