@@ -29,6 +29,8 @@ from pydrake.common.yaml import yaml_load_typed
 from savgs_drake.linearise import LinearCorner
 from savgs_drake.params import ParameterError, _check, _positive, models_dir
 
+DESIGN_RELAXATION = 1.1
+"""The controller is the central one at 1.1 x the optimal gamma (see :func:`solve_hinf`)."""
 GAMMA_TOL = 1e-4
 """Relative tolerance of the gamma bisection. At 0 (slycot default) the last controller sits so
 close to the optimum that its closed loop is ill-conditioned (ab13dd then misjudges its norm)."""
@@ -121,6 +123,9 @@ class HinfDesign:
     """Result of a synthesis: the controller in SI and everything needed to check it."""
 
     gamma: float
+    """Design gamma (1.1 x optimum); the closed loop's H-infinity norm is at most this."""
+    gamma_opt: float
+    """Optimal gamma estimated by sb10ad's bisection."""
     K_inf: control.StateSpace
     """hinfsyn's controller: thesis units, input the shaped measurements."""
     K: control.StateSpace
@@ -137,28 +142,61 @@ class HinfDesign:
         return self.K.nstates
 
     def as_json(self):
-        return {"gamma": self.gamma, "controller_order": self.order,
+        return {"gamma": self.gamma, "gamma_opt": self.gamma_opt, "controller_order": self.order,
                 "hinfsyn_order": self.K_inf.nstates, "plant_order": self.plant_si.nstates}
 
 
-def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float):
-    """Bounded H-infinity synthesis: slycot sb10ad bisecting from ``gamma_max``.
+def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
+               relax: float = DESIGN_RELAXATION):
+    """Bounded H-infinity synthesis with slycot's sb10ad.
 
-    Returns ``(K, gamma)``; raises :class:`InfeasibleSynthesis` when no controller reaches a
-    gamma below ``gamma_max`` or the problem violates sb10ad's assumptions."""
+    1. bisection (job 1) from ``gamma_max`` down gives the optimum estimate gamma_opt;
+    2. the controller actually returned is the central suboptimal one at relax * gamma_opt (job 4):
+       near the optimum the Riccati solutions are ill-conditioned and the bisection's last
+       controller depends on rounding, so a 10 % relaxation makes the design reproducible;
+    3. its closed-loop norm is checked by a frequency sweep.
+
+    ``relax=None`` returns the bisection's last controller instead (no relaxation, no check).
+    Returns ``(K, gamma_opt, gamma_design)``; raises :class:`InfeasibleSynthesis` when nothing
+    below ``gamma_max`` is found or the check fails."""
     from slycot import sb10ad
     from slycot.exceptions import SlycotArithmeticError, SlycotParameterError
 
     n, m, p = P.nstates, P.ninputs, P.noutputs
+    errors = (SlycotArithmeticError, SlycotParameterError, ValueError)
     try:
         out = sb10ad(n, m, p, ncon, nmeas, gamma_max, P.A, P.B, P.C, P.D, job=1, gtol=GAMMA_TOL)
-    except (SlycotArithmeticError, SlycotParameterError, ValueError) as err:
+    except errors as err:
         raise InfeasibleSynthesis(f"no H-infinity controller with gamma < {gamma_max:g}: {err}") \
             from err
-    gamma, Ak, Bk, Ck, Dk = out[:5]
-    if not np.isfinite(gamma) or gamma >= gamma_max:
+    gamma_opt = float(out[0])
+    if not np.isfinite(gamma_opt) or gamma_opt >= gamma_max:
         raise InfeasibleSynthesis(f"no H-infinity controller with gamma < {gamma_max:g}")
-    return control.ss(Ak, Bk, Ck, Dk), float(gamma)
+    if relax is None:  # the bisection's own last controller (as MATLAB/Octave hinfsyn return)
+        return control.ss(*out[1:5]), gamma_opt, gamma_opt
+    gamma = min(relax * gamma_opt, gamma_max)
+    try:
+        out = sb10ad(n, m, p, ncon, nmeas, gamma, P.A, P.B, P.C, P.D, job=4)
+    except errors as err:
+        raise InfeasibleSynthesis(f"no controller at the relaxed gamma {gamma:.4g}: {err}") from err
+    K = control.ss(*out[1:5])
+    achieved = sweep_hinf_norm(lft(P, K, nmeas, ncon))
+    if achieved > gamma * (1 + 1e-3):
+        raise InfeasibleSynthesis(f"the controller at gamma {gamma:.4g} reaches only {achieved:.4g}")
+    return K, gamma_opt, gamma
+
+
+def sweep_hinf_norm(sys: control.StateSpace, f_hz=None) -> float:
+    """Peak largest singular value over a dense log grid (1e-3..1e4 Hz), refined around the peak;
+    also used to check slycot's ab13dd, which misjudges ill-conditioned loops."""
+    if np.max(np.linalg.eigvals(sys.A).real) >= 0:
+        return float("inf")
+    f = np.logspace(-3, 4, 1400) if f_hz is None else np.asarray(f_hz)
+    sv = [np.linalg.svd(sys(2j * np.pi * x), compute_uv=False)[0] for x in f]
+    k = int(np.argmax(sv))
+    fine = np.linspace(f[max(k - 1, 0)], f[min(k + 1, len(f) - 1)], 200)
+    return float(max(max(sv), *(np.linalg.svd(sys(2j * np.pi * x), compute_uv=False)[0]
+                                for x in fine)))
 
 
 def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
@@ -254,17 +292,18 @@ def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = No
     """Synthesise the QA-SAVGS controller on ``lin`` (our rear-corner linearisation)."""
     w = (weights or load_weights()).validate()
     P, G = generalised_plant(lin, w)
-    K_inf, gamma = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max)
+    K_inf, gamma_opt, gamma = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max)
     # Absorb W_act1, W_act2 and return to SI inputs (deflection in m -> thesis cm).
     shaping = control.append(w.w_act1.ss(), w.w_act2.ss())
     K_th = control.series(shaping, K_inf)
     cm = w.units.deflection_m
     K = control.ss(K_th.A, K_th.B @ np.diag([1.0, 1 / cm]), K_th.C, K_th.D @ np.diag([1.0, 1 / cm]))
-    return HinfDesign(gamma=gamma, K_inf=K_inf, K=K, P=P, plant_si=G, weights=w)
+    return HinfDesign(gamma=gamma, gamma_opt=gamma_opt, K_inf=K_inf, K=K, P=P, plant_si=G,
+                      weights=w)
 
 
 def closed_loop_hinf_norm(design: HinfDesign) -> float:
-    """H-infinity norm of F_l(P, K_inf), computed independently of sb10ad's closed loop."""
+    """H-infinity norm of F_l(P, K_inf) by slycot's ab13dd, independently of sb10ad."""
     CL = lft(design.P, design.K_inf, nmeas=2, ncon=1)
     if np.max(np.linalg.eigvals(CL.A).real) >= 0:
         raise InfeasibleSynthesis("the closed loop of the synthesised controller is unstable")

@@ -1,8 +1,9 @@
 # QA-SAVGS H-infinity weights used by the toolbox, retuned on OUR plant. The thesis's own weights
 # (seed 4.3.3) are in hinf_quarter_car_thesis.yaml; each value here is shown beside the thesis's.
-# Why retune: with the thesis weights the controller is stable on the ideal-velocity plant, but the
-# loop goes unstable once the measured 18 Hz inner-loop lag is in it (tests/test_hinf.py shows it),
-# and it amplifies body acceleration above 5 Hz. What changed:
+# Why retune: on our plant, with the measured inner loop in the loop, the thesis weights give a
+# controller that cuts the 2 Hz body mode by 8 dB but amplifies body acceleration by +7.6 dB at
+# 5 Hz and asks for 5-13x the link rate of this design at 5-12 Hz; on the random road it then rides
+# the torque limit (448 W mean) and is 63 % worse than passive (tests/test_hinf.py). What changed:
 # * the synthesis plant carries the inner-loop lag (18 Hz, measured; seed 6.2.2 uses W_lp = 17.8 Hz)
 #   and the 1.5 ms sampling delay (first-order Pade);
 # * the integrated link reference leaks back to the trim with a 0.5 Hz washout (ours);
@@ -16,12 +17,12 @@ w_perf1:          # tyre deflection [cm]: 3 / (s / (2 pi 15) + 1)         (thesi
   gain: 282.743
   zeros: []
   poles: [-94.2478]
-w_perf2:          # sprung acceleration: 1 / (s / (2 pi 2) + 1)           (thesis 351.86 (0.001 s + 1) / (s + 628))
-  gain: 12.5664
+w_perf2:          # sprung acceleration: 1.5 / (s / (2 pi 2) + 1)         (thesis 351.86 (0.001 s + 1) / (s + 628))
+  gain: 18.8496
   zeros: []
   poles: [-12.5664]
-w_perf3:          # suspension deflection [cm]: 0.1 / (s / (2 pi 5) + 1)  (thesis 351.86 (0.001 s + 1) / (s + 314))
-  gain: 3.14159
+w_perf3:          # suspension deflection [cm]: 0.3 / (s / (2 pi 5) + 1)  (thesis 351.86 (0.001 s + 1) / (s + 314))
+  gain: 9.42478
   zeros: []
   poles: [-31.4159]
 w_act1:           # acceleration measurement: 1 / (s / (2 pi 60) + 1)     (thesis 3e5 s / ((s + 1200)^2 (s + 180)))
