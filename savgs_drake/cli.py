@@ -31,35 +31,27 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _angle(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--angle-deg = {text!r} is not a number") from None
-    if not 0.0 <= value <= 180.0:
-        raise argparse.ArgumentTypeError(
-            f"--angle-deg = {value!r} is outside the allowed range [0, 180]")
-    return value
+def _ranged(flag, cast, low, high, high_text=None):
+    """An argparse type: ``cast`` the text, then require low <= value <= high (a clear one-line
+    error naming the flag, the value and the range otherwise)."""
+    kind = "an integer" if cast is int else "a number"
+
+    def parse(text):
+        try:
+            value = cast(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r} is not {kind}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"{flag} = {value!r} is outside the allowed range {high_text or f'[{low}, {high}]'}")
+        return value
+
+    return parse
 
 
-def _seed(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seed = {text!r} is not an integer") from None
-    if not 0 <= value < 2**32:
-        raise argparse.ArgumentTypeError(f"--seed = {value} is outside the allowed range [0, 2^32)")
-    return value
-
-
-def _duration(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--duration = {text!r} is not a number") from None
-    if not 0.5 <= value <= 600.0:
-        raise argparse.ArgumentTypeError(f"--duration = {value!r} is outside the allowed range [0.5, 600]")
-    return value
+_angle = _ranged("--angle-deg", float, 0, 180)
+_seed = _ranged("--seed", int, 0, 2**32 - 1, "[0, 2^32)")
+_duration = _ranged("--duration", float, 0.5, 600)
 
 
 def _parser():

@@ -182,18 +182,14 @@ def actuator_report(corner: str = "rear", profile: str = "full_car", *, seed: in
 
 
 def _write_envelope_plot(path, run, inner, actuator, corner):
-    import os
-
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from savgs_drake.monitor import plot_envelope
+    from savgs_drake.report import atomic_savefig
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     plot_envelope([run.points], inner.limits, actuator, labels=[f"{corner}: aggressive run"], ax=ax)
-    tmp = f"{path}.tmp.png"
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
+    atomic_savefig(fig, path)

@@ -36,6 +36,22 @@ def atomic_write_text(path: Path, text: str):
             os.remove(tmp)
 
 
+def atomic_savefig(fig, path: Path, dpi: int = 110):
+    """Save a matplotlib figure through a temporary file and a rename, then close it."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}", suffix=path.suffix)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=dpi)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
 def corner_summary(corner: str, angle_deg: float = 90.0) -> dict:
     """All numbers of one corner at ``angle_deg``: equivalent properties, trim, modes."""
     params = load_corner(corner)
@@ -229,10 +245,7 @@ def write_report(out_dir: Path, angle_deg: float = 90.0, progress=print) -> dict
     for s in summaries:
         figs[f"bode_{s['corner']}.png"] = plot_bode_vs_thesis(s["_lin"])
     for name, fig in figs.items():
-        tmp = out_dir / f".{name}.tmp.png"
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, out_dir / name)
-        plt.close(fig)
+        atomic_savefig(fig, out_dir / name)
     table = summary_table(summaries)
     public = [{k: v for k, v in s.items() if not k.startswith("_")} for s in summaries]
     md = ["# SAVGS corners: trim and linearisation", "",

@@ -7,8 +7,6 @@ Runs the 2 Hz sine (0.01 m), the random road (approach 1) on several seeds, the 
 """
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import control
@@ -21,7 +19,7 @@ from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.quarter_car import run_case
-from savgs_drake.report import atomic_write_text
+from savgs_drake.report import atomic_savefig, atomic_write_text
 
 THESIS = {
     # seed Table 4.2 / 4.3 and the 2 Hz sine text (4.4.1); SI.
@@ -193,12 +191,7 @@ def _design_plots(plt, design, out):
 
 
 def _save(fig, path):
-    plt = _plt()
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    atomic_savefig(fig, path, dpi=100)
 
 
 def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None):
