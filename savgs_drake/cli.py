@@ -12,6 +12,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
 * ``actuator --corner {front,rear} [--profile full_car|chapter4] [--seed N]``: inner-loop
   bandwidth and a standard aggressive run on the loaded corner (limits, energy balance);
+* ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
+  left and right heights);
 * ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
 * ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
 
@@ -22,6 +24,8 @@ import argparse
 import json
 import sys
 from pathlib import Path
+
+import numpy as np
 
 from savgs_drake.params import ParameterError
 
@@ -97,6 +101,11 @@ def _parser():
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--json", action="store_true")
+    road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
+    road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
+    road.add_argument("--length-m", type=_ranged("--length-m", float, 1.0, 1e5), default=1000.0)
+    road.add_argument("--seed", type=_seed, default=0)
+    road.add_argument("--save", type=Path, required=True, help="CSV file to write")
     cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
     cal.add_argument("--corner", choices=["front", "rear"], default="rear")
     cal.add_argument("--json", action="store_true")
@@ -165,6 +174,17 @@ def _run(args):
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
+    elif args.command == "road":
+        from savgs_drake.report import atomic_write_text
+        from savgs_drake.systems.road_sources import iso8608_tracks
+
+        if not args.save.parent.is_dir():
+            raise ParameterError(f"--save = {str(args.save)!r}: folder does not exist")
+        x, left, right = iso8608_tracks(args.road_class, args.length_m, args.seed)
+        rows = "\n".join(f"{a:.3f},{b:.6e},{c:.6e}" for a, b, c in zip(x, left, right, strict=True))
+        atomic_write_text(args.save, "distance_m,left_height_m,right_height_m\n" + rows + "\n")
+        print(f"ISO 8608 class {args.road_class}, {args.length_m:g} m, seed {args.seed}: "
+              f"rms left {np.std(left) * 1e3:.2f} mm, right {np.std(right) * 1e3:.2f} mm -> {args.save}")
     elif args.command == "calibrate":
         from savgs_drake.calibration import calibrate
         from savgs_drake.params import load_corner

@@ -215,10 +215,13 @@ def iso8608_gd_n0(road_class: str) -> float:
     return 1e-6 * 2.0 ** (2 * k)
 
 
-def iso8608_profile(road_class: str, length_m: float, seed: int, *, dx_m: float = 0.01,
+def iso8608_profile(road_class: str, length_m: float, seed, *, dx_m: float = 0.01,
                     n_min=0.1, n_max=10.0, dn=0.005, waviness=2.0, n0=0.1):
     """Approach 2 (eq. 3.8-3.9): h(x) = sum A_i cos(2 pi n_i x + phi_i), A_i = sqrt(2 G_d(n_i) dn),
-    G_d(n) = G_d(n0) (n / n0)^-waviness, random phases from ``seed``. Returns (x, h)."""
+    G_d(n) = G_d(n0) (n / n0)^-waviness, random phases from ``seed`` (an int or a numpy
+    SeedSequence). Returns (x, h)."""
+    if not length_m > 0:
+        raise ValueError(f"length_m = {length_m!r} is outside the allowed range (0, inf)")
     n = np.arange(n_min, n_max + 1e-12, dn)
     amp = np.sqrt(2 * iso8608_gd_n0(road_class) * (n / n0) ** (-waviness) * dn)
     phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, len(n))
@@ -227,3 +230,17 @@ def iso8608_profile(road_class: str, length_m: float, seed: int, *, dx_m: float 
     for a_i, n_i, p_i in zip(amp, n, phase, strict=True):
         h += a_i * np.cos(2 * np.pi * n_i * x + p_i)
     return x, h
+
+
+def iso8608_tracks(road_class: str, length_m: float, seed: int, *, dx_m: float = 0.01):
+    """Independent left and right ISO 8608 tracks (phases from two children of ``seed``'s
+    SeedSequence). Returns (x, left, right)."""
+    left_seq, right_seq = np.random.SeedSequence(seed).spawn(2)
+    x, left = iso8608_profile(road_class, length_m, left_seq, dx_m=dx_m)
+    _, right = iso8608_profile(road_class, length_m, right_seq, dx_m=dx_m)
+    return x, left, right
+
+
+def delayed(t_s: np.ndarray, z_m: np.ndarray, delay_s: float) -> np.ndarray:
+    """``z`` delayed by ``delay_s`` (rear wheels: wheelbase / V), zero before it arrives."""
+    return np.interp(t_s - delay_s, t_s, z_m, left=0.0)

@@ -112,3 +112,12 @@ def test_reproduce_writes_report_metrics_and_figures(tmp_path):
     assert "Tables 4.2, 4.3" in report and "1.433" in report  # thesis values beside ours
     assert {c["check"] for c in data["checks"]} and all(isinstance(c["pass"], bool)
                                                        for c in data["checks"])
+
+
+def test_road_csv(tmp_path, capsys):
+    path = tmp_path / "c.csv"
+    assert main(["road", "--class", "C", "--length-m", "50", "--seed", "2", "--save", str(path)]) == 0
+    lines = path.read_text().splitlines()
+    assert lines[0] == "distance_m,left_height_m,right_height_m"
+    assert len(lines) == 5002
+    assert [p.name for p in tmp_path.iterdir()] == ["c.csv"]

@@ -100,3 +100,35 @@ def test_profile_road_height_and_rate_are_consistent():
 def test_bad_bump_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
         SmoothedBump(**kwargs)
+
+
+@pytest.mark.parametrize("road_class", ["A", "C"])
+def test_iso8608_psd_matches_the_class_line_within_1_db(road_class):
+    from savgs_drake.systems.road_sources import iso8608_gd_n0, iso8608_profile
+
+    dx = 0.01
+    x, h = iso8608_profile(road_class, 2000.0, 11, dx_m=dx)
+    f, pxx = signal.welch(h, fs=1 / dx, nperseg=int(200 / dx), window="boxcar")
+    f, pxx = f[1:], pxx[1:]  # drop DC
+    line = iso8608_gd_n0(road_class) * (f / 0.1) ** -2.0
+    for lo in 0.1 * 2.0 ** np.arange(0, 7):  # octaves 0.1 .. 6.4 (the last to 10) cycles/m
+        hi = min(2 * lo, 10.0)
+        band = (f >= lo) & (f < hi)
+        err = 10 * np.log10(np.trapezoid(pxx[band], f[band]) / np.trapezoid(line[band], f[band]))
+        assert abs(err) < 1.0, (lo, err)
+
+
+def test_iso8608_class_levels_and_independent_tracks():
+    from savgs_drake.systems.road_sources import delayed, iso8608_gd_n0, iso8608_tracks
+
+    assert iso8608_gd_n0("A") == pytest.approx(16e-6) and iso8608_gd_n0("C") == pytest.approx(256e-6)
+    x, left, right = iso8608_tracks("C", 200.0, 3)
+    assert abs(np.corrcoef(left, right)[0, 1]) < 0.2
+    x2, left2, _ = iso8608_tracks("C", 200.0, 3)
+    np.testing.assert_array_equal(left, left2)
+    t = x / 27.78
+    rear = delayed(t, left, 2.6 / 27.78)
+    k = np.searchsorted(t, 2.0)
+    assert rear[k] == pytest.approx(np.interp(t[k] - 2.6 / 27.78, t, left))
+    with pytest.raises(ValueError, match="road_class = 'Z'"):
+        iso8608_gd_n0("Z")
