@@ -9,8 +9,10 @@
 # * the integrated link reference leaks back to the trim with a 0.5 Hz washout (ours);
 # * W_perf are first-order low-pass weights centred where each objective lives;
 # * W_act3 rises 30x above 4 Hz so the controller rolls off before the wheel hop;
-# * W_act1, W_act2 (absorbed into the controller) are 60 Hz low-pass filters instead of the
-#   thesis's 30-190 Hz band-pass, whose zero at s = 0 hides the link angle from the controller.
+# * W_act1, W_act2 (absorbed into the controller) pass 0.5-60 Hz instead of the thesis's 30-190 Hz:
+#   the band of the body and wheel modes; their zero at s = 0 keeps static deflection offsets from
+#   winding the link away from the trim (with a plain low-pass the link drifted to 0 deg after the
+#   bump).
 # Zero-pole-gain, in the thesis's design units (Table 4.1): deflections and road height in cm,
 # acceleration m/s^2, force N, link rate rad/s; `units` says how the SI plant is scaled.
 w_perf1:          # tyre deflection [cm]: 3 / (s / (2 pi 15) + 1)         (thesis 245 (0.001 s + 1) / (s + 314))
@@ -25,14 +27,14 @@ w_perf3:          # suspension deflection [cm]: 0.3 / (s / (2 pi 5) + 1)  (thesi
   gain: 9.42478
   zeros: []
   poles: [-31.4159]
-w_act1:           # acceleration measurement: 1 / (s / (2 pi 60) + 1)     (thesis 3e5 s / ((s + 1200)^2 (s + 180)))
+w_act1:           # acceleration measurement, band-pass 0.5-60 Hz: 2 pi 60 s / ((s + 2 pi 0.5)(s + 2 pi 60))
+  gain: 376.991   #   (thesis 3e5 s / ((s + 1200)^2 (s + 180)))
+  zeros: [0.0]
+  poles: [-3.14159, -376.991]
+w_act2:           # deflection measurement, band-pass 0.5-60 Hz (thesis 2e5 s / ((s + 1200)^2 (s + 180)))
   gain: 376.991
-  zeros: []
-  poles: [-376.991]
-w_act2:           # deflection measurement: 1 / (s / (2 pi 60) + 1)       (thesis 2e5 s / ((s + 1200)^2 (s + 180)))
-  gain: 376.991
-  zeros: []
-  poles: [-376.991]
+  zeros: [0.0]
+  poles: [-3.14159, -376.991]
 w_act3:           # link rate: 0.1 (s / (2 pi 4) + 1) / (s / (2 pi 120) + 1)  (thesis 0.01)
   gain: 3.0
   zeros: [-25.1327]

@@ -32,3 +32,12 @@ def test_bad_configuration_is_rejected():
         make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")))
     with pytest.raises(ValueError, match=r"duration_s = 0.1 is outside the allowed range \[0.5, 600\]"):
         make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)))
+
+
+def test_after_the_bump_the_corner_returns_to_its_trim():
+    """The link and the suspension come back after the bump (no slow wind-up of the reference)."""
+    run = run_case("qa-savgs", "bump", duration_s=5.0)
+    susp = run.signals["suspension_deflection_m"]
+    link_deg = np.degrees(run.signals["link_angle_rad"])
+    assert abs(susp[-1] - susp[0]) < 3e-3
+    assert abs(link_deg[-1] - 90.0) < 10.0
