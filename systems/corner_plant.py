@@ -101,16 +101,28 @@ class CornerGeometry:
         return self.G + np.array([0.0, c * d[1] - s * d[2], s * d[1] + c * d[2]])
 
 
-def render_sdf(params: Corner, *, link_drive: str = "torque") -> str:
-    """The corner SDF text: the template filled with this corner's numbers."""
+HEAVE_JOINT = """<joint name="heave" type="prismatic">
+      <parent>world</parent>
+      <child>chassis</child>
+      <axis><xyz>0 0 1</xyz><limit><effort>0</effort></limit></axis>
+    </joint>"""
+MOUNT_MASS_KG = 0.1
+"""Mass of the corner's chassis link when it is a mount welded to the full car's body."""
+
+
+def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = False,
+               model_name: str | None = None) -> str:
+    """The corner SDF text: the template filled with this corner's numbers. ``mounted``: no heave
+    slider, the chassis link is a light mount for welding to a car body."""
     g = CornerGeometry.from_params(params)
     lw_len = np.linalg.norm(g.B - g.A)
     uw_len = np.linalg.norm(g.D - g.C)
     mw = params.wishbone_mass_kg
     damping = params.link.velocity_servo_damping_Nms_per_rad if link_drive == "velocity" else 0.0
     values = dict(
-        model_name=f"savgs_corner_{params.name}",
-        sprung_mass=params.sprung_mass_kg,
+        model_name=model_name or f"savgs_corner_{params.name}",
+        chassis_joint="" if mounted else HEAVE_JOINT,
+        sprung_mass=MOUNT_MASS_KG if mounted else params.sprung_mass_kg,
         cm_y=params.sprung_cm_m[0], cm_z=params.sprung_cm_m[1],
         wishbone_mass=mw,
         lw_cm_y=(g.A[1] + g.B[1]) / 2, lw_cm_z=(g.A[2] + g.B[2]) / 2, lw_ixx=mw * lw_len**2 / 12,
@@ -127,7 +139,7 @@ def render_sdf(params: Corner, *, link_drive: str = "torque") -> str:
         p = getattr(g, name)
         values[f"{name}_y"], values[f"{name}_z"] = p[1], p[2]
     template = Template((models_dir() / "savgs_corner.sdf").read_text())
-    return template.substitute({k: repr(float(v)) if not isinstance(v, str) else v
+    return template.substitute({k: v if isinstance(v, str) else repr(float(v))
                                 for k, v in values.items()})
 
 
@@ -187,8 +199,36 @@ def design_static_balance(plant, geometry: CornerGeometry, params: Corner, angle
     return float(x[0]), float(x[1]), residual
 
 
+def spring_free_length(plant, geometry: CornerGeometry, params: Corner):
+    """Free length making the design pose the static equilibrium at the trim link angle, and the
+    strut force there: ``(free_length_m, strut_force_N)`` (``plant``: a finalised corner plant)."""
+    trim_angle = math.radians(params.link.trim_angle_deg)
+    f_sd, _, _ = design_static_balance(plant, geometry, params, trim_angle)
+    l_design = float(np.linalg.norm(geometry.link_tip(trim_angle) - geometry.E))
+    return l_design + f_sd / params.spring_stiffness_N_per_m, f_sd
+
+
+def add_corner_forces(builder, plant, instance, params: Corner, geometry: CornerGeometry,
+                      free_length_m: float, damper_model: str, prefix: str = ""):
+    """Add the strut, tyre and suspension sensor of the corner model ``instance`` (bodies found by
+    name in it), connected to the plant's pose and velocity outputs. Returns the three systems."""
+    body = {n: plant.GetBodyByName(n, instance).index() for n in
+            ("chassis", "lower_wishbone", "hub", "single_link")}
+    strut = builder.AddNamedSystem(f"{prefix}strut", Strut(
+        params.spring_stiffness_N_per_m, free_length_m, params.damper, damper_model,
+        body["lower_wishbone"], geometry.E, body["single_link"], geometry.F0))
+    tyre = builder.AddNamedSystem(f"{prefix}tyre", Tyre(params.tyre, body["hub"], geometry.H))
+    sensor = builder.AddNamedSystem(f"{prefix}suspension_sensor", SuspensionSensor(
+        body["chassis"], _yz(params.sprung_cm_m), body["hub"], geometry.H))
+    for s in (strut, tyre, sensor):
+        builder.Connect(plant.get_body_poses_output_port(), s.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        s.GetInputPort("body_spatial_velocities"))
+    return strut, tyre, sensor
+
+
 def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_model: str = "linear",
-                      time_step_s: float = DEFAULT_TIME_STEP_S, builder: DiagramBuilder = None):
+                      time_step_s: float = DEFAULT_TIME_STEP_S):
     """Build the corner Diagram. Returns ``(diagram, handles)``.
 
     ``link_drive``: ``torque`` (input ``link_torque_Nm``) or ``velocity`` (ideal velocity drive,
@@ -204,8 +244,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         raise ValueError(f"time_step_s = {time_step_s!r} is outside the allowed range (0, 0.005]")
     params.validate()
     geometry = CornerGeometry.from_params(params)
-    own_builder = builder is None
-    builder = builder or DiagramBuilder()
+    builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
@@ -213,23 +252,9 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     plant.SetUseSampledOutputPorts(False)  # Linearize needs direct-feedthrough outputs
     plant.Finalize()
 
-    trim_angle = math.radians(params.link.trim_angle_deg)
-    f_sd, _, _ = design_static_balance(plant, geometry, params, trim_angle)
-    l_design = float(np.linalg.norm(geometry.link_tip(trim_angle) - geometry.E))
-    free_length = l_design + f_sd / params.spring_stiffness_N_per_m
-
-    body = {n: plant.GetBodyByName(n).index() for n in
-            ("chassis", "lower_wishbone", "hub", "single_link")}
-    strut = builder.AddNamedSystem("strut", Strut(
-        params.spring_stiffness_N_per_m, free_length, params.damper, damper_model,
-        body["lower_wishbone"], geometry.E, body["single_link"], geometry.F0))
-    tyre = builder.AddNamedSystem("tyre", Tyre(params.tyre, body["hub"], geometry.H))
-    sensor = builder.AddNamedSystem("suspension_sensor", SuspensionSensor(
-        body["chassis"], _yz(params.sprung_cm_m), body["hub"], geometry.H))
-    for s in (strut, tyre, sensor):
-        builder.Connect(plant.get_body_poses_output_port(), s.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        s.GetInputPort("body_spatial_velocities"))
+    free_length, f_sd = spring_free_length(plant, geometry, params)
+    strut, tyre, sensor = add_corner_forces(builder, plant, plant.GetModelInstanceByName(
+        f"savgs_corner_{params.name}"), params, geometry, free_length, damper_model)
     mux = builder.AddNamedSystem("spatial_force_mux", ExternallyAppliedSpatialForceMultiplexer(2))
     builder.Connect(strut.GetOutputPort("spatial_force"), mux.get_input_port(0))
     builder.Connect(tyre.GetOutputPort("spatial_force"), mux.get_input_port(1))
@@ -257,14 +282,11 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         builder.Connect(plant.get_state_output_port(), s.get_input_port())
 
     holding = None
-    if own_builder:
-        builder.ExportInput(tyre.GetInputPort("road_height_m"), "road_height_m")
-        builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"),
-                            "road_height_rate_m_per_s")
-        builder.ExportInput(ext.get_input_port(), "external_force_N")
+    builder.ExportInput(tyre.GetInputPort("road_height_m"), "road_height_m")
+    builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"), "road_height_rate_m_per_s")
+    builder.ExportInput(ext.get_input_port(), "external_force_N")
     if link_drive == "torque":
-        if own_builder:
-            builder.ExportInput(plant.get_actuation_input_port(), "link_torque_Nm")
+        builder.ExportInput(plant.get_actuation_input_port(), "link_torque_Nm")
     else:
         b = params.link.velocity_servo_damping_Nms_per_rad
         gain = builder.AddNamedSystem("link_velocity_servo", Gain(b, 1))
@@ -273,31 +295,28 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         builder.Connect(gain.get_output_port(), adder.get_input_port(0))
         builder.Connect(holding.get_output_port(), adder.get_input_port(1))
         builder.Connect(adder.get_output_port(), plant.get_actuation_input_port())
-        if own_builder:
-            builder.ExportInput(gain.get_input_port(), "link_rate_rad_per_s")
-    if own_builder:
-        for port, name in [
-            (accel.get_output_port(), "sprung_acceleration_m_per_s2"),
-            (height.get_output_port(), "sprung_height_m"),
-            (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
-            (sensor.GetOutputPort("suspension_deflection_rate_m_per_s"),
-             "suspension_deflection_rate_m_per_s"),
-            (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
-            (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
-            (angle.get_output_port(), "link_angle_rad"),
-            (speed.get_output_port(), "link_speed_rad_per_s"),
-            (strut.GetOutputPort("strut_length_m"), "strut_length_m"),
-            (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
-            (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
-            (plant.get_state_output_port(), "state"),
-        ]:
-            builder.ExportOutput(port, name)
+        builder.ExportInput(gain.get_input_port(), "link_rate_rad_per_s")
+    for port, name in [
+        (accel.get_output_port(), "sprung_acceleration_m_per_s2"),
+        (height.get_output_port(), "sprung_height_m"),
+        (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
+        (sensor.GetOutputPort("suspension_deflection_rate_m_per_s"),
+         "suspension_deflection_rate_m_per_s"),
+        (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
+        (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
+        (angle.get_output_port(), "link_angle_rad"),
+        (speed.get_output_port(), "link_speed_rad_per_s"),
+        (strut.GetOutputPort("strut_length_m"), "strut_length_m"),
+        (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
+        (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
+        (plant.get_state_output_port(), "state"),
+    ]:
+        builder.ExportOutput(port, name)
     handles = CornerHandles(
         params=params, geometry=geometry, plant=plant, strut=strut, tyre=tyre, sensor=sensor,
         link_drive=link_drive, damper_model=damper_model, time_step_s=time_step_s,
         spring_free_length_m=free_length, design_strut_force_N=f_sd, q_index=q_index,
         v_index=v_index, holding_torque_source=holding)
-    diagram = builder.Build() if own_builder else None
-    if diagram is not None:
-        diagram.set_name(f"savgs_corner_{params.name}")
+    diagram = builder.Build()
+    diagram.set_name(f"savgs_corner_{params.name}")
     return diagram, handles
