@@ -52,6 +52,21 @@ def _check_angle(angle_deg):
         raise ValueError(f"angle_deg = {angle_deg!r} is outside the allowed range [0, 180]")
 
 
+def newton_fixed_point(residual, x, step, tol, max_iter, failure):
+    """Newton on ``residual(x) = 0`` with central-difference Jacobians (steps ``step``); raises
+    TrimError(``failure`` + the residual) when ``max_iter`` iterations do not reach ``tol``."""
+    r = residual(x)
+    for iteration in range(1, max_iter + 1):  # noqa: B007 (used after the loop)
+        J = np.column_stack([(residual(x + dx) - residual(x - dx)) / (2 * dx[k])
+                             for k, dx in enumerate(np.diag(step))])
+        x = x + np.linalg.lstsq(J, -r, rcond=None)[0]
+        r = residual(x)
+        if np.max(np.abs(r)) < tol:
+            return x, r, iteration
+    raise TrimError(f"{failure}: largest acceleration residual {np.max(np.abs(r)):.3g} after "
+                    f"{max_iter} Newton iterations")
+
+
 def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_deg: float,
                  set_link_torque, *, tol=1e-9, max_iter=25) -> TrimResult:
     """Put ``context`` (of ``root``, whose inputs are already fixed) at the trim; return the result.
@@ -82,21 +97,9 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
         set_link_torque(context, x[4])
         return plant.EvalUniquePeriodicDiscreteUpdate(pc).value()[nq:] / h
 
-    x = np.concatenate([q[unknown], [torque]])
-    scale = np.array([1e-6, 1e-6, 1e-6, 1e-6, 1e-3])
-    r = residual(x)
-    for iteration in range(1, max_iter + 1):  # noqa: B007 (used after the loop)
-        J = np.column_stack([(residual(x + dx) - residual(x - dx)) / (2 * dx[k])
-                             for k, dx in enumerate(np.diag(scale))])
-        step = np.linalg.lstsq(J, -r, rcond=None)[0]
-        x = x + step
-        r = residual(x)
-        if np.max(np.abs(r)) < tol:
-            break
-    else:
-        raise TrimError(
-            f"no static equilibrium found at angle_deg = {angle_deg}: largest acceleration "
-            f"residual {np.max(np.abs(r)):.3g} after {max_iter} Newton iterations")
+    x, r, iteration = newton_fixed_point(
+        residual, np.concatenate([q[unknown], [torque]]), np.array([1e-6] * 4 + [1e-3]), tol,
+        max_iter, f"no static equilibrium found at angle_deg = {angle_deg}")
     tyre_force = float(handles.tyre.GetOutputPort("tyre_force_N").Eval(
         handles.tyre.GetMyContextFromRoot(context))[0])
     return TrimResult(

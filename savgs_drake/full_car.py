@@ -1,0 +1,96 @@
+"""Full-car analysis on the Drake plant: trim with all links held at an angle (seed 3.1.6)."""
+
+import dataclasses as dc
+import math
+
+import numpy as np
+
+from savgs_drake.params import GRAVITY_M_PER_S2
+from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
+from savgs_drake.trim import newton_fixed_point, zero_inputs
+
+
+@dc.dataclass
+class FullCarTrim:
+    angle_deg: float
+    state: np.ndarray
+    link_torque_Nm: dict
+    tyre_force_N: dict
+    supported_weight_N: float
+    residual: float
+    iterations: int
+    diagram: object = dc.field(repr=False, default=None)
+    handles: object = dc.field(repr=False, default=None)
+    context: object = dc.field(repr=False, default=None)
+
+    @property
+    def front_share(self):
+        """Fraction of the total tyre load carried by the front axle."""
+        f = self.tyre_force_N["front_left"] + self.tyre_force_N["front_right"]
+        return f / sum(self.tyre_force_N.values())
+
+    def as_json(self):
+        return {"angle_deg": self.angle_deg, "link_torque_Nm": self.link_torque_Nm,
+                "tyre_force_N": self.tyre_force_N, "supported_weight_N": self.supported_weight_N,
+                "front_share": self.front_share, "residual": self.residual}
+
+
+def supported_weight_N(handles) -> float:
+    """Total weight on the four tyres: body plus every corner's unsprung mass, linkage and mount."""
+    plant = handles.plant
+    ctx = plant.CreateDefaultContext()
+    return float(plant.CalcTotalMass(ctx) * GRAVITY_M_PER_S2)
+
+
+def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
+                  damper_model: str = "linear", tol: float = 1e-8, max_iter: int = 25,
+                  **plant_kwargs) -> FullCarTrim:
+    """Static equilibrium of the full car with every link at ``link_angle_deg`` (0..180): the fixed
+    point of Drake's discrete update, by Newton on body heave/pitch/roll, the corners' wishbone and
+    hub angles and the four link holding torques."""
+    if not 0.0 <= link_angle_deg <= 180.0:
+        raise ValueError(f"link_angle_deg = {link_angle_deg!r} is outside the allowed range [0, 180]")
+    diagram, h = make_full_car_plant(link_drive=link_drive, damper_model=damper_model, **plant_kwargs)
+    context = diagram.CreateDefaultContext()
+    zero_inputs(diagram, context)
+    plant = h.plant
+    pc = plant.GetMyMutableContextFromRoot(context)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    q0 = np.zeros(nq)
+    theta = math.radians(link_angle_deg)
+    for c in CORNERS:
+        q0[h.q_index[f"{c}/single_link_pivot"]] = theta
+    weight = supported_weight_N(h)
+    q0[h.q_index["heave"]] = -weight / (4 * h.corner_params["front"].tyre.stiffness_N_per_m)
+    unknown = [h.q_index[j] for j in ("heave", "pitch", "roll")] + [
+        h.q_index[f"{c}/{j}"] for c in CORNERS
+        for j in ("lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot")]
+    n = len(unknown)
+
+    def set_torques(torques):
+        for c, t in zip(CORNERS, torques, strict=True):
+            if link_drive == "velocity":
+                src = h.holding_torque_sources[c]
+                src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(0, t)
+            else:
+                diagram.GetInputPort(f"{c}_link_torque_Nm").FixValue(context, [t])
+
+    def residual(x):
+        q = q0.copy()
+        q[unknown] = x[:n]
+        plant.SetPositions(pc, q)
+        plant.SetVelocities(pc, np.zeros(nv))
+        set_torques(x[n:])
+        return plant.EvalUniquePeriodicDiscreteUpdate(pc).value()[nq:] / h.time_step_s
+
+    x0 = np.concatenate([q0[unknown], np.zeros(len(CORNERS))])
+    step = np.array([1e-6] * n + [1e-3] * len(CORNERS))
+    x, r, iterations = newton_fixed_point(
+        residual, x0, step, tol, max_iter,
+        f"no full-car static equilibrium found at link_angle_deg = {link_angle_deg}")
+    residual(x)
+    tyre = {c: float(h.forces[c][1].GetOutputPort("tyre_force_N").Eval(
+        h.forces[c][1].GetMyContextFromRoot(context))[0]) for c in CORNERS}
+    return FullCarTrim(float(link_angle_deg), plant.GetPositionsAndVelocities(pc).copy(),
+                       {c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)}, tyre, weight,
+                       float(np.max(np.abs(r))), iterations, diagram, h, context)

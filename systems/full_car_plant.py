@@ -1,0 +1,265 @@
+"""The GT full car as a Drake Diagram: body on heave / pitch / roll and four SAVGS corners.
+
+.. pydrake_system::
+
+    name: SAVGS full car
+    input_ports:
+    - <corner>_road_height_m, <corner>_road_height_rate_m_per_s   (x4)
+    - pitch_torque_Nm
+    - roll_torque_Nm
+    - longitudinal_acceleration_m_per_s2
+    - lateral_acceleration_m_per_s2
+    - <corner>_link_torque_Nm | <corner>_link_rate_rad_per_s       (x4)
+    output_ports:
+    - <corner>_sprung_acceleration_m_per_s2, <corner>_tyre_deflection_m, <corner>_tyre_force_N,
+      <corner>_suspension_deflection_m, <corner>_link_angle_rad, <corner>_link_speed_rad_per_s,
+      <corner>_strut_force_N                                       (x4)
+    - heave_m, pitch_rad, roll_rad (and _rate, _acceleration)
+    - state
+
+Corners in the thesis's numbering (seed 3.1.3): 1 front_left, 2 front_right, 3 rear_left,
+4 rear_right. Each corner is the calibrated corner SDF (``savgs_corner.sdf``) with its chassis link
+as a light mount welded to the body; the right corners are the left ones turned by 180 deg about
+the vertical (the mechanism is planar, so this is its mirror image). The body (``gt_body.sdf``,
+Table 3.5) moves in heave, pitch and roll; tyres are vertical point contacts, so the body is not
+floated in 6 DOF (a vertical-only tyre cannot hold it horizontally).
+
+Load-transfer inputs: ``pitch_torque_Nm`` and ``roll_torque_Nm`` act on the pitch and roll joints
+(the thesis's T_p, T_r, SAE signs converted: positive pitch = nose down, positive roll = left side
+up, Drake's +y and +x). The acceleration inputs are D'Alembert loads: the inertial force -m_s a at
+the centre of mass, whose horizontal reactions at the contact patches are carried by the
+horizontal constraint of the body (no horizontal DOF), so what acts is its moment about the ground:
+pitch torque -m_s h a_x and roll torque +m_s h a_y (h = CM height).
+
+Corner sprung accelerations are the vertical acceleration of the body at each wheel centre's
+(x, y), linearised in the body angles (z'' - x theta'' + y phi'').
+"""
+
+import copy
+import dataclasses as dc
+import math
+from string import Template
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    ExternallyAppliedSpatialForceMultiplexer,
+    MultibodyPlantConfig,
+)
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain, Multiplexer
+from savgs_drake.systems.corner_plant import (
+    DEFAULT_TIME_STEP_S,
+    LINK_DRIVES,
+    CornerGeometry,
+    add_corner_forces,
+    make_corner_plant,
+    render_sdf,
+)
+from savgs_drake.systems.strut import DAMPER_MODELS
+
+from savgs_drake.params import GRAVITY_M_PER_S2, Corner, Vehicle, load_corner, load_vehicle, models_dir
+
+CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
+"""Seed 3.1.3 numbering: 1 FL, 2 FR, 3 RL, 4 RR."""
+CORNER_JOINTS = ("lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot",
+                 "single_link_pivot")
+BODY_JOINTS = ("heave", "pitch", "roll")
+
+
+def corner_layout(vehicle: Vehicle):
+    """(x, y) of each wheel centre relative to the centre of mass, m (x forward, y left)."""
+    a = vehicle.wheelbase_m * (1.0 - vehicle.front_weight_fraction)  # CM to front axle
+    b = vehicle.wheelbase_m * vehicle.front_weight_fraction          # CM to rear axle
+    return {"front_left": (a, vehicle.track_front_m / 2), "front_right": (a, -vehicle.track_front_m / 2),
+            "rear_left": (-b, vehicle.track_rear_m / 2), "rear_right": (-b, -vehicle.track_rear_m / 2)}
+
+
+def full_car_corner_params(vehicle: Vehicle, front: Corner, rear: Corner):
+    """Front / rear corner parameters with the full car's static loads (Table 3.5): sprung share
+    m_s * (57 | 43 %) / 2 and the full car's unsprung masses."""
+    f, r = copy.deepcopy(front), copy.deepcopy(rear)
+    f.sprung_mass_kg = vehicle.corner_sprung_mass_front_kg
+    r.sprung_mass_kg = vehicle.corner_sprung_mass_rear_kg
+    f.unsprung_mass_kg = vehicle.unsprung_mass_front_kg
+    r.unsprung_mass_kg = vehicle.unsprung_mass_rear_kg
+    return {"front": f.validate(), "rear": r.validate()}
+
+
+@dc.dataclass
+class FullCarHandles:
+    vehicle: Vehicle
+    corner_params: dict
+    """Per axle ("front", "rear") parameters with the full car's loads."""
+    plant: object
+    layout: dict
+    instances: dict
+    geometry: dict
+    forces: dict
+    """corner -> (strut, tyre, sensor)."""
+    link_drive: str
+    damper_model: str
+    time_step_s: float
+    q_index: dict
+    v_index: dict
+    holding_torque_sources: dict = dc.field(default_factory=dict)
+
+    def axle(self, corner):
+        return corner.split("_")[0]
+
+
+def render_body_sdf(vehicle: Vehicle) -> str:
+    template = Template((models_dir() / "gt_body.sdf").read_text())
+    return template.substitute(mass=repr(vehicle.sprung_mass_kg), ixx=repr(vehicle.Ixx_kg_m2),
+                               iyy=repr(vehicle.Iyy_kg_m2), izz=repr(vehicle.Izz_kg_m2),
+                               cm_height=repr(vehicle.cm_height_m))
+
+
+def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corner = None, *,
+                        link_drive: str = "torque", damper_model: str = "linear",
+                        time_step_s: float = DEFAULT_TIME_STEP_S):
+    """Build the full car. Returns ``(diagram, handles)``. Defaults: the GT of Table 3.5 with the
+    calibrated front and rear corners."""
+    if link_drive not in LINK_DRIVES:
+        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
+    if damper_model not in DAMPER_MODELS:
+        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
+    vehicle = (vehicle or load_vehicle()).validate()
+    params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
+    layout = corner_layout(vehicle)
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
+    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
+    parser = Parser(plant)
+    parser.AddModelsFromString(render_body_sdf(vehicle), "sdf")
+    body = plant.GetBodyByName("body")
+    instances, geometry = {}, {}
+    for name in CORNERS:
+        p = params[name.split("_")[0]]
+        (inst,) = parser.AddModelsFromString(
+            render_sdf(p, link_drive=link_drive, mounted=True, model_name=name), "sdf")
+        instances[name] = inst
+        geometry[name] = CornerGeometry.from_params(p)
+        x, y = layout[name]
+        # Corner frame S: on the ground below the wheel centre, y outward (turned 180 deg on the right).
+        R = RotationMatrix() if y > 0 else RotationMatrix.MakeZRotation(math.pi)
+        X_BS = RigidTransform(R, [x, y, -vehicle.cm_height_m])
+        plant.WeldFrames(body.body_frame(), plant.GetBodyByName("chassis", inst).body_frame(), X_BS)
+    plant.SetUseSampledOutputPorts(False)
+    plant.Finalize()
+
+    free = {axle: make_corner_plant(params[axle])[1].spring_free_length_m for axle in params}
+    forces = {}
+    mux = builder.AddNamedSystem("spatial_force_mux",
+                                 ExternallyAppliedSpatialForceMultiplexer(2 * len(CORNERS)))
+    for k, name in enumerate(CORNERS):
+        axle = name.split("_")[0]
+        forces[name] = add_corner_forces(builder, plant, instances[name], params[axle],
+                                         geometry[name], free[axle], damper_model, f"{name}_")
+        strut, tyre, _ = forces[name]
+        builder.Connect(strut.GetOutputPort("spatial_force"), mux.get_input_port(2 * k))
+        builder.Connect(tyre.GetOutputPort("spatial_force"), mux.get_input_port(2 * k + 1))
+    builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
+
+    q_index = {j: plant.GetJointByName(j).position_start() for j in BODY_JOINTS}
+    v_index = {j: plant.GetJointByName(j).velocity_start() for j in BODY_JOINTS}
+    for name in CORNERS:
+        for j in CORNER_JOINTS:
+            joint = plant.GetJointByName(j, instances[name])
+            q_index[f"{name}/{j}"] = joint.position_start()
+            v_index[f"{name}/{j}"] = joint.velocity_start()
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    handles = FullCarHandles(vehicle, params, plant, layout, instances, geometry, forces,
+                             link_drive, damper_model, time_step_s, q_index, v_index)
+    _add_loads(builder, plant, vehicle, v_index, nv)
+    _add_link_inputs(builder, plant, params, handles)
+    _export_outputs(builder, plant, handles, nq, nv)
+    diagram = builder.Build()
+    diagram.set_name("savgs_full_car")
+    return diagram, handles
+
+
+def _add_loads(builder, plant, vehicle, v_index, nv):
+    """pitch/roll torques and D'Alembert acceleration loads -> generalised forces."""
+    m_h = vehicle.sprung_mass_kg * vehicle.cm_height_m
+    M = np.zeros((nv, 4))
+    M[v_index["pitch"], 0] = 1.0
+    M[v_index["roll"], 1] = 1.0
+    M[v_index["pitch"], 2] = -m_h
+    M[v_index["roll"], 3] = m_h
+    loads = builder.AddNamedSystem("load_map", MatrixGain(M))
+    builder.Connect(loads.get_output_port(), plant.get_applied_generalized_force_input_port())
+    mux = builder.AddNamedSystem("load_inputs", Multiplexer(4))
+    builder.Connect(mux.get_output_port(), loads.get_input_port())
+    for k, name in enumerate(("pitch_torque_Nm", "roll_torque_Nm",
+                              "longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2")):
+        builder.ExportInput(mux.get_input_port(k), name)
+
+
+def _add_link_inputs(builder, plant, params, handles):
+    """Per-corner link torque (torque drive) or link rate (ideal velocity drive) into actuation."""
+    actuator_order = [plant.get_joint_actuator(i).joint().model_instance()
+                      for i in plant.GetJointActuatorIndices()]
+    mux = builder.AddNamedSystem("link_actuation", Multiplexer(len(CORNERS)))
+    by_instance = {handles.instances[c]: c for c in CORNERS}
+    order = [by_instance[inst] for inst in actuator_order]
+    builder.Connect(mux.get_output_port(), plant.get_actuation_input_port())
+    for k, name in enumerate(order):
+        if handles.link_drive == "torque":
+            builder.ExportInput(mux.get_input_port(k), f"{name}_link_torque_Nm")
+            continue
+        b = params[name.split("_")[0]].link.velocity_servo_damping_Nms_per_rad
+        gain = builder.AddNamedSystem(f"{name}_link_velocity_servo", Gain(b, 1))
+        hold = builder.AddNamedSystem(f"{name}_link_holding_torque", ConstantVectorSource([0.0]))
+        add = builder.AddNamedSystem(f"{name}_link_torque", Adder(2, 1))
+        builder.Connect(gain.get_output_port(), add.get_input_port(0))
+        builder.Connect(hold.get_output_port(), add.get_input_port(1))
+        builder.Connect(add.get_output_port(), mux.get_input_port(k))
+        builder.ExportInput(gain.get_input_port(), f"{name}_link_rate_rad_per_s")
+        handles.holding_torque_sources[name] = hold
+
+
+def _export_outputs(builder, plant, handles, nq, nv):
+    def selector(rows, width):
+        return MatrixGain(np.eye(width)[rows, :].reshape(len(rows), width))
+
+    qi, vi = handles.q_index, handles.v_index
+    nx = nq + nv
+    for name in CORNERS:
+        strut, tyre, sensor = handles.forces[name]
+        x, y = handles.layout[name]
+        acc = np.zeros((1, nv))
+        acc[0, vi["heave"]], acc[0, vi["pitch"]], acc[0, vi["roll"]] = 1.0, -x, y
+        a = builder.AddNamedSystem(f"{name}_sprung_acceleration", MatrixGain(acc))
+        builder.Connect(plant.get_generalized_acceleration_output_port(), a.get_input_port())
+        builder.ExportInput(tyre.GetInputPort("road_height_m"), f"{name}_road_height_m")
+        builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"),
+                            f"{name}_road_height_rate_m_per_s")
+        ang = builder.AddNamedSystem(f"{name}_link_angle",
+                                     selector([qi[f"{name}/single_link_pivot"]], nx))
+        spd = builder.AddNamedSystem(f"{name}_link_speed",
+                                     selector([nq + vi[f"{name}/single_link_pivot"]], nx))
+        for s in (ang, spd):
+            builder.Connect(plant.get_state_output_port(), s.get_input_port())
+        for port, out in ((a.get_output_port(), "sprung_acceleration_m_per_s2"),
+                          (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
+                          (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
+                          (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
+                          (ang.get_output_port(), "link_angle_rad"),
+                          (spd.get_output_port(), "link_speed_rad_per_s"),
+                          (strut.GetOutputPort("strut_force_N"), "strut_force_N")):
+            builder.ExportOutput(port, f"{name}_{out}")
+    for j, unit in (("heave", "m"), ("pitch", "rad"), ("roll", "rad")):
+        pos = builder.AddNamedSystem(f"{j}_position", selector([qi[j]], nx))
+        rate = builder.AddNamedSystem(f"{j}_rate", selector([nq + vi[j]], nx))
+        acc = builder.AddNamedSystem(f"{j}_acceleration_selector", selector([vi[j]], nv))
+        builder.Connect(plant.get_state_output_port(), pos.get_input_port())
+        builder.Connect(plant.get_state_output_port(), rate.get_input_port())
+        builder.Connect(plant.get_generalized_acceleration_output_port(), acc.get_input_port())
+        builder.ExportOutput(pos.get_output_port(), f"{j}_{unit}")
+        builder.ExportOutput(rate.get_output_port(), f"{j}_rate_{unit}_per_s")
+        builder.ExportOutput(acc.get_output_port(), f"{j}_acceleration_{unit}_per_s2")
+    builder.ExportOutput(plant.get_state_output_port(), "state")
