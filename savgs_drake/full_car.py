@@ -94,3 +94,72 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
     return FullCarTrim(float(link_angle_deg), plant.GetPositionsAndVelocities(pc).copy(),
                        {c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)}, tyre, weight,
                        float(np.max(np.abs(r))), iterations, diagram, h, context)
+
+
+FCL_ROAD_RATES = [f"{c}_road_height_rate_m_per_s" for c in CORNERS]
+FCL_INPUTS = FCL_ROAD_RATES + ["pitch_torque_Nm", "roll_torque_Nm"] + [
+    f"{c}_link_rate_rad_per_s" for c in CORNERS]
+FCL_OUTPUTS = ([f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
+               + [f"{c}_tyre_deflection_m" for c in CORNERS]
+               + [f"{c}_suspension_deflection_m" for c in CORNERS]
+               + ["heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                  "roll_acceleration_rad_per_s2"])
+
+
+def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
+                       time_step_s: float = None):
+    """FCL: Drake's linearisation of the velocity-driven full car at the trim, reduced to a
+    continuous model as the corner's (:mod:`savgs_drake.linearise`): inputs ``FCL_INPUTS``, outputs
+    ``FCL_OUTPUTS``; the four road heights become (integrator) states."""
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import Demultiplexer, Linearize, Multiplexer
+
+    from savgs_drake.linearise import (
+        LINEARISATION_TIME_STEP_S,
+        LinearCorner,
+        augment_road_integrators,
+        reduce_discrete,
+    )
+
+    h = time_step_s or LINEARISATION_TIME_STEP_S
+    tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h)
+    car = tr.diagram
+    heights = [f"{c}_road_height_m" for c in CORNERS]
+    harness_inputs = heights + FCL_INPUTS
+    builder = DiagramBuilder()
+    builder.AddSystem(car)
+    demux = builder.AddSystem(Demultiplexer(len(harness_inputs), 1))
+    for k, name in enumerate(harness_inputs):
+        builder.Connect(demux.get_output_port(k), car.GetInputPort(name))
+    for name in ("longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"):
+        zero = builder.AddSystem(_zero_source())
+        builder.Connect(zero.get_output_port(), car.GetInputPort(name))
+    mux = builder.AddSystem(Multiplexer(len(FCL_OUTPUTS)))
+    for k, name in enumerate(FCL_OUTPUTS):
+        builder.Connect(car.GetOutputPort(name), mux.get_input_port(k))
+    builder.ExportInput(demux.get_input_port(), "u")
+    builder.ExportOutput(mux.get_output_port(), "y")
+    harness = builder.Build()
+    context = harness.CreateDefaultContext()
+    harness.get_input_port(0).FixValue(context, np.zeros(len(harness_inputs)))
+    hh = tr.handles
+    hh.plant.SetPositionsAndVelocities(hh.plant.GetMyMutableContextFromRoot(context), tr.state)
+    for c, src in hh.holding_torque_sources.items():
+        src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(
+            0, tr.link_torque_Nm[c])
+    lin = Linearize(harness, context, equilibrium_check_tolerance=1e-6)
+    Ad, Bd, Cd, Dd = lin.A(), lin.B(), lin.C(), lin.D()
+    A, B, C, D, _ = reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz)
+    # The four road heights stay states: the car tilted rigidly with its road is seen (weakly,
+    # ||C v|| / ||C|| ~ 1e-4) through gravity, and a warped road really loads the springs, so no
+    # integrator is unobservable here (unlike the corner's common heave).
+    A, B, C, D = augment_road_integrators(A, B, C, D, n_roads=len(CORNERS))
+    return LinearCorner(corner="full_car", angle_deg=float(angle_deg), A=A, B=B, C=C, D=D,
+                        inputs=list(FCL_INPUTS), outputs=list(FCL_OUTPUTS),
+                        discrete=(Ad, Bd, Cd, Dd, h), cutoff_hz=cutoff_hz, n_roads=len(CORNERS))
+
+
+def _zero_source():
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    return ConstantVectorSource([0.0])

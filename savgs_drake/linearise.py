@@ -56,6 +56,9 @@ class LinearCorner:
     """(Ad, Bd, Cd, Dd, h): Drake's full discrete linearisation; its inputs are road height,
     road height rate, external force and link rate (``CORNER_INPUTS``), outputs the same."""
     cutoff_hz: float = 100.0
+    n_roads: int = 1
+    """Number of road inputs (1 corner, 4 full car): the discrete model's first 2 n_roads inputs are
+    road heights then road height rates."""
 
     @property
     def n_states(self):
@@ -80,12 +83,13 @@ class LinearCorner:
         Ad, Bd, Cd, Dd, h = self.discrete
         n = Ad.shape[0]
         f_hz = np.asarray(f_hz, dtype=float)
+        k = self.n_roads
         out = []
         for f in f_hz:
             z = np.exp(2j * np.pi * f * h)
             G = Cd @ np.linalg.solve(z * np.eye(n) - Ad, Bd) + Dd
-            road = G[:, 1] + G[:, 0] / (2j * np.pi * f)
-            out.append(np.column_stack([road, G[:, 2:]]))
+            road = G[:, k:2 * k] + G[:, :k] / (2j * np.pi * f)
+            out.append(np.column_stack([road, G[:, 2 * k:]]))
         return np.stack(out, axis=-1)
 
     def as_json(self):
@@ -108,20 +112,21 @@ class LinearCorner:
                 os.remove(tmp)
 
 
-def _augment_road_integrator(A, B, C, D):
-    """Make road height a state driven by road height rate (input 0 of the result).
+def augment_road_integrators(A, B, C, D, n_roads: int = 1):
+    """Make road heights states driven by road height rates.
 
-    Input columns of the continuous (A, B, C, D): [z_r, zdot_r, F, w].
-    """
-    n = A.shape[0]
-    Aa = np.zeros((n + 1, n + 1))
+    Input columns of the continuous (A, B, C, D): [z_r (n_roads), zdot_r (n_roads), others...];
+    the result's inputs are [zdot_r (n_roads), others...] and its last n_roads states are z_r."""
+    n, k = A.shape[0], n_roads
+    m = B.shape[1] - k
+    Aa = np.zeros((n + k, n + k))
     Aa[:n, :n] = A
-    Aa[:n, n] = B[:, 0]
-    Ba = np.zeros((n + 1, 3))
-    Ba[:n] = B[:, 1:]
-    Ba[n, 0] = 1.0
-    Ca = np.column_stack([C, D[:, 0]])
-    return Aa, Ba, Ca, D[:, 1:].copy()
+    Aa[:n, n:] = B[:, :k]
+    Ba = np.zeros((n + k, m))
+    Ba[:n] = B[:, k:]
+    Ba[n:, :k] = np.eye(k)
+    Ca = np.hstack([C, D[:, :k]])
+    return Aa, Ba, Ca, D[:, k:].copy()
 
 
 def drop_unobservable_integrators(A, B, C, D, rel_tol=1e-9):
@@ -209,7 +214,7 @@ def linearise(corner: str | Corner = "rear", angle_deg: float = 90.0, *, cutoff_
     Ad, Bd, Cd, Dd = lin.A(), lin.B(), lin.C(), lin.D()
     h = time_step_s
     A, B, C, D, _ = reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz)
-    A, B, C, D = _augment_road_integrator(A, B, C, D)
+    A, B, C, D = augment_road_integrators(A, B, C, D)
     A, B, C, D = drop_unobservable_integrators(A, B, C, D)
     return LinearCorner(corner=params.name, angle_deg=float(angle_deg), A=A, B=B, C=C, D=D,
                         inputs=list(INPUT_NAMES),
