@@ -6,6 +6,9 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   passive beside QA-SAVGS: report.md, metrics.json, figures;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
+* ``simulate --car full --scheme {passive,q1-savgs} --road {A..H,bump-left} [--speed-kmh V]
+  [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
+  front_left, front_right, rear_left, rear_right);
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
@@ -87,13 +90,19 @@ def _parser():
     act.add_argument("--plot", type=Path, help="write the torque-speed envelope plot here (.png)")
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
-    sim.add_argument("--car", choices=["quarter"], default="quarter")
-    sim.add_argument("--scheme", choices=["passive", "qa-savgs"], default="qa-savgs")
-    sim.add_argument("--road", choices=["sine", "bump", "random", "force-sine", "force-random"],
-                     default="random")
+    sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
+    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs"], default=None,
+                     help="quarter: passive | qa-savgs (default); full: passive | q1-savgs (default)")
+    sim.add_argument("--road", default=None,
+                     help="quarter: sine | bump | random (default) | force-sine | force-random; "
+                          "full: ISO 8608 class A..H (default A) | bump-left")
     sim.add_argument("--seed", type=_seed, default=0)
     sim.add_argument("--duration", type=_duration, default=None,
-                     help="simulated seconds, 0.5..600 (default per road)")
+                     help="quarter car: simulated seconds, 0.5..600 (default per road)")
+    sim.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), default=100.0,
+                     help="full car on an ISO road (default 100)")
+    sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
+                     help="full car: ISO road length (default 1000)")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
     rep.add_argument("chapter", choices=["chapter4"])
@@ -162,9 +171,7 @@ def _run(args):
         data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
     elif args.command == "simulate":
-        from savgs_drake.quarter_car import run_case
-
-        m = run_case(args.scheme, args.road, seed=args.seed, duration_s=args.duration).metrics
+        m = _simulate(args)
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
     elif args.command == "reproduce":
         from savgs_drake.reproduce import write_chapter4
@@ -201,6 +208,32 @@ def _run(args):
         from savgs_drake.systems.corner_plant import render_sdf
 
         print(render_sdf(load_corner(args.corner)))
+
+
+def _simulate(args):
+    from savgs_drake.diagrams.full_car import FULL_ROADS, FULL_SCHEMES
+    from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES
+
+    if args.car == "quarter":
+        scheme, road = args.scheme or "qa-savgs", args.road or "random"
+        if scheme not in SCHEMES:
+            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
+        if road not in ROADS:
+            raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
+        from savgs_drake.quarter_car import run_case
+
+        return run_case(scheme, road, seed=args.seed, duration_s=args.duration).metrics
+    scheme, road = args.scheme or "q1-savgs", args.road or "A"
+    if scheme not in FULL_SCHEMES:
+        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
+    if road not in FULL_ROADS:
+        raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
+    from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+    from savgs_drake.full_car import simulate_full_car
+
+    cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
+        kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m))
+    return simulate_full_car(cfg).metrics
 
 
 def main(argv=None):

@@ -142,7 +142,8 @@ class HinfDesign:
         return self.K.nstates
 
     def as_json(self):
-        return {"gamma": self.gamma, "gamma_opt": self.gamma_opt, "controller_order": self.order,
+        return {"gamma": float(self.gamma), "gamma_opt": float(self.gamma_opt),
+                "controller_order": self.order,
                 "hinfsyn_order": self.K_inf.nstates, "plant_order": self.plant_si.nstates}
 
 
@@ -154,7 +155,8 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     2. the controller actually returned is the central suboptimal one at relax * gamma_opt (job 4):
        near the optimum the Riccati solutions are ill-conditioned and the bisection's last
        controller depends on rounding, so a 10 % relaxation makes the design reproducible;
-    3. its closed-loop norm is checked by a frequency sweep.
+    3. its closed-loop norm is checked by a frequency sweep; if it misses gamma (the bisection
+       stopped below the true optimum), gamma is relaxed by further 10 % steps.
 
     ``relax=None`` returns the bisection's last controller instead (no relaxation, no check).
     Returns ``(K, gamma_opt, gamma_design)``; raises :class:`InfeasibleSynthesis` when nothing
@@ -174,15 +176,20 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
         raise InfeasibleSynthesis(f"no H-infinity controller with gamma < {gamma_max:g}")
     if relax is None:  # the bisection's own last controller (as MATLAB/Octave hinfsyn return)
         return control.ss(*out[1:5]), gamma_opt, gamma_opt
-    gamma = min(relax * gamma_opt, gamma_max)
-    try:
-        out = sb10ad(n, m, p, ncon, nmeas, gamma, P.A, P.B, P.C, P.D, job=4)
-    except errors as err:
-        raise InfeasibleSynthesis(f"no controller at the relaxed gamma {gamma:.4g}: {err}") from err
-    K = control.ss(*out[1:5])
-    achieved = sweep_hinf_norm(lft(P, K, nmeas, ncon))
-    if achieved > gamma * (1 + 1e-3):
-        raise InfeasibleSynthesis(f"the controller at gamma {gamma:.4g} reaches only {achieved:.4g}")
+    # The bisection can stop a little below the true optimum (ill-conditioning); relax further until
+    # the central controller really reaches its gamma.
+    for factor in relax * 1.1 ** np.arange(8):
+        gamma = float(min(factor * gamma_opt, gamma_max))
+        try:
+            out = sb10ad(n, m, p, ncon, nmeas, gamma, P.A, P.B, P.C, P.D, job=4)
+        except errors:
+            continue
+        K = control.ss(*out[1:5])
+        if sweep_hinf_norm(lft(P, K, nmeas, ncon)) <= gamma * (1 + 1e-3):
+            break
+    else:
+        raise InfeasibleSynthesis(f"no controller reaches its gamma up to {gamma:.4g} "
+                                  f"(bisection estimate {gamma_opt:.4g})")
     return K, gamma_opt, gamma
 
 

@@ -121,3 +121,12 @@ def test_road_csv(tmp_path, capsys):
     assert lines[0] == "distance_m,left_height_m,right_height_m"
     assert len(lines) == 5002
     assert [p.name for p in tmp_path.iterdir()] == ["c.csv"]
+
+
+def test_simulate_full_car_json_lists_per_corner(capsys):
+    data = _json(capsys, ["simulate", "--car", "full", "--scheme", "passive", "--road", "C",
+                          "--length-m", "40", "--json"])
+    for key in ("rci_m_per_s2", "tyre_deflection_peak_m", "power_mean_W", "power_peak_W"):
+        assert len(data[key]) == 4
+    assert {"rms_heave_acceleration_m_per_s2", "rms_pitch_acceleration_rad_per_s2",
+            "rms_roll_acceleration_rad_per_s2", "mci_rad_per_s2", "limits_violated"} <= set(data)

@@ -1,0 +1,204 @@
+"""Full-car schemes: passive and Q1-SAVGS (seed 4.4.2 method 1, chapter 5), ISO 8608 or bump roads.
+
+.. pydrake_system::
+
+    name: FullCar
+    input_ports: (none: the road is inside)
+    output_ports: (logged) per corner sprung acceleration, tyre and suspension deflection, link
+                  angle; heave, pitch and roll accelerations; for SAVGS schemes each actuator's
+                  torque, speed and electrical power
+
+``passive``: every link locked at 90 deg by the ideal velocity drive. ``q1-savgs``: each corner
+driven through its PMSM actuator and inner position loop, whose reference is the integrated output
+of that axle's quarter-car H-infinity controller (the chapter-4 design repeated on our front and
+rear corner linearisations), fed by that corner's sprung acceleration and suspension deflection.
+Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see the front
+profile delayed by wheelbase / V) or ``bump-left``, the smoothed bump under the left wheels only.
+"""
+
+import dataclasses as dc
+import math
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from savgs_drake.diagrams.quarter_car import quarter_car_design
+from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
+from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+from savgs_drake.systems.link_position_controller import LinkPositionController
+from savgs_drake.systems.pmsm_actuator import PmsmActuator
+from savgs_drake.systems.road_sources import ProfileRoad, SmoothedBump, iso8608_tracks
+
+from savgs_drake.params import load_actuator, load_inner_loop
+
+FULL_SCHEMES = ("passive", "q1-savgs")
+FULL_ROADS = tuple("ABCDEFGH") + ("bump-left",)
+CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
+                  "link_angle_rad")
+BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                "roll_acceleration_rad_per_s2")
+
+
+@dc.dataclass
+class FullCarRoadConfig:
+    kind: str = "A"
+    seed: int = 0
+    speed_kmh: float = 100.0
+    length_m: float = 1000.0
+    bump_height_m: float = 0.05
+    bump_width_m: float = 2.0
+    bump_speed_kmh: float = 20.0
+    bump_duration_s: float = 4.0
+    start_s: float = 0.5
+
+    def validate(self):
+        if self.kind not in FULL_ROADS:
+            raise ValueError(f"road = {self.kind!r} is not one of {list(FULL_ROADS)}")
+        if not 1.0 <= self.speed_kmh <= 300.0:
+            raise ValueError(f"speed_kmh = {self.speed_kmh!r} is outside the allowed range [1, 300]")
+        if not 10.0 <= self.length_m <= 1e5:
+            raise ValueError(f"length_m = {self.length_m!r} is outside the allowed range [10, 100000]")
+        return self
+
+    @property
+    def duration_s(self):
+        if self.kind == "bump-left":
+            return self.bump_duration_s
+        return self.length_m / (self.speed_kmh / 3.6)
+
+
+@dc.dataclass
+class FullCarConfig:
+    scheme: str = "passive"
+    road: FullCarRoadConfig = dc.field(default_factory=FullCarRoadConfig)
+    damper_model: str = "nonlinear"
+    inner_profile: str = "full_car"
+
+    def validate(self):
+        if self.scheme not in FULL_SCHEMES:
+            raise ValueError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
+        self.road.validate()
+        return self
+
+
+@dc.dataclass
+class FullCarDiagramHandles:
+    config: FullCarConfig
+    car: object
+    car_handles: object
+    loggers: dict
+    controllers: dict = dc.field(default_factory=dict)
+
+    def start(self, context):
+        """Put ``context`` at the 90 deg trim of the full car."""
+        from savgs_drake.full_car import trim_full_car
+
+        drive = "velocity" if self.config.scheme == "passive" else "torque"
+        tr = trim_full_car(90.0, link_drive=drive, damper_model=self.config.damper_model)
+        plant = self.car_handles.plant
+        plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), tr.state)
+        for c in CORNERS:
+            if drive == "velocity":
+                src = self.car_handles.holding_torque_sources[c]
+                src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(
+                    0, tr.link_torque_Nm[c])
+            else:
+                ctrl = self.controllers[c]
+                ctrl.set_holding_torque(ctrl.GetMyMutableContextFromRoot(context),
+                                        tr.link_torque_Nm[c])
+        return tr
+
+
+def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float):
+    if road.kind == "bump-left":
+        v = road.bump_speed_kmh / 3.6
+        sources = {"front_left": SmoothedBump(road.bump_height_m, road.bump_width_m, v, road.start_s),
+                   "rear_left": SmoothedBump(road.bump_height_m, road.bump_width_m, v,
+                                             road.start_s + wheelbase_m / v)}
+    else:
+        v = road.speed_kmh / 3.6
+        x, left, right = iso8608_tracks(road.kind, road.length_m + wheelbase_m + 1.0, road.seed)
+        t = np.arange(0.0, road.duration_s + 1e-9, 1e-3)
+        sources = {}
+        for c in CORNERS:
+            track = left if c.endswith("left") else right
+            # The profile starts a wheelbase behind the front axle so the rear wheels have a road.
+            pos = v * t + (wheelbase_m if c.startswith("front") else 0.0)
+            sources[c] = ProfileRoad(t, np.interp(pos, x, track))
+    for c in CORNERS:
+        if c in sources:
+            src = builder.AddNamedSystem(f"{c}_road", sources[c])
+            h, r = src.GetOutputPort("road_height_m"), src.GetOutputPort("road_height_rate_m_per_s")
+        else:
+            h = builder.AddNamedSystem(f"{c}_flat", ConstantVectorSource([0.0])).get_output_port()
+            r = builder.AddNamedSystem(f"{c}_still", ConstantVectorSource([0.0])).get_output_port()
+        builder.Connect(h, car.GetInputPort(f"{c}_road_height_m"))
+        builder.Connect(r, car.GetInputPort(f"{c}_road_height_rate_m_per_s"))
+
+
+def make_full_car_diagram(config: FullCarConfig):
+    """Build the scheme of ``config``. Returns ``(diagram, handles)``; call
+    ``handles.start(context)`` before simulating (trim at 90 deg)."""
+    config.validate()
+    builder = DiagramBuilder()
+    drive = "velocity" if config.scheme == "passive" else "torque"
+    car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model)
+    builder.AddSystem(car)
+    handles = FullCarDiagramHandles(config, car, ch, {})
+    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m)
+    for name in ("pitch_torque_Nm", "roll_torque_Nm", "longitudinal_acceleration_m_per_s2",
+                 "lateral_acceleration_m_per_s2"):
+        zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))
+        builder.Connect(zero.get_output_port(), car.GetInputPort(name))
+    if config.scheme == "passive":
+        for c in CORNERS:
+            lock = builder.AddNamedSystem(f"{c}_link_lock", ConstantVectorSource([0.0]))
+            builder.Connect(lock.get_output_port(), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
+    else:
+        _add_q1_savgs(builder, car, ch, config, handles)
+    for c in CORNERS:
+        for s in CORNER_SIGNALS:
+            handles.loggers[f"{c}_{s}"] = LogVectorOutput(car.GetOutputPort(f"{c}_{s}"), builder)
+    for s in BODY_SIGNALS:
+        handles.loggers[s] = LogVectorOutput(car.GetOutputPort(s), builder)
+    diagram = builder.Build()
+    diagram.set_name(f"full_car_{config.scheme}")
+    return diagram, handles
+
+
+def _add_q1_savgs(builder, car, ch, config, handles):
+    actuator = load_actuator()
+    inner = load_inner_loop(config.inner_profile)
+    from savgs_drake.full_car import trim_full_car
+
+    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
+    for c in CORNERS:
+        axle = c.split("_")[0]
+        params = ch.corner_params[axle]
+        design = quarter_car_design(axle)
+        ctrl = builder.AddNamedSystem(f"{c}_link_position_controller", LinkPositionController(
+            inner, actuator, params.link.inertia_kg_m2, ch.time_step_s))
+        act = builder.AddNamedSystem(f"{c}_pmsm_actuator", PmsmActuator(actuator))
+        builder.Connect(car.GetOutputPort(f"{c}_link_angle_rad"), ctrl.GetInputPort("link_angle_rad"))
+        builder.Connect(car.GetOutputPort(f"{c}_link_speed_rad_per_s"),
+                        ctrl.GetInputPort("link_speed_rad_per_s"))
+        builder.Connect(car.GetOutputPort(f"{c}_link_speed_rad_per_s"),
+                        act.GetInputPort("link_speed_rad_per_s"))
+        builder.Connect(ctrl.GetOutputPort("current_command_A"), act.GetInputPort("current_command_A"))
+        builder.Connect(act.GetOutputPort("link_torque_Nm"), car.GetInputPort(f"{c}_link_torque_Nm"))
+        susp0 = float(tr.diagram.GetOutputPort(f"{c}_suspension_deflection_m").Eval(tr.context)[0])
+        ref = builder.AddNamedSystem(f"{c}_hinf", make_hinf_link_reference(
+            design.K, time_step_s=ch.time_step_s, trim_outputs=[0.0, susp0],
+            trim_angle_rad=math.radians(90.0), angle_min_rad=math.radians(inner.limits.angle_min_deg),
+            angle_max_rad=math.radians(inner.limits.angle_max_deg),
+            washout_hz=design.weights.link_washout_hz))
+        for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
+            builder.Connect(car.GetOutputPort(f"{c}_{name}"), ref.GetInputPort(name))
+        builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),
+                        ctrl.GetInputPort("link_angle_reference_rad"))
+        handles.controllers[c] = ctrl
+        for name in ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
+                     "voltage_V"):
+            handles.loggers[f"{c}_{name}"] = LogVectorOutput(act.GetOutputPort(name), builder)
+        handles.loggers[f"{c}_link_speed_rad_per_s"] = LogVectorOutput(
+            car.GetOutputPort(f"{c}_link_speed_rad_per_s"), builder)

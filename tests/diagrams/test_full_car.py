@@ -1,0 +1,40 @@
+"""Full-car schemes: Q1-SAVGS beside passive on a short ISO road and the left-side bump."""
+
+import numpy as np
+import pytest
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
+
+from savgs_drake.full_car import simulate_full_car
+
+
+@pytest.fixture(scope="module")
+def road_a():
+    road = FullCarRoadConfig(kind="A", length_m=120.0, seed=4)
+    return {s: simulate_full_car(FullCarConfig(scheme=s, road=road)).metrics
+            for s in ("passive", "q1-savgs")}
+
+
+def test_q1_savgs_improves_comfort_on_road_a_within_limits(road_a):
+    p, a = road_a["passive"], road_a["q1-savgs"]
+    assert np.mean(a["rci_m_per_s2"]) < np.mean(p["rci_m_per_s2"])
+    assert a["mci_rad_per_s2"] < p["mci_rad_per_s2"]
+    assert not a["limits_violated"], a["violations"]
+    assert all(w < 500.0 for w in a["power_mean_W"])
+    assert len(a["rci_m_per_s2"]) == 4 and len(a["tyre_deflection_peak_m"]) == 4
+
+
+def test_left_bump_excites_pitch_and_roll_and_only_the_left_wheels():
+    m = simulate_full_car(FullCarConfig(scheme="passive", road=FullCarRoadConfig(
+        kind="bump-left", bump_duration_s=2.0))).metrics
+    fl, fr, rl, rr = m["suspension_travel_range_m"]
+    assert fl > 1.5 * fr and rl > 1.1 * rr
+    t_fl, t_fr, t_rl, t_rr = m["tyre_deflection_peak_m"]
+    assert t_fl > t_fr and t_rl > t_rr
+    assert m["rms_roll_acceleration_rad_per_s2"] > 0.1 and m["rms_pitch_acceleration_rad_per_s2"] > 0.05
+
+
+def test_bad_full_car_configuration():
+    with pytest.raises(ValueError, match="scheme = 'f-savgs'"):
+        make_full_car_diagram(FullCarConfig(scheme="f-savgs"))
+    with pytest.raises(ValueError, match=r"speed_kmh = 500.0 is outside the allowed range \[1, 300\]"):
+        make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)))
