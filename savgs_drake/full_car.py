@@ -205,9 +205,8 @@ def simulate_full_car(config) -> FullCarRun:
                   for c in CORNERS]
     m["suspension_travel_range_m"] = [float(np.ptp(sig[f"{c}_suspension_deflection_m"]))
                                       for c in CORNERS]
-    for body, key in (("heave", "heave_acceleration_m_per_s2"),
-                      ("pitch", "pitch_acceleration_rad_per_s2"),
-                      ("roll", "roll_acceleration_rad_per_s2")):
+    for key in ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                "roll_acceleration_rad_per_s2"):
         m[f"rms_{key}"] = mt.rms(sig[key])
     # MCI, seed eq. 5.2-5.3: rms of the root-sum-square of pitch and roll accelerations.
     m["mci_rad_per_s2"] = mt.rms(np.hypot(sig["pitch_acceleration_rad_per_s2"],
