@@ -9,7 +9,6 @@ import json
 import time
 
 from pydrake.systems.analysis import Simulator
-
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 
 

@@ -1,4 +1,4 @@
-"""Full-car schemes: passive and Q1-SAVGS (seed 4.4.2 method 1, chapter 5), ISO 8608 or bump roads.
+"""Full-car schemes: passive, Q1-SAVGS (seed 4.4.2 method 1) and F-SAVGS (seed 5.2-5.3).
 
 .. pydrake_system::
 
@@ -11,12 +11,15 @@
 ``passive``: every link locked at 90 deg by the ideal velocity drive. ``q1-savgs``: each corner
 driven through its PMSM actuator and inner position loop, whose reference is the integrated output
 of that axle's quarter-car H-infinity controller (the chapter-4 design repeated on our front and
-rear corner linearisations), fed by that corner's sprung acceleration and suspension deflection.
+rear corner linearisations), fed by that corner's sprung acceleration and suspension deflection. ``f-savgs``: one full-car
+H-infinity controller (our FCL, seed 5.3.2 weights) from the four suspension deflections and the
+heave, pitch and roll accelerations to the four link rates, integrated into the four references.
 Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see the front
 profile delayed by wheelbase / V) or ``bump-left``, the smoothed bump under the left wheels only.
 """
 
 import dataclasses as dc
+import functools
 import math
 
 import numpy as np
@@ -31,7 +34,7 @@ from savgs_drake.systems.road_sources import ProfileRoad, SmoothedBump, iso8608_
 
 from savgs_drake.params import load_actuator, load_inner_loop
 
-FULL_SCHEMES = ("passive", "q1-savgs")
+FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs")
 FULL_ROADS = tuple("ABCDEFGH") + ("bump-left",)
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
                   "link_angle_rad")
@@ -73,6 +76,8 @@ class FullCarConfig:
     road: FullCarRoadConfig = dc.field(default_factory=FullCarRoadConfig)
     damper_model: str = "nonlinear"
     inner_profile: str = "full_car"
+    hinf_weights: str = ""
+    """F-SAVGS weights YAML ('' = systems/models/hinf_full_car.yaml)."""
 
     def validate(self):
         if self.scheme not in FULL_SCHEMES:
@@ -88,6 +93,7 @@ class FullCarDiagramHandles:
     car_handles: object
     loggers: dict
     controllers: dict = dc.field(default_factory=dict)
+    design: object = None
 
     def start(self, context):
         """Put ``context`` at the 90 deg trim of the full car."""
@@ -154,8 +160,10 @@ def make_full_car_diagram(config: FullCarConfig):
         for c in CORNERS:
             lock = builder.AddNamedSystem(f"{c}_link_lock", ConstantVectorSource([0.0]))
             builder.Connect(lock.get_output_port(), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
-    else:
+    elif config.scheme == "q1-savgs":
         _add_q1_savgs(builder, car, ch, config, handles)
+    else:
+        _add_f_savgs(builder, car, ch, config, handles)
     for c in CORNERS:
         for s in CORNER_SIGNALS:
             handles.loggers[f"{c}_{s}"] = LogVectorOutput(car.GetOutputPort(f"{c}_{s}"), builder)
@@ -166,16 +174,22 @@ def make_full_car_diagram(config: FullCarConfig):
     return diagram, handles
 
 
-def _add_q1_savgs(builder, car, ch, config, handles):
+@functools.cache
+def full_car_design(weights: str = ""):
+    """The F-SAVGS design on our FCL (road-height form) at 90 deg, cached per process."""
+    from savgs_drake.full_car import linearise_full_car
+    from savgs_drake.hinf_full_car import design_full_car, load_full_car_weights
+
+    return design_full_car(linearise_full_car(90.0, road_input="height"),
+                           load_full_car_weights(weights or None))
+
+
+def _add_inner_loops(builder, car, ch, config, handles):
+    """Per corner: PMSM actuator and inner position loop; returns the controllers by corner."""
     actuator = load_actuator()
     inner = load_inner_loop(config.inner_profile)
-    from savgs_drake.full_car import trim_full_car
-
-    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
     for c in CORNERS:
-        axle = c.split("_")[0]
-        params = ch.corner_params[axle]
-        design = quarter_car_design(axle)
+        params = ch.corner_params[c.split("_")[0]]
         ctrl = builder.AddNamedSystem(f"{c}_link_position_controller", LinkPositionController(
             inner, actuator, params.link.inertia_kg_m2, ch.time_step_s))
         act = builder.AddNamedSystem(f"{c}_pmsm_actuator", PmsmActuator(actuator))
@@ -186,6 +200,22 @@ def _add_q1_savgs(builder, car, ch, config, handles):
                         act.GetInputPort("link_speed_rad_per_s"))
         builder.Connect(ctrl.GetOutputPort("current_command_A"), act.GetInputPort("current_command_A"))
         builder.Connect(act.GetOutputPort("link_torque_Nm"), car.GetInputPort(f"{c}_link_torque_Nm"))
+        handles.controllers[c] = ctrl
+        for name in ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
+                     "voltage_V"):
+            handles.loggers[f"{c}_{name}"] = LogVectorOutput(act.GetOutputPort(name), builder)
+        handles.loggers[f"{c}_link_speed_rad_per_s"] = LogVectorOutput(
+            car.GetOutputPort(f"{c}_link_speed_rad_per_s"), builder)
+    return inner
+
+
+def _add_q1_savgs(builder, car, ch, config, handles):
+    inner = _add_inner_loops(builder, car, ch, config, handles)
+    from savgs_drake.full_car import trim_full_car
+
+    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
+    for c in CORNERS:
+        design = quarter_car_design(c.split("_")[0])
         susp0 = float(tr.diagram.GetOutputPort(f"{c}_suspension_deflection_m").Eval(tr.context)[0])
         ref = builder.AddNamedSystem(f"{c}_hinf", make_hinf_link_reference(
             design.K, time_step_s=ch.time_step_s, trim_outputs=[0.0, susp0],
@@ -195,10 +225,30 @@ def _add_q1_savgs(builder, car, ch, config, handles):
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
             builder.Connect(car.GetOutputPort(f"{c}_{name}"), ref.GetInputPort(name))
         builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),
-                        ctrl.GetInputPort("link_angle_reference_rad"))
-        handles.controllers[c] = ctrl
-        for name in ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
-                     "voltage_V"):
-            handles.loggers[f"{c}_{name}"] = LogVectorOutput(act.GetOutputPort(name), builder)
-        handles.loggers[f"{c}_link_speed_rad_per_s"] = LogVectorOutput(
-            car.GetOutputPort(f"{c}_link_speed_rad_per_s"), builder)
+                        handles.controllers[c].GetInputPort("link_angle_reference_rad"))
+
+
+F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + [
+    "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
+
+
+def _add_f_savgs(builder, car, ch, config, handles):
+    inner = _add_inner_loops(builder, car, ch, config, handles)
+    from savgs_drake.full_car import trim_full_car
+
+    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
+    trim = [float(tr.diagram.GetOutputPort(n).Eval(tr.context)[0]) if "suspension" in n else 0.0
+            for n in F_MEASUREMENTS]
+    design = full_car_design(config.hinf_weights)
+    handles.design = design
+    ref = builder.AddNamedSystem("f_savgs_hinf", make_hinf_link_reference(
+        design.K, time_step_s=ch.time_step_s, trim_outputs=trim, trim_angle_rad=math.radians(90.0),
+        angle_min_rad=math.radians(inner.limits.angle_min_deg),
+        angle_max_rad=math.radians(inner.limits.angle_max_deg),
+        washout_hz=design.weights.link_washout_hz, input_names=F_MEASUREMENTS,
+        output_names=[f"{c}_link_angle_reference_rad" for c in CORNERS]))
+    for name in F_MEASUREMENTS:
+        builder.Connect(car.GetOutputPort(name), ref.GetInputPort(name))
+    for c in CORNERS:
+        builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"),
+                        handles.controllers[c].GetInputPort("link_angle_reference_rad"))

@@ -6,7 +6,7 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   passive beside QA-SAVGS: report.md, metrics.json, figures;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
-* ``simulate --car full --scheme {passive,q1-savgs} --road {A..H,bump-left} [--speed-kmh V]
+* ``simulate --car full --scheme {passive,q1-savgs,f-savgs} --road {A..H,bump-left} [--speed-kmh V]
   [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
   front_left, front_right, rear_left, rear_right);
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
@@ -91,8 +91,8 @@ def _parser():
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs"], default=None,
-                     help="quarter: passive | qa-savgs (default); full: passive | q1-savgs (default)")
+    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "f-savgs"], default=None,
+                     help="quarter: passive | qa-savgs (default); full: passive | q1-savgs | f-savgs (default)")
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
@@ -223,7 +223,7 @@ def _simulate(args):
         from savgs_drake.quarter_car import run_case
 
         return run_case(scheme, road, seed=args.seed, duration_s=args.duration).metrics
-    scheme, road = args.scheme or "q1-savgs", args.road or "A"
+    scheme, road = args.scheme or "f-savgs", args.road or "A"
     if scheme not in FULL_SCHEMES:
         raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
     if road not in FULL_ROADS:

@@ -107,10 +107,17 @@ FCL_OUTPUTS = ([f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
 
 
 def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
-                       time_step_s: float = None):
+                       time_step_s: float = None, road_input: str = "rate",
+                       rate_filter_hz: float = 100.0):
     """FCL: Drake's linearisation of the velocity-driven full car at the trim, reduced to a
     continuous model as the corner's (:mod:`savgs_drake.linearise`): inputs ``FCL_INPUTS``, outputs
-    ``FCL_OUTPUTS``; the four road heights become (integrator) states."""
+    ``FCL_OUTPUTS``; the four road heights become (integrator) states.
+
+    ``road_input="height"`` instead takes the four road heights as inputs (the thesis's F-SAVGS
+    disturbances, seed 5.3.2) and feeds the tyre-damping road-rate path through a filtered
+    derivative s / (s / (2 pi rate_filter_hz) + 1): no integrator the controller cannot reach."""
+    if road_input not in ("rate", "height"):
+        raise ValueError(f"road_input = {road_input!r} is not one of ['rate', 'height']")
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import Demultiplexer, Linearize, Multiplexer
 
@@ -153,10 +160,28 @@ def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
     # The four road heights stay states: the car tilted rigidly with its road is seen (weakly,
     # ||C v|| / ||C|| ~ 1e-4) through gravity, and a warped road really loads the springs, so no
     # integrator is unobservable here (unlike the corner's common heave).
-    A, B, C, D = augment_road_integrators(A, B, C, D, n_roads=len(CORNERS))
+    k = len(CORNERS)
+    if road_input == "height":
+        A, B, C, D = _filtered_road_rate(A, B, C, D, k, 2 * np.pi * rate_filter_hz)
+        inputs = [f"{c}_road_height_m" for c in CORNERS] + FCL_INPUTS[k:]
+    else:
+        A, B, C, D = augment_road_integrators(A, B, C, D, n_roads=k)
+        inputs = list(FCL_INPUTS)
     return LinearCorner(corner="full_car", angle_deg=float(angle_deg), A=A, B=B, C=C, D=D,
-                        inputs=list(FCL_INPUTS), outputs=list(FCL_OUTPUTS),
+                        inputs=inputs, outputs=list(FCL_OUTPUTS),
                         discrete=(Ad, Bd, Cd, Dd, h), cutoff_hz=cutoff_hz, n_roads=len(CORNERS))
+
+
+def _filtered_road_rate(A, B, C, D, k, wf):
+    """Inputs [z (k), zdot (k), others] -> [z (k), others], zdot = wf (z - x_f), x_f' = wf (z - x_f)."""
+    n = A.shape[0]
+    Bz, Bzd, Bo = B[:, :k], B[:, k:2 * k], B[:, 2 * k:]
+    Dz, Dzd, Do = D[:, :k], D[:, k:2 * k], D[:, 2 * k:]
+    Aa = np.block([[A, -wf * Bzd], [np.zeros((k, n)), -wf * np.eye(k)]])
+    Ba = np.block([[Bz + wf * Bzd, Bo], [wf * np.eye(k), np.zeros((k, Bo.shape[1]))]])
+    Ca = np.hstack([C, -wf * Dzd])
+    Da = np.hstack([Dz + wf * Dzd, Do])
+    return Aa, Ba, Ca, Da
 
 
 def _zero_source():

@@ -252,29 +252,30 @@ def with_input_lag(G: control.StateSpace, k: int, lag_hz: float) -> control.Stat
     return control.ss(A, B, C, D)
 
 
-def with_link_washout(G: control.StateSpace, washout_hz: float) -> control.StateSpace:
-    """Move the slow real drift mode of the link (|lambda| < a tenth of the washout) to
-    -2 pi washout_hz, in modal coordinates (the washout of the implemented reference)."""
+def with_link_washout(G: control.StateSpace, washout_hz: float, count: int = 1) -> control.StateSpace:
+    """Move the ``count`` slow real drift modes of the links (|lambda| < a tenth of the washout) to
+    -2 pi washout_hz, in modal coordinates (the washout of the implemented references)."""
     w = 2 * np.pi * washout_hz
     lam, V = np.linalg.eig(G.A)
     slow = [k for k, x in enumerate(lam) if abs(x.imag) < 1e-9 and abs(x.real) < 0.1 * w]
-    if len(slow) != 1:
-        raise ValueError(f"expected one slow link-drift mode, found {len(slow)}")
+    if len(slow) != count:
+        raise ValueError(f"expected {count} slow link-drift mode(s), found {len(slow)}")
     lam = lam.copy()
-    lam[slow[0]] = -w
+    lam[slow] = -w
     A = (V @ np.diag(lam) @ np.linalg.inv(V)).real
     return control.ss(A, G.B, G.C, G.D)
 
 
-def actuation_model(G: control.StateSpace, lag_hz: float, delay_s: float) -> control.StateSpace:
-    """``G`` with the inner-loop lag and a first-order Pade delay on its link-rate input (2)."""
+def actuation_model(G: control.StateSpace, lag_hz: float, delay_s: float, k: int = 2
+                    ) -> control.StateSpace:
+    """``G`` with the inner-loop lag and a first-order Pade delay on its link-rate input ``k``."""
     if lag_hz > 0:
-        G = with_input_lag(G, 2, lag_hz)
+        G = with_input_lag(G, k, lag_hz)
     if delay_s > 0:
         num, den = control.pade(delay_s, 1)
         d = control.ss(control.tf(num, den))
         one = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]])
-        G = control.series(control.append(one, one, d), G)
+        G = control.series(control.append(*[d if i == k else one for i in range(G.ninputs)]), G)
     return G
 
 

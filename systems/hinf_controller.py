@@ -21,41 +21,48 @@ not feed through from the measurements (no algebraic loop with the plant's accel
 import numpy as np
 import scipy.linalg as sla
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import AffineSystem, Multiplexer, Saturation
+from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer, Saturation
 
 
-def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_rad: float,
-                             angle_min_rad: float, angle_max_rad: float, washout_hz: float = 0.0):
-    """``K``: python-control StateSpace, inputs [acc, deflection] (SI), output link rate (rad/s).
-    ``trim_outputs``: [acc, deflection] at the trim. ``washout_hz`` > 0 makes the integrator leak
-    back to the trim angle: theta_ref' = u - 2 pi washout_hz (theta_ref - theta_trim).
-    Returns the Diagram."""
+def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_rad,
+                             angle_min_rad: float, angle_max_rad: float, washout_hz: float = 0.0,
+                             input_names=("sprung_acceleration_m_per_s2", "suspension_deflection_m"),
+                             output_names=("link_angle_reference_rad",)):
+    """``K``: python-control StateSpace from the measurements ``input_names`` (SI deviations from
+    the trim values ``trim_outputs``) to link rates (rad/s), one per name in ``output_names``.
+    Each rate is integrated (leaking back to ``trim_angle_rad`` with ``washout_hz`` > 0) and
+    saturated to [angle_min_rad, angle_max_rad]. Returns the Diagram."""
     A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
     if np.abs(D).max() > 0:
         raise ValueError("the controller must be strictly proper (D = 0)")
-    n, m = A.shape[0], B.shape[1]
-    # Augment the integrator: theta_dot = C x.
-    Aa = np.block([[A, np.zeros((n, 1))], [C, -2 * np.pi * washout_hz * np.ones((1, 1))]])
-    Ba = np.vstack([B, np.zeros((1, m))])
-    M = np.zeros((n + 1 + m, n + 1 + m))
-    M[:n + 1, :n + 1] = Aa * time_step_s
-    M[:n + 1, n + 1:] = Ba * time_step_s
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    if m != len(input_names) or p != len(output_names):
+        raise ValueError(f"controller is {p}x{m}, names are {len(output_names)}x{len(input_names)}")
+    leak = -2 * np.pi * washout_hz * np.eye(p)
+    Aa = np.block([[A, np.zeros((n, p))], [C, leak]])
+    Ba = np.vstack([B, np.zeros((p, m))])
+    M = np.zeros((n + p + m, n + p + m))
+    M[:n + p, :n + p] = Aa * time_step_s
+    M[:n + p, n + p:] = Ba * time_step_s
     E = sla.expm(M)
-    Ad, Bd = E[:n + 1, :n + 1], E[:n + 1, n + 1:]
-    Cd = np.zeros((1, n + 1))
-    Cd[0, n] = 1.0
+    Ad, Bd = E[:n + p, :n + p], E[:n + p, n + p:]
+    Cd = np.hstack([np.zeros((p, n)), np.eye(p)])
     y0 = np.asarray(trim_outputs, float)
-    system = AffineSystem(Ad, Bd, -Bd @ y0, Cd, np.zeros((1, m)), [trim_angle_rad], time_step_s)
+    theta0 = np.broadcast_to(np.asarray(trim_angle_rad, float), (p,)).copy()
+    system = AffineSystem(Ad, Bd, -Bd @ y0, Cd, np.zeros((p, m)), theta0, time_step_s)
     builder = DiagramBuilder()
-    affine = builder.AddNamedSystem("hinf_controller_and_integrator", system)
-    mux = builder.AddNamedSystem("measurements", Multiplexer(2))
+    affine = builder.AddNamedSystem("hinf_controller_and_integrators", system)
+    mux = builder.AddNamedSystem("measurements", Multiplexer(m))
     sat = builder.AddNamedSystem("link_angle_saturation",
-                                 Saturation([angle_min_rad], [angle_max_rad]))
+                                 Saturation([angle_min_rad] * p, [angle_max_rad] * p))
+    demux = builder.AddNamedSystem("link_angle_references", Demultiplexer(p, 1))
     builder.Connect(mux.get_output_port(), affine.get_input_port())
     builder.Connect(affine.get_output_port(), sat.get_input_port())
-    builder.ExportInput(mux.get_input_port(0), "sprung_acceleration_m_per_s2")
-    builder.ExportInput(mux.get_input_port(1), "suspension_deflection_m")
-    builder.ExportOutput(sat.get_output_port(), "link_angle_reference_rad")
+    builder.Connect(sat.get_output_port(), demux.get_input_port())
+    for k, name in enumerate(input_names):
+        builder.ExportInput(mux.get_input_port(k), name)
+    for k, name in enumerate(output_names):
+        builder.ExportOutput(demux.get_output_port(k), name)
     diagram = builder.Build()
     diagram.set_name("hinf_link_reference")
     return diagram

@@ -106,3 +106,18 @@ def test_bad_weights_are_rejected(tmp_path):
     f.write_text("w_perf1: {gain: 1.0, zeros: [], poles: [1.0]}\n")
     with pytest.raises(ParameterError, match="w_perf1.poles"):
         load_weights(f)
+
+
+def test_full_car_design_reaches_its_gamma_and_beats_open_loop():
+    from savgs_drake.diagrams.full_car import full_car_design
+
+    from savgs_drake.hinf import sweep_hinf_norm
+    from savgs_drake.hinf_full_car import closed_loop_norm
+
+    d = full_car_design()
+    norm = closed_loop_norm(d)
+    assert d.gamma_opt <= norm <= d.gamma * 1.001
+    P = d.P
+    open_loop = sweep_hinf_norm(control.ss(P.A, P.B[:, :13], P.C[:15], P.D[:15, :13]))
+    assert norm < 0.6 * open_loop
+    assert d.K.ninputs == 7 and d.K.noutputs == 4 and np.allclose(d.K.D, 0.0)

@@ -11,7 +11,7 @@ from savgs_drake.full_car import simulate_full_car
 def road_a():
     road = FullCarRoadConfig(kind="A", length_m=120.0, seed=4)
     return {s: simulate_full_car(FullCarConfig(scheme=s, road=road)).metrics
-            for s in ("passive", "q1-savgs")}
+            for s in ("passive", "q1-savgs", "f-savgs")}
 
 
 def test_q1_savgs_improves_comfort_on_road_a_within_limits(road_a):
@@ -34,7 +34,14 @@ def test_left_bump_excites_pitch_and_roll_and_only_the_left_wheels():
 
 
 def test_bad_full_car_configuration():
-    with pytest.raises(ValueError, match="scheme = 'f-savgs'"):
-        make_full_car_diagram(FullCarConfig(scheme="f-savgs"))
+    with pytest.raises(ValueError, match="scheme = 'g-savgs'"):
+        make_full_car_diagram(FullCarConfig(scheme="g-savgs"))
     with pytest.raises(ValueError, match=r"speed_kmh = 500.0 is outside the allowed range \[1, 300\]"):
         make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)))
+
+
+def test_f_savgs_beats_q1_and_passive_on_road_a(road_a):
+    p, q, f = road_a["passive"], road_a["q1-savgs"], road_a["f-savgs"]
+    assert np.mean(f["rci_m_per_s2"]) < np.mean(q["rci_m_per_s2"]) < np.mean(p["rci_m_per_s2"])
+    assert f["mci_rad_per_s2"] < p["mci_rad_per_s2"]
+    assert not f["limits_violated"], f["violations"]

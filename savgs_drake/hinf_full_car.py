@@ -1,0 +1,139 @@
+"""F-SAVGS: full-car H-infinity synthesis on our FCL (seed 5.3.2, Fig 5.4).
+
+d = [four road heights, T_p, T_r] (scaled), z = [four corner accelerations, four tyre deflections,
+heave, pitch and roll accelerations, four link rates] (weighted), y = [four suspension deflections,
+heave, pitch and roll accelerations] (pre-weighted, absorbed into the controller), u = four link
+rates. The synthesis plant carries, per corner, the inner-loop lag, the sampling delay and the
+washout of the integrated link reference, as the quarter-car design does.
+"""
+
+import dataclasses as dc
+from pathlib import Path
+
+import control
+import numpy as np
+from pydrake.common.yaml import yaml_load_typed
+
+from savgs_drake.hinf import Zpk, actuation_model, lft, solve_hinf, with_link_washout
+from savgs_drake.params import ParameterError, _check, _positive, models_dir
+
+N_CORNERS = 4
+
+
+@dc.dataclass
+class FullCarWeights:
+    w_t: Zpk = dc.field(default_factory=Zpk)
+    w_za: Zpk = dc.field(default_factory=Zpk)
+    w_rot: Zpk = dc.field(default_factory=Zpk)
+    w_vsl: Zpk = dc.field(default_factory=Zpk)
+    w_sd: Zpk = dc.field(default_factory=Zpk)
+    w_rot_meas: Zpk = dc.field(default_factory=Zpk)
+    w_heave_meas: Zpk = dc.field(default_factory=Zpk)
+    road_rate_scale_m_per_s: float = 0.05
+    road_corner_hz: float = 0.1
+    """Road disturbances enter as rates: z_r = scale / (s + 2 pi corner) d, the ISO 8608 shape
+    (height ~ 1/frequency) with a leak instead of the pure integrator no controller could stabilise."""
+    torque_scale_Nm: float = 500.0
+    measurement_noise: float = 1e-3
+    inner_loop_lag_hz: float = 18.0
+    loop_delay_s: float = 0.0015
+    link_washout_hz: float = 0.5
+    gamma_max: float = 1000.0
+
+    def validate(self):
+        for key in ("w_t", "w_za", "w_rot", "w_vsl", "w_sd", "w_rot_meas", "w_heave_meas"):
+            getattr(self, key).validate(key)
+        _positive("road_rate_scale_m_per_s", self.road_rate_scale_m_per_s, 10.0)
+        _positive("road_corner_hz", self.road_corner_hz, 10.0)
+        _positive("torque_scale_Nm", self.torque_scale_Nm, 1e5)
+        _positive("measurement_noise", self.measurement_noise, 1.0)
+        _check("inner_loop_lag_hz", self.inner_loop_lag_hz, 0.0, 1e3)
+        _check("loop_delay_s", self.loop_delay_s, 0.0, 0.05)
+        _check("link_washout_hz", self.link_washout_hz, 0.0, 5.0)
+        _check("gamma_max", self.gamma_max, 1.0, 1e8)
+        return self
+
+
+def load_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
+    path = Path(path) if path is not None else models_dir() / "hinf_full_car.yaml"
+    try:
+        return yaml_load_typed(schema=FullCarWeights, filename=str(path)).validate()
+    except RuntimeError as err:
+        raise ParameterError(f"{path.name}: {err}") from err
+
+
+@dc.dataclass
+class FullCarDesign:
+    gamma: float
+    gamma_opt: float
+    K_inf: control.StateSpace
+    K: control.StateSpace
+    """Implemented controller, SI: inputs [4 suspension deflections (m), heave (m/s^2), pitch and
+    roll (rad/s^2) accelerations] (deviations from trim), outputs 4 link rates (rad/s)."""
+    P: control.StateSpace
+    weights: FullCarWeights
+
+    def as_json(self):
+        return {"gamma": self.gamma, "gamma_opt": self.gamma_opt, "controller_order": self.K.nstates,
+                "hinfsyn_order": self.K_inf.nstates, "generalised_plant_order": self.P.nstates}
+
+
+def _named(zpk: Zpk, inp, out):
+    s = zpk.ss()
+    return control.ss(s.A, s.B, s.C, s.D, inputs=[inp], outputs=[out])
+
+
+def generalised_plant(fcl_height, w: FullCarWeights):
+    """P with inputs [d1..d6, e1..e7, u1..u4] and outputs [z1..z15, y1..y7]; ``fcl_height`` is
+    :func:`savgs_drake.full_car.linearise_full_car` with ``road_input="height"``."""
+    G = control.ss(fcl_height.A, fcl_height.B, fcl_height.C, fcl_height.D)
+    if w.link_washout_hz > 0:
+        G = with_link_washout(G, w.link_washout_hz, count=N_CORNERS)
+    for k in range(6, 6 + N_CORNERS):
+        G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s, k=k)
+    scale = np.diag([1.0] * 4 + [w.torque_scale_Nm] * 2 + [1.0] * N_CORNERS)
+    road = control.ss(control.tf([w.road_rate_scale_m_per_s], [1.0, 2 * np.pi * w.road_corner_hz]))
+    one = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]])
+    G = control.series(control.append(*([road] * 4 + [one] * (G.ninputs - 4))), G)
+    outs = ([f"a{i}" for i in range(4)] + [f"t{i}" for i in range(4)] + [f"s{i}" for i in range(4)]
+            + ["az", "ath", "aph"])
+    ins = [f"d{i}" for i in range(6)] + [f"u{i}" for i in range(N_CORNERS)]
+    Gn = control.ss(G.A, G.B @ scale, G.C, G.D @ scale, inputs=ins, outputs=outs)
+    blocks = [Gn]
+    z = []
+    for i in range(4):
+        blocks.append(_named(w.w_za, f"a{i}", f"za{i}"))
+        blocks.append(_named(w.w_t, f"t{i}", f"zt{i}"))
+        blocks.append(_named(w.w_vsl, f"u{i}", f"zu{i}"))
+        blocks.append(_named(w.w_sd, f"s{i}", f"ys{i}"))
+    blocks += [_named(w.w_za, "az", "zaz"), _named(w.w_rot, "ath", "zth"),
+               _named(w.w_rot, "aph", "zph"), _named(w.w_heave_meas, "az", "yaz"),
+               _named(w.w_rot_meas, "ath", "yth"), _named(w.w_rot_meas, "aph", "yph")]
+    z = ([f"za{i}" for i in range(4)] + [f"zt{i}" for i in range(4)] + ["zaz", "zth", "zph"]
+         + [f"zu{i}" for i in range(4)])
+    shaped = [f"ys{i}" for i in range(4)] + ["yaz", "yth", "yph"]
+    eps = w.measurement_noise
+    noise = control.ss(np.zeros((0, 0)), np.zeros((0, 7)), np.zeros((7, 0)), eps * np.eye(7),
+                       inputs=[f"e{i}" for i in range(7)], outputs=[f"n{i}" for i in range(7)])
+    sums = [control.summing_junction([shaped[i], f"n{i}"], f"y{i}") for i in range(7)]
+    P = control.interconnect(blocks + [noise] + sums,
+                             inplist=[f"d{i}" for i in range(6)] + [f"e{i}" for i in range(7)]
+                             + [f"u{i}" for i in range(N_CORNERS)],
+                             outlist=z + [f"y{i}" for i in range(7)], check_unused=False)
+    return control.ss(P.A, P.B, P.C, P.D)
+
+
+def design_full_car(fcl_height, weights: FullCarWeights | None = None) -> FullCarDesign:
+    w = (weights or load_full_car_weights()).validate()
+    P = generalised_plant(fcl_height, w)
+    K_inf, gamma_opt, gamma = solve_hinf(P, nmeas=7, ncon=N_CORNERS, gamma_max=w.gamma_max)
+    pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
+                                                w.w_rot_meas.ss()]))
+    K = control.series(pre, K_inf)
+    return FullCarDesign(float(gamma), float(gamma_opt), K_inf, control.ss(K.A, K.B, K.C, K.D), P, w)
+
+
+def closed_loop_norm(design: FullCarDesign) -> float:
+    from savgs_drake.hinf import sweep_hinf_norm
+
+    return sweep_hinf_norm(lft(design.P, design.K_inf, 7, N_CORNERS))
