@@ -92,7 +92,8 @@ def _parser():
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
     sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "f-savgs"], default=None,
-                     help="quarter: passive | qa-savgs (default); full: passive | q1-savgs | f-savgs (default)")
+                     help="quarter: passive | qa-savgs (default); "
+                          "full: passive | q1-savgs | f-savgs (default)")
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
