@@ -12,8 +12,9 @@
 driven through its PMSM actuator and inner position loop, whose reference is the integrated output
 of that axle's quarter-car H-infinity controller (the chapter-4 design repeated on our front and
 rear corner linearisations), fed by that corner's sprung acceleration and suspension deflection.
-``f-savgs``: one full-car H-infinity controller (our FCL, seed 5.3.2 weights) from the four suspension deflections and the
-heave, pitch and roll accelerations to the four link rates, integrated into the four references.
+``f-savgs``: one full-car H-infinity controller (our FCL, seed 5.3.2 weights) from the four
+suspension deflections and the heave, pitch and roll accelerations to the four link rates,
+integrated into the four references.
 Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see the front
 profile delayed by wheelbase / V) or ``bump-left``, the smoothed bump under the left wheels only.
 """
