@@ -4,6 +4,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 
 * ``reproduce chapter4 [--out DIR] [--seeds ...]``: the main job, chapter 4's quarter-car study,
   passive beside QA-SAVGS: report.md, metrics.json, figures;
+* ``reproduce chapter5 [--out DIR] [--seeds ...] [--length-m 1000]``: the full car, passive beside
+  Q1-SAVGS and F-SAVGS on ISO roads A and C and the left-side bump;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
 * ``simulate --car full --scheme {passive,q1-savgs,f-savgs} --road {A..H,bump-left} [--speed-kmh V]
@@ -106,10 +108,12 @@ def _parser():
                      help="full car: ISO road length (default 1000)")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
-    rep.add_argument("chapter", choices=["chapter4"])
-    rep.add_argument("--out", type=Path, default=Path("out/chapter4"))
+    rep.add_argument("chapter", choices=["chapter4", "chapter5"])
+    rep.add_argument("--out", type=Path, default=None, help="output folder (default out/<chapter>)")
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
+    rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
+                     help="chapter 5: ISO road length (default 1000)")
     rep.add_argument("--json", action="store_true")
     road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
@@ -175,10 +179,17 @@ def _run(args):
         m = _simulate(args)
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
     elif args.command == "reproduce":
-        from savgs_drake.reproduce import write_chapter4
+        args.out = args.out or Path("out") / args.chapter
+        progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
+        if args.chapter == "chapter4":
+            from savgs_drake.reproduce import write_chapter4
 
-        data = write_chapter4(args.out, seeds=tuple(args.seeds),
-                              progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+            data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress)
+        else:
+            from savgs_drake.reproduce_ch5 import write_chapter5
+
+            data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
+                                  progress=progress)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")

@@ -1,0 +1,251 @@
+"""``savgs-drake reproduce chapter5``: full car, passive beside Q1-SAVGS and F-SAVGS (seed 5.4).
+
+ISO 8608 roads A and C at 100 km/h (1 km by default, several seeds) and the left-side bump at
+20 km/h (5 cm, 2 m); report.md with tables beside seed Tables 5.2-5.3, metrics.json, PSD figures as
+seed Figs 5.7-5.10, time histories (5.11-5.13) and the four actuators' torque-speed envelope (5.14).
+Every number is from this run.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from savgs_drake import metrics as mt
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, full_car_design
+from savgs_drake.full_car import simulate_full_car
+from savgs_drake.metrics import improvement_pct
+from savgs_drake.monitor import OperatingPoints, plot_envelope
+from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.report import atomic_savefig, atomic_write_text
+from savgs_drake.systems.full_car_plant import CORNERS
+
+SCHEMES = ("passive", "q1-savgs", "f-savgs")
+THESIS_RCI = {  # seed Table 5.2: passive, Q1-SAVGS, F-SAVGS (m/s^2) per corner
+    "A": {"passive": [0.78463, 0.81504, 0.68165, 0.68165], "q1-savgs": [0.64993, 0.68897, 0.55994, 0.55994],
+          "f-savgs": [0.5716, 0.5915, 0.3998, 0.3998]},
+    "C": {"passive": [2.0773, 2.1384, 2.1439, None], "q1-savgs": [1.8014, 1.8529, 1.7108, None],
+          "f-savgs": [1.8741, 1.8741, 1.6411, None]},
+}
+THESIS_TYRE_PEAK_CM_C = {"passive": [3.18, 2.97, 3.02, 3.02], "q1-savgs": [3.30, 3.00, 2.80, 2.89],
+                         "f-savgs": [3.12, 3.05, 2.96, 2.97]}  # seed Table 5.3 (road C)
+
+
+def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0):
+    runs = {}
+    for road in ("A", "C"):
+        runs[road] = {s: [] for s in SCHEMES}
+        for seed in seeds:
+            for scheme in SCHEMES:
+                progress(f"[road {road}] {scheme} seed {seed}")
+                cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
+                    kind=road, seed=seed, length_m=length_m))
+                runs[road][scheme].append(simulate_full_car(cfg))
+    runs["bump-left"] = {}
+    for scheme in SCHEMES:
+        progress(f"[bump-left] {scheme}")
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="bump-left",
+                                                                   bump_duration_s=bump_duration_s))
+        runs["bump-left"][scheme] = [simulate_full_car(cfg)]
+    return runs
+
+
+def summarise(runs):
+    out = {}
+    for road, by_scheme in runs.items():
+        rows = []
+        for k, p in enumerate(by_scheme["passive"]):
+            row = {"seed": p.config.road.seed, "passive": p.metrics}
+            for scheme in ("q1-savgs", "f-savgs"):
+                a = by_scheme[scheme][k].metrics
+                row[scheme] = a
+                row[f"{scheme}_improvement_pct"] = {
+                    "rci": [improvement_pct(x, y) for x, y in zip(p.metrics["rci_m_per_s2"],
+                                                                   a["rci_m_per_s2"], strict=True)],
+                    "tyre_peak": [improvement_pct(x, y) for x, y in zip(
+                        p.metrics["tyre_deflection_peak_m"], a["tyre_deflection_peak_m"], strict=True)],
+                    "psd_2hz_db": [10 * np.log10(y / x) for x, y in zip(
+                        p.metrics["acc_psd_2hz_m2_per_s4_per_hz"],
+                        a["acc_psd_2hz_m2_per_s4_per_hz"], strict=True)],
+                    "mci": improvement_pct(p.metrics["mci_rad_per_s2"], a["mci_rad_per_s2"]),
+                    "rms_pitch": improvement_pct(p.metrics["rms_pitch_acceleration_rad_per_s2"],
+                                                 a["rms_pitch_acceleration_rad_per_s2"]),
+                    "rms_roll": improvement_pct(p.metrics["rms_roll_acceleration_rad_per_s2"],
+                                                a["rms_roll_acceleration_rad_per_s2"]),
+                }
+            rows.append(row)
+        out[road] = rows
+    return out
+
+
+def checks(summary):
+    res = []
+    thesis_a = [27.14, 27.14, 41.35, 41.25]
+    for row in summary["A"]:
+        v = row["f-savgs_improvement_pct"]["rci"]
+        res.append((f"road A seed {row['seed']}: F-SAVGS RCI improvement >= thesis per corner "
+                    f"({', '.join(f'{t:.1f}' for t in thesis_a)} %)", ", ".join(f"{x:.1f}%" for x in v),
+                    all(x >= t for x, t in zip(v, thesis_a, strict=True))))
+        q = row["q1-savgs_improvement_pct"]["rci"]
+        res.append((f"road A seed {row['seed']}: F-SAVGS better than Q1-SAVGS (mean RCI improvement)",
+                    f"{np.mean(v):.1f}% vs {np.mean(q):.1f}%", np.mean(v) > np.mean(q)))
+    for row in summary["C"]:
+        v = row["f-savgs_improvement_pct"]["rci"]
+        res.append((f"road C seed {row['seed']}: F-SAVGS RCI >= 13 % front, >= 23 % rear",
+                    ", ".join(f"{x:.1f}%" for x in v),
+                    min(v[:2]) >= 13.0 and min(v[2:]) >= 23.0))
+    for road in ("A", "C"):
+        for row in summary[road]:
+            t = row["f-savgs_improvement_pct"]["tyre_peak"]
+            res.append((f"road {road} seed {row['seed']}: F-SAVGS tyre peak not worse than passive "
+                        "by more than 2 %", ", ".join(f"{x:+.1f}%" for x in t), min(t) >= -2.0))
+    b = summary["bump-left"][0]["f-savgs_improvement_pct"]
+    res.append(("bump-left: F-SAVGS rms pitch and roll accelerations reduced (thesis 44 %, 67 %)",
+                f"{b['rms_pitch']:.1f}%, {b['rms_roll']:.1f}%", b["rms_pitch"] > 0 and b["rms_roll"] > 0))
+    broken = [f"{road}/{s}" for road, rows in summary.items() for r in rows
+              for s in ("q1-savgs", "f-savgs") if r[s]["limits_violated"]]
+    res.append(("no actuator limit broken", "none" if not broken else ", ".join(broken), not broken))
+    return res
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _psd_figure(plt, road, by_scheme, keys, titles, path):
+    fig, axes = plt.subplots(len(keys), 1, figsize=(7, 2.4 * len(keys)), sharex=True)
+    for scheme in SCHEMES:
+        for ax, key in zip(axes, keys, strict=True):
+            spectra = []
+            for run in by_scheme[scheme]:
+                f, pxx = mt.psd(run.signals[key], run.time_s[1] - run.time_s[0], 8.0)
+                spectra.append(pxx)
+            ax.semilogx(f, 10 * np.log10(np.mean(spectra, axis=0) + 1e-300), label=scheme, lw=0.9)
+    for ax, t in zip(axes, titles, strict=True):
+        ax.set_ylabel(t, fontsize=8)
+        ax.set_xlim(0.3, 30)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("frequency (Hz)")
+    fig.suptitle(f"road {road}: PSDs (dB), mean over seeds")
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)
+
+
+def _time_figure(plt, runs_by_scheme, keys, titles, path, title, window=None):
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.2 * len(keys)), sharex=True)
+    for scheme in SCHEMES:
+        run = runs_by_scheme[scheme][0]
+        t = run.time_s
+        keep = np.ones_like(t, bool) if window is None else (t >= window[0]) & (t <= window[1])
+        for ax, key in zip(axes, keys, strict=True):
+            y = run.signals[key]
+            if key.endswith("link_angle_rad"):
+                y = np.degrees(y)
+            ax.plot(t[keep], y[keep], lw=0.8, label=scheme)
+    for ax, lab in zip(axes, titles, strict=True):
+        ax.set_ylabel(lab, fontsize=8)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)
+
+
+def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0):
+    plt = _plt()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = run_chapter5(seeds, length_m, progress, bump_duration_s)
+    summary = summarise(runs)
+    progress("figures")
+    acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
+    for road, fig_no in (("C", "5_7"), ("A", "5_8")):
+        _psd_figure(plt, road, runs[road], acc_keys, [f"{c} acc." for c in CORNERS],
+                    out / f"fig{fig_no}_acc_psd_road_{road}.png")
+    rot = ["pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
+    for road, fig_no in (("C", "5_9"), ("A", "5_10")):
+        _psd_figure(plt, road, runs[road], rot, ["pitch acc.", "roll acc."],
+                    out / f"fig{fig_no}_pitch_roll_psd_road_{road}.png")
+    _time_figure(plt, runs["A"], ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2",
+                                  *rot], ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],
+                 out / "fig5_11_road_A_time.png", "road A, 5-10 s", window=(5.0, 10.0))
+    _time_figure(plt, runs["bump-left"], ["rear_left_sprung_acceleration_m_per_s2",
+                                          "rear_left_tyre_deflection_m", *rot],
+                 ["RL acc. (m/s^2)", "RL tyre defl. (m)", "pitch acc.", "roll acc."],
+                 out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
+    inner, act = load_inner_loop("full_car"), load_actuator()
+    run = runs["C"]["f-savgs"][0]
+    pts = [OperatingPoints(run.time_s, {k.removeprefix(f"{c}_"): v for k, v in run.signals.items()
+                                        if k.startswith(f"{c}_")}) for c in CORNERS]
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    plot_envelope(pts, inner.limits, act, labels=list(CORNERS), ax=ax)
+    fig.tight_layout()
+    atomic_savefig(fig, out / "fig5_14_envelope_road_C.png", dpi=100)
+    res = checks(summary)
+    design = full_car_design()
+    atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m))
+    data = {"design": design.as_json(), "summary": summary,
+            "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
+    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
+    return data
+
+
+def _report(summary, res, design, seeds, length_m):
+    lines = ["# Chapter 5 reproduced: full car, passive vs Q1-SAVGS vs F-SAVGS", "",
+             f"F-SAVGS design on our FCL: gamma {design.gamma:.3f} (optimum {design.gamma_opt:.3f}), "
+             f"controller order {design.K.nstates}. Roads: ISO 8608, {length_m:g} m at 100 km/h, seeds "
+             f"{list(seeds)}; bump under the left wheels at 20 km/h.", ""]
+    for road in ("A", "C"):
+        lines += [f"## Road {road}: RCI per corner (m/s^2), beside seed Table 5.2", "",
+                  "| seed | corner | passive | Q1 | Q1 % | F | F % | thesis passive | thesis Q1 % | thesis F % |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        th = THESIS_RCI[road]
+        for row in summary[road]:
+            for i, c in enumerate(CORNERS):
+                tp, tq, tf = th["passive"][i], th["q1-savgs"][i], th["f-savgs"][i]
+                tq_pct = "-" if tp is None else f"{improvement_pct(tp, tq):.1f}%"
+                tf_pct = "-" if tp is None else f"{improvement_pct(tp, tf):.1f}%"
+                lines.append(
+                    f"| {row['seed']} | {c} | {row['passive']['rci_m_per_s2'][i]:.4f} | "
+                    f"{row['q1-savgs']['rci_m_per_s2'][i]:.4f} | {row['q1-savgs_improvement_pct']['rci'][i]:+.1f}% | "
+                    f"{row['f-savgs']['rci_m_per_s2'][i]:.4f} | {row['f-savgs_improvement_pct']['rci'][i]:+.1f}% | "
+                    f"{tp if tp is not None else '-'} | {tq_pct} | {tf_pct} |")
+        lines += ["", f"## Road {road}: tyre-deflection peaks (cm), MCI, power", "",
+                  "| seed | scheme | tyre peak FL, FR, RL, RR (cm) | MCI (rad/s^2) | rms heave / pitch / roll "
+                  "| mean power per actuator (W) | limits |", "|---|---|---|---|---|---|---|"]
+        for row in summary[road]:
+            for s in SCHEMES:
+                m = row[s]
+                lines.append(
+                    f"| {row['seed']} | {s} | {', '.join(f'{x * 100:.2f}' for x in m['tyre_deflection_peak_m'])} | "
+                    f"{m['mci_rad_per_s2']:.3f} | {m['rms_heave_acceleration_m_per_s2']:.3f} / "
+                    f"{m['rms_pitch_acceleration_rad_per_s2']:.3f} / {m['rms_roll_acceleration_rad_per_s2']:.3f} | "
+                    f"{', '.join(f'{x:.0f}' for x in m['power_mean_W'])} | "
+                    f"{'BROKEN' if m['limits_violated'] else 'ok'} |")
+        if road == "C":
+            lines += ["", "Thesis road C tyre peaks (cm), Table 5.3: " + "; ".join(
+                f"{s} {', '.join(str(x) for x in v)}" for s, v in THESIS_TYRE_PEAK_CM_C.items())]
+        lines.append("")
+    b = summary["bump-left"][0]
+    lines += ["## Left-side bump", "", "| scheme | rms pitch | rms roll | pitch % | roll % |", "|---|---|---|---|---|"]
+    for s in SCHEMES:
+        m = b[s]
+        imp = b.get(f"{s}_improvement_pct", {"rms_pitch": 0.0, "rms_roll": 0.0})
+        lines.append(f"| {s} | {m['rms_pitch_acceleration_rad_per_s2']:.3f} | "
+                     f"{m['rms_roll_acceleration_rad_per_s2']:.3f} | {imp['rms_pitch']:+.1f}% | "
+                     f"{imp['rms_roll']:+.1f}% |")
+    lines += ["", "Thesis (F-SAVGS): pitch -44 %, roll -67 %.", "", "## Targets", "",
+              "| target | measured | met |", "|---|---|---|"]
+    lines += [f"| {c} | {m} | {'yes' if ok else 'NO'} |" for c, m, ok in res]
+    lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in (
+        "fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png", "fig5_9_pitch_roll_psd_road_C.png",
+        "fig5_10_pitch_roll_psd_road_A.png", "fig5_11_road_A_time.png", "fig5_12_13_bump_left.png",
+        "fig5_14_envelope_road_C.png")]
+    return "\n".join(lines) + "\n"
