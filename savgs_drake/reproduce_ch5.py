@@ -22,7 +22,8 @@ from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "q1-savgs", "f-savgs")
 THESIS_RCI = {  # seed Table 5.2: passive, Q1-SAVGS, F-SAVGS (m/s^2) per corner
-    "A": {"passive": [0.78463, 0.81504, 0.68165, 0.68165], "q1-savgs": [0.64993, 0.68897, 0.55994, 0.55994],
+    "A": {"passive": [0.78463, 0.81504, 0.68165, 0.68165],
+          "q1-savgs": [0.64993, 0.68897, 0.55994, 0.55994],
           "f-savgs": [0.5716, 0.5915, 0.3998, 0.3998]},
     "C": {"passive": [2.0773, 2.1384, 2.1439, None], "q1-savgs": [1.8014, 1.8529, 1.7108, None],
           "f-savgs": [1.8741, 1.8741, 1.6411, None]},
@@ -204,37 +205,41 @@ def _report(summary, res, design, seeds, length_m):
              f"{list(seeds)}; bump under the left wheels at 20 km/h.", ""]
     for road in ("A", "C"):
         lines += [f"## Road {road}: RCI per corner (m/s^2), beside seed Table 5.2", "",
-                  "| seed | corner | passive | Q1 | Q1 % | F | F % | thesis passive | thesis Q1 % | thesis F % |",
-                  "|---|---|---|---|---|---|---|---|---|---|"]
+                  "| seed | corner | passive | Q1 | Q1 % | F | F % | thesis passive | thesis Q1 % "
+                  "| thesis F % |", "|---|---|---|---|---|---|---|---|---|---|"]
         th = THESIS_RCI[road]
         for row in summary[road]:
             for i, c in enumerate(CORNERS):
                 tp, tq, tf = th["passive"][i], th["q1-savgs"][i], th["f-savgs"][i]
                 tq_pct = "-" if tp is None else f"{improvement_pct(tp, tq):.1f}%"
                 tf_pct = "-" if tp is None else f"{improvement_pct(tp, tf):.1f}%"
+                rci = {s: row[s]["rci_m_per_s2"][i] for s in SCHEMES}
+                imp = {s: row[f"{s}_improvement_pct"]["rci"][i] for s in ("q1-savgs", "f-savgs")}
                 lines.append(
-                    f"| {row['seed']} | {c} | {row['passive']['rci_m_per_s2'][i]:.4f} | "
-                    f"{row['q1-savgs']['rci_m_per_s2'][i]:.4f} | {row['q1-savgs_improvement_pct']['rci'][i]:+.1f}% | "
-                    f"{row['f-savgs']['rci_m_per_s2'][i]:.4f} | {row['f-savgs_improvement_pct']['rci'][i]:+.1f}% | "
+                    f"| {row['seed']} | {c} | {rci['passive']:.4f} | {rci['q1-savgs']:.4f} | "
+                    f"{imp['q1-savgs']:+.1f}% | {rci['f-savgs']:.4f} | {imp['f-savgs']:+.1f}% | "
                     f"{tp if tp is not None else '-'} | {tq_pct} | {tf_pct} |")
         lines += ["", f"## Road {road}: tyre-deflection peaks (cm), MCI, power", "",
-                  "| seed | scheme | tyre peak FL, FR, RL, RR (cm) | MCI (rad/s^2) | rms heave / pitch / roll "
-                  "| mean power per actuator (W) | limits |", "|---|---|---|---|---|---|---|"]
+                  "| seed | scheme | tyre peak FL, FR, RL, RR (cm) | MCI (rad/s^2) "
+                  "| rms heave / pitch / roll | mean power per actuator (W) | limits |",
+                  "|---|---|---|---|---|---|---|"]
         for row in summary[road]:
             for s in SCHEMES:
                 m = row[s]
-                lines.append(
-                    f"| {row['seed']} | {s} | {', '.join(f'{x * 100:.2f}' for x in m['tyre_deflection_peak_m'])} | "
-                    f"{m['mci_rad_per_s2']:.3f} | {m['rms_heave_acceleration_m_per_s2']:.3f} / "
-                    f"{m['rms_pitch_acceleration_rad_per_s2']:.3f} / {m['rms_roll_acceleration_rad_per_s2']:.3f} | "
-                    f"{', '.join(f'{x:.0f}' for x in m['power_mean_W'])} | "
-                    f"{'BROKEN' if m['limits_violated'] else 'ok'} |")
+                peaks = ", ".join(f"{x * 100:.2f}" for x in m["tyre_deflection_peak_m"])
+                body = " / ".join(f"{m[f'rms_{k}']:.3f}" for k in (
+                    "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                    "roll_acceleration_rad_per_s2"))
+                power = ", ".join(f"{x:.0f}" for x in m["power_mean_W"])
+                lines.append(f"| {row['seed']} | {s} | {peaks} | {m['mci_rad_per_s2']:.3f} | {body} | "
+                             f"{power} | {'BROKEN' if m['limits_violated'] else 'ok'} |")
         if road == "C":
             lines += ["", "Thesis road C tyre peaks (cm), Table 5.3: " + "; ".join(
                 f"{s} {', '.join(str(x) for x in v)}" for s, v in THESIS_TYRE_PEAK_CM_C.items())]
         lines.append("")
     b = summary["bump-left"][0]
-    lines += ["## Left-side bump", "", "| scheme | rms pitch | rms roll | pitch % | roll % |", "|---|---|---|---|---|"]
+    lines += ["## Left-side bump", "", "| scheme | rms pitch | rms roll | pitch % | roll % |",
+              "|---|---|---|---|---|"]
     for s in SCHEMES:
         m = b[s]
         imp = b.get(f"{s}_improvement_pct", {"rms_pitch": 0.0, "rms_roll": 0.0})

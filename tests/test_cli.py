@@ -130,3 +130,16 @@ def test_simulate_full_car_json_lists_per_corner(capsys):
         assert len(data[key]) == 4
     assert {"rms_heave_acceleration_m_per_s2", "rms_pitch_acceleration_rad_per_s2",
             "rms_roll_acceleration_rad_per_s2", "mci_rad_per_s2", "limits_violated"} <= set(data)
+
+
+def test_reproduce_chapter5_short(tmp_path):
+    from savgs_drake.reproduce_ch5 import write_chapter5
+
+    data = write_chapter5(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
+                          bump_duration_s=1.5)
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.md", "metrics.json", "fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png",
+            "fig5_9_pitch_roll_psd_road_C.png", "fig5_14_envelope_road_C.png"} <= names
+    report = (tmp_path / "report.md").read_text()
+    assert "0.78463" in report  # thesis Table 5.2 beside ours
+    assert any("no actuator limit broken" in c["check"] for c in data["checks"])
