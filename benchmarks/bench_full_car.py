@@ -1,5 +1,5 @@
-"""Benchmark: full car on ISO road A at 100 km/h, passive and Q1-SAVGS, simulated seconds per
-wall second of the simulation alone (diagram build and trim excluded).
+"""Benchmark: full car on ISO road A at 100 km/h, passive, Q1-SAVGS and F-SAVGS, simulated
+seconds per wall second of the simulation alone (diagram build, trim and synthesis excluded).
 
 Run: ``python benchmarks/bench_full_car.py [--length-m 200]``; prints JSON.
 """
@@ -30,9 +30,13 @@ def main(argv=None):
     args = parser.parse_args(argv)
     passive = _rate("passive", args.length_m)
     q1 = _rate("q1-savgs", args.length_m)
+    f = _rate("f-savgs", args.length_m)
     print(json.dumps({"length_m": args.length_m, "passive_sim_s_per_wall_s": passive,
-                      "q1_savgs_sim_s_per_wall_s": q1, "q1_over_passive_wall_time": passive / q1,
-                      "estimated_wall_s_for_1km_at_100kmh_q1": 36.0 / q1}, indent=2))
+                      "q1_savgs_sim_s_per_wall_s": q1, "f_savgs_sim_s_per_wall_s": f,
+                      "f_over_passive_wall_time": passive / f,
+                      "estimated_wall_s_for_1km_at_100kmh": {"passive": 36.0 / passive,
+                                                              "q1-savgs": 36.0 / q1,
+                                                              "f-savgs": 36.0 / f}}, indent=2))
 
 
 if __name__ == "__main__":
