@@ -24,10 +24,9 @@ from pathlib import Path
 
 import control
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 
 from savgs_drake.linearise import LinearCorner
-from savgs_drake.params import ParameterError, _check, _positive, models_dir
+from savgs_drake.params import ParameterError, _check, _positive, load_typed_yaml, models_dir
 
 DESIGN_RELAXATION = 1.1
 """The controller is the central one at 1.1 x the optimal gamma (see :func:`solve_hinf`)."""
@@ -111,11 +110,7 @@ class QuarterCarWeights:
 
 
 def load_weights(path: str | Path | None = None) -> QuarterCarWeights:
-    path = Path(path) if path is not None else models_dir() / "hinf_quarter_car.yaml"
-    try:
-        return yaml_load_typed(schema=QuarterCarWeights, filename=str(path)).validate()
-    except RuntimeError as err:
-        raise ParameterError(f"{path.name}: {err}") from err
+    return load_typed_yaml(QuarterCarWeights, path or models_dir() / "hinf_quarter_car.yaml")
 
 
 @dc.dataclass

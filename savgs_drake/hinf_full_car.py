@@ -12,10 +12,9 @@ from pathlib import Path
 
 import control
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 
 from savgs_drake.hinf import Zpk, actuation_model, lft, solve_hinf, with_link_washout
-from savgs_drake.params import ParameterError, _check, _positive, models_dir
+from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
 
 N_CORNERS = 4
 
@@ -55,11 +54,7 @@ class FullCarWeights:
 
 
 def load_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
-    path = Path(path) if path is not None else models_dir() / "hinf_full_car.yaml"
-    try:
-        return yaml_load_typed(schema=FullCarWeights, filename=str(path)).validate()
-    except RuntimeError as err:
-        raise ParameterError(f"{path.name}: {err}") from err
+    return load_typed_yaml(FullCarWeights, path or models_dir() / "hinf_full_car.yaml")
 
 
 @dc.dataclass

@@ -22,12 +22,13 @@ import control
 import numpy as np
 import scipy.linalg as sla
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer, Linearize, Multiplexer
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Linearize, Multiplexer
 
 from savgs_drake import lti
 from savgs_drake.params import Corner, load_corner
 from savgs_drake.systems.corner_plant import make_corner_plant
-from savgs_drake.trim import holding_torque_setter, trim_context, zero_inputs
+from savgs_drake.trim import holding_torque_setter, trim_context
+from savgs_drake.trim import zero_inputs as zero_inputs_of
 
 CORNER_INPUTS = ["road_height_m", "road_height_rate_m_per_s", "external_force_N",
                  "link_rate_rad_per_s"]
@@ -181,25 +182,36 @@ def reduce_discrete(Ad, Bd, Cd, Dd, h, cutoff_hz=100.0):
     return L[:n_slow, :n_slow], L[:n_slow, n_slow:], C1, D, n_fast
 
 
-def trimmed_harness(params: Corner, angle_deg: float = 90.0, *,
-                    time_step_s: float = LINEARISATION_TIME_STEP_S):
-    """The velocity-driven corner wrapped with one vector input ``u`` (``CORNER_INPUTS``) and one
-    vector output ``y`` (``OUTPUT_NAMES``), its context at the trim, and the corner handles."""
+def linearisation_harness(system, input_names, output_names, zero_inputs=()):
+    """Wrap ``system`` with one vector input ``u`` (demultiplexed to ``input_names``) and one
+    vector output ``y`` (``output_names`` multiplexed); ``zero_inputs`` are held at zero.
+    Returns ``(harness, context)`` with ``u`` fixed at zero."""
     builder = DiagramBuilder()
-    corner_diagram, handles = make_corner_plant(params, link_drive="velocity",
-                                                damper_model="linear", time_step_s=time_step_s)
-    builder.AddSystem(corner_diagram)
-    demux = builder.AddSystem(Demultiplexer(len(CORNER_INPUTS), 1))
-    for i, name in enumerate(CORNER_INPUTS):
-        builder.Connect(demux.get_output_port(i), corner_diagram.GetInputPort(name))
-    mux = builder.AddSystem(Multiplexer(len(OUTPUT_NAMES)))
-    for i, name in enumerate(OUTPUT_NAMES):
-        builder.Connect(corner_diagram.GetOutputPort(name), mux.get_input_port(i))
+    builder.AddSystem(system)
+    demux = builder.AddSystem(Demultiplexer(len(input_names), 1))
+    for i, name in enumerate(input_names):
+        builder.Connect(demux.get_output_port(i), system.GetInputPort(name))
+    for name in zero_inputs:
+        zero = builder.AddSystem(ConstantVectorSource([0.0]))
+        builder.Connect(zero.get_output_port(), system.GetInputPort(name))
+    mux = builder.AddSystem(Multiplexer(len(output_names)))
+    for i, name in enumerate(output_names):
+        builder.Connect(system.GetOutputPort(name), mux.get_input_port(i))
     builder.ExportInput(demux.get_input_port(), "u")
     builder.ExportOutput(mux.get_output_port(), "y")
     harness = builder.Build()
     context = harness.CreateDefaultContext()
-    zero_inputs(harness, context)
+    zero_inputs_of(harness, context)
+    return harness, context
+
+
+def trimmed_harness(params: Corner, angle_deg: float = 90.0, *,
+                    time_step_s: float = LINEARISATION_TIME_STEP_S):
+    """The velocity-driven corner wrapped with one vector input ``u`` (``CORNER_INPUTS``) and one
+    vector output ``y`` (``OUTPUT_NAMES``), its context at the trim, and the corner handles."""
+    corner_diagram, handles = make_corner_plant(params, link_drive="velocity",
+                                                damper_model="linear", time_step_s=time_step_s)
+    harness, context = linearisation_harness(corner_diagram, CORNER_INPUTS, OUTPUT_NAMES)
     trim_context(harness, context, handles, angle_deg,
                  holding_torque_setter(corner_diagram, handles))
     return harness, context, handles

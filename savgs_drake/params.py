@@ -355,15 +355,20 @@ class Actuator:
         return self
 
 
-def _load(schema, name_or_path, stem):
-    if isinstance(name_or_path, str | Path) and Path(name_or_path).suffix in (".yaml", ".yml"):
-        path = Path(name_or_path)
-    else:
-        path = models_dir() / f"{stem}.yaml"
+def load_typed_yaml(schema, path: str | Path):
+    """Load ``path`` into the dataclass ``schema`` (unknown keys rejected) and validate it; errors
+    become ParameterError naming the file."""
+    path = Path(path)
     try:
         return yaml_load_typed(schema=schema, filename=str(path)).validate()
     except RuntimeError as err:
         raise ParameterError(f"{path.name}: {err}") from err
+
+
+def _load(schema, name_or_path, stem):
+    if isinstance(name_or_path, str | Path) and Path(name_or_path).suffix in (".yaml", ".yml"):
+        return load_typed_yaml(schema, name_or_path)
+    return load_typed_yaml(schema, models_dir() / f"{stem}.yaml")
 
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
