@@ -95,13 +95,13 @@ class FullCarDiagramHandles:
     loggers: dict
     controllers: dict = dc.field(default_factory=dict)
     design: object = None
+    trim: object = None
+    """The 90 deg trim (a FullCarTrim) computed when the diagram was built."""
 
     def start(self, context):
         """Put ``context`` at the 90 deg trim of the full car."""
-        from savgs_drake.full_car import trim_full_car
-
         drive = "velocity" if self.config.scheme == "passive" else "torque"
-        tr = trim_full_car(90.0, link_drive=drive, damper_model=self.config.damper_model)
+        tr = self.trim
         plant = self.car_handles.plant
         plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), tr.state)
         for c in CORNERS:
@@ -151,7 +151,10 @@ def make_full_car_diagram(config: FullCarConfig):
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model)
     builder.AddSystem(car)
-    handles = FullCarDiagramHandles(config, car, ch, {})
+    from savgs_drake.full_car import trim_full_car
+
+    handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim_full_car(
+        90.0, link_drive=drive, damper_model=config.damper_model))
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m)
     for name in ("pitch_torque_Nm", "roll_torque_Nm", "longitudinal_acceleration_m_per_s2",
                  "lateral_acceleration_m_per_s2"):
@@ -212,9 +215,7 @@ def _add_inner_loops(builder, car, ch, config, handles):
 
 def _add_q1_savgs(builder, car, ch, config, handles):
     inner = _add_inner_loops(builder, car, ch, config, handles)
-    from savgs_drake.full_car import trim_full_car
-
-    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
+    tr = handles.trim
     for c in CORNERS:
         design = quarter_car_design(c.split("_")[0])
         susp0 = float(tr.diagram.GetOutputPort(f"{c}_suspension_deflection_m").Eval(tr.context)[0])
@@ -235,9 +236,7 @@ F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + [
 
 def _add_f_savgs(builder, car, ch, config, handles):
     inner = _add_inner_loops(builder, car, ch, config, handles)
-    from savgs_drake.full_car import trim_full_car
-
-    tr = trim_full_car(90.0, link_drive="torque", damper_model=config.damper_model)
+    tr = handles.trim
     trim = [float(tr.diagram.GetOutputPort(n).Eval(tr.context)[0]) if "suspension" in n else 0.0
             for n in F_MEASUREMENTS]
     design = full_car_design(config.hinf_weights)

@@ -66,14 +66,10 @@ def summarise(runs):
                              "acc_amplitude_m_per_s2", "tyre_deflection_amplitude_m",
                              "acc_settling_time_s")
                    if k in p.metrics and p.metrics[k]}
-            rows.append({"seed": p.config.road.seed, "passive": _public(p.metrics),
-                         "qa-savgs": _public(a.metrics), "improvement_pct": imp})
+            rows.append({"seed": p.config.road.seed, "passive": p.metrics,
+                         "qa-savgs": a.metrics, "improvement_pct": imp})
         out[case] = rows
     return out
-
-
-def _public(m):
-    return {k: v for k, v in m.items()}
 
 
 def _checks(summary):
