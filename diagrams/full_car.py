@@ -31,14 +31,14 @@ from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
 from savgs_drake.systems.link_position_controller import LinkPositionController
 from savgs_drake.systems.pmsm_actuator import PmsmActuator
-from savgs_drake.systems.road_sources import ProfileRoad, SmoothedBump, iso8608_tracks
+from savgs_drake.systems.road_sources import ProfileRoad, SmoothedBump, delayed, iso8608_tracks
 
 from savgs_drake.params import load_actuator, load_inner_loop
 
 FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs")
 FULL_ROADS = tuple("ABCDEFGH") + ("bump-left",)
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
-                  "link_angle_rad")
+                  "link_angle_rad", "strut_rate_m_per_s", "damper_force_N")
 BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
                 "roll_acceleration_rad_per_s2")
 
@@ -116,7 +116,7 @@ class FullCarDiagramHandles:
         return tr
 
 
-def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float):
+def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers: dict):
     if road.kind == "bump-left":
         v = road.bump_speed_kmh / 3.6
         sources = {"front_left": SmoothedBump(road.bump_height_m, road.bump_width_m, v, road.start_s),
@@ -124,14 +124,16 @@ def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float):
                                              road.start_s + wheelbase_m / v)}
     else:
         v = road.speed_kmh / 3.6
-        x, left, right = iso8608_tracks(road.kind, road.length_m + wheelbase_m + 1.0, road.seed)
+        x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0, road.seed)
         t = np.arange(0.0, road.duration_s + 1e-9, 1e-3)
         sources = {}
         for c in CORNERS:
-            track = left if c.endswith("left") else right
-            # The profile starts a wheelbase behind the front axle so the rear wheels have a road.
-            pos = v * t + (wheelbase_m if c.startswith("front") else 0.0)
-            sources[c] = ProfileRoad(t, np.interp(pos, x, track))
+            track = np.interp(v * t, x, left if c.endswith("left") else right)
+            # Both tracks start at zero height under the front wheels; the rear wheels reach them a
+            # wheelbase later and stand on the flat road (zero, the trim's) until then.
+            if c.startswith("rear"):
+                track = delayed(t, track, wheelbase_m / v)
+            sources[c] = ProfileRoad(t, track)
     for c in CORNERS:
         if c in sources:
             src = builder.AddNamedSystem(f"{c}_road", sources[c])
@@ -141,21 +143,24 @@ def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float):
             r = builder.AddNamedSystem(f"{c}_still", ConstantVectorSource([0.0])).get_output_port()
         builder.Connect(h, car.GetInputPort(f"{c}_road_height_m"))
         builder.Connect(r, car.GetInputPort(f"{c}_road_height_rate_m_per_s"))
+        loggers[f"{c}_road_height_m"] = LogVectorOutput(h, builder)
 
 
-def make_full_car_diagram(config: FullCarConfig):
+def make_full_car_diagram(config: FullCarConfig, *, front=None, rear=None):
     """Build the scheme of ``config``. Returns ``(diagram, handles)``; call
-    ``handles.start(context)`` before simulating (trim at 90 deg)."""
+    ``handles.start(context)`` before simulating (trim at 90 deg). ``front``, ``rear``: corner
+    parameters (:class:`savgs_drake.params.Corner`) instead of the packaged ones."""
     config.validate()
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
-    car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model)
+    car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
+                                  front=front, rear=rear)
     builder.AddSystem(car)
     from savgs_drake.full_car import trim_full_car
 
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim_full_car(
-        90.0, link_drive=drive, damper_model=config.damper_model))
-    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m)
+        90.0, link_drive=drive, damper_model=config.damper_model, front=front, rear=rear))
+    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
     for name in ("pitch_torque_Nm", "roll_torque_Nm", "longitudinal_acceleration_m_per_s2",
                  "lateral_acceleration_m_per_s2"):
         zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))

@@ -41,7 +41,8 @@ from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 SCHEMES = ("passive", "qa-savgs")
 ROADS = ("sine", "bump", "random", "force-sine", "force-random")
 PLANT_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
-                 "link_angle_rad", "tyre_force_N", "strut_force_N")
+                 "link_angle_rad", "tyre_force_N", "strut_force_N", "strut_rate_m_per_s",
+                 "damper_force_N")
 
 
 @dc.dataclass
@@ -117,11 +118,30 @@ class QuarterCarHandles:
 @functools.cache
 def quarter_car_design(corner: str = "rear", weights: str = ""):
     """The H-infinity design on our linearisation of ``corner`` at 90 deg with the weights file
-    ``weights`` ('' = default), cached per process."""
+    ``weights`` ('' = default), cached per process. The linearised damper is the nonlinear
+    damper's equivalent on the chapter-4 road (:func:`design_damper_Ns_per_m`)."""
     from savgs_drake.hinf import design_quarter_car, load_weights
     from savgs_drake.linearise import linearise
 
-    return design_quarter_car(linearise(corner, 90.0), load_weights(weights or None))
+    return design_quarter_car(linearise(design_corner(corner), 90.0), load_weights(weights or None))
+
+
+@functools.cache
+def design_damper_Ns_per_m(corner: str = "rear") -> float:
+    """The damper coefficient of the chapter-4 synthesis plant: the equivalent coefficient
+    -E[F v] / E[v^2] of the nonlinear passive corner on the chapter-4 random road, measured on a
+    60 s record of its own seed (:func:`savgs_drake.damper_calibration.quarter_car_road_equivalent`);
+    cached per process."""
+    from savgs_drake.damper_calibration import quarter_car_road_equivalent
+
+    return quarter_car_road_equivalent(corner)
+
+
+def design_corner(corner: str = "rear"):
+    """The corner parameters linearised for the chapter-4 design (damper: the road equivalent)."""
+    from savgs_drake.damper_calibration import with_damper_coefficient
+
+    return with_damper_coefficient(load_corner(corner), design_damper_Ns_per_m(corner))
 
 
 def _add_sources(builder, road: RoadConfig):

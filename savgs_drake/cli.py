@@ -10,7 +10,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   force-random} [--seed N] [--duration S]``: one run and its metrics;
 * ``simulate --car full --scheme {passive,q1-savgs,f-savgs} --road {A..H,bump-left} [--speed-kmh V]
   [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
-  front_left, front_right, rear_left, rear_right);
+  front_left, front_right, rear_left, rear_right); ``--save FILE.npz`` on either car writes every
+  logged signal under its port name with ``time_s``;
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
@@ -20,6 +21,12 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
   left and right heights);
 * ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
+* ``calibrate-damper [--class C] [--speed-kmh 100] [--length-m 1000] [--seed 0] [--check-only]``:
+  the damper knees that make the nonlinear passive full car's dampers equivalent to the linear
+  coefficient on the road (Table 3.4 rule), and their score (prints YAML values);
+* ``design --car {quarter,full} [--plant {ours,thesis-qcl}] [--weights {retuned,thesis}]
+  [--save FILE.npz]``: verified H-infinity synthesis: gamma_opt, gamma, closed-loop norm; the npz
+  holds the generalised plant and the controller of the LFT;
 * ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
 
 Bad arguments exit with status 2 and a one-line reason.
@@ -106,6 +113,8 @@ def _parser():
                      help="full car on an ISO road (default 100)")
     sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
                      help="full car: ISO road length (default 1000)")
+    sim.add_argument("--save", type=Path, default=None,
+                     help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
     rep.add_argument("chapter", choices=["chapter4", "chapter5"])
@@ -123,9 +132,29 @@ def _parser():
     cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
     cal.add_argument("--corner", choices=["front", "rear"], default="rear")
     cal.add_argument("--json", action="store_true")
+    cd = sub.add_parser("calibrate-damper", help="calibrate the damper knees on the nonlinear "
+                        "passive full car (Table 3.4 rule, ISO 8608 C by default) and score them")
+    cd.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
+    cd.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), default=100.0)
+    cd.add_argument("--length-m", type=_ranged("--length-m", float, 100, 1e5), default=1000.0)
+    cd.add_argument("--seed", type=_seed, default=0)
+    cd.add_argument("--check-only", action="store_true",
+                    help="score the packaged knees on the road without calibrating")
+    cd.add_argument("--json", action="store_true")
+    _add_design_parser(sub)
     sdf = sub.add_parser("sdf", help="print the rendered corner SDF")
     sdf.add_argument("--corner", choices=["front", "rear"], default="rear")
     return p
+
+
+def _check_output_file(flag, path: Path, suffix: str):
+    """Refuse, before any work, an output file that cannot be written as asked."""
+    if path.suffix != suffix:
+        raise ParameterError(f"{flag} = {str(path)!r}: the file name must end in {suffix}")
+    if path.is_dir():
+        raise ParameterError(f"{flag} = {str(path)!r} is a folder; give a {suffix} file name")
+    if not path.parent.is_dir():
+        raise ParameterError(f"{flag} = {str(path)!r}: folder does not exist")
 
 
 def _print(args, data, text):
@@ -176,7 +205,14 @@ def _run(args):
         data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
     elif args.command == "simulate":
-        m = _simulate(args)
+        if args.save is not None:
+            _check_output_file("--save", args.save, ".npz")
+        run = _simulate(args)
+        if args.save is not None:
+            from savgs_drake.atomic import save_signals
+
+            save_signals(args.save, run.time_s, run.signals)
+        m = run.metrics
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
@@ -194,7 +230,7 @@ def _run(args):
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
     elif args.command == "road":
-        from savgs_drake.report import atomic_write_text
+        from savgs_drake.atomic import atomic_write_text
         from savgs_drake.systems.road_sources import iso8608_tracks
 
         if not args.save.parent.is_dir():
@@ -215,11 +251,86 @@ def _run(args):
                 "alpha_m_per_rad": res.alpha_m_per_rad, "k_eq_N_per_m": res.k_eq_N_per_m,
                 "c_eq_Ns_per_m": res.c_eq_Ns_per_m, "installation_ratio": res.installation_ratio}
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
+    elif args.command == "calibrate-damper":
+        _calibrate_damper(args)
+    elif args.command == "design":
+        _design(args)
     elif args.command == "sdf":
         from savgs_drake.params import load_corner
         from savgs_drake.systems.corner_plant import render_sdf
 
         print(render_sdf(load_corner(args.corner)))
+
+
+def _calibrate_damper(args):
+    from savgs_drake import damper_calibration as dcal
+
+    road = dict(road_class=args.road_class, speed_kmh=args.speed_kmh, length_m=args.length_m,
+                seed=args.seed)
+    if args.check_only:
+        check = dcal.check_damper(**road)
+        data = {"check": check.as_json()}
+    else:
+        cal = dcal.calibrate_damper(**road)
+        check, data = cal.check, cal.as_json()
+    lines = []
+    if not args.check_only:
+        lines += [f"{axle}: knee_speed_m_per_s: {knee:.4f}   # corner_{axle}.yaml"
+                  for axle, knee in cal.knee_m_per_s.items()]
+        lines.append(f"passes: {len(cal.history) - 1}")
+    lines += [f"{c}: strut rate rms {check.strut_rate_rms_m_per_s[c]:.4f} m/s, equivalent "
+              f"{check.equivalent_Ns_per_m[c]:.1f} Ns/m = {check.equivalent_ratio[c]:.4f} c"
+              for c in check.equivalent_ratio]
+    lines += [f"{name}: max |PSD error| 1-10 Hz {max(abs(e) for e in errs):.2f} dB"
+              for name, errs in check.psd_error_db.items()]
+    lines.append(f"targets (equivalent within {dcal.TOLERANCE_EQUIVALENT:.0%}, PSDs within "
+                 f"{dcal.TOLERANCE_PSD_DB} dB): {'met' if check.met else 'NOT met'}")
+    _print(args, data, "\n".join(lines))
+
+
+def _add_design_parser(sub):
+    d = sub.add_parser("design", help="verified H-infinity synthesis (each gamma of the bisection "
+                       "checked on the closed loop); optionally save the plant and controller")
+    d.add_argument("--car", choices=["quarter", "full"], default="quarter")
+    d.add_argument("--plant", choices=["ours", "thesis-qcl"], default="ours",
+                   help="ours: our Drake linearisation (rear corner, or the FCL); thesis-qcl: the "
+                        "QCL printed in seed 4.3.1, read in cm (--car quarter only)")
+    d.add_argument("--weights", choices=["retuned", "thesis"], default="retuned",
+                   help="quarter car: hinf_quarter_car.yaml (retuned) or the seed 4.3.3 set; "
+                        "full car: both name hinf_full_car.yaml, the seed 5.3.2 set")
+    d.add_argument("--save", type=Path, help="write the generalised plant P_A..P_D, the controller "
+                   "K_A..K_D, n_measurements and n_controls to this .npz file")
+    d.add_argument("--json", action="store_true")
+
+
+def _design(args):
+    """Bad input (a plant the car does not allow, an output file that cannot be written) is one
+    line on stderr and exit status 2, before any work."""
+    import os
+
+    from savgs_drake.design import PLANTS, synthesise
+
+    try:
+        if args.plant not in PLANTS[args.car]:
+            raise ParameterError(f"--plant = {args.plant!r} is not allowed with --car {args.car}; "
+                                 f"allowed: {', '.join(PLANTS[args.car])}")
+        if args.save is not None:
+            _check_output_file("--save", args.save, ".npz")
+            if not os.access(args.save.parent, os.W_OK):
+                raise ParameterError(f"--save = {str(args.save)!r}: folder is not writable")
+    except ParameterError as err:
+        print(f"savgs-drake design: error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+    run = synthesise(args.car, args.plant, args.weights)
+    if args.save is not None:
+        run.save(args.save)
+    data = run.as_json()
+    _print(args, data, f"{args.car} car, plant {args.plant}, weights {run.weights_file}: gamma_opt "
+                       f"{data['gamma_opt']:.5g}, gamma {data['gamma']:.5g}, closed-loop norm "
+                       f"{data['closed_loop_norm']:.5g} "
+                       f"({'verified' if data['verified'] else 'NOT verified'}), controller order "
+                       f"{data['order']}, {data['synthesis_time_s']:.2f} s"
+                       + (f"\nwritten to {args.save}" if args.save is not None else ""))
 
 
 def _simulate(args):
@@ -234,7 +345,7 @@ def _simulate(args):
             raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
         from savgs_drake.quarter_car import run_case
 
-        return run_case(scheme, road, seed=args.seed, duration_s=args.duration).metrics
+        return run_case(scheme, road, seed=args.seed, duration_s=args.duration)
     scheme, road = args.scheme or "f-savgs", args.road or "A"
     if scheme not in FULL_SCHEMES:
         raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
@@ -245,7 +356,7 @@ def _simulate(args):
 
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
         kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m))
-    return simulate_full_car(cfg).metrics
+    return simulate_full_car(cfg)
 
 
 def main(argv=None):

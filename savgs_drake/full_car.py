@@ -108,14 +108,16 @@ FCL_OUTPUTS = ([f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
 
 def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
                        time_step_s: float = None, road_input: str = "rate",
-                       rate_filter_hz: float = 100.0):
+                       rate_filter_hz: float = 100.0, front=None, rear=None):
     """FCL: Drake's linearisation of the velocity-driven full car at the trim, reduced to a
     continuous model as the corner's (:mod:`savgs_drake.linearise`): inputs ``FCL_INPUTS``, outputs
     ``FCL_OUTPUTS``; the four road heights become (integrator) states.
 
     ``road_input="height"`` instead takes the four road heights as inputs (the thesis's F-SAVGS
     disturbances, seed 5.3.2) and feeds the tyre-damping road-rate path through a filtered
-    derivative s / (s / (2 pi rate_filter_hz) + 1): no integrator the controller cannot reach."""
+    derivative s / (s / (2 pi rate_filter_hz) + 1): no integrator the controller cannot reach.
+    ``front``, ``rear``: corner parameters instead of the packaged ones (e.g. a damper coefficient
+    equivalent on a given road)."""
     if road_input not in ("rate", "height"):
         raise ValueError(f"road_input = {road_input!r} is not one of ['rate', 'height']")
     from pydrake.systems.primitives import Linearize
@@ -129,7 +131,7 @@ def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
     )
 
     h = time_step_s or LINEARISATION_TIME_STEP_S
-    tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h)
+    tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h, front=front, rear=rear)
     harness, context = linearisation_harness(
         tr.diagram, [f"{c}_road_height_m" for c in CORNERS] + FCL_INPUTS, FCL_OUTPUTS,
         zero_inputs=("longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"))
@@ -176,8 +178,9 @@ class FullCarRun:
     metrics: dict
 
 
-def simulate_full_car(config) -> FullCarRun:
-    """Simulate a full-car scheme from the trim and compute the chapter-5 metrics."""
+def simulate_full_car(config, *, front=None, rear=None) -> FullCarRun:
+    """Simulate a full-car scheme from the trim and compute the chapter-5 metrics (``front``,
+    ``rear``: corner parameters instead of the packaged ones)."""
     from pydrake.systems.analysis import Simulator
 
     from savgs_drake import metrics as mt
@@ -186,7 +189,7 @@ def simulate_full_car(config) -> FullCarRun:
     from savgs_drake.monitor import OperatingPoints, check_limits, operating_points
     from savgs_drake.params import load_actuator, load_inner_loop
 
-    diagram, handles = make_full_car_diagram(config)
+    diagram, handles = make_full_car_diagram(config, front=front, rear=rear)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     Simulator(diagram, context).AdvanceTo(config.road.duration_s)

@@ -14,25 +14,40 @@ the controller implemented is K_final = K_inf diag(W_act1, W_act2), from [accele
 to link rate. Measurement noise eps n (ours, 1e-3) makes D21 full row rank as slycot requires;
 W_act3 gives D12 full column rank.
 
-The gamma search is bounded: slycot's ``sb10ad`` bisects from ``gamma_max`` (1e3) down, instead of
-python-control's 1e100 start. No controller below ``gamma_max`` is reported as
-:class:`InfeasibleSynthesis`, never as numbers.
+The gamma search is bounded and verified (:func:`solve_hinf`): our own bisection between a lower
+bound and ``gamma_max`` (1e3, instead of python-control's 1e100 start) accepts a gamma only when
+sb10ad's central controller at it stabilises the loop and the closed-loop norm, measured by
+:func:`peak_gain`, is below it. The quarter car and the full car (``hinf_full_car``) share it. No
+verified controller below ``gamma_max`` is reported as :class:`InfeasibleSynthesis`, never as
+numbers.
 """
 
 import dataclasses as dc
+import math
 from pathlib import Path
 
 import control
 import numpy as np
+import scipy.linalg
+import scipy.linalg.lapack
+import scipy.optimize
 
 from savgs_drake.linearise import LinearCorner
 from savgs_drake.params import ParameterError, _check, _positive, load_typed_yaml, models_dir
 
 DESIGN_RELAXATION = 1.1
 """The controller is the central one at 1.1 x the optimal gamma (see :func:`solve_hinf`)."""
-GAMMA_TOL = 1e-4
-"""Relative tolerance of the gamma bisection. At 0 (slycot default) the last controller sits so
-close to the optimum that its closed loop is ill-conditioned (ab13dd then misjudges its norm)."""
+GAMMA_TOL = 1e-3
+"""Relative tolerance of the gamma bisection: gamma_opt (smallest verified gamma) is within 0.1 % of
+the largest rejected one."""
+GAMMA_FLOOR = 1e-8
+"""Lowest gamma the bisection tries, relative to gamma_max (when the feedthrough bound is lower)."""
+NORM_GRID_POINTS = 2000
+"""Log-spaced frequencies of the norm measurement (:func:`peak_gain`), besides the poles'."""
+NORM_REFINED_PEAKS = 4
+"""Local maxima of the sampled response refined by a scalar search."""
+NORM_RTOL = 1e-3
+"""Relative difference within which ab13dd is said to agree with the measured norm."""
 
 
 class InfeasibleSynthesis(RuntimeError):
@@ -113,92 +128,201 @@ def load_weights(path: str | Path | None = None) -> QuarterCarWeights:
     return load_typed_yaml(QuarterCarWeights, path or models_dir() / "hinf_quarter_car.yaml")
 
 
-@dc.dataclass
-class HinfDesign:
-    """Result of a synthesis: the controller in SI and everything needed to check it."""
+@dc.dataclass(frozen=True)
+class PeakGain:
+    """The H-infinity norm of a system as measured by :func:`peak_gain`."""
 
-    gamma: float
-    """Design gamma (1.1 x optimum); the closed loop's H-infinity norm is at most this."""
-    gamma_opt: float
-    """Optimal gamma estimated by sb10ad's bisection."""
-    K_inf: control.StateSpace
-    """hinfsyn's controller: thesis units, input the shaped measurements."""
-    K: control.StateSpace
-    """Implemented controller (W_act absorbed), SI: inputs [sprung acceleration m/s^2, suspension
-    deflection m] (deviations from trim), output link rate rad/s."""
-    P: control.StateSpace
-    """Generalised plant, inputs [w1, w2, n1, n2, u], outputs [z1, z2, z3, z4, y1, y2]."""
-    plant_si: control.StateSpace
-    """The SI plant used: inputs [road rate, force, link rate], outputs [tyre, acc, susp]."""
-    weights: QuarterCarWeights
+    norm: float
+    """Largest singular value found over the evaluated frequencies (inf when unstable); with
+    ``stop_above`` a lower bound that already reached it."""
+    frequency_rad_per_s: float
+    """Where ``norm`` is reached (inf: the feedthrough D)."""
+    stable: bool
+    """All poles in the open left half plane."""
+    ab13dd: float = float("nan")
+    """slycot's ab13dd value, the cross-check (nan when it fails or the system is unstable)."""
 
     @property
-    def order(self):
-        return self.K.nstates
+    def ab13dd_agrees(self) -> bool:
+        return bool(abs(self.ab13dd - self.norm) <= NORM_RTOL * self.norm)
 
-    def as_json(self):
-        return {"gamma": float(self.gamma), "gamma_opt": float(self.gamma_opt),
-                "controller_order": self.order,
-                "hinfsyn_order": self.K_inf.nstates, "plant_order": self.plant_si.nstates}
+    def verifies(self, gamma: float) -> bool:
+        """The system is stable and its norm is below ``gamma``."""
+        return self.stable and self.norm < gamma
+
+
+def peak_gain(sys: control.StateSpace, stop_above: float = math.inf) -> PeakGain:
+    """H-infinity norm of a continuous ``sys``: the largest singular value of G(j omega), each one
+    computed exactly (complex Schur form, a triangular solve per frequency), maximised over
+
+    1. omega = infinity (D), 0, and the peak frequency reported by slycot's ab13dd;
+    2. every pole's natural frequency and, for complex poles, omega_d +- |Re|/2 and +- |Re|
+       (the width of a resonance peak, so no lightly damped peak falls between grid points);
+    3. a log grid of ``NORM_GRID_POINTS`` from a hundredth of the slowest to a hundred times the
+       fastest pole;
+
+    then refined by a bounded scalar search around the ``NORM_REFINED_PEAKS`` highest local maxima.
+
+    Why this and not ab13dd's number: ab13dd (a Hamiltonian bisection) is exact only as long as its
+    Hamiltonian eigenvalues are well separated from the imaginary axis, and nothing in its output
+    says when they are not; every number kept here is a singular value actually evaluated, so the
+    measurement never reports a gain the response does not reach, and can only err low, by a peak
+    narrower than all of the above. ab13dd still runs, for its peak frequency (stage 1) and as the
+    cross-check kept in :attr:`PeakGain.ab13dd`: on every closed loop the three design bisections
+    produce (thesis QCL, our rear corner, full car) the two agree within 2e-6. The stages stop as
+    soon as a value reaches ``stop_above`` (a rejection needs no more)."""
+    A, B, C, D = (np.asarray(x, dtype=float) for x in (sys.A, sys.B, sys.C, sys.D))
+    n = A.shape[0]
+    T, Z = scipy.linalg.schur(A, output="complex") if n else (np.zeros((0, 0)), np.zeros((0, 0)))
+    poles = np.diag(T)
+    if n and poles.real.max() >= 0:
+        return PeakGain(math.inf, math.nan, False)
+    CZ, ZB, diag = C @ Z, Z.conj().T @ B, np.diag_indices(n)
+    M = np.asfortranarray(-T)
+
+    def sigma(ws):
+        """Largest singular value of G(j w) for each w of ``ws`` (w = inf: D)."""
+        G = np.repeat(D[np.newaxis].astype(complex), len(ws), axis=0)
+        for k, w in enumerate(ws):
+            if np.isfinite(w):
+                M[diag] = 1j * w - poles  # j w I - T, upper triangular
+                X, _ = scipy.linalg.lapack.ztrtrs(M, ZB)
+                G[k] += CZ @ X
+        return np.linalg.svd(G, compute_uv=False)[:, 0] if G.size else np.zeros(len(ws))
+
+    from slycot import ab13dd
+    from slycot.exceptions import SlycotError
+
+    try:
+        ab, f_ab = ab13dd("C", "I", "S", "D", n, B.shape[1], C.shape[0], A, np.eye(n), B, C, D)
+    except (SlycotError, ValueError):
+        ab, f_ab = math.nan, math.nan
+    found = {}  # omega -> sigma
+
+    def evaluate(ws):
+        new = sorted({float(w) for w in ws if not np.isnan(w)} - set(found))
+        found.update(zip(new, sigma(new), strict=True))
+        w = max(found, key=found.get)
+        return found[w] >= stop_above, w
+
+    lam = poles[np.abs(poles) > 0]
+    wd, re = np.abs(lam.imag), np.abs(lam.real)
+    lo = np.abs(lam).min() / 100 if lam.size else 1e-3
+    hi = np.abs(lam).max() * 100 if lam.size else 1e3
+    stages = [[math.inf, 0.0, f_ab],
+              np.concatenate([np.abs(lam)] + [np.abs(wd + k * re)[wd > 0] for k in (-1, -.5, .5, 1)]),
+              np.geomspace(lo, hi, NORM_GRID_POINTS)]
+    for ws in stages:
+        done, w_peak = evaluate(ws)
+        if done:
+            return PeakGain(found[w_peak], w_peak, True, float(ab))
+    w = np.array(sorted(x for x in found if 0 < x < math.inf))
+    s = np.array([found[x] for x in w])
+    local = [k for k in range(1, len(w) - 1) if s[k] >= s[k - 1] and s[k] >= s[k + 1]]
+    for k in sorted(local, key=lambda k: -s[k])[:NORM_REFINED_PEAKS]:
+        res = scipy.optimize.minimize_scalar(lambda x: -sigma([10.0 ** x])[0], method="bounded",
+                                             bounds=(np.log10(w[k - 1]), np.log10(w[k + 1])),
+                                             options={"xatol": 1e-9})
+        found[float(10.0 ** res.x)] = -float(res.fun)
+    w_peak = max(found, key=found.get)
+    return PeakGain(found[w_peak], w_peak, True, float(ab))
+
+
+def hinf_norm(sys: control.StateSpace) -> float:
+    """The H-infinity norm of ``sys`` by :func:`peak_gain` (inf when unstable)."""
+    return peak_gain(sys).norm
+
+
+def feedthrough_bound(P: control.StateSpace, nmeas: int, ncon: int) -> float:
+    """Lower bound on gamma: at infinite frequency no controller moves the part of D11 outside the
+    range of D12 or inside the kernel of D21 (Parrott), max(||U2' D11||, ||D11 V2||)."""
+    nz, nw = P.noutputs - nmeas, P.ninputs - ncon
+    D11, D12, D21 = P.D[:nz, :nw], P.D[:nz, nw:], P.D[nz:, :nw]
+    U2, V2 = scipy.linalg.null_space(D12.T), scipy.linalg.null_space(D21)
+    return max([0.0] + [float(np.linalg.norm(M, 2)) for M in (U2.T @ D11, D11 @ V2) if M.size])
+
+
+@dc.dataclass
+class HinfSolution:
+    """A verified synthesis (:func:`solve_hinf`)."""
+
+    K: control.StateSpace
+    """sb10ad's central controller at ``gamma``, the K of F_l(P, K)."""
+    gamma: float
+    gamma_opt: float
+    """Smallest gamma the bisection verified."""
+    closed_loop: PeakGain
+    """The measured norm of F_l(P, K): stable and below ``gamma``."""
+    iterations: int
+    """Number of gammas tried (sb10ad runs)."""
 
 
 def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
-               relax: float = DESIGN_RELAXATION):
-    """Bounded H-infinity synthesis with slycot's sb10ad.
+               relax: float | None = DESIGN_RELAXATION, tol: float = GAMMA_TOL,
+               label: str = "the generalised plant") -> HinfSolution:
+    """Verified H-infinity synthesis: our own bisection on gamma, each gamma checked.
 
-    1. bisection (job 1) from ``gamma_max`` down gives the optimum estimate gamma_opt;
-    2. the controller actually returned is the central suboptimal one at relax * gamma_opt (job 4):
-       near the optimum the Riccati solutions are ill-conditioned and the bisection's last
-       controller depends on rounding, so a 10 % relaxation makes the design reproducible;
-    3. its closed-loop norm is checked by a frequency sweep; if it misses gamma (the bisection
-       stopped below the true optimum), gamma is relaxed by further 10 % steps.
+    A gamma is accepted only if sb10ad (job 4, that gamma) returns its central controller K, K
+    stabilises F_l(P, K) and the norm of F_l(P, K) measured by :func:`peak_gain` is below gamma.
+    sb10ad's own bisection (job 1) is not used: it trusts Riccati solutions that are numerically
+    singular and so accepts gammas far below the optimum (on the thesis QCL with the seed weights
+    it reports 1.25 while the true optimum is 2.54; the controller it returns there reaches 3.0).
 
-    ``relax=None`` returns the bisection's last controller instead (no relaxation, no check).
-    Returns ``(K, gamma_opt, gamma_design)``; raises :class:`InfeasibleSynthesis` when nothing
-    below ``gamma_max`` is found or the check fails."""
+    1. gamma_max must be accepted, else :class:`InfeasibleSynthesis` names ``label`` and the bound;
+    2. geometric bisection between :func:`feedthrough_bound` (at least ``GAMMA_FLOOR`` gamma_max)
+       and gamma_max, until the smallest accepted gamma, gamma_opt, is within ``tol`` (relative)
+       of the largest rejected one;
+    3. the design gamma is ``relax`` x gamma_opt: the central controller a little away from the
+       optimum, where the Riccati solutions are well conditioned and the design reproducible. It is
+       checked the same way; if it is rejected, gamma grows by further 10 % steps (gamma_max, the
+       first one accepted, ends the search).
+
+    ``relax=None`` returns the controller at gamma_opt. Acceptance need not be monotone in gamma
+    (a rejection above the optimum would only make gamma_opt pessimistic, never unverified)."""
     from slycot import sb10ad
-    from slycot.exceptions import SlycotArithmeticError, SlycotParameterError
+    from slycot.exceptions import SlycotError
 
     n, m, p = P.nstates, P.ninputs, P.noutputs
-    errors = (SlycotArithmeticError, SlycotParameterError, ValueError)
-    try:
-        out = sb10ad(n, m, p, ncon, nmeas, gamma_max, P.A, P.B, P.C, P.D, job=1, gtol=GAMMA_TOL)
-    except errors as err:
-        raise InfeasibleSynthesis(f"no H-infinity controller with gamma < {gamma_max:g}: {err}") \
-            from err
-    gamma_opt = float(out[0])
-    if not np.isfinite(gamma_opt) or gamma_opt >= gamma_max:
-        raise InfeasibleSynthesis(f"no H-infinity controller with gamma < {gamma_max:g}")
-    if relax is None:  # the bisection's own last controller (as MATLAB/Octave hinfsyn return)
-        return control.ss(*out[1:5]), gamma_opt, gamma_opt
-    # The bisection can stop a little below the true optimum (ill-conditioning); relax further until
-    # the central controller really reaches its gamma.
-    for factor in relax * 1.1 ** np.arange(8):
-        gamma = float(min(factor * gamma_opt, gamma_max))
+    what = f"{label} (P: {n} states, {m} inputs, {p} outputs, {nmeas} measurements, {ncon} controls)"
+    iterations = 0
+
+    def attempt(gamma):
+        """(K, closed-loop PeakGain) or (None, reason of the rejection)."""
+        nonlocal iterations
+        iterations += 1
         try:
             out = sb10ad(n, m, p, ncon, nmeas, gamma, P.A, P.B, P.C, P.D, job=4)
-        except errors:
-            continue
+        except (SlycotError, ValueError) as err:
+            return None, f"sb10ad returns no controller ({' '.join(str(err).split())[:120]})"
         K = control.ss(*out[1:5])
-        if sweep_hinf_norm(lft(P, K, nmeas, ncon)) <= gamma * (1 + 1e-3):
-            break
-    else:
-        raise InfeasibleSynthesis(f"no controller reaches its gamma up to {gamma:.4g} "
-                                  f"(bisection estimate {gamma_opt:.4g})")
-    return K, gamma_opt, gamma
+        cl = peak_gain(lft(P, K, nmeas, ncon), stop_above=gamma)
+        if cl.verifies(gamma):
+            return K, cl
+        return None, ("the closed loop is unstable" if not cl.stable else
+                      f"the closed-loop norm is {cl.norm:.6g} >= gamma")
 
-
-def sweep_hinf_norm(sys: control.StateSpace, f_hz=None) -> float:
-    """Peak largest singular value over a dense log grid (1e-3..1e4 Hz), refined around the peak;
-    also used to check slycot's ab13dd, which misjudges ill-conditioned loops."""
-    if np.max(np.linalg.eigvals(sys.A).real) >= 0:
-        return float("inf")
-    f = np.logspace(-3, 4, 1400) if f_hz is None else np.asarray(f_hz)
-    sv = [np.linalg.svd(sys(2j * np.pi * x), compute_uv=False)[0] for x in f]
-    k = int(np.argmax(sv))
-    fine = np.linspace(f[max(k - 1, 0)], f[min(k + 1, len(f) - 1)], 200)
-    return float(max(max(sv), *(np.linalg.svd(sys(2j * np.pi * x), compute_uv=False)[0]
-                                for x in fine)))
+    K_max, cl_max = attempt(gamma_max)
+    if K_max is None:
+        raise InfeasibleSynthesis(f"no verified H-infinity controller for {what} with gamma <= "
+                                  f"gamma_max = {gamma_max:g}: at gamma_max {cl_max}")
+    lo, hi, best = max(feedthrough_bound(P, nmeas, ncon), GAMMA_FLOOR * gamma_max), gamma_max, \
+        (K_max, cl_max)
+    while hi > lo * (1 + tol):
+        mid = math.sqrt(lo * hi)
+        K, cl = attempt(mid)
+        if K is None:
+            lo = mid
+        else:
+            hi, best = mid, (K, cl)
+    gamma_opt = hi
+    if relax is None:
+        return HinfSolution(best[0], gamma_opt, gamma_opt, best[1], iterations)
+    gamma = min(relax * gamma_opt, gamma_max)
+    while True:
+        K, cl = (K_max, cl_max) if gamma >= gamma_max else attempt(gamma)
+        if K is not None:
+            return HinfSolution(K, gamma, gamma_opt, cl, iterations)
+        gamma = min(gamma * 1.1, gamma_max)
 
 
 def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
@@ -291,23 +415,67 @@ def lft(P: control.StateSpace, K: control.StateSpace, nmeas: int, ncon: int):
     return control.ss(Acl, Bcl, Ccl, Dcl)
 
 
+@dc.dataclass
+class HinfDesign:
+    """Result of a synthesis: the controller in SI and everything needed to check it."""
+
+    gamma: float
+    """Design gamma (1.1 x optimum); the closed loop's H-infinity norm is verified below it."""
+    gamma_opt: float
+    """Smallest gamma verified by the bisection of :func:`solve_hinf`."""
+    K_inf: control.StateSpace
+    """hinfsyn's controller: thesis units, input the shaped measurements (the K of F_l(P, K))."""
+    K: control.StateSpace
+    """Implemented controller (W_act absorbed), SI: inputs [sprung acceleration m/s^2, suspension
+    deflection m] (deviations from trim), output link rate rad/s."""
+    P: control.StateSpace
+    """Generalised plant, inputs [w1, w2, n1, n2, u], outputs [z1, z2, z3, z4, y1, y2]."""
+    plant_si: control.StateSpace
+    """The SI plant used: inputs [road rate, force, link rate], outputs [tyre, acc, susp]."""
+    weights: QuarterCarWeights
+    closed_loop: PeakGain
+    """The measured norm of F_l(P, K_inf) that verified ``gamma``."""
+    iterations: int
+    """Gammas tried by the synthesis."""
+    n_measurements = 2
+    n_controls = 1
+
+    @property
+    def order(self):
+        return self.K.nstates
+
+    def as_json(self):
+        return {"gamma": float(self.gamma), "gamma_opt": float(self.gamma_opt),
+                "controller_order": self.order,
+                "hinfsyn_order": self.K_inf.nstates, "plant_order": self.plant_si.nstates,
+                **verification_json(self)}
+
+
+def verification_json(design) -> dict:
+    """How a design's gamma was verified (shared by the quarter- and full-car designs)."""
+    cl = design.closed_loop
+    return {"closed_loop_norm": cl.norm, "verified": cl.verifies(design.gamma),
+            "ab13dd_norm": cl.ab13dd, "ab13dd_agrees": cl.ab13dd_agrees,
+            "peak_frequency_hz": cl.frequency_rad_per_s / (2 * math.pi),
+            "bisection_iterations": design.iterations}
+
+
 def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = None) -> HinfDesign:
     """Synthesise the QA-SAVGS controller on ``lin`` (our rear-corner linearisation)."""
     w = (weights or load_weights()).validate()
     P, G = generalised_plant(lin, w)
-    K_inf, gamma_opt, gamma = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max)
+    sol = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max,
+                     label=f"the quarter car ({lin.corner} corner)")
     # Absorb W_act1, W_act2 and return to SI inputs (deflection in m -> thesis cm).
     shaping = control.append(w.w_act1.ss(), w.w_act2.ss())
-    K_th = control.series(shaping, K_inf)
+    K_th = control.series(shaping, sol.K)
     cm = w.units.deflection_m
     K = control.ss(K_th.A, K_th.B @ np.diag([1.0, 1 / cm]), K_th.C, K_th.D @ np.diag([1.0, 1 / cm]))
-    return HinfDesign(gamma=gamma, gamma_opt=gamma_opt, K_inf=K_inf, K=K, P=P, plant_si=G,
-                      weights=w)
+    return HinfDesign(gamma=sol.gamma, gamma_opt=sol.gamma_opt, K_inf=sol.K, K=K, P=P, plant_si=G,
+                      weights=w, closed_loop=sol.closed_loop, iterations=sol.iterations)
 
 
-def closed_loop_hinf_norm(design: HinfDesign) -> float:
-    """H-infinity norm of F_l(P, K_inf) by slycot's ab13dd, independently of sb10ad."""
-    CL = lft(design.P, design.K_inf, nmeas=2, ncon=1)
-    if np.max(np.linalg.eigvals(CL.A).real) >= 0:
-        raise InfeasibleSynthesis("the closed loop of the synthesised controller is unstable")
-    return float(control.norm(CL, p="inf"))
+def closed_loop_hinf_norm(design) -> float:
+    """H-infinity norm of F_l(P, K_inf) of a quarter- or full-car design, re-measured by
+    :func:`peak_gain` (inf when the loop is unstable)."""
+    return hinf_norm(lft(design.P, design.K_inf, design.n_measurements, design.n_controls))

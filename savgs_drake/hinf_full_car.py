@@ -13,7 +13,14 @@ from pathlib import Path
 import control
 import numpy as np
 
-from savgs_drake.hinf import Zpk, actuation_model, lft, solve_hinf, with_link_washout
+from savgs_drake.hinf import (
+    PeakGain,
+    Zpk,
+    actuation_model,
+    solve_hinf,
+    verification_json,
+    with_link_washout,
+)
 from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
 
 N_CORNERS = 4
@@ -60,17 +67,26 @@ def load_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
 @dc.dataclass
 class FullCarDesign:
     gamma: float
+    """Design gamma (1.1 x optimum), verified as for the quarter car (:func:`hinf.solve_hinf`)."""
     gamma_opt: float
+    """Smallest verified gamma."""
     K_inf: control.StateSpace
+    """hinfsyn's controller, input the pre-weighted measurements (the K of F_l(P, K))."""
     K: control.StateSpace
     """Implemented controller, SI: inputs [4 suspension deflections (m), heave (m/s^2), pitch and
     roll (rad/s^2) accelerations] (deviations from trim), outputs 4 link rates (rad/s)."""
     P: control.StateSpace
     weights: FullCarWeights
+    closed_loop: PeakGain
+    """The measured norm of F_l(P, K_inf) that verified ``gamma``."""
+    iterations: int
+    n_measurements = 7
+    n_controls = N_CORNERS
 
     def as_json(self):
         return {"gamma": self.gamma, "gamma_opt": self.gamma_opt, "controller_order": self.K.nstates,
-                "hinfsyn_order": self.K_inf.nstates, "generalised_plant_order": self.P.nstates}
+                "hinfsyn_order": self.K_inf.nstates, "generalised_plant_order": self.P.nstates,
+                **verification_json(self)}
 
 
 def _named(zpk: Zpk, inp, out):
@@ -121,14 +137,9 @@ def generalised_plant(fcl_height, w: FullCarWeights):
 def design_full_car(fcl_height, weights: FullCarWeights | None = None) -> FullCarDesign:
     w = (weights or load_full_car_weights()).validate()
     P = generalised_plant(fcl_height, w)
-    K_inf, gamma_opt, gamma = solve_hinf(P, nmeas=7, ncon=N_CORNERS, gamma_max=w.gamma_max)
+    sol = solve_hinf(P, nmeas=7, ncon=N_CORNERS, gamma_max=w.gamma_max, label="the full car (FCL)")
     pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
                                                 w.w_rot_meas.ss()]))
-    K = control.series(pre, K_inf)
-    return FullCarDesign(float(gamma), float(gamma_opt), K_inf, control.ss(K.A, K.B, K.C, K.D), P, w)
-
-
-def closed_loop_norm(design: FullCarDesign) -> float:
-    from savgs_drake.hinf import sweep_hinf_norm
-
-    return sweep_hinf_norm(lft(design.P, design.K_inf, 7, N_CORNERS))
+    K = control.series(pre, sol.K)
+    return FullCarDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, control.ss(K.A, K.B, K.C, K.D),
+                         P, w, sol.closed_loop, sol.iterations)

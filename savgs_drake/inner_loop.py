@@ -187,8 +187,8 @@ def _write_envelope_plot(path, run, inner, actuator, corner):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from savgs_drake.atomic import atomic_savefig
     from savgs_drake.monitor import plot_envelope
-    from savgs_drake.report import atomic_savefig
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     plot_envelope([run.points], inner.limits, actuator, labels=[f"{corner}: aggressive run"], ax=ax)

@@ -14,9 +14,6 @@
 """
 
 import dataclasses as dc
-import os
-import tempfile
-from pathlib import Path
 
 import control
 import numpy as np
@@ -25,6 +22,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Linearize, Multiplexer
 
 from savgs_drake import lti
+from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.params import Corner, load_corner
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.trim import holding_torque_setter, trim_context
@@ -100,17 +98,9 @@ class LinearCorner:
 
     def save(self, path):
         """Write A, B, C, D and the names to ``path`` (.npz), atomically."""
-        path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz")
-        os.close(fd)
-        try:
-            np.savez(tmp, A=self.A, B=self.B, C=self.C, D=self.D,
-                     inputs=np.array(self.inputs), outputs=np.array(self.outputs),
-                     corner=self.corner, angle_deg=self.angle_deg)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        atomic_save_npz(path, A=self.A, B=self.B, C=self.C, D=self.D,
+                        inputs=np.array(self.inputs), outputs=np.array(self.outputs),
+                        corner=self.corner, angle_deg=self.angle_deg)
 
 
 def augment_road_integrators(A, B, C, D, n_roads: int = 1):

@@ -103,33 +103,44 @@ class Tyre:
 class Damper:
     """Strut damper.
 
-    ``linear``: F = -c v with ``linear_Ns_per_m`` (the thesis's linear analysis, Table 3.4).
-    ``nonlinear``: a digressive force-velocity curve, F = -s (c0 v_k tanh(v / v_k) + c_hs v),
-    the shape of seed Fig 3.6 (maximum slope c0 at low speed, then a blow-off slope c_hs); the scale s
-    = linear_Ns_per_m / (linear_fraction c0) keeps the curve consistent with the calibrated linear
-    coefficient (c = 0.41 c0 in the thesis, Table 3.4).
+    ``linear``: F = -c v with ``linear_Ns_per_m`` = c (the thesis's linear analysis, Table 3.4).
+    ``nonlinear``: a digressive force-velocity curve with the shape of seed Fig 3.6,
+
+        F = -c0 ((1 - r) v_k tanh(v / v_k) + r v),   c0 = c / linear_fraction,
+
+    so its maximum slope (at v = 0) is c0 and c = 0.41 c0 as in Table 3.4; above the knee v_k the
+    slope falls to the blow-off slope r c0. The thesis chooses c0 so that the linear model matches
+    the nonlinear one on an average (ISO 8608 class C) road (Fig 3.6 caption); here c is fixed by
+    c_eq (seed 6.1.2) and the knee v_k is what is calibrated to that rule
+    (:mod:`savgs_drake.damper_calibration`, ``savgs-drake calibrate-damper``).
     """
 
-    linear_Ns_per_m: float = 5735.0
-    """Effective linear coefficient of our geometry, calibrated to c_eq (seed 6.1.2)."""
+    linear_Ns_per_m: float = 5736.9
+    """c: effective linear coefficient of our geometry, calibrated to c_eq (seed 6.1.2)."""
     thesis_linear_Ns_per_m: float = 9937.0
-    """Table 3.5 coefficient (rear), kept for reference: it over-predicts c_eq with our geometry."""
-    c0_Ns_per_m: float = 24236.0
-    """Maximum slope of the nonlinear curve, Fig 3.6 caption (rear)."""
+    """Table 3.5 coefficient (rear), reference only: it over-predicts c_eq with our geometry."""
+    thesis_c0_Ns_per_m: float = 24236.0
+    """Fig 3.6 caption c0 (rear), reference only (our c0 = c / linear_fraction)."""
     linear_fraction: float = 0.41
     """c = 0.41 c0, Table 3.4."""
-    knee_speed_m_per_s: float = 0.13
-    """Blow-off knee of the digressive curve (ours: Fig 3.6 has no numbers)."""
+    knee_speed_m_per_s: float = 0.0726
+    """Knee v_k of the digressive curve (ours, calibrated on ISO class C at 100 km/h)."""
     high_speed_slope_ratio: float = 0.15
-    """c_hs / c0 above the knee (ours)."""
+    """r: blow-off slope / c0 above the knee (ours: Fig 3.6 has no numbers)."""
+
+    @property
+    def c0_Ns_per_m(self) -> float:
+        """Maximum slope of the nonlinear curve, c / linear_fraction."""
+        return self.linear_Ns_per_m / self.linear_fraction
 
     def validate(self, prefix="damper"):
         _positive(f"{prefix}.linear_Ns_per_m", self.linear_Ns_per_m, 1e6)
         _positive(f"{prefix}.thesis_linear_Ns_per_m", self.thesis_linear_Ns_per_m, 1e6)
-        _positive(f"{prefix}.c0_Ns_per_m", self.c0_Ns_per_m, 1e6)
+        _positive(f"{prefix}.thesis_c0_Ns_per_m", self.thesis_c0_Ns_per_m, 1e6)
         _check(f"{prefix}.linear_fraction", self.linear_fraction, 0.0, 1.0, low_open=True)
         _positive(f"{prefix}.knee_speed_m_per_s", self.knee_speed_m_per_s, 10.0)
-        _check(f"{prefix}.high_speed_slope_ratio", self.high_speed_slope_ratio, 0.0, 1.0)
+        _check(f"{prefix}.high_speed_slope_ratio", self.high_speed_slope_ratio, 0.0,
+               self.linear_fraction, high_open=True)
 
 
 @dc.dataclass

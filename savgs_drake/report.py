@@ -7,13 +7,12 @@ dB (reporting edge), everything else SI.
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from savgs_drake import lti, qecl, thesis
+from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.kinematics import CornerKinematics, equivalent_properties
 from savgs_drake.linearise import linearise
 from savgs_drake.params import load_corner
@@ -21,35 +20,6 @@ from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.trim import trim
 
 CORNERS = ("front", "rear")
-
-
-def atomic_write_text(path: Path, text: str):
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def atomic_savefig(fig, path: Path, dpi: int = 110):
-    """Save a matplotlib figure through a temporary file and a rename, then close it."""
-    import matplotlib.pyplot as plt
-
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}", suffix=path.suffix)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.remove(tmp)
 
 
 def corner_summary(corner: str, angle_deg: float = 90.0) -> dict:

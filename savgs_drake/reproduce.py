@@ -13,13 +13,13 @@ import control
 import numpy as np
 
 from savgs_drake import metrics
+from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.diagrams.quarter_car import quarter_car_design
 from savgs_drake.hinf import lft
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.quarter_car import run_case
-from savgs_drake.report import atomic_savefig, atomic_write_text
 
 THESIS = {
     # seed Table 4.2 / 4.3 and the 2 Hz sine text (4.4.1); SI.

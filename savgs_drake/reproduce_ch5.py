@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 
 from savgs_drake import metrics as mt
+from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, full_car_design
 from savgs_drake.full_car import simulate_full_car
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.params import load_actuator, load_inner_loop
-from savgs_drake.report import atomic_savefig, atomic_write_text
 from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "q1-savgs", "f-savgs")

@@ -20,6 +20,7 @@
     - strut_length_m
     - strut_rate_m_per_s
     - strut_force_N
+    - damper_force_N
     - state
 
 The topology is the SDF template ``models/savgs_corner.sdf`` (sprung mass on a vertical slider,
@@ -309,6 +310,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         (strut.GetOutputPort("strut_length_m"), "strut_length_m"),
         (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
         (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
+        (strut.GetOutputPort("damper_force_N"), "damper_force_N"),
         (plant.get_state_output_port(), "state"),
     ]:
         builder.ExportOutput(port, name)

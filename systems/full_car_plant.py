@@ -13,7 +13,7 @@
     output_ports:
     - <corner>_sprung_acceleration_m_per_s2, <corner>_tyre_deflection_m, <corner>_tyre_force_N,
       <corner>_suspension_deflection_m, <corner>_link_angle_rad, <corner>_link_speed_rad_per_s,
-      <corner>_strut_force_N                                       (x4)
+      <corner>_strut_force_N, <corner>_strut_rate_m_per_s, <corner>_damper_force_N  (x4)
     - heave_m, pitch_rad, roll_rad (and _rate, _acceleration)
     - state
 
@@ -250,7 +250,9 @@ def _export_outputs(builder, plant, handles, nq, nv):
                           (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
                           (ang.get_output_port(), "link_angle_rad"),
                           (spd.get_output_port(), "link_speed_rad_per_s"),
-                          (strut.GetOutputPort("strut_force_N"), "strut_force_N")):
+                          (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
+                          (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
+                          (strut.GetOutputPort("damper_force_N"), "damper_force_N")):
             builder.ExportOutput(port, f"{name}_{out}")
     for j, unit in (("heave", "m"), ("pitch", "rad"), ("roll", "rad")):
         pos = builder.AddNamedSystem(f"{j}_position", selector([qi[j]], nx))

@@ -20,13 +20,17 @@
   exactly on a fine grid from ``numpy.random.default_rng(seed)`` (the same profile on every
   machine), then passed through the rigid-ring geometric filter of the tyre (radius 0.341 m).
 * :func:`iso8608_profile` - approach 2 (eq. 3.8-3.9), harmonic sum for classes A..H, used by the
-  full car; it shares :class:`ProfileRoad`.
+  full car; it shares :class:`ProfileRoad`. The sum starts at ISO 8608's 0.011 cycles/m, not the
+  text's 0.1 (a text defect: at 100 km/h 0.1 cycles/m is 2.78 Hz, above the body modes, while the
+  thesis's own PSDs peak near 2 Hz, seed 6.4.1 and 7.2.1).
 * :class:`SineForce` - one cycle of F0 sin(2 pi f t) (seed 4.4.1: 2132 N at 2.8 Hz; the text's
   "t in [0, 1.8] s" would be five cycles and contradicts "one cycle": one cycle is used).
 * :class:`ProfileForce` + :func:`random_force_profile` - a seeded random force (ours: Gaussian
   white noise through a 2nd-order 10 Hz low-pass, 400 N rms; the thesis gives no numbers).
 
 Random sources take an explicit ``seed``; sampled profiles are linearly interpolated in time.
+Every road profile starts at zero height, where the car is trimmed (flat road), so no step at
+t = 0 is counted as tyre or suspension deflection.
 """
 
 import dataclasses as dc
@@ -182,12 +186,13 @@ def rigid_ring_filter(x_m: np.ndarray, z_m: np.ndarray, radius_m: float) -> np.n
 
 def random_road_profile(seed: int, duration_s: float, p: RandomRoadApproach1 = None,
                         *, geometric_filter: bool = True):
-    """Approach-1 road (t, z) for ``seed``, through the rigid-ring filter unless disabled."""
+    """Approach-1 road (t, z) for ``seed``, through the rigid-ring filter unless disabled, shifted
+    to start at zero height (the stationary process keeps its statistics; only its mean moves)."""
     p = p or RandomRoadApproach1()
     t, z = ou_profile(seed, duration_s, p)
     if geometric_filter:
         z = rigid_ring_filter(t * p.speed_m_per_s, z, p.tyre_radius_m)
-    return t, z
+    return t, z - z[0]
 
 
 def random_force_profile(seed: int, duration_s: float, *, rms_N: float = 400.0,
@@ -215,11 +220,17 @@ def iso8608_gd_n0(road_class: str) -> float:
     return 1e-6 * 2.0 ** (2 * k)
 
 
+ISO8608_N_MIN_PER_M = 0.011
+"""Lower end of the harmonic sum, cycles/m: ISO 8608's, not seed 3.3.3's 0.1 (a text defect)."""
+
+
 def iso8608_profile(road_class: str, length_m: float, seed, *, dx_m: float = 0.01,
-                    n_min=0.1, n_max=10.0, dn=0.005, waviness=2.0, n0=0.1):
-    """Approach 2 (eq. 3.8-3.9): h(x) = sum A_i cos(2 pi n_i x + phi_i), A_i = sqrt(2 G_d(n_i) dn),
-    G_d(n) = G_d(n0) (n / n0)^-waviness, random phases from ``seed`` (an int or a numpy
-    SeedSequence). Returns (x, h)."""
+                    n_min=ISO8608_N_MIN_PER_M, n_max=10.0, dn=0.005, waviness=2.0, n0=0.1):
+    """Approach 2 (eq. 3.8-3.9): h(x) = sum A_i cos(2 pi n_i x + phi_i) - h(0),
+    A_i = sqrt(2 G_d(n_i) dn), G_d(n) = G_d(n0) (n / n0)^-waviness, random phases from ``seed`` (an
+    int or a numpy SeedSequence), n_i from ``n_min`` to ``n_max`` in steps ``dn`` (seed 3.3.3:
+    dn 0.005, n0 0.1, waviness 2; the sum starts at ISO 8608's 0.011 cycles/m). The profile starts
+    at zero height. Returns (x, h)."""
     if not length_m > 0:
         raise ValueError(f"length_m = {length_m!r} is outside the allowed range (0, inf)")
     n = np.arange(n_min, n_max + 1e-12, dn)
@@ -229,7 +240,7 @@ def iso8608_profile(road_class: str, length_m: float, seed, *, dx_m: float = 0.0
     h = np.zeros_like(x)
     for a_i, n_i, p_i in zip(amp, n, phase, strict=True):
         h += a_i * np.cos(2 * np.pi * n_i * x + p_i)
-    return x, h
+    return x, h - h[0]
 
 
 def iso8608_tracks(road_class: str, length_m: float, seed: int, *, dx_m: float = 0.01):

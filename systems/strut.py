@@ -22,15 +22,18 @@ DAMPER_MODELS = ("linear", "nonlinear")
 def damper_force(T, params: Damper, rate, model: str):
     """Damper force along the strut (positive pushes E and F apart) for extension rate ``rate``.
 
-    ``linear``: -c v. ``nonlinear``: the digressive curve of :class:`savgs_drake.params.Damper`.
+    ``linear``: -c v. ``nonlinear``: the digressive curve of :class:`savgs_drake.params.Damper`,
+    -c0 ((1 - r) v_k tanh(v / v_k) + r v) with c0 = c / 0.41. ``rate`` may be a numpy array
+    (double) for curve studies.
     """
     if model == "linear":
         return -params.linear_Ns_per_m * rate
-    scale = params.linear_Ns_per_m / (params.linear_fraction * params.c0_Ns_per_m)
     vk = params.knee_speed_m_per_s
+    r = params.high_speed_slope_ratio
     c0 = params.c0_Ns_per_m
-    chs = params.high_speed_slope_ratio * c0
-    return -scale * (c0 * vk * tanh(rate / vk) + chs * rate)
+    if isinstance(rate, np.ndarray):
+        return -c0 * ((1 - r) * vk * np.tanh(rate / vk) + r * rate)
+    return -c0 * ((1 - r) * vk * tanh(rate / vk) + r * rate)
 
 
 @TemplateSystem.define("Strut_", T_list=SCALARS)
@@ -49,9 +52,11 @@ def Strut_(T):
             - strut_length_m
             - strut_rate_m_per_s
             - strut_force_N
+            - damper_force_N
 
         ``strut_force_N`` is the total force, compression positive (pushes E and F apart):
-        k_s (free_length - l) plus the damper force (``damper_model`` ``linear`` or ``nonlinear``).
+        k_s (free_length - l) plus ``damper_force_N``, the damper's part (``damper_model``
+        ``linear`` or ``nonlinear``; it opposes ``strut_rate_m_per_s``, the extension rate).
         E is fixed to ``lower_body`` at ``p_LE`` and F to ``upper_body`` at ``p_UF`` (body frames, m).
         """
 
@@ -70,6 +75,7 @@ def Strut_(T):
             self.DeclareVectorOutputPort("strut_length_m", 1, self._calc_length)
             self.DeclareVectorOutputPort("strut_rate_m_per_s", 1, self._calc_rate)
             self.DeclareVectorOutputPort("strut_force_N", 1, self._calc_force)
+            self.DeclareVectorOutputPort("damper_force_N", 1, self._calc_damper_force)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -102,6 +108,10 @@ def Strut_(T):
         def _calc_force(self, context, output):
             *_, length, rate = self._kinematics(context)
             output.SetAtIndex(0, self._total_force(length, rate))
+
+        def _calc_damper_force(self, context, output):
+            _, _, damper, model = self._args[:4]
+            output.SetAtIndex(0, damper_force(T, damper, self._kinematics(context)[4], model))
 
         def _calc_spatial_force(self, context, output):
             _, _, u, length, rate = self._kinematics(context)

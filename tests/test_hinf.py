@@ -5,13 +5,17 @@ import numpy as np
 import pytest
 
 from savgs_drake.hinf import (
+    GAMMA_TOL,
     InfeasibleSynthesis,
     actuation_model,
     closed_loop_hinf_norm,
     design_quarter_car,
+    feedthrough_bound,
     generalised_plant,
+    hinf_norm,
     lft,
     load_weights,
+    peak_gain,
     solve_hinf,
     with_link_washout,
 )
@@ -21,7 +25,9 @@ from savgs_drake.params import ParameterError, models_dir
 def test_tiny_reference_plant_matches_octave():
     # python-control's robust_test reference (Octave hinfsyn, also SB10AD).
     p = control.ss(-1, [[1, 1]], [[1], [1]], [[0, 1], [1, 0]])
-    K, gamma_opt, gamma = solve_hinf(p, 1, 1, gamma_max=1e3, relax=None)
+    sol = solve_hinf(p, 1, 1, gamma_max=1e3, relax=None)
+    K = sol.K
+    assert sol.gamma == sol.gamma_opt and sol.closed_loop.verifies(sol.gamma)
     np.testing.assert_allclose(K.A, [[-3]], atol=1e-6)
     np.testing.assert_allclose(K.B, [[1]], atol=1e-6)
     np.testing.assert_allclose(K.C, [[-1]], atol=1e-6)
@@ -35,11 +41,15 @@ def design(linear_corners):
 
 def test_closed_loop_is_stable_and_its_norm_is_gamma(design):
     norm = closed_loop_hinf_norm(design)
+    assert norm == design.closed_loop.norm and design.as_json()["verified"]
     # The central controller at the relaxed gamma reaches a norm just below it.
-    assert design.gamma_opt < norm <= design.gamma * 1.001
+    assert design.gamma_opt / (1 + GAMMA_TOL) < norm < design.gamma
     assert norm == pytest.approx(design.gamma, rel=0.05)
-    # An independent dense frequency sweep agrees.
+    assert design.gamma == pytest.approx(1.1 * design.gamma_opt)
+    # slycot's ab13dd and an independent dense frequency sweep agree.
     CL = lft(design.P, design.K_inf, 2, 1)
+    assert design.closed_loop.ab13dd_agrees
+    assert float(control.norm(CL, p="inf")) == pytest.approx(norm, rel=1e-3)
     f = np.logspace(-2, 4, 3000)
     sweep = max(np.linalg.svd(CL(2j * np.pi * x), compute_uv=False)[0] for x in f)
     assert sweep == pytest.approx(norm, rel=0.01)
@@ -89,7 +99,7 @@ def test_infeasible_bound_is_a_clear_error(linear_corners):
     w = load_weights()
     w.gamma_max = 1.0
     w.w_perf2.gain *= 1e4  # unattainable at gamma < 1
-    with pytest.raises(InfeasibleSynthesis, match="gamma < 1"):
+    with pytest.raises(InfeasibleSynthesis, match=r"quarter car \(rear corner\).* gamma <= gamma_max = 1:"):
         design_quarter_car(linear_corners["rear"], w)
 
 
@@ -111,13 +121,48 @@ def test_bad_weights_are_rejected(tmp_path):
 def test_full_car_design_reaches_its_gamma_and_beats_open_loop():
     from savgs_drake.diagrams.full_car import full_car_design
 
-    from savgs_drake.hinf import sweep_hinf_norm
-    from savgs_drake.hinf_full_car import closed_loop_norm
-
     d = full_car_design()
-    norm = closed_loop_norm(d)
-    assert d.gamma_opt <= norm <= d.gamma * 1.001
+    norm = closed_loop_hinf_norm(d)
+    assert norm == d.closed_loop.norm and d.closed_loop.ab13dd_agrees
+    assert d.gamma_opt / (1 + GAMMA_TOL) <= norm < d.gamma
     P = d.P
-    open_loop = sweep_hinf_norm(control.ss(P.A, P.B[:, :13], P.C[:15], P.D[:15, :13]))
+    open_loop = hinf_norm(control.ss(P.A, P.B[:, :13], P.C[:15], P.D[:15, :13]))
     assert norm < 0.6 * open_loop
     assert d.K.ninputs == 7 and d.K.noutputs == 4 and np.allclose(d.K.D, 0.0)
+
+
+def test_thesis_qcl_with_thesis_weights_is_verified_at_its_true_optimum():
+    """sb10ad's own bisection (job 1) accepts gammas far below the optimum on the printed QCL; the
+    verified bisection finds the optimum (about 2.55) and a controller that reaches its gamma."""
+    from slycot import sb10ad
+
+    from savgs_drake.design import thesis_qcl_corner
+
+    w = load_weights(models_dir() / "hinf_quarter_car_thesis.yaml")
+    d = design_quarter_car(thesis_qcl_corner(), w)
+    assert d.gamma_opt == pytest.approx(2.55, rel=0.01)
+    assert d.closed_loop.verifies(d.gamma) and closed_loop_hinf_norm(d) < d.gamma
+    assert d.gamma_opt / (1 + GAMMA_TOL) < d.closed_loop.norm
+    P = d.P
+    est = sb10ad(P.nstates, 5, 6, 1, 2, 1e3, P.A, P.B, P.C, P.D, job=1, gtol=1e-4)
+    K_est = control.ss(*est[1:5])
+    assert est[0] < 0.9 * d.gamma_opt and hinf_norm(lft(P, K_est, 2, 1)) > d.gamma_opt
+
+
+def test_peak_gain_finds_a_narrow_resonance_and_rejects_unstable_systems():
+    w0, zeta = 2 * np.pi * 37.0, 1e-4
+    sys = control.ss(control.tf([w0**2], [1, 2 * zeta * w0, w0**2]))
+    g = peak_gain(sys)
+    assert g.norm == pytest.approx(1 / (2 * zeta * np.sqrt(1 - zeta**2)), rel=1e-6)
+    assert g.frequency_rad_per_s == pytest.approx(w0 * np.sqrt(1 - 2 * zeta**2), rel=1e-6)
+    assert g.stable and g.ab13dd_agrees
+    assert hinf_norm(control.ss(control.tf([1], [1, -1]))) == np.inf
+    # The feedthrough alone: D = 3 beside a small stable part.
+    assert hinf_norm(control.ss(-1.0, 1.0, 0.1, 3.0)) == pytest.approx(3.1, rel=1e-9)
+
+
+def test_feedthrough_bound_is_the_part_of_d11_no_controller_reaches():
+    # z = [w + u, 2 w], y = w + n: the second output is out of reach of u.
+    D = np.array([[1.0, 0.0, 1.0], [2.0, 0.0, 0.0], [1.0, 1.0, 0.0]])
+    P = control.ss(-np.eye(1), np.ones((1, 3)), np.ones((3, 1)), D)
+    assert feedthrough_bound(P, nmeas=1, ncon=1) == pytest.approx(2.0)

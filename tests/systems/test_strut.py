@@ -55,11 +55,16 @@ def test_nonlinear_damper_is_digressive_and_matches_the_linear_fit_scale():
     f_nl = np.array([damper_force(float, DAMPER, x, "nonlinear") for x in v])
     assert np.all(np.diff(f_nl) < 0)  # always opposes the motion, monotonic
     slope0 = -(damper_force(float, DAMPER, 1e-6, "nonlinear") / 1e-6)
-    scale = DAMPER.linear_Ns_per_m / (DAMPER.linear_fraction * DAMPER.c0_Ns_per_m)
-    c0 = DAMPER.c0_Ns_per_m
-    assert slope0 == pytest.approx(scale * c0 * (1 + DAMPER.high_speed_slope_ratio), rel=1e-6)
+    # Table 3.4's rule: the linear coefficient is 0.41 x the curve's maximum slope (at rest).
+    assert DAMPER.linear_Ns_per_m == pytest.approx(0.41 * slope0, rel=1e-6)
+    # Far above the knee the slope is the blow-off slope r c0.
+    f_hi, f_lo = (damper_force(float, DAMPER, v, "nonlinear") for v in (1.5, 1.4))
+    hs = -(f_hi - f_lo) / 0.1
+    assert hs == pytest.approx(DAMPER.high_speed_slope_ratio * slope0, rel=1e-3)
     # Digressive: the secant slope at 1 m/s is well below the slope at rest.
     assert -damper_force(float, DAMPER, 1.0, "nonlinear") < 0.5 * slope0
+    # The array form (curve studies) is the same curve.
+    np.testing.assert_allclose(damper_force(float, DAMPER, v, "nonlinear"), f_nl)
 
 
 def test_rejects_unknown_damper_model():
