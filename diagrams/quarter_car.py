@@ -174,7 +174,7 @@ def _add_sources(builder, road: RoadConfig):
     return height, rate, force
 
 
-def make_quarter_car_diagram(config: QuarterCarConfig):
+def make_quarter_car_diagram(config: QuarterCarConfig, *, design=None):
     """Build the scheme of ``config``. Returns ``(diagram, handles)``; call
     ``handles.start(context)`` before simulating (trim at 90 deg)."""
     config.validate()
@@ -194,7 +194,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig):
         corner, ah = make_actuated_corner(params, load_actuator(), inner,
                                           damper_model=config.damper_model)
         builder.AddSystem(corner)
-        design = quarter_car_design(config.corner, config.hinf_weights)
+        design = design or quarter_car_design(config.corner, config.hinf_weights)
         trim_outputs = [0.0, trim_suspension_deflection(params, config.damper_model)]
         ref = builder.AddSystem(make_hinf_link_reference(
             design.K, time_step_s=ah.corner.time_step_s, trim_outputs=trim_outputs,

@@ -149,10 +149,10 @@ def _parser():
 
 def _check_output_file(flag, path: Path, suffix: str):
     """Refuse, before any work, an output file that cannot be written as asked."""
-    if path.suffix != suffix:
-        raise ParameterError(f"{flag} = {str(path)!r}: the file name must end in {suffix}")
     if path.is_dir():
         raise ParameterError(f"{flag} = {str(path)!r} is a folder; give a {suffix} file name")
+    if path.suffix != suffix:
+        raise ParameterError(f"{flag} = {str(path)!r}: the file name must end in {suffix}")
     if not path.parent.is_dir():
         raise ParameterError(f"{flag} = {str(path)!r}: folder does not exist")
 

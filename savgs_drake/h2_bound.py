@@ -19,7 +19,7 @@ Generalised plant (SI, unit-intensity white inputs w_r, n_1, n_2):
 
 Cost: J = E[acc^2] + rho (E[l^2] + delta E[u^2]) + mu E[tyre^2] + eps E[defl^2], with l the actual
 link rate (after the inner loop) and u the rate command (``H2Options.link_rate = "command"``:
-rho E[u^2] instead). Defaults: delta = 1e-3, eps = 100 s^-4.
+rho E[u^2] instead). Defaults: delta = 0.1, eps = 100 s^-4.
 
 * Plant: ``lin`` (a :class:`~savgs_drake.linearise.LinearCorner` or its SI StateSpace; the caller
   chooses which damper coefficient was linearised), external-force input dropped, with the
@@ -37,20 +37,24 @@ rho E[u^2] instead). Defaults: delta = 1e-3, eps = 100 s^-4.
   far above the body and wheel modes, 2 and 12 Hz, and above the linearisation's own 100 Hz
   validity) and the plant receives the exact derivative of that height. Moving f_c from 300 Hz to
   3 kHz moves the passive rms acceleration by +0.04 %, the passive tyre deflection by +0.8 % (the
-  tyre sees the road's short wavelengths) and RCI/RHI by < 0.05 pp; at 100 Hz, -0.3 % / -2 % and
-  +0.25 pp (tests/test_h2_bound.py checks 100 Hz - 3 kHz).
+  tyre sees the road's short wavelengths) and RCI/RHI by < 0.1 pp; at 100 Hz, -0.3 % / -2 % and
+  +0.3 pp (tests/test_h2_bound.py checks 100 Hz and 3 kHz). The white part itself, through the
+  feedthrough, would add only D^2 q 2 pi f_c / 2 = (1.8e-3 m/s^2)^2 at 300 Hz.
 * The rigid-ring geometric filter of the simulated road (tyre radius 0.341 m) is ignored. On the
   0.25 ms-sampled OU profile it changes the road-height PSD by < 2 % up to 200 Hz (seed 3, 400 s);
   through this plant the passive rms tyre deflection drops by 0.4 %, the acceleration by < 0.1 %.
 * Measurements: acceleration and deflection with white noise of intensity ``acc_noise``
   (1e-6 (m/s^2)^2 s: 1e-3 m/s^2 per sqrt(Hz), 14 mm/s^2 rms in 100 Hz) and ``deflection_noise``
   (1e-12 m^2 s: 1 um per sqrt(Hz), 14 um rms in 100 Hz); they make D21 full row rank. Scaling
-  both by 1e-2 or 1e2 moves the RCI at 3-5 rad/s by +0.15 / -0.9 pp (tests: within 1.5 pp).
+  both by 1e-2 or 1e2 moves the RCI at 3-5 rad/s by +0.2 / -1.1 pp, the RHI by < 0.2 pp (tests:
+  within 1.5 / 1 pp); acceleration noise alone x 1e4 (0.1 m/s^2 per sqrt(Hz)): -0.6 pp.
 * The small deflection weight eps: the link angle (the integral of the link rate, drift mode
   -1e-3 rad/s) is a direction that neither acceleration nor tyre deflection sees at low frequency;
   with eps = 0 the optimum lets it wander (rms 400-600 deg, suspension deflection 12-19 cm rms,
   Lyapunov solves near-singular) for nothing. At eps = 100 the deflection stays about passive
-  (5-6 mm rms, < 0.5 % of J), the link angle 10-17 deg rms, and RCI moves < 0.1 pp.
+  (5-6 mm rms, 0.2 % of J), the link angle 10-15 deg rms, and RCI moves < 0.1 pp between eps = 10
+  and 1000 (but the RHI-floor cap of step 3 below moves by -0.7 / +0.6 pp: it leans on the
+  deflection, 11 mm and 34 deg rms).
 
 Solution: the two Riccati equations of the H2 problem (scipy ``solve_continuous_are``, with cross
 terms) give the state feedback F and the filter gain L; the controller is the observer
@@ -65,15 +69,18 @@ Frontier (:func:`h2_frontier`), "RCI at a link-rate budget with RHI not worse th
 each budget b (rms of the actual link rate l, rad/s, ``link_rate = "actual"``; or of u):
 
 1. with mu = 0, find rho (Brent on log rho, ``RHO_MIN`` .. ``RHO_MAX``) such that rms l = b; the
-   rms link rate falls monotonically with rho (the Lagrange multiplier of the budget);
+   rms link rate falls monotonically with rho (rho acts as the budget's Lagrange multiplier;
+   checked in the tests);
 2. if the RHI improvement is below ``rhi_floor_pct`` (0 % = passive), find the smallest mu > 0
    with RHI = floor (Brent on log mu), re-solving rho at every mu so that rms l stays b: along a
    fixed budget RHI rises and RCI falls with mu (the achievable second moments form a convex set,
    Youla), so the smallest such mu gives the best RCI;
 3. at large mu the cheap-control limit (rho -> 0) can stay below b: the budget does not bind
-   (``budget_binding = False``) and the point uses less link rate than allowed, because, with the
-   RHI floor, more would not help (the invariant points of a between-the-masses actuator bound
-   the acceleration / tyre-deflection trade); if no mu up to ``mu_max`` reaches the floor,
+   (``budget_binding = False``) and the point uses less link rate than allowed, because under the
+   RHI floor more would not help: the acceleration / tyre-deflection trade of an actuator between
+   the masses caps RCI (c_eq, RHI >= 0: 39.2 % at 4.39 rad/s for any budget above; the cap moves
+   38.0-39.9 % with the noise and eps, and its command is a cheap-control one, ~30 rad/s rms: a
+   limit, not a design to implement); if no mu up to ``mu_max`` reaches the floor,
    ``rhi_floor_met = False``.
 
 The RCI improvement is 1 - rms acc / rms acc passive, the RHI improvement 1 - rms tyre deflection /
@@ -96,9 +103,9 @@ from savgs_drake.systems.road_sources import RandomRoadApproach1
 ROAD_RATE, LINK_RATE = INPUT_NAMES[0], INPUT_NAMES[2]
 TYRE, ACC, SUSP, LINK_ANGLE = OUTPUT_NAMES[:4]
 RHO_MIN, RHO_MAX = 1e-6, 1e8
-"""Range of the link-rate weight searched by :meth:`H2Problem.at_budget` (rad/s)^-2 (m/s^2)^2;
-below 1e-6 the cheap-control limit is reached (rms link rate flat) and the controller poles pass
-1 kHz."""
+"""Range of the link-rate weight searched by :meth:`H2Problem.at_budget`, (m/s^2)^2 / (rad/s)^2;
+at 1e-6 the cheap-control limit is reached (the rms link rate no longer changes, < 0.5 % from 1e-5)
+and the command weight rho delta is 1e-7: stiffer would only cost accuracy."""
 
 
 @dc.dataclass
@@ -120,19 +127,17 @@ class H2Options:
     deflection_noise: float = 1e-12
     """Intensity of the suspension-deflection measurement noise, m^2 s."""
     deflection_weight: float = 100.0
-    """Weight eps on E[suspension deflection^2], 1/s^4. Small but not zero: the link angle (the
-    integral of the link rate, drift mode -1e-3 rad/s) is a direction that neither acceleration
-    nor tyre deflection sees at low frequency, so with eps = 0 the optimum lets it wander (rms
-    400-600 deg, suspension deflection 12-19 cm rms) for nothing; at eps = 100 the deflection is
-    about passive (6 mm rms, 0.4 % of J), the link angle 15-17 deg rms, and RCI moves < 0.1 pp."""
+    """Weight eps on E[suspension deflection^2], s^-4: small, not zero, so that the link angle
+    stays near the trim (module docstring). At 0 the covariance solves become near-singular."""
     link_rate: str = "actual"
     """The link rate that rho weights and the budget limits: ``"actual"`` (the link's speed l,
     after the inner-loop lag: what the motor turns and the simulations report), cost
     rho (E[l^2] + delta E[u^2]); or ``"command"`` (the inner loop's rate command u), cost
     rho E[u^2]."""
-    command_weight_fraction: float = 1e-3
-    """delta of ``link_rate = "actual"``: a little weight on the command keeps D12 full rank
-    (RCI moves < 0.05 pp from 1e-3 to 1e-4; at 1e-3 the controller's fastest poles are ~700 Hz)."""
+    command_weight_fraction: float = 0.1
+    """delta of ``link_rate = "actual"``: some weight on the command keeps D12 full rank and the
+    command within ~1.2 x the actual link rate (at 3-5 rad/s); RCI is then 0.13 pp below its
+    delta -> 0 limit (1e-3: -0.01 pp, but commands 1.6 x and controller poles at ~700 Hz)."""
 
     def validate(self):
         if self.link_rate not in ("actual", "command"):
@@ -238,7 +243,11 @@ class H2Problem:
     State x = [plant + actuation, z (OU road), z_f (low-passed road)]; exogenous input
     w = [w_r, n_1, n_2] of unit intensity; physical outputs, rows of (``Cp``, ``Dpu``):
     [tyre deflection, sprung acceleration, suspension deflection, link angle, actual link rate,
-    link rate command u]."""
+    link rate command u].
+
+    ``lin`` needs the road height rate and link rate inputs and the tyre deflection, sprung
+    acceleration, suspension deflection and link angle outputs, found by the names of
+    :mod:`savgs_drake.linearise` or, for an unnamed StateSpace, at their positions there."""
 
     def __init__(self, lin: LinearCorner | control.StateSpace, options: H2Options | None = None):
         o = self.options = (options or H2Options()).validate()
@@ -361,8 +370,10 @@ class H2Problem:
         return a.link_rate_rad_per_s if self.options.link_rate == "actual" else \
             a.link_rate_command_rad_per_s
 
-    def at_budget(self, budget_rad_per_s: float, mu: float = 0.0, *, rtol: float = 1e-5) -> H2Point:
-        """The design whose rms link rate equals the budget (rho by Brent on log rho).
+    def at_budget(self, budget_rad_per_s: float, mu: float = 0.0, *, rho_guess: float = 0.03,
+                  rtol: float = 1e-5) -> H2Point:
+        """The design whose rms link rate equals the budget (rho by Brent on log rho, bracket
+        grown from ``rho_guess``).
 
         At a large mu the cheap-control limit (rho -> ``RHO_MIN``) may stay below the budget: the
         budget does not bind, and that limit is returned (its rms link rate below the budget)."""
@@ -373,18 +384,24 @@ class H2Problem:
         def excess(log_rho):
             return math.log(self.budget_rms(self.solve(math.exp(log_rho), mu)) / budget_rad_per_s)
 
-        lo, hi = math.log(1e-3), math.log(1e0)
+        guess = math.log(min(max(rho_guess, RHO_MIN), RHO_MAX))
+        lo, hi = max(guess - 1.0, math.log(RHO_MIN)), guess + 1.0
         while excess(hi) >= 0:
             if hi > math.log(RHO_MAX):
                 raise ArithmeticError(f"the rms link rate stays above {budget_rad_per_s:g} rad/s "
                                       f"up to rho = {RHO_MAX:g}")
             hi += 3.0
+        good = None  # the smallest log rho solved whose link rate is still within the budget
         while True:
             try:
-                if excess(lo) > 0:
-                    break
-            except ArithmeticError:  # ill-conditioned cheap-control corner: take the last good rho
-                return self.solve(math.exp(lo + 3.0), mu)
+                e = excess(lo)
+            except ArithmeticError:  # ill-conditioned cheap-control corner: stop at the last good
+                if good is None:
+                    raise
+                return self.solve(math.exp(good), mu)
+            if e > 0:
+                break
+            good = lo
             if lo <= math.log(RHO_MIN) + 1e-9:
                 return self.solve(RHO_MIN, mu)  # the budget does not bind
             lo = max(lo - 3.0, math.log(RHO_MIN))
@@ -395,8 +412,17 @@ class H2Problem:
         """The bound at one budget with RHI improvement >= the floor (module docstring)."""
         b = float(budget_rad_per_s)
 
+        last = [0.03]  # warm start: rho of the previous solve
+        memo = {}
+
+        def at(mu):
+            if mu not in memo:
+                memo[mu] = self.at_budget(b, mu, rho_guess=last[0])
+                last[0] = memo[mu].rho
+            return memo[mu]
+
         def point(mu, met=True):
-            p = self.at_budget(b, mu)
+            p = at(mu)
             binding = self.budget_rms(p) >= b * (1 - 1e-3)
             return FrontierPoint(b, rhi_floor_pct, met, binding, p)
 
@@ -405,7 +431,7 @@ class H2Problem:
             return p0
 
         def shortfall(log_mu):
-            return self.at_budget(b, math.exp(log_mu)).rhi_improvement_pct - rhi_floor_pct
+            return at(math.exp(log_mu)).rhi_improvement_pct - rhi_floor_pct
 
         # mu is measured against E[acc^2] / E[tyre^2] ~ 1e5-1e6 (1 m/s^2 beside mm).
         lo, hi = math.log(1e3), math.log(1e6)
@@ -415,7 +441,12 @@ class H2Problem:
             if hi >= math.log(mu_max):
                 return point(math.exp(hi), met=False)
             hi += 3.0
-        return point(math.exp(brentq(shortfall, lo, hi, xtol=1e-4, rtol=1e-6)))
+        log_mu = brentq(shortfall, lo, hi, xtol=1e-3)
+        for _ in range(4):  # Brent may stop on either side of the root: step onto the floor
+            if shortfall(log_mu) >= 0:
+                break
+            log_mu = min(log_mu + 1e-3, hi)
+        return point(math.exp(log_mu))
 
 
 def h2_point(lin: LinearCorner | control.StateSpace, rho: float, mu: float = 0.0,

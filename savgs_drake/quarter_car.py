@@ -15,6 +15,10 @@ DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m":
                      "suspension_deflection_m": 2.0}
 
 
+DEFAULT_DURATIONS_S = {"sine": 6.0, "bump": 4.0, "random": 30.0, "force-sine": 4.0, "force-random": 10.0}
+"""Default record per case; the random road's 30 s is the shortest the chapter-4 targets accept."""
+
+
 @dc.dataclass
 class QuarterCarRun:
     config: QuarterCarConfig
@@ -24,9 +28,10 @@ class QuarterCarRun:
     design: object = None
 
 
-def simulate_quarter_car(config: QuarterCarConfig) -> QuarterCarRun:
-    """Simulate ``config`` from the 90 deg trim and compute every metric."""
-    diagram, handles = make_quarter_car_diagram(config)
+def simulate_quarter_car(config: QuarterCarConfig, *, design=None) -> QuarterCarRun:
+    """Simulate ``config`` from the 90 deg trim and compute every metric (``design``: an
+    H-infinity design to use instead of the one of ``config.hinf_weights``)."""
+    diagram, handles = make_quarter_car_diagram(config, design=design)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)
@@ -77,9 +82,10 @@ def _actuator_metrics(points, config, handles):
 
 
 def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
-             hinf_weights: str = "", **road_kwargs) -> QuarterCarRun:
+             hinf_weights: str = "", design=None, **road_kwargs) -> QuarterCarRun:
     """Convenience: one scheme on one of the chapter-4 cases with its default duration."""
-    default = {"sine": 6.0, "bump": 4.0, "random": 10.0, "force-sine": 4.0, "force-random": 10.0}
+    default = DEFAULT_DURATIONS_S
     rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or default.get(road, 10.0),
                     **road_kwargs)
-    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights))
+    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights),
+                                design=design)

@@ -6,27 +6,35 @@ Runs the 2 Hz sine (0.01 m), the random road (approach 1) on several seeds, the 
 ``metrics.json`` and the figures of seed Figs 4.6-4.16. Every number is from this run.
 """
 
+import copy
 import json
 from pathlib import Path
 
 import control
 import numpy as np
 
-from savgs_drake import metrics
+from savgs_drake import metrics, thesis
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.diagrams.quarter_car import quarter_car_design
-from savgs_drake.hinf import lft
+from savgs_drake.damper_calibration import equivalent_coefficient
+from savgs_drake.diagrams.quarter_car import design_corner, design_damper_Ns_per_m, quarter_car_design
+from savgs_drake.h2_bound import h2_frontier
+from savgs_drake.hinf import design_quarter_car, lft, load_weights
+from savgs_drake.inner_loop import SimulationDiverged
+from savgs_drake.linearise import linearise
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.params import load_actuator, load_inner_loop
-from savgs_drake.quarter_car import run_case
+from savgs_drake.quarter_car import DEFAULT_DURATIONS_S, run_case
 
-THESIS = {
-    # seed Table 4.2 / 4.3 and the 2 Hz sine text (4.4.1); SI.
-    "random": {"rci_m_per_s2": (1.4330, 0.7213, 49.7), "max_abs_acc_m_per_s2": (4.2013, 2.0718, 50.7),
-               "rhi_m": (0.0022, 0.0016, 27.3), "tyre_deflection_p2p_m": (0.0137, 0.0106, 22.6)},
-    "sine": {"acc_amplitude_m_per_s2": 65.0, "tyre_deflection_amplitude_m": 65.0},
-}
+THESIS = {"random": thesis.CHAPTER4_RANDOM,
+          "sine": {"acc_amplitude_m_per_s2": thesis.CHAPTER4_SINE_REDUCTION_PCT,
+                   "tyre_deflection_amplitude_m": thesis.CHAPTER4_SINE_REDUCTION_PCT}}
+TARGET_RCI_PCT = 30.0
+"""Issue 8's random-road target (every seed, records >= 30 s), with RHI not worse than passive;
+the thesis's 49.7 % with 27.3 % does not follow from its own model (see the frontier)."""
+FRONTIER_ACT3_SCALES = (0.75, 1.0, 1.5, 2.0, 3.0)
+"""The weight sweep of the frontier: the link-rate weight W_act3 scaled around the design's."""
+FRONTIER_BUDGETS_RAD_PER_S = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 6.0)
 CASES = ("sine", "random", "bump", "force-sine", "force-random")
 
 
@@ -54,6 +62,90 @@ def run_chapter4(seeds=(0, 1, 2), progress=print, durations=None):
     return runs
 
 
+def run_frontier(seed=0, duration_s=None, progress=print):
+    """The random-road frontier: QA-SAVGS designs over a sweep of the link-rate weight (each one
+    simulated on the nonlinear corner, seed ``seed``) beside the H2 bound of the same synthesis
+    plant (:mod:`savgs_drake.h2_bound`): the best RCI any linear controller with these two
+    measurements reaches at each rms link rate, with RHI not worse than passive, and without."""
+    lin = linearise(design_corner("rear"), 90.0)
+    base = load_weights(None)
+    passive = run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
+    sweep = []
+    for scale in FRONTIER_ACT3_SCALES:
+        progress(f"[frontier] W_act3 x {scale}")
+        w = copy.deepcopy(base)
+        w.w_act3.gain *= scale
+        design = design_quarter_car(lin, w)
+        try:
+            run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
+        except SimulationDiverged as err:
+            sweep.append({"act3_scale": scale, "gamma": design.gamma, "diverged": str(err)})
+            continue
+        m = run.metrics
+        sweep.append({"act3_scale": scale, "gamma": design.gamma, "diverged": None,
+                      "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
+                      "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
+                      "link_rate_rms_rad_per_s": metrics.rms(run.signals["link_speed_rad_per_s"]),
+                      "limits_violated": m["limits_violated"],
+                      "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]})
+    progress("[frontier] H2 bound")
+    keys = ("budget_rad_per_s", "rci_improvement_pct", "rhi_improvement_pct", "budget_binding",
+            "rhi_floor_met")
+    bound = {name: [{k: fp.as_json()[k] for k in keys} for fp in h2_frontier(
+        lin, FRONTIER_BUDGETS_RAD_PER_S, rhi_floor_pct=floor)]
+        for name, floor in (("rhi_not_worse", 0.0), ("no_rhi_floor", None))}
+    return {"seed": seed, "duration_s": duration_s or DEFAULT_DURATIONS_S["random"],
+            "design_damper_Ns_per_m": design_damper_Ns_per_m("rear"), "sweep": sweep, "h2": bound}
+
+
+def h2_at(rate_rad_per_s: float) -> float:
+    """The H2 bound's RCI improvement (%) at one rms link rate, RHI not worse than passive."""
+    (fp,) = h2_frontier(linearise(design_corner("rear"), 90.0), (rate_rad_per_s,), rhi_floor_pct=0.0)
+    return fp.rci_improvement_pct
+
+
+def damper_equivalents(runs):
+    """Per seed, the passive nonlinear damper's equivalent coefficient on the random road."""
+    out = []
+    for run in runs["random"]["passive"]:
+        c_eq = equivalent_coefficient(run.signals["strut_rate_m_per_s"], run.signals["damper_force_N"])
+        out.append({"seed": run.config.road.seed, "equivalent_Ns_per_m": c_eq,
+                    "strut_rate_rms_m_per_s": metrics.rms(run.signals["strut_rate_m_per_s"])})
+    return out
+
+
+def _frontier_plot(plt, frontier, chosen, path):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    sw = [p for p in frontier["sweep"] if not p["diverged"]]
+    for name, style, label in (("rhi_not_worse", "-", "H2 bound, RHI not worse than passive"),
+                               ("no_rhi_floor", "--", "H2 bound, RHI free")):
+        b = frontier["h2"][name]
+        axes[0].plot([p["budget_rad_per_s"] for p in b], [p["rci_improvement_pct"] for p in b],
+                     style, color="k", label=label)
+        axes[1].plot([p["rhi_improvement_pct"] for p in b], [p["rci_improvement_pct"] for p in b],
+                     style, color="k", label=label)
+    x = [p["link_rate_rms_rad_per_s"] for p in sw]
+    axes[0].plot(x, [p["rci_improvement_pct"] for p in sw], "o", color="C0",
+                 label=f"QA-SAVGS, W_act3 x {FRONTIER_ACT3_SCALES} (seed {frontier['seed']})")
+    axes[1].plot([p["rhi_improvement_pct"] for p in sw], [p["rci_improvement_pct"] for p in sw], "o",
+                 color="C0", label="QA-SAVGS weight sweep")
+    for ax, xs in ((axes[0], chosen["link_rate_rms_rad_per_s"]), (axes[1], chosen["rhi_pct"])):
+        ax.plot(xs, chosen["rci_pct"], "*", ms=14, color="C3", label="chosen design (mean over seeds)")
+    tr = THESIS["random"]
+    axes[0].axhline(tr["rci_m_per_s2"][2], color="C1", ls=":", label="thesis claim, RCI 49.7 %")
+    axes[1].plot(tr["rhi_m"][2], tr["rci_m_per_s2"][2], "s", color="C1",
+                 label="thesis claim (RHI 27.3 %, RCI 49.7 %)")
+    axes[0].set_xlabel("rms link rate (rad/s)")
+    axes[1].set_xlabel("RHI improvement (%)")
+    for ax in axes:
+        ax.set_ylabel("RCI improvement (%)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("random road frontier: QA-SAVGS designs and the H2 bound of the same plant")
+    fig.tight_layout()
+    _save(fig, path)
+
+
 def summarise(runs):
     """Per-case metrics, improvements and the checks against the thesis's targets."""
     out = {}
@@ -76,14 +168,17 @@ def _checks(summary):
     """The issue's targets, each with the measured value and pass/fail."""
     checks = []
     rnd = summary["random"]
-    for key, target in (("rci_m_per_s2", 49.7), ("rhi_m", 27.3)):
-        vals = [r["improvement_pct"][key] for r in rnd]
-        checks.append((f"random road {key} improvement >= {target}% (every seed)",
-                       ", ".join(f"{v:.1f}%" for v in vals), all(v >= target for v in vals)))
+    rci = [r["improvement_pct"]["rci_m_per_s2"] for r in rnd]
+    rhi = [r["improvement_pct"]["rhi_m"] for r in rnd]
+    dur = min(r["passive"]["duration_s"] for r in rnd)
+    checks.append((f"random road RCI improvement >= {TARGET_RCI_PCT:.0f}% (every seed, {dur:.0f} s)",
+                   ", ".join(f"{v:.1f}%" for v in rci), all(v >= TARGET_RCI_PCT for v in rci)))
+    checks.append(("random road RHI not worse than passive (every seed)",
+                   ", ".join(f"{v:+.1f}%" for v in rhi), all(v >= 0.0 for v in rhi)))
     sine = summary["sine"][0]
-    for key in ("acc_amplitude_m_per_s2", "tyre_deflection_amplitude_m"):
+    for key, target in THESIS["sine"].items():
         v = sine["improvement_pct"][key]
-        checks.append((f"2 Hz sine {key} reduction >= 65%", f"{v:.1f}%", v >= 65.0))
+        checks.append((f"2 Hz sine {key} reduction >= {target:.0f}%", f"{v:.1f}%", v >= target))
     lo, hi = sine["qa-savgs"]["link_angle_min_deg"], sine["qa-savgs"]["link_angle_max_deg"]
     checks.append(("2 Hz sine: link within +-30 deg of trim", f"{lo:.1f}..{hi:.1f} deg",
                    lo >= 60.0 and hi <= 120.0))
@@ -198,6 +293,14 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None):
     runs = run_chapter4(seeds, progress, durations)
     summary = summarise(runs)
     design = quarter_car_design("rear")
+    frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress)
+    rnd = summary["random"]
+    chosen = {"rci_pct": float(np.mean([r["improvement_pct"]["rci_m_per_s2"] for r in rnd])),
+              "rhi_pct": float(np.mean([r["improvement_pct"]["rhi_m"] for r in rnd])),
+              "link_rate_rms_rad_per_s": float(np.mean([metrics.rms(a.signals["link_speed_rad_per_s"])
+                                                        for a in runs["random"]["qa-savgs"]]))}
+    chosen["h2_bound_rci_pct"] = h2_at(chosen["link_rate_rms_rad_per_s"])
+    equivalents = damper_equivalents(runs)
     progress("figures")
     names = {"sine": "fig4_8_sine", "random": "fig4_10_random", "bump": "fig4_12_bump",
              "force-sine": "fig4_13_force_sine", "force-random": "fig_force_random"}
@@ -217,6 +320,7 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None):
     fig.tight_layout()
     _save(fig, out / "fig4_9_road_profile.png")
     _design_plots(plt, design, out)
+    _frontier_plot(plt, frontier, chosen, out / "fig_frontier.png")
     inner = load_inner_loop("chapter4")
     pts = [OperatingPoints(runs[c]["qa-savgs"][0].time_s, runs[c]["qa-savgs"][0].signals)
            for c in ("random", "force-random", "bump", "force-sine")]
@@ -226,20 +330,39 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None):
     fig.tight_layout()
     _save(fig, out / "fig4_16_envelope.png")
     checks = _checks(summary)
-    report = _report_md(summary, checks, design, seeds)
+    gap = chosen["h2_bound_rci_pct"] - chosen["rci_pct"]
+    checks.append((f"stretch: mean RCI within 2 points of the H2 bound at the design's rms link rate "
+                   f"({chosen['link_rate_rms_rad_per_s']:.2f} rad/s: {chosen['h2_bound_rci_pct']:.1f}%)",
+                   f"{chosen['rci_pct']:.1f}% ({gap:.1f} points below)", gap <= 2.0))
+    report = _report_md(summary, checks, design, seeds, frontier, chosen, equivalents)
     atomic_write_text(out / "report.md", report)
-    data = {"design": design.as_json(), "summary": summary,
+    data = {"design": design.as_json(), "summary": summary, "frontier": frontier, "chosen": chosen,
+            "damper_equivalents": equivalents,
             "checks": [{"check": c, "measured": m, "pass": ok} for c, m, ok in checks]}
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 
 
-def _report_md(summary, checks, design, seeds):
+def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):
+    c_lin = design_corner("rear").damper.linear_Ns_per_m
+    from savgs_drake.params import load_corner
+
+    c_cal = load_corner("rear").damper.linear_Ns_per_m
     lines = ["# Chapter 4 reproduced: quarter car, passive vs QA-SAVGS", "",
              f"H-infinity design on our linearisation: gamma = {design.gamma:.4f}, controller order "
              f"{design.order} (hinfsyn {design.K_inf.nstates}; thesis: 16 states). Weights: "
              "`systems/models/hinf_quarter_car.yaml` (retuned, see its header; the thesis's are in "
              "`hinf_quarter_car_thesis.yaml`).", "",
+             "## The damper on this road", "",
+             f"The synthesis plant's linear damper is the nonlinear damper's equivalent coefficient "
+             f"-E[F v]/E[v^2] on this road, measured on a 60 s passive record of its own seed: "
+             f"{c_lin:.0f} Ns/m = {c_lin / c_cal:.2f} x the coefficient c = {c_cal:.0f} Ns/m to which "
+             "the curve is calibrated on ISO 8608 C (Table 3.4's rule, `savgs-drake calibrate-damper`):"
+             " this road is smoother, so the digressive damper is stiffer here. On the evaluation runs:",
+             "", "| seed | strut rate rms (m/s) | equivalent (Ns/m) | / c |", "|---|---|---|---|"]
+    lines += [f"| {e['seed']} | {e['strut_rate_rms_m_per_s']:.4f} | {e['equivalent_Ns_per_m']:.0f} | "
+              f"{e['equivalent_Ns_per_m'] / c_cal:.2f} |" for e in equivalents]
+    lines += ["",
              f"## Random road (approach 1, 30.6 m/s), seeds {list(seeds)} (seed Tables 4.2, 4.3)", "",
              "| metric | seed | passive | QA-SAVGS | improvement | thesis passive | thesis SAVGS "
              "| thesis improvement |",
@@ -270,10 +393,46 @@ def _report_md(summary, checks, design, seeds):
                     f"{m['link_angle_min_deg']:.1f}..{m['link_angle_max_deg']:.1f} | "
                     f"{m['power_mean_W']:.1f} | {m['power_peak_W']:.1f} | {m['max_abs_torque_Nm']:.1f} | "
                     f"{'BROKEN' if m['limits_violated'] else 'ok'} |")
+    lines += ["", "## The frontier: what any linear controller can do here", "",
+              "The H2 bound (`savgs_drake.h2_bound`): the synthesis plant of this design (the same "
+              "linearisation, 18 Hz inner-loop lag and 1.5 ms delay) on the approach-1 road as an "
+              "exact shaping filter, measuring sprung acceleration and suspension deflection like "
+              "QA-SAVGS, with the cost E[a^2] + rho E[link rate^2] + mu E[tyre^2]; rho is tuned so "
+              "that the rms link rate meets each budget and mu is the smallest that keeps RHI not "
+              "worse than passive. Every number is a Lyapunov solve of the closed loop. The QA-SAVGS "
+              f"points are this design with W_act3 scaled by {list(FRONTIER_ACT3_SCALES)}, each "
+              f"simulated on the nonlinear corner (seed {frontier['seed']}, "
+              f"{frontier['duration_s']:.0f} s).", "",
+              "| rms link rate (rad/s) | H2 RCI, RHI not worse (%) | H2 RCI, RHI free (%) | "
+              "H2 RHI when free (%) |", "|---|---|---|---|"]
+    for a, b in zip(frontier["h2"]["rhi_not_worse"], frontier["h2"]["no_rhi_floor"], strict=True):
+        lines.append(f"| {a['budget_rad_per_s']:.1f} | {a['rci_improvement_pct']:.1f}"
+                     f"{'' if a['budget_binding'] else ' (budget not binding)'} | "
+                     f"{b['rci_improvement_pct']:.1f} | {b['rhi_improvement_pct']:+.1f} |")
+    lines += ["", "| W_act3 scale | gamma | rms link rate (rad/s) | RCI (%) | RHI (%) | link deg | limits |",
+              "|---|---|---|---|---|---|---|"]
+    for p in frontier["sweep"]:
+        if p["diverged"]:
+            lines.append(f"| {p['act3_scale']} | {p['gamma']:.4f} | diverged: {p['diverged']} | - | - | - "
+                         "| - |")
+            continue
+        lo, hi = p["link_angle_range_deg"]
+        lines.append(f"| {p['act3_scale']} | {p['gamma']:.4f} | {p['link_rate_rms_rad_per_s']:.2f} | "
+                     f"{p['rci_improvement_pct']:+.1f} | {p['rhi_improvement_pct']:+.1f} | "
+                     f"{lo:.0f}..{hi:.0f} | {'BROKEN' if p['limits_violated'] else 'ok'} |")
+    tr = THESIS["random"]
+    lines += ["", f"Chosen design (mean over seeds): RCI {chosen['rci_pct']:+.1f} %, RHI "
+              f"{chosen['rhi_pct']:+.1f} % at {chosen['link_rate_rms_rad_per_s']:.2f} rad/s rms; the H2 "
+              f"bound there is {chosen['h2_bound_rci_pct']:.1f} %. The thesis's claim, RCI "
+              f"{tr['rci_m_per_s2'][2]} % together with RHI {tr['rhi_m'][2]} %, lies beyond this bound at "
+              f"every rms link rate up to {FRONTIER_BUDGETS_RAD_PER_S[-1]:.0f} rad/s, so no linear "
+              "controller with these measurements reaches it on this plant; the thesis's own QCL with "
+              "its own weights gives 30-40 % with RHI about flat (seed README, known defects). "
+              "![frontier](fig_frontier.png)"]
     lines += ["", "## Targets of the issue", "", "| target | measured | met |", "|---|---|---|"]
     lines += [f"| {c} | {m} | {'yes' if ok else 'NO'} |" for c, m, ok in checks]
     lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in (
-        "fig4_6_singular_values.png", "fig4_7_controller_bode.png", "fig_plant_bode.png",
+        "fig_frontier.png", "fig4_6_singular_values.png", "fig4_7_controller_bode.png", "fig_plant_bode.png",
         "fig4_8_sine.png", "fig4_9_road_profile.png", "fig4_10_random.png", "fig4_11_random_psd.png",
         "fig4_12_bump.png", "fig4_13_force_sine.png", "fig_force_random.png",
         "fig4_15_force_random_psd.png", "fig4_16_envelope.png")]

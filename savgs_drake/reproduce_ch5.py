@@ -12,24 +12,20 @@ from pathlib import Path
 import numpy as np
 
 from savgs_drake import metrics as mt
+from savgs_drake import thesis
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.damper_calibration import equivalent_coefficient
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, full_car_design
 from savgs_drake.full_car import simulate_full_car
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.seven_dof import body_response, seven_dof
 from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "q1-savgs", "f-savgs")
-THESIS_RCI = {  # seed Table 5.2: passive, Q1-SAVGS, F-SAVGS (m/s^2) per corner
-    "A": {"passive": [0.78463, 0.81504, 0.68165, 0.68165],
-          "q1-savgs": [0.64993, 0.68897, 0.55994, 0.55994],
-          "f-savgs": [0.5716, 0.5915, 0.3998, 0.3998]},
-    "C": {"passive": [2.0773, 2.1384, 2.1439, None], "q1-savgs": [1.8014, 1.8529, 1.7108, None],
-          "f-savgs": [1.8741, 1.8741, 1.6411, None]},
-}
-THESIS_TYRE_PEAK_CM_C = {"passive": [3.18, 2.97, 3.02, 3.02], "q1-savgs": [3.30, 3.00, 2.80, 2.89],
-                         "f-savgs": [3.12, 3.05, 2.96, 2.97]}  # seed Table 5.3 (road C)
+THESIS_RCI = thesis.CHAPTER5_RCI
+THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0):
@@ -81,7 +77,7 @@ def summarise(runs):
 
 def checks(summary):
     res = []
-    thesis_a = [27.14, 27.14, 41.35, 41.25]
+    thesis_a = thesis.CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_A_PCT
     for row in summary["A"]:
         v = row["f-savgs_improvement_pct"]["rci"]
         res.append((f"road A seed {row['seed']}: F-SAVGS RCI improvement >= thesis per corner "
@@ -90,23 +86,58 @@ def checks(summary):
         q = row["q1-savgs_improvement_pct"]["rci"]
         res.append((f"road A seed {row['seed']}: F-SAVGS better than Q1-SAVGS (mean RCI improvement)",
                     f"{np.mean(v):.1f}% vs {np.mean(q):.1f}%", np.mean(v) > np.mean(q)))
+    tc = thesis.CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_C_PCT
     for row in summary["C"]:
         v = row["f-savgs_improvement_pct"]["rci"]
-        res.append((f"road C seed {row['seed']}: F-SAVGS RCI >= 13 % front, >= 23 % rear",
-                    ", ".join(f"{x:.1f}%" for x in v),
-                    min(v[:2]) >= 13.0 and min(v[2:]) >= 23.0))
+        res.append((f"road C seed {row['seed']}: F-SAVGS RCI >= {tc['front']:.0f} % front, "
+                    f">= {tc['rear']:.0f} % rear", ", ".join(f"{x:.1f}%" for x in v),
+                    min(v[:2]) >= tc["front"] and min(v[2:]) >= tc["rear"]))
     for road in ("A", "C"):
         for row in summary[road]:
             t = row["f-savgs_improvement_pct"]["tyre_peak"]
             res.append((f"road {road} seed {row['seed']}: F-SAVGS tyre peak not worse than passive "
                         "by more than 2 %", ", ".join(f"{x:+.1f}%" for x in t), min(t) >= -2.0))
     b = summary["bump-left"][0]["f-savgs_improvement_pct"]
-    res.append(("bump-left: F-SAVGS rms pitch and roll accelerations reduced (thesis 44 %, 67 %)",
+    tb = thesis.CHAPTER5_BUMP_REDUCTION_PCT
+    res.append((f"bump-left: F-SAVGS rms pitch and roll accelerations reduced (thesis "
+                f"{tb['rms_pitch']:.0f} %, {tb['rms_roll']:.0f} %)",
                 f"{b['rms_pitch']:.1f}%, {b['rms_roll']:.1f}%", b["rms_pitch"] > 0 and b["rms_roll"] > 0))
     broken = [f"{road}/{s}" for road, rows in summary.items() for r in rows
               for s in ("q1-savgs", "f-savgs") if r[s]["limits_violated"]]
     res.append(("no actuator limit broken", "none" if not broken else ", ".join(broken), not broken))
     return res
+
+
+BODY = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2")
+
+
+def passive_references(runs):
+    """Per road and seed: the passive car's body rms beside the linear 7-DOF model (k_eq, c_eq)
+    driven by the same four road profiles, and each corner's damper equivalent coefficient."""
+    model = seven_dof()
+    out = {}
+    for road in ("A", "C"):
+        rows = []
+        for run in runs[road]["passive"]:
+            sig, t = run.signals, run.time_s
+            heights = {c: sig[f"{c}_road_height_m"] for c in CORNERS}
+            rates = {c: np.gradient(h, t) for c, h in heights.items()}
+            lin = body_response(model, t, heights, rates)
+            rows.append({
+                "seed": run.config.road.seed,
+                "passive_rms": {k: mt.rms(sig[k]) for k in BODY},
+                "seven_dof_rms": {k: mt.rms(lin[k]) for k in BODY},
+                "damper_equivalent_ratio": [
+                    equivalent_coefficient(sig[f"{c}_strut_rate_m_per_s"], sig[f"{c}_damper_force_N"])
+                    / model_damper(c) for c in CORNERS]})
+        out[road] = rows
+    return out
+
+
+def model_damper(corner):
+    from savgs_drake.params import load_corner
+
+    return load_corner(corner.split("_")[0]).damper.linear_Ns_per_m
 
 
 def _plt():
@@ -190,19 +221,45 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     fig.tight_layout()
     atomic_savefig(fig, out / "fig5_14_envelope_road_C.png", dpi=100)
     res = checks(summary)
+    refs = passive_references(runs)
     design = full_car_design()
-    atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m))
-    data = {"design": design.as_json(), "summary": summary,
+    atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m, refs))
+    data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 
 
-def _report(summary, res, design, seeds, length_m):
+def _report(summary, res, design, seeds, length_m, refs):
     lines = ["# Chapter 5 reproduced: full car, passive vs Q1-SAVGS vs F-SAVGS", "",
              f"F-SAVGS design on our FCL: gamma {design.gamma:.3f} (optimum {design.gamma_opt:.3f}), "
-             f"controller order {design.K.nstates}. Roads: ISO 8608, {length_m:g} m at 100 km/h, seeds "
-             f"{list(seeds)}; bump under the left wheels at 20 km/h.", ""]
+             f"controller order {design.K.nstates}. Roads: ISO 8608 (harmonic sum from 0.011 cycles/m, "
+             f"ISO's lower end, not the text's 0.1), {length_m:g} m at 100 km/h, seeds "
+             f"{list(seeds)}, starting at zero height; bump under the left wheels at 20 km/h. The FCL's "
+             "damper is the calibrated c, which is the nonlinear damper's equivalent on road C (the "
+             "calibration road); on road A the damper is stiffer than c (table below), and one "
+             "controller serves both roads as in the thesis.", "",
+             "## The passive car beside Table 7.2 and the linear 7-DOF model", "",
+             "rms body accelerations (heave m/s^2, pitch and roll rad/s^2) of the nonlinear passive "
+             "car, of the linear 7-DOF model (k_eq, c_eq from our kinematics) driven by the same four "
+             "road profiles, and Table 7.2 (road A only); damper equivalent -E[F v]/E[v^2] per corner "
+             "over the calibrated c.", "",
+             "| road | seed | passive heave / pitch / roll | 7-DOF | Table 7.2 | damper equivalent / c "
+             "(FL, FR, RL, RR) |", "|---|---|---|---|---|---|"]
+    t72 = thesis.TABLE_7_2_PASSIVE_A
+    for road in ("A", "C"):
+        for r in refs[road]:
+            p = " / ".join(f"{r['passive_rms'][k]:.4f}" for k in BODY)
+            q = " / ".join(f"{r['seven_dof_rms'][k]:.4f}" for k in BODY)
+            t = " / ".join(f"{t72[k]:.4f}" for k in BODY) if road == "A" else "-"
+            e = ", ".join(f"{x:.2f}" for x in r["damper_equivalent_ratio"])
+            lines.append(f"| {road} | {r['seed']} | {p} | {q} | {t} | {e} |")
+    lines += ["", "Gaps: the 7-DOF model damps with c_eq while on road A the digressive damper acts as "
+              "about the equivalent above (stiffer), which lowers heave and pitch accelerations "
+              "below the 7-DOF's around the body modes and raises them above; our roll mode sits ~9 % "
+              "below the 7-DOF's (linkage camber and contact shift, tests/test_full_car.py). Table 7.2 "
+              "comes from the thesis's AutoSim car (hardpoints unpublished) on its own road "
+              "realisation.", ""]
     for road in ("A", "C"):
         lines += [f"## Road {road}: RCI per corner (m/s^2), beside seed Table 5.2", "",
                   "| seed | corner | passive | Q1 | Q1 % | F | F % | thesis passive | thesis Q1 % "

@@ -50,3 +50,35 @@ def qcl(units: str = "si"):
     C = QCL_C * y_scale[:, np.newaxis]
     D = QCL_D / u_scale[np.newaxis, :] * y_scale[:, np.newaxis]
     return QCL_A.copy(), B, C, D
+
+
+# Chapter 4 (seed 4.4.1, Tables 4.2-4.3, lines 1647-1787): the quarter car on the approach-1 road.
+# (passive, QA-SAVGS, improvement %), SI.
+CHAPTER4_RANDOM = {"rci_m_per_s2": (1.4330, 0.7213, 49.7),
+                   "max_abs_acc_m_per_s2": (4.2013, 2.0718, 50.7),
+                   "rhi_m": (0.0022, 0.0016, 27.3),
+                   "tyre_deflection_p2p_m": (0.0137, 0.0106, 22.6)}
+CHAPTER4_SINE_REDUCTION_PCT = 65.0
+"""2 Hz sine: body acceleration and tyre deflection amplitudes reduced by about 65 % (4.4.1)."""
+
+# Chapter 5 (seed 5.4.2, Tables 5.2-5.3, lines 2021-2096).
+CHAPTER5_RCI = {  # Table 5.2: passive, Q1-SAVGS, F-SAVGS corner rms accelerations (m/s^2), FL FR RL RR
+    "A": {"passive": [0.78463, 0.81504, 0.68165, 0.68165],
+          "q1-savgs": [0.64993, 0.68897, 0.55994, 0.55994],
+          "f-savgs": [0.5716, 0.5915, 0.3998, 0.3998]},
+    "C": {"passive": [2.0773, 2.1384, 2.1439, None], "q1-savgs": [1.8014, 1.8529, 1.7108, None],
+          "f-savgs": [1.8741, 1.8741, 1.6411, None]},
+}
+CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_A_PCT = [27.14, 27.14, 41.35, 41.25]
+"""Road A, F-SAVGS RCI improvement per corner (Table 5.2)."""
+CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_C_PCT = {"front": 13.0, "rear": 23.0}
+"""Road C, F-SAVGS RCI improvement per axle (Table 5.2; its last row is missing)."""
+CHAPTER5_TYRE_PEAK_CM_C = {"passive": [3.18, 2.97, 3.02, 3.02], "q1-savgs": [3.30, 3.00, 2.80, 2.89],
+                           "f-savgs": [3.12, 3.05, 2.96, 2.97]}
+"""Table 5.3, road C, peak tyre deflections (cm)."""
+CHAPTER5_BUMP_REDUCTION_PCT = {"rms_pitch": 44.0, "rms_roll": 67.0}
+"""Left bump, F-SAVGS rms pitch and roll acceleration reductions (5.4.3)."""
+
+# Table 7.2 (lines 2562-2600): passive rms on road A, 1 km at 100 km/h.
+TABLE_7_2_PASSIVE_A = {"heave_acceleration_m_per_s2": 0.3171, "pitch_acceleration_rad_per_s2": 0.3743,
+                       "roll_acceleration_rad_per_s2": 0.9395}

@@ -106,10 +106,16 @@ def test_reproduce_writes_report_metrics_and_figures(tmp_path):
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig4_6_singular_values.png", "fig4_7_controller_bode.png",
             "fig4_8_sine.png", "fig4_10_random.png", "fig4_11_random_psd.png", "fig4_12_bump.png",
-            "fig4_13_force_sine.png", "fig4_15_force_random_psd.png", "fig4_16_envelope.png"} <= names
+            "fig4_13_force_sine.png", "fig4_15_force_random_psd.png", "fig4_16_envelope.png",
+            "fig_frontier.png"} <= names
     assert not [n for n in names if n.endswith(".tmp") or n.startswith("tmp")]
     report = (tmp_path / "report.md").read_text()
     assert "Tables 4.2, 4.3" in report and "1.433" in report  # thesis values beside ours
+    assert "H2 bound" in report and "equivalent" in report
+    # The bound is monotone in the link-rate budget, and the sweep is reported point by point.
+    bound = [p["rci_improvement_pct"] for p in data["frontier"]["h2"]["no_rhi_floor"]]
+    assert all(b >= a - 1e-6 for a, b in zip(bound, bound[1:], strict=False))
+    assert len(data["frontier"]["sweep"]) == 5
     assert {c["check"] for c in data["checks"]} and all(isinstance(c["pass"], bool)
                                                        for c in data["checks"])
 
@@ -143,3 +149,46 @@ def test_reproduce_chapter5_short(tmp_path):
     report = (tmp_path / "report.md").read_text()
     assert "0.78463" in report  # thesis Table 5.2 beside ours
     assert any("no actuator limit broken" in c["check"] for c in data["checks"])
+
+
+def test_simulate_save_writes_every_logged_signal_under_its_port_name(tmp_path, capsys):
+    quarter = tmp_path / "q.npz"
+    data = _json(capsys, ["simulate", "--car", "quarter", "--scheme", "passive", "--road", "bump",
+                          "--duration", "1.0", "--json", "--save", str(quarter)])
+    saved = np.load(quarter)
+    assert {"time_s", "sprung_acceleration_m_per_s2", "tyre_deflection_m", "strut_rate_m_per_s",
+            "damper_force_N", "road_height_m"} <= set(saved.files)
+    assert saved["time_s"].shape == saved["damper_force_N"].shape
+    # Anyone can recompute a metric from the file.
+    assert np.sqrt(np.mean(saved["sprung_acceleration_m_per_s2"] ** 2)) == pytest.approx(
+        data["rci_m_per_s2"], rel=1e-12)
+    full = tmp_path / "f.npz"
+    _json(capsys, ["simulate", "--car", "full", "--scheme", "passive", "--road", "C",
+                   "--length-m", "10", "--json", "--save", str(full)])
+    saved = np.load(full)
+    for c in ("front_left", "front_right", "rear_left", "rear_right"):
+        assert {f"{c}_strut_rate_m_per_s", f"{c}_damper_force_N", f"{c}_tyre_deflection_m",
+                f"{c}_road_height_m"} <= set(saved.files)
+    assert {"time_s", "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+            "roll_acceleration_rad_per_s2"} <= set(saved.files)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.npz", "q.npz"]
+
+
+@pytest.mark.parametrize("save, needle", [("out.csv", "must end in .npz"), (".", "is a folder"),
+                                          ("/no/such/folder/x.npz", "folder does not exist")])
+def test_simulate_save_refuses_bad_paths_before_any_work(save, needle, tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "savgs_drake.cli", "simulate", "--car", "quarter",
+                           "--road", "bump", "--save", save], capture_output=True, text=True,
+                          cwd=tmp_path)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_calibrate_damper_check_only_json(capsys):
+    data = _json(capsys, ["calibrate-damper", "--check-only", "--length-m", "100", "--json"])
+    check = data["check"]
+    assert set(check["equivalent_ratio"]) == {"front_left", "front_right", "rear_left", "rear_right"}
+    assert {"max_equivalent_error", "max_psd_error_db", "met", "knee_m_per_s"} <= set(check)
+    assert check["road"] == "C" and check["speed_kmh"] == 100.0

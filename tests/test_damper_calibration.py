@@ -106,10 +106,11 @@ def test_full_car_road_starts_flat_and_rear_follows_front():
         assert front[0] == 0.0 and np.all(rear[t < delay - 1e-3] == 0.0)
         later = t > delay + 0.01
         np.testing.assert_allclose(rear[later], np.interp(t[later] - delay, t, front), atol=2e-5)
-    # Starting on the trim's flat road: no deflection step in the first samples.
+    # Starting on the trim's flat road: the tyres start at their static deflection and, over the
+    # first 2 ms (too short for the wheel to move), deflect only by what the road rose.
     for c in CORNERS:
-        tyre = s[f"{c}_tyre_deflection_m"]
-        assert abs(tyre[5] - tyre[0]) < 1e-4
+        tyre, road = s[f"{c}_tyre_deflection_m"], s[f"{c}_road_height_m"]
+        assert abs((tyre[2] - tyre[0]) - (road[2] - road[0])) < 2e-5
 
 
 def test_passive_heave_psd_on_road_a_peaks_at_the_body_modes():

@@ -2,13 +2,9 @@
 
 import numpy as np
 import pytest
-from savgs_drake.systems.corner_plant import make_corner_plant
-from savgs_drake.systems.full_car_plant import CORNERS, corner_layout, full_car_corner_params
 
-from savgs_drake import lti
 from savgs_drake.full_car import FCL_INPUTS, FCL_OUTPUTS, linearise_full_car
-from savgs_drake.kinematics import equivalent_properties
-from savgs_drake.params import load_vehicle
+from savgs_drake.seven_dof import seven_dof
 
 
 @pytest.fixture(scope="module")
@@ -18,36 +14,7 @@ def fcl():
 
 def seven_dof_modes():
     """Heave/pitch/roll + four wheels, springs k_eq and dampers c_eq from our corner kinematics."""
-    v = load_vehicle()
-    params = full_car_corner_params(v, *(make_corner_plant(p)[1].params for p in
-                                         (_load("front"), _load("rear"))))
-    layout = corner_layout(v)
-    eq = {a: equivalent_properties(make_corner_plant(params[a])[1], 90.0, table_step_deg=90.0)
-          for a in ("front", "rear")}
-    n = 7
-    M = np.diag([v.sprung_mass_kg, v.Iyy_kg_m2, v.Ixx_kg_m2] + [params[c.split("_")[0]].unsprung_mass_kg
-                                                                 for c in CORNERS])
-    K, C = np.zeros((n, n)), np.zeros((n, n))
-    for i, c in enumerate(CORNERS):
-        a = c.split("_")[0]
-        x, y = layout[c]
-        # Spring between the body point (z - x theta + y phi) and wheel i.
-        d = np.zeros(n)
-        d[:3] = [1.0, -x, y]
-        d[3 + i] = -1.0
-        K += eq[a].k_eq_N_per_m * np.outer(d, d)
-        C += eq[a].c_eq_Ns_per_m * np.outer(d, d)
-        K[3 + i, 3 + i] += params[a].tyre.stiffness_N_per_m
-        C[3 + i, 3 + i] += params[a].tyre.damping_Ns_per_m
-    A = np.block([[np.zeros((n, n)), np.eye(n)],
-                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
-    return lti.modes(A, drop_zero=True)
-
-
-def _load(name):
-    from savgs_drake.params import load_corner
-
-    return load_corner(name)
+    return seven_dof().modes()
 
 
 def test_fcl_names_and_stability(fcl):

@@ -35,6 +35,18 @@ def problem(lin):
     return H2Problem(lin)
 
 
+@pytest.fixture(scope="module")
+def free(problem):
+    """mu = 0 at 2 .. 6 rad/s rms link rate (RHI whatever it is)."""
+    return [problem.frontier_point(b, None) for b in (2.0, *BUDGETS, 6.0)]
+
+
+@pytest.fixture(scope="module")
+def floored(problem):
+    """RHI not worse than passive at 3 / 4 / 5 rad/s."""
+    return [problem.frontier_point(b, 0.0) for b in BUDGETS]
+
+
 def _road_rate_psd(options, f_hz):
     """Two-sided PSD of the road rate the plant receives: q w^2 / (w^2 + a^2) |low-pass|^2."""
     a = options.road.alpha_rad_s_per_m2 * options.road.speed_m_per_s
@@ -108,9 +120,18 @@ def test_ideal_drive_with_link_rate_feedthrough(lin):
     assert np.abs(ideal.D22).max() > 0.01
     p = ideal.solve(0.03)
     assert p.cost == pytest.approx(p.cost_riccati, rel=1e-6)
-    with_lag = h2_frontier(lin, (4.0,), None)[0]
-    assert h2_frontier(lin, (4.0,), None, ideal.options)[0].rci_improvement_pct >= \
-        with_lag.rci_improvement_pct - 0.1
+    assert ideal.frontier_point(4.0, None).rci_improvement_pct >= \
+        h2_frontier(lin, (4.0,), None)[0].rci_improvement_pct - 0.1
+
+
+def test_budget_on_the_command_instead(lin, free):
+    """link_rate = "command": rho weights u alone and the budget limits u; the actual link rate
+    is then below the budget, and the bound at the same number is lower."""
+    f = H2Problem(lin, H2Options(link_rate="command")).frontier_point(4.0, None)
+    assert f.point.active.link_rate_command_rad_per_s == pytest.approx(4.0, rel=1e-4)
+    assert f.point.active.link_rate_rad_per_s < 4.0
+    assert f.point.cost == pytest.approx(f.point.cost_riccati, rel=1e-6)
+    assert f.rci_improvement_pct < free[2].rci_improvement_pct
 
 
 def test_state_space_and_linear_corner_give_the_same_bound(lin):
@@ -129,16 +150,13 @@ def test_large_rho_tends_to_passive(problem):
     assert np.all(np.diff(rates) < 0)
 
 
-def test_bound_improves_with_the_budget(lin):
-    free = h2_frontier(lin, (2.0, *BUDGETS, 6.0), rhi_floor_pct=None)
-    rci = [f.rci_improvement_pct for f in free]
-    assert np.all(np.diff(rci) > 1.0)
+def test_bound_improves_with_the_budget(free, floored):
+    assert np.all(np.diff([f.rci_improvement_pct for f in free]) > 1.0)
     for f in free:
         assert f.point.mu == 0.0 and f.budget_binding
         assert f.point.active.link_rate_rad_per_s == pytest.approx(f.budget_rad_per_s, rel=1e-4)
-    floored = h2_frontier(lin, (2.0, *BUDGETS, 6.0), rhi_floor_pct=0.0)
     assert np.all(np.diff([f.rci_improvement_pct for f in floored]) >= -1e-3)
-    for f, g in zip(floored, free, strict=True):
+    for f, g in zip(floored, free[1:4], strict=True):
         assert isinstance(f, FrontierPoint) and f.rhi_floor_met
         assert f.rhi_improvement_pct >= -1e-3
         assert f.rci_improvement_pct <= g.rci_improvement_pct + 1e-6  # the floor costs comfort
@@ -146,9 +164,9 @@ def test_bound_improves_with_the_budget(lin):
 
 
 @pytest.mark.parametrize("scale", [1e-2, 1e2])
-def test_bound_is_insensitive_to_the_measurement_noise(lin, scale):
+def test_bound_is_insensitive_to_the_measurement_noise(lin, free, scale):
     o = H2Options()
-    ref = h2_frontier(lin, BUDGETS, None, o)
+    ref = free[1:4]
     moved = h2_frontier(lin, BUDGETS, None, H2Options(acc_noise=o.acc_noise * scale,
                                                       deflection_noise=o.deflection_noise * scale))
     for a, b in zip(ref, moved, strict=True):
@@ -157,20 +175,20 @@ def test_bound_is_insensitive_to_the_measurement_noise(lin, scale):
 
 
 @pytest.mark.parametrize("rolloff_hz", [100.0, 3000.0])
-def test_bound_is_insensitive_to_the_road_rolloff(lin, rolloff_hz):
+def test_bound_is_insensitive_to_the_road_rolloff(lin, problem, free, rolloff_hz):
     """The low-pass that removes the white part of the road rate (D11) changes nothing that
     matters: passive acceleration < 0.5 %, tyre deflection < 3 %, RCI and RHI < 0.5 pp."""
-    ref, moved = H2Problem(lin), H2Problem(lin, H2Options(road_rolloff_hz=rolloff_hz))
+    ref, moved = problem, H2Problem(lin, H2Options(road_rolloff_hz=rolloff_hz))
     assert moved.passive.acc_m_per_s2 == pytest.approx(ref.passive.acc_m_per_s2, rel=5e-3)
     assert moved.passive.tyre_deflection_m == pytest.approx(ref.passive.tyre_deflection_m, rel=0.03)
-    for b in BUDGETS:
-        p, q = ref.frontier_point(b, None), moved.frontier_point(b, None)
+    for p in free[1:4]:
+        q = moved.frontier_point(p.budget_rad_per_s, None)
         assert q.rci_improvement_pct == pytest.approx(p.rci_improvement_pct, abs=0.5)
         assert q.rhi_improvement_pct == pytest.approx(p.rhi_improvement_pct, abs=0.5)
 
 
-def test_deflection_weight_keeps_the_link_near_the_trim_for_free(lin):
-    p = h2_frontier(lin, (4.0,), None)[0].point
+def test_deflection_weight_keeps_the_link_near_the_trim_for_free(lin, free):
+    p = free[2].point
     assert math.degrees(p.active.link_angle_rad) < 25.0
     assert p.active.suspension_deflection_m < 1.2 * p.passive.suspension_deflection_m
     light = h2_frontier(lin, (4.0,), None, H2Options(deflection_weight=1.0))[0]
@@ -179,17 +197,16 @@ def test_deflection_weight_keeps_the_link_near_the_trim_for_free(lin):
 
 @pytest.mark.parametrize("which, reference_pct", [("c_eq", (32.0, 39.0, 45.0)),
                                                    ("2.3 c_eq", (26.0, 33.0, 40.0))])
-def test_reference_bound(lin, lin_damped, which, reference_pct):
+def test_reference_bound(free, lin_damped, which, reference_pct):
     """The independent measurement: on our plant + 18 Hz + 1.5 ms, RCI about 32 / 39 / 45 % at
     3 / 4 / 5 rad/s rms link rate with RHI between -3 and +6 % (26 / 33 / 40 % at 2.3 c_eq). We
-    agree on RCI within 1.5 pp at mu = 0; our RHI spans -7 .. +6 %."""
-    plant = lin if which == "c_eq" else lin_damped
-    points = h2_frontier(plant, BUDGETS, rhi_floor_pct=None)
+    agree on RCI within 1.5 pp at mu = 0; our RHI spans -7 .. +5 %."""
+    points = free[1:4] if which == "c_eq" else h2_frontier(lin_damped, BUDGETS, None)
     for f, ref in zip(points, reference_pct, strict=True):
         assert f.rci_improvement_pct == pytest.approx(ref, abs=1.5)
         assert -8.0 <= f.rhi_improvement_pct <= 6.0
     if which == "2.3 c_eq":  # the more damped plant leaves less to gain
-        for a, b in zip(h2_frontier(lin, BUDGETS, None), points, strict=True):
+        for a, b in zip(free[1:4], points, strict=True):
             assert b.rci_improvement_pct < a.rci_improvement_pct - 4.0
 
 

@@ -13,6 +13,7 @@ from savgs_drake.systems.road_sources import (
     ou_profile,
     random_force_profile,
     random_road_profile,
+    rigid_ring_filter,
 )
 from scipy import signal
 
@@ -56,8 +57,11 @@ REFERENCE_FIRST_HEIGHTS_MM = [0.94206095412635, 1.1527699778572558]
 
 
 def test_geometric_filter_only_lifts_and_smooths():
-    t, raw = ou_profile(1, 5.0, RandomRoadApproach1())
-    _, filt = random_road_profile(1, 5.0)
+    p = RandomRoadApproach1()
+    t, raw = ou_profile(1, 5.0, p)
+    _, road = random_road_profile(1, 5.0)
+    filt = rigid_ring_filter(t * p.speed_m_per_s, raw, p.tyre_radius_m)
+    np.testing.assert_allclose(road, filt - filt[0])  # the road is the filtered profile from zero
     assert np.all(filt >= raw - 1e-15)  # the ring rides on the peaks
     assert np.std(np.diff(filt)) < np.std(np.diff(raw))
 
@@ -123,7 +127,8 @@ def test_iso8608_class_levels_and_independent_tracks():
 
     assert iso8608_gd_n0("A") == pytest.approx(16e-6) and iso8608_gd_n0("C") == pytest.approx(256e-6)
     x, left, right = iso8608_tracks("C", 200.0, 3)
-    assert abs(np.corrcoef(left, right)[0, 1]) < 0.2
+    # Independent phases: the slopes (white for waviness 2) are uncorrelated.
+    assert abs(np.corrcoef(np.diff(left), np.diff(right))[0, 1]) < 0.05
     x2, left2, _ = iso8608_tracks("C", 200.0, 3)
     np.testing.assert_array_equal(left, left2)
     t = x / 27.78
