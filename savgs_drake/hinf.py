@@ -92,10 +92,6 @@ class QuarterCarWeights:
     w_act3: Zpk = dc.field(default_factory=lambda: Zpk(0.01, [], []))
     w_dist1: float = 0.7
     w_dist2: float = 0.3
-    road_shaping_hz: float = 0.0
-    """Corner of a high-pass s / (s + 2 pi f) on the road-rate disturbance (ours: the rate of the
-    approach-1 road is white above alpha V / (2 pi) = 0.62 Hz and falls below it); 0 = none, the
-    thesis's constant W_dist1."""
     measurement_noise: float = 1e-3
     inner_loop_lag_hz: float = 0.0
     """First-order lag of the inner position loop included in the synthesis plant (0 = ideal link
@@ -118,7 +114,6 @@ class QuarterCarWeights:
                                  "(D12 full column rank)")
         _positive("w_dist1", self.w_dist1, 1e6)
         _positive("w_dist2", self.w_dist2, 1e6)
-        _check("road_shaping_hz", self.road_shaping_hz, 0.0, 100.0)
         _positive("measurement_noise", self.measurement_noise, 1.0)
         _check("inner_loop_lag_hz", self.inner_loop_lag_hz, 0.0, 1e3)
         _check("loop_delay_s", self.loop_delay_s, 0.0, 0.05)
@@ -350,16 +345,14 @@ def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
         sys = zpk.ss()
         return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=[inp], outputs=[out])
 
-    wr = 2 * np.pi * w.road_shaping_hz
-    shaping = Zpk(1.0, [0.0], [-wr]) if wr > 0 else Zpk(1.0, [], [])
-    blocks = [Gth, named(shaping, "w1_in", "w1"), named(w.w_perf1, "tyre", "z1"), named(w.w_perf2, "acc", "z2"),
+    blocks = [Gth, named(w.w_perf1, "tyre", "z1"), named(w.w_perf2, "acc", "z2"),
               named(w.w_perf3, "susp", "z3"), named(w.w_act3, "u", "z4"),
               named(w.w_act1, "acc", "ya"), named(w.w_act2, "susp", "ys"),
               control.summing_junction(["ya", "n1"], "y1"), control.summing_junction(["ys", "n2"], "y2")]
     eps = w.measurement_noise
     noise = control.ss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)), eps * np.eye(2),
                        inputs=["e1", "e2"], outputs=["n1", "n2"])
-    P = control.interconnect(blocks + [noise], inplist=["w1_in", "w2", "e1", "e2", "u"],
+    P = control.interconnect(blocks + [noise], inplist=["w1", "w2", "e1", "e2", "u"],
                              outlist=["z1", "z2", "z3", "z4", "y1", "y2"], check_unused=False)
     return control.ss(P.A, P.B, P.C, P.D), G
 

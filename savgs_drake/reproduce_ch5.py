@@ -123,13 +123,18 @@ def passive_references(runs):
             heights = {c: sig[f"{c}_road_height_m"] for c in CORNERS}
             rates = {c: np.gradient(h, t) for c, h in heights.items()}
             lin = body_response(model, t, heights, rates)
+            ratio = [equivalent_coefficient(sig[f"{c}_strut_rate_m_per_s"], sig[f"{c}_damper_force_N"])
+                     / model_damper(c) for c in CORNERS]
+            # The same 7-DOF with each axle's damper at its measured equivalent on this road.
+            per_axle = {"front": np.mean(ratio[:2]) * model_damper("front"),
+                        "rear": np.mean(ratio[2:]) * model_damper("rear")}
+            lin_eq = body_response(seven_dof(per_axle), t, heights, rates)
             rows.append({
                 "seed": run.config.road.seed,
                 "passive_rms": {k: mt.rms(sig[k]) for k in BODY},
                 "seven_dof_rms": {k: mt.rms(lin[k]) for k in BODY},
-                "damper_equivalent_ratio": [
-                    equivalent_coefficient(sig[f"{c}_strut_rate_m_per_s"], sig[f"{c}_damper_force_N"])
-                    / model_damper(c) for c in CORNERS]})
+                "seven_dof_equivalent_rms": {k: mt.rms(lin_eq[k]) for k in BODY},
+                "damper_equivalent_ratio": ratio})
         out[road] = rows
     return out
 
@@ -244,22 +249,25 @@ def _report(summary, res, design, seeds, length_m, refs):
              "car, of the linear 7-DOF model (k_eq, c_eq from our kinematics) driven by the same four "
              "road profiles, and Table 7.2 (road A only); damper equivalent -E[F v]/E[v^2] per corner "
              "over the calibrated c.", "",
-             "| road | seed | passive heave / pitch / roll | 7-DOF | Table 7.2 | damper equivalent / c "
-             "(FL, FR, RL, RR) |", "|---|---|---|---|---|---|"]
+             "| road | seed | passive heave / pitch / roll | 7-DOF (c_eq) | 7-DOF (road equivalent) | "
+             "Table 7.2 | damper equivalent / c (FL, FR, RL, RR) |", "|---|---|---|---|---|---|---|"]
     t72 = thesis.TABLE_7_2_PASSIVE_A
     for road in ("A", "C"):
         for r in refs[road]:
             p = " / ".join(f"{r['passive_rms'][k]:.4f}" for k in BODY)
             q = " / ".join(f"{r['seven_dof_rms'][k]:.4f}" for k in BODY)
+            qe = " / ".join(f"{r['seven_dof_equivalent_rms'][k]:.4f}" for k in BODY)
             t = " / ".join(f"{t72[k]:.4f}" for k in BODY) if road == "A" else "-"
             e = ", ".join(f"{x:.2f}" for x in r["damper_equivalent_ratio"])
-            lines.append(f"| {road} | {r['seed']} | {p} | {q} | {t} | {e} |")
-    lines += ["", "Gaps: the 7-DOF model damps with c_eq while on road A the digressive damper acts as "
-              "about the equivalent above (stiffer), which lowers heave and pitch accelerations "
-              "below the 7-DOF's around the body modes and raises them above; our roll mode sits ~9 % "
-              "below the 7-DOF's (linkage camber and contact shift, tests/test_full_car.py). Table 7.2 "
-              "comes from the thesis's AutoSim car (hardpoints unpublished) on its own road "
-              "realisation.", ""]
+            lines.append(f"| {road} | {r['seed']} | {p} | {q} | {qe} | {t} | {e} |")
+    lines += ["", "Reading the gaps: on road C the damper is c by calibration and the 7-DOF with c_eq "
+              "is the reference; on road A the digressive damper acts as the (stiffer) equivalent in "
+              "the last column, and the 7-DOF with that damper is the like-for-like reference (the "
+              "pitch acceleration in particular follows the damping). Roll: our roll mode sits ~9 % "
+              "below the 7-DOF's (the body drags the linkage sideways: camber and contact shift under "
+              "vertical-only tyres, tests/test_full_car.py). Table 7.2 is the thesis's AutoSim car "
+              "(hardpoints unpublished) on its own road realisation (its text starts the "
+              "harmonic sum at 0.1 cycles/m).", ""]
     for road in ("A", "C"):
         lines += [f"## Road {road}: RCI per corner (m/s^2), beside seed Table 5.2", "",
                   "| seed | corner | passive | Q1 | Q1 % | F | F % | thesis passive | thesis Q1 % "

@@ -2,6 +2,8 @@
 # Ours (the thesis gives none): disturbance scalings, measurement noise, the pre-weight of the heave
 # acceleration measurement, and - as for the quarter car - the inner-loop lag, the sampling delay
 # and the washout of the integrated link references in the synthesis plant.
+# W_t as printed, read in metres, is inert on our plant (gamma is set by the wheel-hop invariant point
+# of the corner accelerations): see hinf_full_car_road_holding.yaml for the road-holding retune.
 w_t:              # tyre deflections: 21.98 (0.01 s + 10) / (s + 62.8)
   gain: 0.2198
   zeros: [-1000.0]

@@ -53,7 +53,7 @@ measurement_noise: 1.0e-3   # ours: small noise on both measurements makes D21 f
 inner_loop_lag_hz: 18.0     # ours, measured (savgs-drake actuator); thesis chapter 4: none
 loop_delay_s: 0.0015        # ours: one 1 ms sample + half a zero-order hold
 link_washout_hz: 0.3        # ours; thesis: pure integrator
-gamma_max: 1000.0           # upper end of the bounded gamma bisection (sb10ad, job 1)
+gamma_max: 1000.0           # upper end of the verified gamma bisection (savgs_drake.hinf.solve_hinf)
 units:
   deflection_m: 0.01        # thesis deflection unit (cm) in m
   road_rate_m_per_s: 0.01   # thesis road height rate unit (cm/s) in m/s
