@@ -123,6 +123,10 @@ def _parser():
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
                      help="chapter 5: ISO road length (default 1000)")
+    rep.add_argument("--workers", type=_ranged("--workers", int, 1, 256), default=None,
+                     help="processes of the local dask cluster (default: one per core; 1 = serial)")
+    rep.add_argument("--scheduler", default=None,
+                     help="address of an existing dask scheduler (tcp://host:8786) instead")
     rep.add_argument("--json", action="store_true")
     road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
@@ -217,15 +221,19 @@ def _run(args):
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
         progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
+        from savgs_drake.parallel import default_workers
+
+        par = {"workers": args.workers or default_workers(), "scheduler": args.scheduler,
+               "progress_bar": sys.stderr.isatty()}
         if args.chapter == "chapter4":
             from savgs_drake.reproduce import write_chapter4
 
-            data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress)
+            data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress, **par)
         else:
             from savgs_drake.reproduce_ch5 import write_chapter5
 
             data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
-                                  progress=progress)
+                                  progress=progress, **par)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
@@ -361,6 +369,9 @@ def _simulate(args):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; the library never selects a backend (notebooks show inline)
     try:
         _run(args)
     except (ParameterError, ValueError, RuntimeError) as err:

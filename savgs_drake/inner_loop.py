@@ -182,10 +182,7 @@ def actuator_report(corner: str = "rear", profile: str = "full_car", *, seed: in
 
 
 def _write_envelope_plot(path, run, inner, actuator, corner):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
     from savgs_drake.atomic import atomic_savefig
     from savgs_drake.monitor import plot_envelope

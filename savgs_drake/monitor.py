@@ -154,10 +154,7 @@ def envelope(limits: ActuatorLimits, actuator: Actuator, n=201):
 
 def plot_envelope(points_list, limits: ActuatorLimits, actuator: Actuator, labels=None, ax=None):
     """Torque against link speed for one or more runs, with the envelope (seed Fig 4.16)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4.5))

@@ -241,7 +241,9 @@ def load_corner_from_string(text: str) -> Corner:
 
 @dc.dataclass
 class Vehicle:
-    """The GT car of seed Table 3.5 (full-car quantities; corners are in their own files)."""
+    """The GT car of seed Table 3.5 (full-car quantities). Springs, dampers and tyres live once, in
+    the corner files (``corner_front.yaml``, ``corner_rear.yaml``); Table 3.5's c_s (5321 / 9937 Ns/m)
+    is kept there only as ``thesis_linear_Ns_per_m``, never read by a model."""
 
     sprung_mass_kg: float = 1325.0
     """m_s, Table 3.5."""
@@ -259,18 +261,6 @@ class Vehicle:
     """t_f, Table 3.5."""
     track_rear_m: float = 1.615
     """t_r, Table 3.5."""
-    spring_stiffness_front_N_per_m: float = 92_000.0
-    """k_s_f, Table 3.5 (92 N/mm)."""
-    spring_stiffness_rear_N_per_m: float = 158_000.0
-    """k_s_r, Table 3.5 (158 N/mm)."""
-    damping_front_Ns_per_m: float = 5321.0
-    """c_s_f for linear analyses, Table 3.5."""
-    damping_rear_Ns_per_m: float = 9937.0
-    """c_s_r for linear analyses, Table 3.5."""
-    tyre_stiffness_N_per_m: float = 275_000.0
-    """k_t, Table 3.5 (275 N/mm)."""
-    tyre_damping_Ns_per_m: float = 300.0
-    """c_t, Table 3.5."""
     Ixx_kg_m2: float = 300.0
     """Chassis roll inertia, Table 3.5."""
     Iyy_kg_m2: float = 1500.0
@@ -283,8 +273,6 @@ class Vehicle:
             value = getattr(self, f.name)
             if f.name == "front_weight_fraction":
                 _check(f.name, value, 0.0, 1.0, low_open=True, high_open=True)
-            elif f.name.startswith("damping") or f.name.startswith("tyre_damping"):
-                _check(f.name, value, 0.0, 1e6)
             else:
                 _positive(f.name, value, 1e7)
         return self

@@ -1,8 +1,8 @@
 """The corner report: equivalent properties, trim and linearisation of both corners beside the thesis.
 
 Every number comes from a fresh run of the Drake model; thesis values are shown only beside them.
-Plots are written with matplotlib's Agg backend; frequencies are reported in Hz and magnitudes in
-dB (reporting edge), everything else SI.
+Plots are drawn with the caller's matplotlib backend (the CLI selects Agg); frequencies are
+reported in Hz and magnitudes in dB (reporting edge), everything else SI.
 """
 
 import json
@@ -98,10 +98,7 @@ def summary_table(summaries) -> str:
 # --- plots -------------------------------------------------------------------------------------
 
 def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
     return plt
 

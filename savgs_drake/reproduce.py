@@ -23,6 +23,7 @@ from savgs_drake.inner_loop import SimulationDiverged
 from savgs_drake.linearise import linearise
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
+from savgs_drake.parallel import map_cases
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.quarter_car import DEFAULT_DURATIONS_S, run_case
 
@@ -39,56 +40,62 @@ CASES = ("sine", "random", "bump", "force-sine", "force-random")
 
 
 def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
     return plt
 
 
-def run_chapter4(seeds=(0, 1, 2), progress=print, durations=None):
-    """Simulate every case for both schemes. Returns {case: {"passive": [runs], "qa-savgs": [runs]}}."""
+def run_chapter4(seeds=(0, 1, 2), progress=print, durations=None, *, workers=1, scheduler=None,
+                 progress_bar=False):
+    """Simulate every case for both schemes, on ``workers`` processes (or a dask ``scheduler``).
+    Returns {case: {"passive": [runs], "qa-savgs": [runs]}}."""
     durations = durations or {}
-    runs = {}
-    for case in CASES:
-        case_seeds = seeds if case == "random" else (seeds[0],)
-        runs[case] = {"passive": [], "qa-savgs": []}
-        for seed in case_seeds:
-            for scheme in ("passive", "qa-savgs"):
-                progress(f"[{case}] {scheme} seed {seed}")
-                runs[case][scheme].append(run_case(scheme, case, seed=seed,
-                                                   duration_s=durations.get(case)))
+    cases = [(scheme, case, seed, durations.get(case)) for case in CASES
+             for seed in (seeds if case == "random" else (seeds[0],)) for scheme in ("passive", "qa-savgs")]
+    progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
+    results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
+                        desc="chapter 4")
+    runs = {case: {"passive": [], "qa-savgs": []} for case in CASES}
+    for (scheme, case, *_), run in zip(cases, results, strict=True):
+        runs[case][scheme].append(run)
     return runs
 
 
-def run_frontier(seed=0, duration_s=None, progress=print):
+def _case(scheme, case, seed, duration_s):
+    """One chapter-4 run (a top-level function, so dask workers can run it)."""
+    return run_case(scheme, case, seed=seed, duration_s=duration_s)
+
+
+def _frontier_case(scale, seed, duration_s):
+    """QA-SAVGS with W_act3 scaled by ``scale`` on the random road (a dask-able case)."""
+    w = copy.deepcopy(load_weights(None))
+    w.w_act3.gain *= scale
+    design = design_quarter_car(linearise(design_corner("rear"), 90.0), w)
+    passive = run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
+    try:
+        run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
+    except SimulationDiverged as err:
+        return {"act3_scale": scale, "gamma": design.gamma, "diverged": str(err)}
+    m = run.metrics
+    return {"act3_scale": scale, "gamma": design.gamma, "diverged": None,
+            "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
+            "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
+            "link_rate_rms_rad_per_s": metrics.rms(run.signals["link_speed_rad_per_s"]),
+            "limits_violated": m["limits_violated"],
+            "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
+
+
+def run_frontier(seed=0, duration_s=None, progress=print, *, workers=1, scheduler=None,
+                 progress_bar=False):
     """The random-road frontier: QA-SAVGS designs over a sweep of the link-rate weight (each one
     simulated on the nonlinear corner, seed ``seed``) beside the H2 bound of the same synthesis
     plant (:mod:`savgs_drake.h2_bound`): the best RCI any linear controller with these two
     measurements reaches at each rms link rate, with RHI not worse than passive, and without."""
-    lin = linearise(design_corner("rear"), 90.0)
-    base = load_weights(None)
-    passive = run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
-    sweep = []
-    for scale in FRONTIER_ACT3_SCALES:
-        progress(f"[frontier] W_act3 x {scale}")
-        w = copy.deepcopy(base)
-        w.w_act3.gain *= scale
-        design = design_quarter_car(lin, w)
-        try:
-            run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
-        except SimulationDiverged as err:
-            sweep.append({"act3_scale": scale, "gamma": design.gamma, "diverged": str(err)})
-            continue
-        m = run.metrics
-        sweep.append({"act3_scale": scale, "gamma": design.gamma, "diverged": None,
-                      "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
-                      "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
-                      "link_rate_rms_rad_per_s": metrics.rms(run.signals["link_speed_rad_per_s"]),
-                      "limits_violated": m["limits_violated"],
-                      "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]})
+    progress(f"[frontier] W_act3 x {list(FRONTIER_ACT3_SCALES)}")
+    sweep = map_cases(_frontier_case, [(k, seed, duration_s) for k in FRONTIER_ACT3_SCALES],
+                      workers=workers, scheduler=scheduler, progress=progress_bar, desc="frontier")
     progress("[frontier] H2 bound")
+    lin = linearise(design_corner("rear"), 90.0)
     keys = ("budget_rad_per_s", "rci_improvement_pct", "rhi_improvement_pct", "budget_binding",
             "rhi_floor_met")
     bound = {name: [{k: fp.as_json()[k] for k in keys} for fp in h2_frontier(
@@ -285,15 +292,18 @@ def _save(fig, path):
     atomic_savefig(fig, path, dpi=100)
 
 
-def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None):
+def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, workers=1,
+                   scheduler=None, progress_bar=False):
     """Run chapter 4 and write report.md, metrics.json and figures into ``out_dir``."""
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    runs = run_chapter4(seeds, progress, durations)
+    runs = run_chapter4(seeds, progress, durations, workers=workers, scheduler=scheduler,
+                        progress_bar=progress_bar)
     summary = summarise(runs)
     design = quarter_car_design("rear")
-    frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress)
+    frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress, workers=workers,
+                            scheduler=scheduler, progress_bar=progress_bar)
     rnd = summary["random"]
     chosen = {"rci_pct": float(np.mean([r["improvement_pct"]["rci_m_per_s2"] for r in rnd])),
               "rhi_pct": float(np.mean([r["improvement_pct"]["rhi_m"] for r in rnd])),

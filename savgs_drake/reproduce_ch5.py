@@ -19,6 +19,7 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, full
 from savgs_drake.full_car import simulate_full_car
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
+from savgs_drake.parallel import map_cases
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.seven_dof import body_response, seven_dof
 from savgs_drake.systems.full_car_plant import CORNERS
@@ -28,22 +29,30 @@ THESIS_RCI = thesis.CHAPTER5_RCI
 THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 
 
-def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0):
-    runs = {}
-    for road in ("A", "C"):
-        runs[road] = {s: [] for s in SCHEMES}
-        for seed in seeds:
-            for scheme in SCHEMES:
-                progress(f"[road {road}] {scheme} seed {seed}")
-                cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
-                    kind=road, seed=seed, length_m=length_m))
-                runs[road][scheme].append(simulate_full_car(cfg))
-    runs["bump-left"] = {}
-    for scheme in SCHEMES:
-        progress(f"[bump-left] {scheme}")
+def _case(road, seed, scheme, length_m, bump_duration_s):
+    """One chapter-5 run (a top-level function, so dask workers can run it)."""
+    if road == "bump-left":
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="bump-left",
                                                                    bump_duration_s=bump_duration_s))
-        runs["bump-left"][scheme] = [simulate_full_car(cfg)]
+    else:
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed,
+                                                                   length_m=length_m))
+    return simulate_full_car(cfg)
+
+
+def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0, *,
+                 workers=1, scheduler=None, progress_bar=False):
+    """Every chapter-5 case, on ``workers`` processes (or a dask ``scheduler``); the same runs, bit
+    for bit, whatever the worker count (:mod:`savgs_drake.parallel`)."""
+    cases = [(road, seed, scheme, length_m, bump_duration_s)
+             for road in ("A", "C") for seed in seeds for scheme in SCHEMES]
+    cases += [("bump-left", 0, scheme, length_m, bump_duration_s) for scheme in SCHEMES]
+    progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
+    results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
+                        desc="chapter 5")
+    runs = {road: {s: [] for s in SCHEMES} for road in ("A", "C", "bump-left")}
+    for (road, _, scheme, *_), run in zip(cases, results, strict=True):
+        runs[road][scheme].append(run)
     return runs
 
 
@@ -146,10 +155,7 @@ def model_damper(corner):
 
 
 def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
     return plt
 
@@ -195,11 +201,13 @@ def _time_figure(plt, runs_by_scheme, keys, titles, path, title, window=None):
     atomic_savefig(fig, path, dpi=100)
 
 
-def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0):
+def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0,
+                   workers=1, scheduler=None, progress_bar=False):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    runs = run_chapter5(seeds, length_m, progress, bump_duration_s)
+    runs = run_chapter5(seeds, length_m, progress, bump_duration_s, workers=workers,
+                        scheduler=scheduler, progress_bar=progress_bar)
     summary = summarise(runs)
     progress("figures")
     acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
