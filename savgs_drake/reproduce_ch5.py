@@ -319,7 +319,12 @@ def _report(summary, res, design, seeds, length_m, refs):
         lines.append(f"| {s} | {m['rms_pitch_acceleration_rad_per_s2']:.3f} | "
                      f"{m['rms_roll_acceleration_rad_per_s2']:.3f} | {imp['rms_pitch']:+.1f}% | "
                      f"{imp['rms_roll']:+.1f}% |")
-    lines += ["", "Thesis (F-SAVGS): pitch -44 %, roll -67 %.", "", "## Targets", "",
+    lines += ["", "Thesis (F-SAVGS): pitch -44 %, roll -67 %.", "",
+              "The thesis's pair on road A (corner RCI 27-41 % with tyre peaks within 2 % of passive) "
+              "is not reached here: with the printed weights W_t is inert (gamma sits on the wheel-hop "
+              "invariant point of the corner accelerations) and the RCI bought costs tyre deflection; "
+              "the road-holding weights (`hinf_full_car_road_holding.yaml`) trade the other way. The "
+              "measured trade-off is in the README (chapter 5).", "", "## Targets", "",
               "| target | measured | met |", "|---|---|---|"]
     lines += [f"| {c} | {m} | {'yes' if ok else 'NO'} |" for c, m, ok in res]
     lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in (

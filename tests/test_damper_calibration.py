@@ -184,3 +184,14 @@ def test_passive_corner_with_linear_damper_matches_the_stationary_two_mass_model
     ref_acc, ref_tyre = _two_mass_rms(load_corner("rear"), eq, road)
     assert sim_acc == pytest.approx(ref_acc, rel=0.10)
     assert sim_tyre == pytest.approx(ref_tyre, rel=0.10)
+
+
+def test_calibration_fixed_point_settles_and_meets_its_own_target():
+    """The calibration procedure itself, on a short road (150 m of ISO C): the knees settle within
+    the pass limit, and on that road the calibrated dampers are equivalent to c within 5 %."""
+    cal = dcal.calibrate_damper(road_class="C", length_m=150.0, seed=2, tol=0.01, max_passes=5)
+    assert len(cal.history) - 1 <= 5
+    last, before = cal.history[-1], cal.history[-2]
+    assert all(abs(last[a] / before[a] - 1) < 0.01 for a in ("front", "rear"))
+    for c in CORNERS:
+        assert cal.check.equivalent_ratio[c] == pytest.approx(1.0, abs=dcal.TOLERANCE_EQUIVALENT), c
