@@ -121,9 +121,17 @@ def quarter_car_design(corner: str = "rear", weights: str = ""):
     ``weights`` ('' = default), cached per process. The linearised damper is the nonlinear
     damper's equivalent on the chapter-4 road (:func:`design_damper_Ns_per_m`)."""
     from savgs_drake.hinf import design_quarter_car, load_weights
+
+    return design_quarter_car(design_linearisation(corner), load_weights(weights or None))
+
+
+@functools.cache
+def design_linearisation(corner: str = "rear"):
+    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg, cached
+    per process (the design, the weight sweep and the H2 bound share it)."""
     from savgs_drake.linearise import linearise
 
-    return design_quarter_car(linearise(design_corner(corner), 90.0), load_weights(weights or None))
+    return linearise(design_corner(corner), 90.0)
 
 
 @functools.cache

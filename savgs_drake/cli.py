@@ -277,15 +277,12 @@ def _calibrate_damper(args):
                 seed=args.seed)
     if args.check_only:
         check = dcal.check_damper(**road)
-        data = {"check": check.as_json()}
+        data, lines = {"check": check.as_json()}, []
     else:
         cal = dcal.calibrate_damper(**road)
         check, data = cal.check, cal.as_json()
-    lines = []
-    if not args.check_only:
-        lines += [f"{axle}: knee_speed_m_per_s: {knee:.4f}   # corner_{axle}.yaml"
-                  for axle, knee in cal.knee_m_per_s.items()]
-        lines.append(f"passes: {len(cal.history) - 1}")
+        lines = [f"{axle}: knee_speed_m_per_s: {knee:.4f}   # corner_{axle}.yaml"
+                 for axle, knee in cal.knee_m_per_s.items()] + [f"passes: {len(cal.history) - 1}"]
     lines += [f"{c}: strut rate rms {check.strut_rate_rms_m_per_s[c]:.4f} m/s, equivalent "
               f"{check.equivalent_Ns_per_m[c]:.1f} Ns/m = {check.equivalent_ratio[c]:.4f} c"
               for c in check.equivalent_ratio]

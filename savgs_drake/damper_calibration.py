@@ -29,6 +29,8 @@ import dataclasses as dc
 import numpy as np
 from scipy import optimize, signal
 
+from savgs_drake import lti
+from savgs_drake.metrics import rms
 from savgs_drake.params import Corner, load_corner
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.strut import damper_force
@@ -71,8 +73,8 @@ def knee_for_rates(damper, rate_m_per_s) -> float:
         trial = dc.replace(damper, knee_speed_m_per_s=float(np.exp(log_vk)))
         return curve_equivalent(trial, v) - target
 
-    rms = float(np.sqrt(np.mean(v * v)))
-    return float(np.exp(optimize.brentq(miss, np.log(rms * 1e-3), np.log(rms * 1e3), xtol=1e-10)))
+    scale = rms(v)
+    return float(np.exp(optimize.brentq(miss, np.log(scale * 1e-3), np.log(scale * 1e3), xtol=1e-10)))
 
 
 def with_knees(knees: dict, front: Corner = None, rear: Corner = None):
@@ -173,10 +175,8 @@ def linear_body_response(run, corners, *, fcl=None):
     u = np.zeros((len(fcl.inputs), len(t)))
     for c in CORNERS:
         u[fcl.inputs.index(f"{c}_road_height_m")] = run.signals[f"{c}_road_height_m"]
-    sys = control.ss(fcl.A, fcl.B, fcl.C, fcl.D)
-    dt = float(t[1] - t[0])
     # First-order hold at the log step: the road profile is linear between its samples.
-    y = control.forced_response(control.sample_system(sys, dt, "foh"), T=t, U=u).outputs
+    y = lti.sampled_response(control.ss(fcl.A, fcl.B, fcl.C, fcl.D), t, u)
     return {name: y[fcl.outputs.index(name)] for name in BODY_ACCELERATIONS}
 
 
@@ -192,10 +192,9 @@ def check_damper(corners=None, *, road_class="C", speed_kmh=100.0, length_m=1000
         v, f = sig[f"{c}_strut_rate_m_per_s"], sig[f"{c}_damper_force_N"]
         eq[c] = equivalent_coefficient(v, f)
         ratio[c] = eq[c] / corners[c.split("_")[0]].damper.linear_Ns_per_m
-        vrms[c] = float(np.sqrt(np.mean(v * v)))
+        vrms[c] = rms(v)
     lin = linear_body_response(run, corners)
     psd_err = {}
-    centres = []
     for name in BODY_ACCELERATIONS:
         centres, psd_err[name] = third_octave_errors_db(run.time_s, sig[name], lin[name])
     return DamperCheck(road_class, speed_kmh, length_m, seed,

@@ -1,5 +1,6 @@
 """Small helpers on LTI models shared by the toolbox."""
 
+import control
 import numpy as np
 
 
@@ -21,3 +22,11 @@ def frequency_response(A, B, C, D, f_hz):
     n = A.shape[0]
     return np.stack([C @ np.linalg.solve(2j * np.pi * f * np.eye(n) - A, B) + D
                      for f in np.asarray(f_hz, dtype=float)], axis=-1)
+
+
+def sampled_response(sys: control.StateSpace, time_s, inputs) -> np.ndarray:
+    """Outputs of the continuous ``sys`` driven by ``inputs`` [input, sample] on the uniform grid
+    ``time_s``, discretised with a first-order hold (exact for inputs linear between samples)."""
+    t = np.asarray(time_s)
+    discrete = control.sample_system(sys, float(t[1] - t[0]), "foh")
+    return control.forced_response(discrete, T=t, U=inputs).outputs

@@ -84,8 +84,7 @@ def _actuator_metrics(points, config, handles):
 def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
              hinf_weights: str = "", design=None, **road_kwargs) -> QuarterCarRun:
     """Convenience: one scheme on one of the chapter-4 cases with its default duration."""
-    default = DEFAULT_DURATIONS_S
-    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or default.get(road, 10.0),
+    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
                     **road_kwargs)
     return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights),
                                 design=design)

@@ -16,15 +16,19 @@ import numpy as np
 from savgs_drake import metrics, thesis
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.damper_calibration import equivalent_coefficient
-from savgs_drake.diagrams.quarter_car import design_corner, design_damper_Ns_per_m, quarter_car_design
+from savgs_drake.diagrams.quarter_car import (
+    design_corner,
+    design_damper_Ns_per_m,
+    design_linearisation,
+    quarter_car_design,
+)
 from savgs_drake.h2_bound import h2_frontier
 from savgs_drake.hinf import design_quarter_car, lft, load_weights
 from savgs_drake.inner_loop import SimulationDiverged
-from savgs_drake.linearise import linearise
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.parallel import map_cases
-from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.quarter_car import DEFAULT_DURATIONS_S, run_case
 
 THESIS = {"random": thesis.CHAPTER4_RANDOM,
@@ -66,12 +70,12 @@ def _case(scheme, case, seed, duration_s):
     return run_case(scheme, case, seed=seed, duration_s=duration_s)
 
 
-def _frontier_case(scale, seed, duration_s):
-    """QA-SAVGS with W_act3 scaled by ``scale`` on the random road (a dask-able case)."""
+def _frontier_case(scale, seed, duration_s, passive):
+    """QA-SAVGS with W_act3 scaled by ``scale`` on the random road, scored against the ``passive``
+    metrics of the same road (a dask-able case)."""
     w = copy.deepcopy(load_weights(None))
     w.w_act3.gain *= scale
-    design = design_quarter_car(linearise(design_corner("rear"), 90.0), w)
-    passive = run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
+    design = design_quarter_car(design_linearisation("rear"), w)
     try:
         run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
     except SimulationDiverged as err:
@@ -85,17 +89,19 @@ def _frontier_case(scale, seed, duration_s):
             "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
 
 
-def run_frontier(seed=0, duration_s=None, progress=print, *, workers=1, scheduler=None,
-                 progress_bar=False):
+def run_frontier(seed=0, duration_s=None, progress=print, *, passive=None, workers=1,
+                 scheduler=None, progress_bar=False):
     """The random-road frontier: QA-SAVGS designs over a sweep of the link-rate weight (each one
     simulated on the nonlinear corner, seed ``seed``) beside the H2 bound of the same synthesis
     plant (:mod:`savgs_drake.h2_bound`): the best RCI any linear controller with these two
-    measurements reaches at each rms link rate, with RHI not worse than passive, and without."""
+    measurements reaches at each rms link rate, with RHI not worse than passive, and without.
+    ``passive``: the passive metrics of that road and seed, when the caller has them."""
     progress(f"[frontier] W_act3 x {list(FRONTIER_ACT3_SCALES)}")
-    sweep = map_cases(_frontier_case, [(k, seed, duration_s) for k in FRONTIER_ACT3_SCALES],
+    passive = passive or run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
+    sweep = map_cases(_frontier_case, [(k, seed, duration_s, passive) for k in FRONTIER_ACT3_SCALES],
                       workers=workers, scheduler=scheduler, progress=progress_bar, desc="frontier")
     progress("[frontier] H2 bound")
-    lin = linearise(design_corner("rear"), 90.0)
+    lin = design_linearisation("rear")
     keys = ("budget_rad_per_s", "rci_improvement_pct", "rhi_improvement_pct", "budget_binding",
             "rhi_floor_met")
     bound = {name: [{k: fp.as_json()[k] for k in keys} for fp in h2_frontier(
@@ -107,7 +113,7 @@ def run_frontier(seed=0, duration_s=None, progress=print, *, workers=1, schedule
 
 def h2_at(rate_rad_per_s: float) -> float:
     """The H2 bound's RCI improvement (%) at one rms link rate, RHI not worse than passive."""
-    (fp,) = h2_frontier(linearise(design_corner("rear"), 90.0), (rate_rad_per_s,), rhi_floor_pct=0.0)
+    (fp,) = h2_frontier(design_linearisation("rear"), (rate_rad_per_s,), rhi_floor_pct=0.0)
     return fp.rci_improvement_pct
 
 
@@ -302,7 +308,9 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, 
                         progress_bar=progress_bar)
     summary = summarise(runs)
     design = quarter_car_design("rear")
-    frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress, workers=workers,
+    # The sweep's passive reference is the chapter's own passive run of that seed and road.
+    frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress,
+                            passive=runs["random"]["passive"][0].metrics, workers=workers,
                             scheduler=scheduler, progress_bar=progress_bar)
     rnd = summary["random"]
     chosen = {"rci_pct": float(np.mean([r["improvement_pct"]["rci_m_per_s2"] for r in rnd])),
@@ -355,8 +363,6 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, 
 
 def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):
     c_lin = design_corner("rear").damper.linear_Ns_per_m
-    from savgs_drake.params import load_corner
-
     c_cal = load_corner("rear").damper.linear_Ns_per_m
     lines = ["# Chapter 4 reproduced: quarter car, passive vs QA-SAVGS", "",
              f"H-infinity design on our linearisation: gamma = {design.gamma:.4f}, controller order "

@@ -20,7 +20,7 @@ from savgs_drake.full_car import simulate_full_car
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
 from savgs_drake.parallel import map_cases
-from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.seven_dof import body_response, seven_dof
 from savgs_drake.systems.full_car_plant import CORNERS
 
@@ -124,6 +124,7 @@ def passive_references(runs):
     """Per road and seed: the passive car's body rms beside the linear 7-DOF model (k_eq, c_eq)
     driven by the same four road profiles, and each corner's damper equivalent coefficient."""
     model = seven_dof()
+    c = {axle: load_corner(axle).damper.linear_Ns_per_m for axle in ("front", "rear")}
     out = {}
     for road in ("A", "C"):
         rows = []
@@ -132,11 +133,10 @@ def passive_references(runs):
             heights = {c: sig[f"{c}_road_height_m"] for c in CORNERS}
             rates = {c: np.gradient(h, t) for c, h in heights.items()}
             lin = body_response(model, t, heights, rates)
-            ratio = [equivalent_coefficient(sig[f"{c}_strut_rate_m_per_s"], sig[f"{c}_damper_force_N"])
-                     / model_damper(c) for c in CORNERS]
+            ratio = [equivalent_coefficient(sig[f"{k}_strut_rate_m_per_s"], sig[f"{k}_damper_force_N"])
+                     / c[k.split("_")[0]] for k in CORNERS]
             # The same 7-DOF with each axle's damper at its measured equivalent on this road.
-            per_axle = {"front": np.mean(ratio[:2]) * model_damper("front"),
-                        "rear": np.mean(ratio[2:]) * model_damper("rear")}
+            per_axle = {"front": np.mean(ratio[:2]) * c["front"], "rear": np.mean(ratio[2:]) * c["rear"]}
             lin_eq = body_response(seven_dof(per_axle), t, heights, rates)
             rows.append({
                 "seed": run.config.road.seed,
@@ -146,12 +146,6 @@ def passive_references(runs):
                 "damper_equivalent_ratio": ratio})
         out[road] = rows
     return out
-
-
-def model_damper(corner):
-    from savgs_drake.params import load_corner
-
-    return load_corner(corner.split("_")[0]).damper.linear_Ns_per_m
 
 
 def _plt():

@@ -11,6 +11,7 @@ comes from the Drake plant's kinematics at the trim and the YAML data (never Tab
 """
 
 import dataclasses as dc
+import functools
 
 import control
 import numpy as np
@@ -49,13 +50,21 @@ class SevenDof:
         return lti.modes(self.ss().A, drop_zero=True)
 
 
-def seven_dof(damper_Ns_per_m: dict | None = None) -> SevenDof:
-    """The 7-DOF model of the GT with our calibrated corners at the 90 deg trim."""
+@functools.cache
+def _car():
+    """Vehicle, full-car corner parameters and the corners' equivalent properties at 90 deg (from
+    the Drake kinematics; built once per process)."""
     v = load_vehicle()
     params = full_car_corner_params(v, load_corner("front"), load_corner("rear"))
-    layout = corner_layout(v)
     eq = {a: equivalent_properties(make_corner_plant(params[a])[1], 90.0, table_step_deg=90.0)
           for a in ("front", "rear")}
+    return v, params, eq
+
+
+def seven_dof(damper_Ns_per_m: dict | None = None) -> SevenDof:
+    """The 7-DOF model of the GT with our calibrated corners at the 90 deg trim."""
+    v, params, eq = _car()
+    layout = corner_layout(v)
     n = 7
     M = np.diag([v.sprung_mass_kg, v.Iyy_kg_m2, v.Ixx_kg_m2]
                 + [params[c.split("_")[0]].unsprung_mass_kg for c in CORNERS])
@@ -81,9 +90,5 @@ def seven_dof(damper_Ns_per_m: dict | None = None) -> SevenDof:
 
 def body_response(model: SevenDof, time_s, road_heights: dict, road_rates: dict) -> dict:
     """Heave, pitch and roll accelerations of the 7-DOF model driven by logged road signals."""
-    t = np.asarray(time_s)
     u = np.vstack([road_heights[c] for c in CORNERS] + [road_rates[c] for c in CORNERS])
-    sys = model.ss()
-    dt = float(t[1] - t[0])
-    y = control.forced_response(control.sample_system(sys, dt, "foh"), T=t, U=u).outputs
-    return dict(zip(OUTPUTS, y, strict=True))
+    return dict(zip(OUTPUTS, lti.sampled_response(model.ss(), time_s, u), strict=True))
