@@ -1,8 +1,13 @@
-"""Benchmark: simulated seconds per wall second of one rear corner, bare (constant link torque)
-and with the actuator + inner position loop, on a 1 cm road step from the trim.
+"""Benchmark: the quarter car (rear corner), simulated seconds per wall second of the simulation
+alone, the best of ``--repeats`` runs:
 
-Run: ``python benchmarks/bench_actuator.py [--seconds 5] [--repeats 5]``; prints JSON with the best
-of the repeats (the least disturbed by other load) and the overhead ratio.
+* ``bare_corner`` / ``actuated_corner``: the corner with a constant link torque, and with the
+  actuator + inner position loop, on a 1 cm road step from the trim (``actuator_overhead_fraction``);
+* ``passive`` / ``qa_savgs``: the chapter-4 schemes on the random road (``qa_over_passive_wall_time``).
+
+Run: ``python benchmarks/bench_actuator.py [--seconds 5] [--repeats 5] [--baseline REF]``; prints
+JSON. ``--baseline REF`` also runs commit REF's own benchmark in the same session
+(``benchmarks/_baseline.py``) and reports the speed-ups of the rates both print.
 """
 
 import argparse
@@ -11,48 +16,79 @@ import math
 import time
 
 from pydrake.systems.analysis import Simulator
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
+from savgs_drake.quarter_car import prepare_quarter_car
 from savgs_drake.trim import trim
+
+
+def _advance(diagram, context, seconds):
+    sim = Simulator(diagram, context)
+    sim.Initialize()
+    t0 = time.perf_counter()
+    sim.AdvanceTo(seconds)
+    return seconds / (time.perf_counter() - t0)
 
 
 def _bare(params, seconds):
     tr = trim(params, 90.0, link_drive="torque", damper_model="nonlinear")
     tr.diagram.GetInputPort("road_height_m").FixValue(tr.context, [0.01])
-    sim = Simulator(tr.diagram, tr.context)
-    sim.Initialize()
-    t0 = time.perf_counter()
-    sim.AdvanceTo(seconds)
-    return time.perf_counter() - t0
+    return _advance(tr.diagram, tr.context, seconds)
 
 
-def _actuated(params, seconds):
+def _actuated(params, seconds, tr):
     diagram, handles = make_actuated_corner(params, load_actuator(), load_inner_loop("chapter4"))
     context = diagram.CreateDefaultContext()
     for name, value in (("road_height_m", 0.01), ("road_height_rate_m_per_s", 0.0),
                         ("external_force_N", 0.0), ("link_angle_reference_rad", math.pi / 2)):
         diagram.GetInputPort(name).FixValue(context, [value])
-    start_at_trim(handles, context, 90.0)
-    sim = Simulator(diagram, context)
-    sim.Initialize()
-    t0 = time.perf_counter()
-    sim.AdvanceTo(seconds)
-    return time.perf_counter() - t0
+    start_at_trim(handles, context, tr)
+    return _advance(diagram, context, seconds)
+
+
+def _scheme(config, tr, design):
+    diagram, handles = make_quarter_car_diagram(config, trim=tr, design=design)
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    return _advance(diagram, context, config.road.duration_s)
+
+
+def measure(seconds: float, repeats: int) -> dict:
+    params = load_corner("rear")
+    tr = trim(params, 90.0, link_drive="torque", damper_model="nonlinear")
+    bare = max(_bare(params, seconds) for _ in range(repeats))
+    act = max(_actuated(params, seconds, tr) for _ in range(repeats))
+    rates = {}
+    for key, scheme in (("passive", "passive"), ("qa_savgs", "qa-savgs")):
+        cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="random", duration_s=seconds))
+        case = prepare_quarter_car(cfg)
+        rates[key] = max(_scheme(cfg, *case) for _ in range(repeats))
+    return {"simulated_s": seconds, "repeats": repeats,
+            "bare_corner_sim_s_per_wall_s": bare, "actuated_corner_sim_s_per_wall_s": act,
+            "actuator_overhead_fraction": bare / act - 1.0,
+            "passive_sim_s_per_wall_s": rates["passive"],
+            "qa_savgs_sim_s_per_wall_s": rates["qa_savgs"],
+            "qa_over_passive_wall_time": rates["passive"] / rates["qa_savgs"]}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--baseline", metavar="REF", help="git commit to compare with")
     args = parser.parse_args(argv)
-    params = load_corner("rear")
-    bare = min(_bare(params, args.seconds) for _ in range(args.repeats))
-    act = min(_actuated(params, args.seconds) for _ in range(args.repeats))
-    print(json.dumps({"simulated_s": args.seconds,
-                      "bare_corner_sim_s_per_wall_s": args.seconds / bare,
-                      "actuated_corner_sim_s_per_wall_s": args.seconds / act,
-                      "actuator_overhead_fraction": act / bare - 1.0}, indent=2))
+    current = measure(args.seconds, args.repeats)
+    if args.baseline is None:
+        print(json.dumps(current, indent=2))
+        return
+    from _baseline import baseline, speedups
+
+    base = baseline(args.baseline, "bench_actuator.py",
+                    ["--seconds", str(args.seconds), "--repeats", str(args.repeats)])
+    print(json.dumps({**current, "baseline": {"ref": args.baseline, **base},
+                      "speedup_over_baseline": speedups(current, base)}, indent=2))
 
 
 if __name__ == "__main__":

@@ -20,25 +20,32 @@ profile delayed by wheelbase / V) or ``bump-left``, the smoothed bump under the 
 """
 
 import dataclasses as dc
-import functools
 import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
-from savgs_drake.diagrams.quarter_car import quarter_car_design
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
-from savgs_drake.systems.link_position_controller import LinkPositionController
-from savgs_drake.systems.pmsm_actuator import PmsmActuator
-from savgs_drake.systems.road_sources import ProfileRoad, SmoothedBump, delayed, iso8608_tracks
+from savgs_drake.systems.link_drives import LinkDrives
+from savgs_drake.systems.road_sources import (
+    delayed,
+    iso8608_tracks,
+    knots,
+    road_source,
+    smoothed_bump,
+)
 
+from savgs_drake.monitor import log_rows
 from savgs_drake.params import load_actuator, load_inner_loop
 
 FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs")
-FULL_ROADS = tuple("ABCDEFGH") + ("bump-left",)
+FULL_ROADS = tuple("ABCDEFGH") + ("bump-left", "flat")
+"""ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
                   "link_angle_rad", "strut_rate_m_per_s", "damper_force_N")
+DRIVE_SIGNALS = ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
+                 "voltage_V")
 BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
                 "roll_acceleration_rad_per_s2")
 
@@ -93,73 +100,91 @@ class FullCarDiagramHandles:
     car: object
     car_handles: object
     loggers: dict
-    controllers: dict = dc.field(default_factory=dict)
+    trim: object
+    """The full car's :class:`savgs_drake.trim.Trim` the diagram starts from."""
+    drives: object = None
+    """The :class:`LinkDrives` of the SAVGS schemes (None when passive)."""
     design: object = None
-    trim: object = None
-    """The 90 deg trim (a FullCarTrim) computed when the diagram was built."""
 
     def start(self, context):
-        """Put ``context`` at the 90 deg trim of the full car."""
-        drive = "velocity" if self.config.scheme == "passive" else "torque"
+        """Put ``context`` at the trim the diagram was built with."""
         tr = self.trim
         plant = self.car_handles.plant
         plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), tr.state)
-        for c in CORNERS:
-            if drive == "velocity":
+        if self.drives is None:
+            for c in CORNERS:
                 src = self.car_handles.holding_torque_sources[c]
                 src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(
                     0, tr.link_torque_Nm[c])
-            else:
-                ctrl = self.controllers[c]
-                ctrl.set_holding_torque(ctrl.GetMyMutableContextFromRoot(context),
-                                        tr.link_torque_Nm[c])
+        else:
+            self.drives.set_holding_torques(self.drives.GetMyMutableContextFromRoot(context),
+                                            [tr.link_torque_Nm[c] for c in CORNERS])
         return tr
 
 
-def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers: dict):
+def road_profiles(road: FullCarRoadConfig, wheelbase_m: float):
+    """Sample times and the four wheels' road heights (rows in ``CORNERS`` order), and their exact
+    rates for the analytic bump (None for sampled roads)."""
+    t = knots(road.duration_s)
+    if road.kind == "flat":
+        return t[[0, -1]], np.zeros((len(CORNERS), 2)), None
     if road.kind == "bump-left":
         v = road.bump_speed_kmh / 3.6
-        sources = {"front_left": SmoothedBump(road.bump_height_m, road.bump_width_m, v, road.start_s),
-                   "rear_left": SmoothedBump(road.bump_height_m, road.bump_width_m, v,
-                                             road.start_s + wheelbase_m / v)}
-    else:
-        v = road.speed_kmh / 3.6
-        x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0, road.seed)
-        t = np.arange(0.0, road.duration_s + 1e-9, 1e-3)
-        sources = {}
-        for c in CORNERS:
-            track = np.interp(v * t, x, left if c.endswith("left") else right)
-            # Both tracks start at zero height under the front wheels; the rear wheels reach them a
-            # wheelbase later and stand on the flat road (zero, the trim's) until then.
-            if c.startswith("rear"):
-                track = delayed(t, track, wheelbase_m / v)
-            sources[c] = ProfileRoad(t, track)
+        z, zd = np.zeros((len(CORNERS), len(t))), np.zeros((len(CORNERS), len(t)))
+        for k, c in enumerate(CORNERS):
+            if c.endswith("left"):
+                start = road.start_s + (wheelbase_m / v if c.startswith("rear") else 0.0)
+                z[k], zd[k] = smoothed_bump(t, road.bump_height_m, road.bump_width_m, v, start)
+        return t, z, zd
+    v = road.speed_kmh / 3.6
+    x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0, road.seed)
+    z = []
     for c in CORNERS:
-        if c in sources:
-            src = builder.AddNamedSystem(f"{c}_road", sources[c])
-            h, r = src.GetOutputPort("road_height_m"), src.GetOutputPort("road_height_rate_m_per_s")
-        else:
-            h = builder.AddNamedSystem(f"{c}_flat", ConstantVectorSource([0.0])).get_output_port()
-            r = builder.AddNamedSystem(f"{c}_still", ConstantVectorSource([0.0])).get_output_port()
-        builder.Connect(h, car.GetInputPort(f"{c}_road_height_m"))
-        builder.Connect(r, car.GetInputPort(f"{c}_road_height_rate_m_per_s"))
-        loggers[f"{c}_road_height_m"] = LogVectorOutput(h, builder)
+        track = np.interp(v * t, x, left if c.endswith("left") else right)
+        # Both tracks start at zero height under the front wheels; the rear wheels reach them a
+        # wheelbase later and stand on the flat road (zero, the trim's) until then.
+        if c.startswith("rear"):
+            track = delayed(t, track, wheelbase_m / v)
+        z.append(track)
+    return t, np.array(z), None
 
 
-def make_full_car_diagram(config: FullCarConfig, *, front=None, rear=None):
-    """Build the scheme of ``config``. Returns ``(diagram, handles)``; call
-    ``handles.start(context)`` before simulating (trim at 90 deg). ``front``, ``rear``: corner
-    parameters (:class:`savgs_drake.params.Corner`) instead of the packaged ones."""
+def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers: dict):
+    src = builder.AddNamedSystem("road", road_source(*road_profiles(road, wheelbase_m)))
+    n = len(CORNERS)
+    for port in ("road_height_m", "road_height_rate_m_per_s"):
+        split = builder.AddNamedSystem(f"{port}_by_corner", Demultiplexer(n, 1))
+        builder.Connect(src.GetOutputPort(port), split.get_input_port())
+        for k, c in enumerate(CORNERS):
+            builder.Connect(split.get_output_port(k), car.GetInputPort(f"{c}_{port}"))
+    loggers["road_height_m"] = log_rows(builder, src.GetOutputPort("road_height_m"),
+                                        [f"{c}_road_height_m" for c in CORNERS])
+
+
+def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None):
+    """Build the scheme of ``config`` and nothing else. ``trim``: the full car's
+    :class:`savgs_drake.trim.Trim` at 90 deg with the config's damper model (and the same
+    ``front``, ``rear`` corner parameters, when given instead of the packaged ones); ``design``:
+    for ``q1-savgs`` the two axles' quarter-car designs ``{"front": ..., "rear": ...}``
+    (:func:`savgs_drake.design.quarter_car_design`), for ``f-savgs`` the full-car design
+    (:func:`savgs_drake.design.full_car_design`). The caller computes both
+    (:func:`savgs_drake.full_car.prepare_full_car`). Returns ``(diagram, handles)``; call
+    ``handles.start(context)`` before simulating."""
     config.validate()
+    trim.check_matches("full_car", config.damper_model, 90.0)
+    if config.scheme == "q1-savgs" and not (isinstance(design, dict)
+                                           and set(design) == {"front", "rear"}):
+        raise ValueError("scheme = 'q1-savgs' needs design = {'front': ..., 'rear': ...} "
+                         "(savgs_drake.design.quarter_car_design per axle)")
+    if config.scheme == "f-savgs" and design is None:
+        raise ValueError("scheme = 'f-savgs' needs design = a full-car design "
+                         "(savgs_drake.design.full_car_design)")
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
                                   front=front, rear=rear)
     builder.AddSystem(car)
-    from savgs_drake.full_car import trim_full_car
-
-    handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim_full_car(
-        90.0, link_drive=drive, damper_model=config.damper_model, front=front, rear=rear))
+    handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
     for name in ("pitch_torque_Nm", "roll_torque_Nm", "longitudinal_acceleration_m_per_s2",
                  "lateral_acceleration_m_per_s2"):
@@ -173,57 +198,46 @@ def make_full_car_diagram(config: FullCarConfig, *, front=None, rear=None):
         _add_q1_savgs(builder, car, ch, config, handles)
     else:
         _add_f_savgs(builder, car, ch, config, handles)
-    for c in CORNERS:
-        for s in CORNER_SIGNALS:
-            handles.loggers[f"{c}_{s}"] = LogVectorOutput(car.GetOutputPort(f"{c}_{s}"), builder)
-    for s in BODY_SIGNALS:
-        handles.loggers[s] = LogVectorOutput(car.GetOutputPort(s), builder)
+    for s in CORNER_SIGNALS:
+        handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
+    handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
+                                                    BODY_SIGNALS)
     diagram = builder.Build()
     diagram.set_name(f"full_car_{config.scheme}")
     return diagram, handles
 
 
-@functools.cache
-def full_car_design(weights: str = ""):
-    """The F-SAVGS design on our FCL (road-height form) at 90 deg, cached per process."""
-    from savgs_drake.full_car import linearise_full_car
-    from savgs_drake.hinf_full_car import design_full_car, load_full_car_weights
-
-    return design_full_car(linearise_full_car(90.0, road_input="height"),
-                           load_full_car_weights(weights or None))
-
-
 def _add_inner_loops(builder, car, ch, config, handles):
-    """Per corner: PMSM actuator and inner position loop; returns the controllers by corner."""
-    actuator = load_actuator()
+    """The four PMSM actuators and inner position loops as one :class:`LinkDrives`; returns the
+    inner-loop parameters and the reference multiplexer (one input per corner)."""
     inner = load_inner_loop(config.inner_profile)
-    for c in CORNERS:
-        params = ch.corner_params[c.split("_")[0]]
-        ctrl = builder.AddNamedSystem(f"{c}_link_position_controller", LinkPositionController(
-            inner, actuator, params.link.inertia_kg_m2, ch.time_step_s))
-        act = builder.AddNamedSystem(f"{c}_pmsm_actuator", PmsmActuator(actuator))
-        builder.Connect(car.GetOutputPort(f"{c}_link_angle_rad"), ctrl.GetInputPort("link_angle_rad"))
-        builder.Connect(car.GetOutputPort(f"{c}_link_speed_rad_per_s"),
-                        ctrl.GetInputPort("link_speed_rad_per_s"))
-        builder.Connect(car.GetOutputPort(f"{c}_link_speed_rad_per_s"),
-                        act.GetInputPort("link_speed_rad_per_s"))
-        builder.Connect(ctrl.GetOutputPort("current_command_A"), act.GetInputPort("current_command_A"))
-        builder.Connect(act.GetOutputPort("link_torque_Nm"), car.GetInputPort(f"{c}_link_torque_Nm"))
-        handles.controllers[c] = ctrl
-        for name in ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
-                     "voltage_V"):
-            handles.loggers[f"{c}_{name}"] = LogVectorOutput(act.GetOutputPort(name), builder)
-        handles.loggers[f"{c}_link_speed_rad_per_s"] = LogVectorOutput(
-            car.GetOutputPort(f"{c}_link_speed_rad_per_s"), builder)
-    return inner
+    inertias = [ch.corner_params[c.split("_")[0]].link.inertia_kg_m2 for c in CORNERS]
+    drives = builder.AddNamedSystem("link_drives", LinkDrives(inner, load_actuator(), inertias,
+                                                              ch.time_step_s))
+    for name in ("link_angle_rad", "link_speed_rad_per_s"):
+        builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
+    torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(len(CORNERS), 1))
+    builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
+    for k, c in enumerate(CORNERS):
+        builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
+    refs = builder.AddNamedSystem("link_angle_references", Multiplexer(len(CORNERS)))
+    builder.Connect(refs.get_output_port(), drives.GetInputPort("link_angle_reference_rad"))
+    handles.drives = drives
+    for name in DRIVE_SIGNALS:
+        handles.loggers[name] = log_rows(builder, drives.GetOutputPort(name),
+                                         [f"{c}_{name}" for c in CORNERS])
+    handles.loggers["link_speed_rad_per_s"] = log_rows(
+        builder, car.GetOutputPort("link_speed_rad_per_s"),
+        [f"{c}_link_speed_rad_per_s" for c in CORNERS])
+    return inner, refs
 
 
 def _add_q1_savgs(builder, car, ch, config, handles):
-    inner = _add_inner_loops(builder, car, ch, config, handles)
+    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
     tr = handles.trim
-    for c in CORNERS:
-        design = quarter_car_design(c.split("_")[0])
-        susp0 = float(tr.diagram.GetOutputPort(f"{c}_suspension_deflection_m").Eval(tr.context)[0])
+    for k, c in enumerate(CORNERS):
+        design = handles.design[c.split("_")[0]]
+        susp0 = tr.outputs[f"{c}_suspension_deflection_m"]
         ref = builder.AddNamedSystem(f"{c}_hinf", make_hinf_link_reference(
             design.K, time_step_s=ch.time_step_s, trim_outputs=[0.0, susp0],
             trim_angle_rad=math.radians(90.0), angle_min_rad=math.radians(inner.limits.angle_min_deg),
@@ -231,8 +245,7 @@ def _add_q1_savgs(builder, car, ch, config, handles):
             washout_hz=design.weights.link_washout_hz))
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
             builder.Connect(car.GetOutputPort(f"{c}_{name}"), ref.GetInputPort(name))
-        builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),
-                        handles.controllers[c].GetInputPort("link_angle_reference_rad"))
+        builder.Connect(ref.GetOutputPort("link_angle_reference_rad"), refs.get_input_port(k))
 
 
 F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + [
@@ -240,12 +253,10 @@ F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + [
 
 
 def _add_f_savgs(builder, car, ch, config, handles):
-    inner = _add_inner_loops(builder, car, ch, config, handles)
+    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
     tr = handles.trim
-    trim = [float(tr.diagram.GetOutputPort(n).Eval(tr.context)[0]) if "suspension" in n else 0.0
-            for n in F_MEASUREMENTS]
-    design = full_car_design(config.hinf_weights)
-    handles.design = design
+    trim = [tr.outputs[n] if "suspension" in n else 0.0 for n in F_MEASUREMENTS]
+    design = handles.design
     ref = builder.AddNamedSystem("f_savgs_hinf", make_hinf_link_reference(
         design.K, time_step_s=ch.time_step_s, trim_outputs=trim, trim_angle_rad=math.radians(90.0),
         angle_min_rad=math.radians(inner.limits.angle_min_deg),
@@ -254,6 +265,5 @@ def _add_f_savgs(builder, car, ch, config, handles):
         output_names=[f"{c}_link_angle_reference_rad" for c in CORNERS]))
     for name in F_MEASUREMENTS:
         builder.Connect(car.GetOutputPort(name), ref.GetInputPort(name))
-    for c in CORNERS:
-        builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"),
-                        handles.controllers[c].GetInputPort("link_angle_reference_rad"))
+    for k, c in enumerate(CORNERS):
+        builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"), refs.get_input_port(k))

@@ -17,7 +17,6 @@ the road and the logging; only the link drive differs.
 """
 
 import dataclasses as dc
-import functools
 import math
 
 from pydrake.systems.framework import DiagramBuilder
@@ -26,20 +25,22 @@ from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_t
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
 from savgs_drake.systems.road_sources import (
-    ProfileForce,
-    ProfileRoad,
-    SineForce,
-    SineRoad,
-    SmoothedBump,
+    force_source,
+    knots,
     random_force_profile,
     random_road_profile,
+    road_source,
+    sine,
+    sine_force,
+    smoothed_bump,
 )
 
 from savgs_drake.monitor import add_actuator_logging
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 
 SCHEMES = ("passive", "qa-savgs")
-ROADS = ("sine", "bump", "random", "force-sine", "force-random")
+ROADS = ("sine", "bump", "random", "force-sine", "force-random", "flat")
+"""``flat``: no road and no force (the trim held; closed-loop linearisation)."""
 PLANT_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
                  "link_angle_rad", "tyre_force_N", "strut_force_N", "strut_rate_m_per_s",
                  "damper_force_N")
@@ -94,118 +95,78 @@ class QuarterCarHandles:
     config: QuarterCarConfig
     loggers: dict
     corner: object
+    trim: object
+    """The :class:`savgs_drake.trim.Trim` the diagram starts from."""
     actuated: object = None
     design: object = None
     holding: object = None
 
     def start(self, context):
-        """Put ``context`` at the 90 deg trim (both schemes)."""
-        params = self.corner.params
+        """Put ``context`` at the trim the diagram was built with (both schemes)."""
         if self.actuated is not None:
-            return start_at_trim(self.actuated, context, params.link.trim_angle_deg)
-        from savgs_drake.trim import trim
-
-        res = trim(params, params.link.trim_angle_deg, link_drive="velocity",
-                   damper_model=self.corner.damper_model)
+            return start_at_trim(self.actuated, context, self.trim)
         plant = self.corner.plant
-        plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), res.state)
+        plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), self.trim.state)
         src = self.holding
         src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(
-            0, res.link_torque_Nm)
-        return res
-
-
-@functools.cache
-def quarter_car_design(corner: str = "rear", weights: str = ""):
-    """The H-infinity design on our linearisation of ``corner`` at 90 deg with the weights file
-    ``weights`` ('' = default), cached per process. The linearised damper is the nonlinear
-    damper's equivalent on the chapter-4 road (:func:`design_damper_Ns_per_m`)."""
-    from savgs_drake.hinf import design_quarter_car, load_weights
-
-    return design_quarter_car(design_linearisation(corner), load_weights(weights or None))
-
-
-@functools.cache
-def design_linearisation(corner: str = "rear"):
-    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg, cached
-    per process (the design, the weight sweep and the H2 bound share it)."""
-    from savgs_drake.linearise import linearise
-
-    return linearise(design_corner(corner), 90.0)
-
-
-@functools.cache
-def design_damper_Ns_per_m(corner: str = "rear") -> float:
-    """The damper coefficient of the chapter-4 synthesis plant: the equivalent coefficient
-    -E[F v] / E[v^2] of the nonlinear passive corner on the chapter-4 random road, measured on a
-    60 s record of its own seed (:func:`savgs_drake.damper_calibration.quarter_car_road_equivalent`);
-    cached per process."""
-    from savgs_drake.damper_calibration import quarter_car_road_equivalent
-
-    return quarter_car_road_equivalent(corner)
-
-
-def design_corner(corner: str = "rear"):
-    """The corner parameters linearised for the chapter-4 design (damper: the road equivalent)."""
-    from savgs_drake.damper_calibration import with_damper_coefficient
-
-    return with_damper_coefficient(load_corner(corner), design_damper_Ns_per_m(corner))
+            0, self.trim.link_torque_Nm[self.trim.model])
+        return self.trim
 
 
 def _add_sources(builder, road: RoadConfig):
     """Road height/rate and force sources for the case; returns the three output ports."""
-    zero = ConstantVectorSource([0.0])
+    t = knots(road.duration_s)
     if road.kind == "sine":
-        src = builder.AddNamedSystem("road", SineRoad(road.sine_amplitude_m, road.sine_frequency_hz))
+        src = road_source(t, *sine(t, road.sine_amplitude_m, road.sine_frequency_hz))
     elif road.kind == "bump":
-        src = builder.AddNamedSystem("road", SmoothedBump(road.bump_height_m, road.bump_width_m,
-                                                          road.bump_speed_m_per_s, road.start_s))
+        src = road_source(t, *smoothed_bump(t, road.bump_height_m, road.bump_width_m,
+                                            road.bump_speed_m_per_s, road.start_s))
     elif road.kind == "random":
-        t, z = random_road_profile(road.seed, road.duration_s)
-        src = builder.AddNamedSystem("road", ProfileRoad(t, z))
+        src = road_source(*random_road_profile(road.seed, road.duration_s))
     else:
-        src = None
-    if src is not None:
-        height, rate = src.GetOutputPort("road_height_m"), src.GetOutputPort("road_height_rate_m_per_s")
-        force = builder.AddNamedSystem("no_force", zero).get_output_port()
+        src = road_source(t[[0, -1]], [0.0, 0.0])
+    if road.kind == "force-sine":
+        force = force_source(t, *sine_force(t, road.force_amplitude_N, road.force_frequency_hz,
+                                            road.start_s))
+    elif road.kind == "force-random":
+        force = force_source(*random_force_profile(road.seed, road.duration_s))
     else:
-        flat = builder.AddNamedSystem("flat_road", zero)
-        still = builder.AddNamedSystem("still_road", ConstantVectorSource([0.0]))
-        height, rate = flat.get_output_port(), still.get_output_port()
-        if road.kind == "force-sine":
-            f = builder.AddNamedSystem("force", SineForce(road.force_amplitude_N,
-                                                          road.force_frequency_hz, road.start_s))
-        else:
-            t, fz = random_force_profile(road.seed, road.duration_s)
-            f = builder.AddNamedSystem("force", ProfileForce(t, fz))
-        force = f.GetOutputPort("external_force_N")
-    return height, rate, force
+        force = force_source(t[[0, -1]], [0.0, 0.0])
+    src = builder.AddNamedSystem("road", src)
+    force = builder.AddNamedSystem("force", force)
+    return (src.GetOutputPort("road_height_m"), src.GetOutputPort("road_height_rate_m_per_s"),
+            force.GetOutputPort("external_force_N"))
 
 
-def make_quarter_car_diagram(config: QuarterCarConfig, *, design=None):
-    """Build the scheme of ``config``. Returns ``(diagram, handles)``; call
-    ``handles.start(context)`` before simulating (trim at 90 deg)."""
+def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
+    """Build the scheme of ``config`` and nothing else. ``trim``: the corner's
+    :class:`savgs_drake.trim.Trim` at the trim angle with the config's damper model; ``design``: the
+    H-infinity design (:func:`savgs_drake.design.quarter_car_design`), required for QA-SAVGS. The
+    caller computes both (:func:`savgs_drake.quarter_car.prepare_quarter_car`). Returns
+    ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
     params = load_corner(config.corner)
+    trim.check_matches(params.name, config.damper_model, params.link.trim_angle_deg)
     builder = DiagramBuilder()
     height, rate, force = _add_sources(builder, config.road)
-    handles = None
     if config.scheme == "passive":
         corner, ch = make_corner_plant(params, link_drive="velocity",
                                        damper_model=config.damper_model)
         builder.AddSystem(corner)
         lock = builder.AddNamedSystem("link_lock", ConstantVectorSource([0.0]))
         builder.Connect(lock.get_output_port(), corner.GetInputPort("link_rate_rad_per_s"))
-        handles = QuarterCarHandles(config, {}, ch, holding=ch.holding_torque_source)
+        handles = QuarterCarHandles(config, {}, ch, trim, holding=ch.holding_torque_source)
     else:
+        if design is None:
+            raise ValueError(f"scheme = {config.scheme!r} needs design = an H-infinity design "
+                             "(savgs_drake.design.quarter_car_design)")
         inner = load_inner_loop(config.inner_profile)
         corner, ah = make_actuated_corner(params, load_actuator(), inner,
                                           damper_model=config.damper_model)
         builder.AddSystem(corner)
-        design = design or quarter_car_design(config.corner, config.hinf_weights)
-        trim_outputs = [0.0, trim_suspension_deflection(params, config.damper_model)]
         ref = builder.AddSystem(make_hinf_link_reference(
-            design.K, time_step_s=ah.corner.time_step_s, trim_outputs=trim_outputs,
+            design.K, time_step_s=ah.corner.time_step_s,
+            trim_outputs=[0.0, trim.outputs["suspension_deflection_m"]],
             trim_angle_rad=math.radians(params.link.trim_angle_deg),
             angle_min_rad=math.radians(inner.limits.angle_min_deg),
             angle_max_rad=math.radians(inner.limits.angle_max_deg),
@@ -214,7 +175,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, design=None):
             builder.Connect(corner.GetOutputPort(name), ref.GetInputPort(name))
         builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),
                         corner.GetInputPort("link_angle_reference_rad"))
-        handles = QuarterCarHandles(config, {}, ah.corner, actuated=ah, design=design)
+        handles = QuarterCarHandles(config, {}, ah.corner, trim, actuated=ah, design=design)
         handles.loggers.update(add_actuator_logging(builder, corner))
     builder.Connect(height, corner.GetInputPort("road_height_m"))
     builder.Connect(rate, corner.GetInputPort("road_height_rate_m_per_s"))
@@ -227,12 +188,3 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, design=None):
     diagram = builder.Build()
     diagram.set_name(f"quarter_car_{config.scheme}")
     return diagram, handles
-
-
-def trim_suspension_deflection(params, damper_model):
-    """Suspension deflection at the 90 deg trim (m)."""
-    from savgs_drake.trim import trim
-
-    tr = trim(params, params.link.trim_angle_deg, link_drive="torque", damper_model=damper_model)
-    return float(tr.diagram.GetOutputPort("suspension_deflection_m").Eval(tr.context)[0])
-

@@ -11,7 +11,8 @@ and the wheel centre H are a plausible GT double wishbone; two coordinates are t
 
 c_eq cannot then be met with the published damper coefficient (planar geometry with R_SD fixed by
 alpha gives c_s R^2 ~ 75-80 % above the thesis's c_eq), so the damper coefficient is calibrated as an
-effective coefficient c_eff = c_eq / R_SD^2 and the Table 3.5 value is kept beside it for reference.
+effective coefficient c_eff = c_eq / R_SD^2; the Table 3.5 value is kept for reference only, in
+:data:`savgs_drake.thesis.TABLE_3_5_DAMPER_NS_PER_M`.
 """
 
 import copy

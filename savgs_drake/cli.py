@@ -16,6 +16,9 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
 * ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
+* ``linearise --closed-loop --car {quarter,full} --scheme S [--damper-model {nonlinear,linear}]``:
+  the scheme's whole nonlinear closed loop linearised at its trim (discrete): n_states, stable,
+  max_abs_eigenvalue and the five least-damped modes;
 * ``actuator --corner {front,rear} [--profile full_car|chapter4] [--seed N]``: inner-loop
   bandwidth and a standard aggressive run on the loaded corner (limits, energy balance);
 * ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
@@ -88,8 +91,19 @@ def _parser():
     r.add_argument("--json", action="store_true")
     corner_cmd("equivalent", "equivalent properties from the plant kinematics")
     corner_cmd("trim", "static equilibrium with the link held at an angle")
-    lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model")
+    lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model, or "
+                     "(--closed-loop) a whole scheme's nonlinear closed loop at its trim")
     lin.add_argument("--save", type=Path, help="write A, B, C, D and names to this .npz file")
+    lin.add_argument("--closed-loop", action="store_true",
+                     help="linearise the closed loop of --car/--scheme (discrete, at the 90 deg "
+                          "trim, flat road): n_states, stable, max_abs_eigenvalue, five least-"
+                          "damped modes")
+    lin.add_argument("--car", choices=["quarter", "full"], default="quarter")
+    lin.add_argument("--scheme", help="with --closed-loop; quarter: passive | qa-savgs (default); "
+                                      "full: passive | q1-savgs | f-savgs (default)")
+    lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
+                     help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
+                          "linearised at rest; linear: the synthesis model's)")
     act = sub.add_parser("actuator", help="actuator + inner loop on the loaded corner: "
                          "bandwidth and a standard aggressive run")
     act.add_argument("--corner", choices=["front", "rear"], default="rear")
@@ -188,9 +202,13 @@ def _run(args):
 
         res = trim(args.corner, args.angle_deg).as_json()
         _print(args, res, "\n".join(f"{k}: {v}" for k, v in res.items()))
+    elif args.command == "linearise" and args.closed_loop:
+        _closed_loop(args)
     elif args.command == "linearise":
         from savgs_drake.linearise import linearise
 
+        if args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear":
+            raise ParameterError("--car, --scheme and --damper-model apply only with --closed-loop")
         if args.save is not None and not args.save.parent.is_dir():
             raise ParameterError(f"--save = {str(args.save)!r}: folder does not exist")
         lin = linearise(args.corner, args.angle_deg)
@@ -336,6 +354,26 @@ def _design(args):
                        f"({'verified' if data['verified'] else 'NOT verified'}), controller order "
                        f"{data['order']}, {data['synthesis_time_s']:.2f} s"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
+
+
+def _closed_loop(args):
+    from savgs_drake.closed_loop import closed_loop
+    from savgs_drake.diagrams.full_car import FULL_SCHEMES
+    from savgs_drake.diagrams.quarter_car import SCHEMES
+
+    schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
+    scheme = args.scheme or schemes[-1]
+    if scheme not in schemes:
+        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(schemes)} for --car {args.car}")
+    if args.save is not None or args.corner != "rear" or args.angle_deg != 90.0:
+        raise ParameterError("--save, --corner and --angle-deg do not apply with --closed-loop "
+                             "(the closed loop is linearised at its 90 deg trim)")
+    data = closed_loop(args.car, scheme, damper_model=args.damper_model).as_json()
+    modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.4f}"
+                      for m in data["modes"])
+    _print(args, data, f"{args.car} car, {scheme}, closed loop: {data['n_states']} states, "
+                       f"{'stable' if data['stable'] else 'UNSTABLE'} (max |z| "
+                       f"{data['max_abs_eigenvalue']:.6f}); least-damped modes:\n{modes}")
 
 
 def _simulate(args):

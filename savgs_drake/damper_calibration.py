@@ -33,7 +33,7 @@ from savgs_drake import lti
 from savgs_drake.metrics import rms
 from savgs_drake.params import Corner, load_corner
 from savgs_drake.systems.full_car_plant import CORNERS
-from savgs_drake.systems.strut import damper_force
+from savgs_drake.systems.suspension_forces import damper_force
 
 BODY_ACCELERATIONS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
                       "roll_acceleration_rad_per_s2")

@@ -123,3 +123,51 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
         design = design_full_car(fcl, w)
     elapsed = time.perf_counter() - t0
     return DesignRun(car, plant, weights, weights_file, design, float(np.round(elapsed, 3)))
+
+
+# -- The designs the schemes use (computed by the caller, passed to the diagram builders) -----------
+def design_damper_Ns_per_m(corner: str = "rear") -> float:
+    """The damper coefficient of the chapter-4 synthesis plant: the equivalent coefficient
+    -E[F v] / E[v^2] of the nonlinear passive corner on the chapter-4 random road, measured on a
+    60 s record of its own seed (:func:`savgs_drake.damper_calibration.quarter_car_road_equivalent`)."""
+    from savgs_drake.damper_calibration import quarter_car_road_equivalent
+
+    return quarter_car_road_equivalent(corner)
+
+
+def design_corner(corner: str = "rear", damper_Ns_per_m: float | None = None):
+    """The corner parameters linearised for the chapter-4 design: the damper is the road
+    equivalent (``damper_Ns_per_m``, measured by :func:`design_damper_Ns_per_m` when None)."""
+    from savgs_drake.damper_calibration import with_damper_coefficient
+    from savgs_drake.params import load_corner
+
+    c = design_damper_Ns_per_m(corner) if damper_Ns_per_m is None else damper_Ns_per_m
+    return with_damper_coefficient(load_corner(corner), c)
+
+
+def design_linearisation(corner: str = "rear", damper_Ns_per_m: float | None = None):
+    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg (the
+    design, the weight sweep and the H2 bound share it)."""
+    from savgs_drake.linearise import linearise
+
+    return linearise(design_corner(corner, damper_Ns_per_m), 90.0)
+
+
+def quarter_car_design(corner: str = "rear", weights: str | Path | None = None, *,
+                       linearisation=None):
+    """QA-SAVGS: the H-infinity design on ``linearisation`` (default :func:`design_linearisation`
+    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
+    from savgs_drake.hinf import design_quarter_car, load_weights
+
+    lin = design_linearisation(corner) if linearisation is None else linearisation
+    return design_quarter_car(lin, load_weights(weights or None))
+
+
+def full_car_design(weights: str | Path | None = None, *, fcl=None):
+    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None) at 90 deg with
+    the weights file ``weights`` (None: ``hinf_full_car.yaml``)."""
+    from savgs_drake.full_car import linearise_full_car
+    from savgs_drake.hinf_full_car import design_full_car, load_full_car_weights
+
+    fcl = linearise_full_car(90.0, road_input="height") if fcl is None else fcl
+    return design_full_car(fcl, load_full_car_weights(weights or None))

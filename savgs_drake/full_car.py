@@ -7,32 +7,7 @@ import numpy as np
 
 from savgs_drake.params import GRAVITY_M_PER_S2
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.trim import newton_fixed_point, zero_inputs
-
-
-@dc.dataclass
-class FullCarTrim:
-    angle_deg: float
-    state: np.ndarray
-    link_torque_Nm: dict
-    tyre_force_N: dict
-    supported_weight_N: float
-    residual: float
-    iterations: int
-    diagram: object = dc.field(repr=False, default=None)
-    handles: object = dc.field(repr=False, default=None)
-    context: object = dc.field(repr=False, default=None)
-
-    @property
-    def front_share(self):
-        """Fraction of the total tyre load carried by the front axle."""
-        f = self.tyre_force_N["front_left"] + self.tyre_force_N["front_right"]
-        return f / sum(self.tyre_force_N.values())
-
-    def as_json(self):
-        return {"angle_deg": self.angle_deg, "link_torque_Nm": self.link_torque_Nm,
-                "tyre_force_N": self.tyre_force_N, "supported_weight_N": self.supported_weight_N,
-                "front_share": self.front_share, "residual": self.residual}
+from savgs_drake.trim import Trim, force_outputs, newton_fixed_point, zero_inputs
 
 
 def supported_weight_N(handles) -> float:
@@ -44,7 +19,7 @@ def supported_weight_N(handles) -> float:
 
 def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
                   damper_model: str = "linear", tol: float = 1e-8, max_iter: int = 25,
-                  **plant_kwargs) -> FullCarTrim:
+                  **plant_kwargs) -> Trim:
     """Static equilibrium of the full car with every link at ``link_angle_deg`` (0..180): the fixed
     point of Drake's discrete update, by Newton on body heave/pitch/roll, the corners' wishbone and
     hub angles and the four link holding torques."""
@@ -64,7 +39,8 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
     q0[h.q_index["heave"]] = -weight / (4 * h.corner_params["front"].tyre.stiffness_N_per_m)
     unknown = [h.q_index[j] for j in ("heave", "pitch", "roll")] + [
         h.q_index[f"{c}/{j}"] for c in CORNERS
-        for j in ("lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot")]
+        for j in ("lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot")
+        if f"{c}/{j}" in h.q_index]
     n = len(unknown)
 
     def set_torques(torques):
@@ -89,11 +65,15 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
         residual, x0, step, tol, max_iter,
         f"no full-car static equilibrium found at link_angle_deg = {link_angle_deg}")
     residual(x)
-    tyre = {c: float(h.forces[c][1].GetOutputPort("tyre_force_N").Eval(
-        h.forces[c][1].GetMyContextFromRoot(context))[0]) for c in CORNERS}
-    return FullCarTrim(float(link_angle_deg), plant.GetPositionsAndVelocities(pc).copy(),
-                       {c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)}, tyre, weight,
-                       float(np.max(np.abs(r))), iterations, diagram, h, context)
+    outputs = force_outputs(h.forces, context, CORNERS)
+    return Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
+                damper_model=h.damper_model, loop_closure=h.loop_closure,
+                state=plant.GetPositionsAndVelocities(pc).copy(),
+                link_torque_Nm={c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)},
+                tyre_force_N={c: outputs[f"{c}_tyre_force_N"] for c in CORNERS},
+                supported_weight_N=weight, residual=float(np.max(np.abs(r))),
+                iterations=iterations, outputs=outputs, diagram=diagram, handles=h,
+                context=context)
 
 
 FCL_ROAD_RATES = [f"{c}_road_height_rate_m_per_s" for c in CORNERS]
@@ -108,7 +88,8 @@ FCL_OUTPUTS = ([f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
 
 def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
                        time_step_s: float = None, road_input: str = "rate",
-                       rate_filter_hz: float = 100.0, front=None, rear=None):
+                       rate_filter_hz: float = 100.0, front=None, rear=None,
+                       loop_closure: str = "ball"):
     """FCL: Drake's linearisation of the velocity-driven full car at the trim, reduced to a
     continuous model as the corner's (:mod:`savgs_drake.linearise`): inputs ``FCL_INPUTS``, outputs
     ``FCL_OUTPUTS``; the four road heights become (integrator) states.
@@ -131,7 +112,8 @@ def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
     )
 
     h = time_step_s or LINEARISATION_TIME_STEP_S
-    tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h, front=front, rear=rear)
+    tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h, front=front, rear=rear,
+                       loop_closure=loop_closure)
     harness, context = linearisation_harness(
         tr.diagram, [f"{c}_road_height_m" for c in CORNERS] + FCL_INPUTS, FCL_OUTPUTS,
         zero_inputs=("longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"))
@@ -178,9 +160,26 @@ class FullCarRun:
     metrics: dict
 
 
-def simulate_full_car(config, *, front=None, rear=None) -> FullCarRun:
+def prepare_full_car(config, *, front=None, rear=None, design=None):
+    """What the builder needs for ``config``: ``(trim, design)``: the car's trim at 90 deg and the
+    scheme's design (Q1-SAVGS: both axles' quarter-car designs; F-SAVGS: the full-car design of
+    ``config.hinf_weights``), unless ``design`` is given."""
+    from savgs_drake.design import full_car_design, quarter_car_design
+
+    config.validate()
+    tr = trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
+                       front=front, rear=rear)
+    if design is None and config.scheme == "q1-savgs":
+        design = {axle: quarter_car_design(axle) for axle in ("front", "rear")}
+    elif design is None and config.scheme == "f-savgs":
+        design = full_car_design(config.hinf_weights or None)
+    return tr, design
+
+
+def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) -> FullCarRun:
     """Simulate a full-car scheme from the trim and compute the chapter-5 metrics (``front``,
-    ``rear``: corner parameters instead of the packaged ones)."""
+    ``rear``: corner parameters instead of the packaged ones; ``trim``, ``design``: computed by
+    :func:`prepare_full_car` when not given)."""
     from pydrake.systems.analysis import Simulator
 
     from savgs_drake import metrics as mt
@@ -189,7 +188,11 @@ def simulate_full_car(config, *, front=None, rear=None) -> FullCarRun:
     from savgs_drake.monitor import OperatingPoints, check_limits, operating_points
     from savgs_drake.params import load_actuator, load_inner_loop
 
-    diagram, handles = make_full_car_diagram(config, front=front, rear=rear)
+    if trim is None or (design is None and config.scheme != "passive"):
+        computed, design = prepare_full_car(config, front=front, rear=rear, design=design)
+        trim = trim or computed
+    diagram, handles = make_full_car_diagram(config, trim=trim, design=design, front=front,
+                                             rear=rear)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     Simulator(diagram, context).AdvanceTo(config.road.duration_s)

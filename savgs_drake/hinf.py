@@ -11,15 +11,15 @@ Generalised plant (thesis units, see ``units`` in the weights file):
 
 The band-pass W_act1, W_act2 shape the measurements, so they are "absorbed into the controller":
 the controller implemented is K_final = K_inf diag(W_act1, W_act2), from [acceleration, deflection]
-to link rate. Measurement noise eps n (ours, 1e-3) makes D21 full row rank as slycot requires;
-W_act3 gives D12 full column rank.
+to link rate. Measurement noise eps n (ours, ``measurement_noise``) makes D21 full row rank as
+slycot requires; W_act3 gives D12 full column rank.
 
 The gamma search is bounded and verified (:func:`solve_hinf`): our own bisection between a lower
-bound and ``gamma_max`` (1e3, instead of python-control's 1e100 start) accepts a gamma only when
-sb10ad's central controller at it stabilises the loop and the closed-loop norm, measured by
-:func:`peak_gain`, is below it. The quarter car and the full car (``hinf_full_car``) share it. No
-verified controller below ``gamma_max`` is reported as :class:`InfeasibleSynthesis`, never as
-numbers.
+bound and ``gamma_max`` (from the weights file, instead of python-control's 1e100 start) accepts a
+gamma only when sb10ad's central controller at it stabilises the loop and the closed-loop norm,
+measured by :func:`peak_gain`, is below it. The quarter car and the full car (``hinf_full_car``)
+share it. No verified controller below ``gamma_max`` is reported as :class:`InfeasibleSynthesis`,
+never as numbers.
 """
 
 import dataclasses as dc
@@ -58,9 +58,9 @@ class InfeasibleSynthesis(RuntimeError):
 class Zpk:
     """A SISO weight in zero-pole-gain form: gain * prod(s - z) / prod(s - p)."""
 
-    gain: float = 1.0
-    zeros: list[float] = dc.field(default_factory=list)
-    poles: list[float] = dc.field(default_factory=list)
+    gain: float
+    zeros: list[float]
+    poles: list[float]
 
     def ss(self):
         return control.ss(control.zpk(self.zeros, self.poles, self.gain))
@@ -74,37 +74,47 @@ class Zpk:
 
 @dc.dataclass
 class DesignUnits:
-    deflection_m: float = 0.01
+    deflection_m: float
     """The thesis's deflection unit in m (cm, Table 4.1)."""
-    road_rate_m_per_s: float = 0.01
+    road_rate_m_per_s: float
     """The thesis's road height rate unit in m/s (cm/s, Table 4.1)."""
 
 
 @dc.dataclass
 class QuarterCarWeights:
-    """Weights of seed 4.3.3 (defaults), in the thesis's design units."""
+    """Weights of the QA-SAVGS synthesis (seed 4.3.3's structure), in the thesis's design units. The
+    values live in ``hinf_quarter_car.yaml`` (ours, retuned; :func:`load_weights`'s default) and
+    ``hinf_quarter_car_thesis.yaml`` (seed 4.3.3 as published)."""
 
-    w_perf1: Zpk = dc.field(default_factory=lambda: Zpk(0.245, [-1000.0], [-314.0]))
-    w_perf2: Zpk = dc.field(default_factory=lambda: Zpk(0.35186, [-1000.0], [-628.0]))
-    w_perf3: Zpk = dc.field(default_factory=lambda: Zpk(0.35186, [-1000.0], [-314.0]))
-    w_act1: Zpk = dc.field(default_factory=lambda: Zpk(3e5, [0.0], [-1200.0, -1200.0, -180.0]))
-    w_act2: Zpk = dc.field(default_factory=lambda: Zpk(2e5, [0.0], [-1200.0, -1200.0, -180.0]))
-    w_act3: Zpk = dc.field(default_factory=lambda: Zpk(0.01, [], []))
-    w_dist1: float = 0.7
-    w_dist2: float = 0.3
-    measurement_noise: float = 1e-3
-    inner_loop_lag_hz: float = 0.0
+    w_perf1: Zpk
+    """On tyre deflection."""
+    w_perf2: Zpk
+    """On sprung acceleration."""
+    w_perf3: Zpk
+    """On suspension deflection."""
+    w_act1: Zpk
+    """Shaping of the acceleration measurement (absorbed into the controller)."""
+    w_act2: Zpk
+    """Shaping of the deflection measurement (absorbed into the controller)."""
+    w_act3: Zpk
+    """On the link rate (control effort)."""
+    w_dist1: float
+    """Road height rate scaling."""
+    w_dist2: float
+    """External force scaling."""
+    measurement_noise: float
+    inner_loop_lag_hz: float
     """First-order lag of the inner position loop included in the synthesis plant (0 = ideal link
     velocity, as seed 4.3; the FE design of seed 6.2.2 uses W_lp = 17.8 Hz)."""
-    loop_delay_s: float = 0.0
+    loop_delay_s: float
     """Sampling delay of the implemented loop (first-order Pade) included in the synthesis plant."""
-    link_washout_hz: float = 0.0
+    link_washout_hz: float
     """Corner of the washout that pulls the integrated link reference back to the trim angle
     (theta_ref' = u - 2 pi f (theta_ref - theta_trim); ours, 0 = the thesis's pure integrator). In
     the synthesis plant it replaces the slow drift mode of the velocity-held link (about -1e-3
     rad/s), whose closeness to the imaginary axis otherwise ruins the conditioning of sb10ad."""
-    gamma_max: float = 1000.0
-    units: DesignUnits = dc.field(default_factory=DesignUnits)
+    gamma_max: float
+    units: DesignUnits
 
     def validate(self):
         for key in ("w_perf1", "w_perf2", "w_perf3", "w_act1", "w_act2", "w_act3"):
@@ -399,20 +409,8 @@ def actuation_model(G: control.StateSpace, lag_hz: float, delay_s: float, k: int
 
 
 def lft(P: control.StateSpace, K: control.StateSpace, nmeas: int, ncon: int):
-    """Lower LFT F_l(P, K) for D22 = 0 (checked)."""
-    nw = P.ninputs - ncon
-    nz = P.noutputs - nmeas
-    A, B1, B2 = P.A, P.B[:, :nw], P.B[:, nw:]
-    C1, C2 = P.C[:nz], P.C[nz:]
-    D11, D12, D21, D22 = P.D[:nz, :nw], P.D[:nz, nw:], P.D[nz:, :nw], P.D[nz:, nw:]
-    if np.abs(D22).max() > 1e-12:
-        raise ValueError("lft here assumes D22 = 0")
-    Ak, Bk, Ck, Dk = K.A, K.B, K.C, K.D
-    Acl = np.block([[A + B2 @ Dk @ C2, B2 @ Ck], [Bk @ C2, Ak]])
-    Bcl = np.vstack([B1 + B2 @ Dk @ D21, Bk @ D21])
-    Ccl = np.hstack([C1 + D12 @ Dk @ C2, D12 @ Ck])
-    Dcl = D11 + D12 @ Dk @ D21
-    return control.ss(Acl, Bcl, Ccl, Dcl)
+    """Lower LFT F_l(P, K): python-control's, with the measurement and control counts named."""
+    return P.lft(K, nu=ncon, ny=nmeas)
 
 
 @dc.dataclass

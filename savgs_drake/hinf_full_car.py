@@ -28,23 +28,26 @@ N_CORNERS = 4
 
 @dc.dataclass
 class FullCarWeights:
-    w_t: Zpk = dc.field(default_factory=Zpk)
-    w_za: Zpk = dc.field(default_factory=Zpk)
-    w_rot: Zpk = dc.field(default_factory=Zpk)
-    w_vsl: Zpk = dc.field(default_factory=Zpk)
-    w_sd: Zpk = dc.field(default_factory=Zpk)
-    w_rot_meas: Zpk = dc.field(default_factory=Zpk)
-    w_heave_meas: Zpk = dc.field(default_factory=Zpk)
-    road_rate_scale_m_per_s: float = 0.05
-    road_corner_hz: float = 0.1
+    """F-SAVGS weights (seed 5.3.2); the values live in ``hinf_full_car.yaml`` (the seed set,
+    :func:`load_full_car_weights`'s default) and ``hinf_full_car_road_holding.yaml``."""
+
+    w_t: Zpk
+    w_za: Zpk
+    w_rot: Zpk
+    w_vsl: Zpk
+    w_sd: Zpk
+    w_rot_meas: Zpk
+    w_heave_meas: Zpk
+    road_rate_scale_m_per_s: float
+    road_corner_hz: float
     """Road disturbances enter as rates: z_r = scale / (s + 2 pi corner) d, the ISO 8608 shape
     (height ~ 1/frequency) with a leak instead of the pure integrator no controller could stabilise."""
-    torque_scale_Nm: float = 500.0
-    measurement_noise: float = 1e-3
-    inner_loop_lag_hz: float = 18.0
-    loop_delay_s: float = 0.0015
-    link_washout_hz: float = 0.5
-    gamma_max: float = 1000.0
+    torque_scale_Nm: float
+    measurement_noise: float
+    inner_loop_lag_hz: float
+    loop_delay_s: float
+    link_washout_hz: float
+    gamma_max: float
 
     def validate(self):
         for key in ("w_t", "w_za", "w_rot", "w_vsl", "w_sd", "w_rot_meas", "w_heave_meas"):

@@ -20,6 +20,7 @@ from savgs_drake.monitor import LimitReport, OperatingPoints, check_limits, oper
 from savgs_drake.params import Actuator, Corner, InnerLoop, load_actuator, load_corner, load_inner_loop
 from savgs_drake.systems.actuated_corner import start_at_trim
 from savgs_drake.systems.pmsm_actuator import PmsmModel
+from savgs_drake.trim import trim
 
 TRIM_ANGLE_DEG = 90.0
 
@@ -50,13 +51,15 @@ def run_reference(t_s, theta_ref_rad, *, corner: str | Corner = "rear",
     diagram, handles = make_inner_loop_rig(params, actuator, inner, t_s, theta_ref_rad,
                                            damper_model=damper_model)
     context = diagram.CreateDefaultContext()
-    tr = start_at_trim(handles.actuated, context, TRIM_ANGLE_DEG)
+    tr = start_at_trim(handles.actuated, context, trim(params, TRIM_ANGLE_DEG, link_drive="torque",
+                                                      damper_model=damper_model))
     Simulator(diagram, context).AdvanceTo(float(t_s[-1]))
     points = operating_points(handles.loggers, context)
     for name, values in points.signals.items():
         if not np.all(np.isfinite(values)):
             raise SimulationDiverged(f"{name} became non-finite")
-    return RigRun(points, check_limits(points, inner.limits, actuator), tr.link_torque_Nm)
+    return RigRun(points, check_limits(points, inner.limits, actuator),
+                  tr.link_torque_Nm[params.name])
 
 
 def sine_response(points: OperatingPoints, f_hz, t_start_s):

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from savgs_drake.systems.corner_plant import CornerHandles
+from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
 
 
 class TrimError(RuntimeError):
@@ -59,9 +59,12 @@ class EquivalentProperties:
 
 
 class CornerKinematics:
-    """Kinematics of the corner's closed loop, on the plant of a :class:`CornerHandles`."""
+    """Kinematics of the corner's closed loop, on the plant of a :class:`CornerHandles` (its
+    rigid, ball-constrained twin when that plant closes the loop with the C-D bushing)."""
 
     def __init__(self, handles: CornerHandles):
+        if handles.loop_closure != "ball":
+            handles = make_corner_plant(handles.params, loop_closure="ball")[1]
         self.h = handles
         self.plant = handles.plant
         self.context = self.plant.CreateDefaultContext()

@@ -24,9 +24,14 @@ from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Line
 from savgs_drake import lti
 from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.params import Corner, load_corner
-from savgs_drake.systems.corner_plant import make_corner_plant
+from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, make_corner_plant
 from savgs_drake.trim import holding_torque_setter, trim_context
 from savgs_drake.trim import zero_inputs as zero_inputs_of
+
+RIGID_LOOP = "ball"
+"""The synthesis models linearise the rigid, ball-constrained loop (the mechanism as drawn); the
+C-D bushing option of the plant adds hub modes near 92-100 Hz and moves the others by < 0.1 %
+(:mod:`savgs_drake.systems.corner_plant`)."""
 
 CORNER_INPUTS = ["road_height_m", "road_height_rate_m_per_s", "external_force_N",
                  "link_rate_rad_per_s"]
@@ -74,7 +79,7 @@ class LinearCorner:
 
     def frequency_response(self, f_hz):
         """Complex response G[output, input, frequency] of the continuous model."""
-        return lti.frequency_response(self.A, self.B, self.C, self.D, f_hz)
+        return lti.frequency_response(self.ss(), f_hz)
 
     def discrete_frequency_response(self, f_hz):
         """Complex response of the full discrete linearisation at z = exp(j w h), with the same
@@ -196,11 +201,13 @@ def linearisation_harness(system, input_names, output_names, zero_inputs=()):
 
 
 def trimmed_harness(params: Corner, angle_deg: float = 90.0, *,
-                    time_step_s: float = LINEARISATION_TIME_STEP_S):
+                    time_step_s: float = LINEARISATION_TIME_STEP_S,
+                    loop_closure: str = DEFAULT_LOOP_CLOSURE):
     """The velocity-driven corner wrapped with one vector input ``u`` (``CORNER_INPUTS``) and one
     vector output ``y`` (``OUTPUT_NAMES``), its context at the trim, and the corner handles."""
     corner_diagram, handles = make_corner_plant(params, link_drive="velocity",
-                                                damper_model="linear", time_step_s=time_step_s)
+                                                damper_model="linear", time_step_s=time_step_s,
+                                                loop_closure=loop_closure)
     harness, context = linearisation_harness(corner_diagram, CORNER_INPUTS, OUTPUT_NAMES)
     trim_context(harness, context, handles, angle_deg,
                  holding_torque_setter(corner_diagram, handles))
@@ -208,10 +215,12 @@ def trimmed_harness(params: Corner, angle_deg: float = 90.0, *,
 
 
 def linearise(corner: str | Corner = "rear", angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
-              time_step_s: float = LINEARISATION_TIME_STEP_S) -> LinearCorner:
+              time_step_s: float = LINEARISATION_TIME_STEP_S,
+              loop_closure: str = RIGID_LOOP) -> LinearCorner:
     """Linearise the corner about the trim at ``angle_deg``; see the module docstring."""
     params = load_corner(corner) if isinstance(corner, str) else corner
-    harness, context, _ = trimmed_harness(params, angle_deg, time_step_s=time_step_s)
+    harness, context, _ = trimmed_harness(params, angle_deg, time_step_s=time_step_s,
+                                          loop_closure=loop_closure)
     lin = Linearize(harness, context, equilibrium_check_tolerance=1e-6)
     Ad, Bd, Cd, Dd = lin.A(), lin.B(), lin.C(), lin.D()
     h = time_step_s

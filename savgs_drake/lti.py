@@ -7,8 +7,21 @@ import numpy as np
 def modes(A, *, drop_zero=False):
     """Modes of ``A`` as ``{"frequency_hz", "damping_ratio"}``, one per complex pair or real pole,
     sorted by frequency. ``drop_zero`` leaves out exact integrators (|lambda| < 1e-9)."""
+    return modes_of(np.linalg.eigvals(np.asarray(A, dtype=float)), drop_zero=drop_zero)
+
+
+def discrete_modes(Ad, time_step_s: float):
+    """Modes of the discrete ``Ad`` (period ``time_step_s``) through s = ln(z) / h, as
+    :func:`modes`; poles at z = 0 (pure delays) are left out."""
+    z = np.linalg.eigvals(np.asarray(Ad, dtype=float))
+    z = z[np.abs(z) > 1e-12]
+    return modes_of(np.log(z.astype(complex)) / time_step_s)
+
+
+def modes_of(eigenvalues, *, drop_zero=False):
+    """:func:`modes` of continuous-time ``eigenvalues``."""
     out = []
-    for lam in np.linalg.eigvals(np.asarray(A, dtype=float)):
+    for lam in eigenvalues:
         if lam.imag < -1e-9 or (drop_zero and abs(lam) < 1e-9):
             continue
         wn = float(abs(lam))
@@ -17,11 +30,11 @@ def modes(A, *, drop_zero=False):
     return sorted(out, key=lambda m: m["frequency_hz"])
 
 
-def frequency_response(A, B, C, D, f_hz):
-    """Complex G[output, input, frequency] of a continuous model at ``f_hz``."""
-    n = A.shape[0]
-    return np.stack([C @ np.linalg.solve(2j * np.pi * f * np.eye(n) - A, B) + D
-                     for f in np.asarray(f_hz, dtype=float)], axis=-1)
+def frequency_response(sys: control.StateSpace, f_hz) -> np.ndarray:
+    """Complex G[output, input, frequency] of ``sys`` at ``f_hz`` (python-control's
+    ``frequency_response``, in Hz and never squeezed)."""
+    w = 2 * np.pi * np.asarray(f_hz, dtype=float)
+    return control.frequency_response(sys, w, squeeze=False).frdata
 
 
 def sampled_response(sys: control.StateSpace, time_s, inputs) -> np.ndarray:

@@ -61,14 +61,35 @@ def add_actuator_logging(builder, system, publish_period_s=0.0, names=LOGGED):
     return {n: LogVectorOutput(system.GetOutputPort(n), builder, publish_period_s) for n in names}
 
 
+@dc.dataclass(frozen=True)
+class RowsLog:
+    """One logger on a vector port whose rows are separate named signals (lean logging: one
+    logger per car-wide vector instead of one per corner)."""
+
+    logger: object
+    names: tuple
+
+
+def log_rows(builder, port, names, publish_period_s=0.0) -> RowsLog:
+    """Log the vector ``port`` (every step when ``publish_period_s`` is 0) as the row signals
+    ``names``."""
+    if port.size() != len(names):
+        raise ValueError(f"port {port.get_name()!r} has {port.size()} rows, names has {len(names)}")
+    return RowsLog(LogVectorOutput(port, builder, publish_period_s), tuple(names))
+
+
 def operating_points(loggers, context) -> OperatingPoints:
+    """Read back ``loggers`` (name -> logger, or any key -> :class:`RowsLog`) after a run."""
     signals = {}
     time_s = None
     for name, logger in loggers.items():
-        log = logger.FindLog(context)
+        log = (logger.logger if isinstance(logger, RowsLog) else logger).FindLog(context)
         data = log.data()
-        signals[name] = data[0] if data.shape[0] == 1 else data
         time_s = log.sample_times()
+        if isinstance(logger, RowsLog):
+            signals.update(zip(logger.names, data, strict=True))
+        else:
+            signals[name] = data[0] if data.shape[0] == 1 else data
     return OperatingPoints(np.asarray(time_s), signals)
 
 

@@ -1,11 +1,16 @@
 """Typed, validated model parameters loaded from the YAML files in ``systems/models``.
 
-Every default cites the thesis table it comes from (seed = C. Cheng, PhD thesis, Imperial College
-London, 2018). All values are SI: lengths in m, masses in kg, stiffness N/m, damping N s/m.
+Every number lives once: in a YAML file (which cites the thesis table it comes from; seed = C. Cheng,
+PhD thesis, Imperial College London, 2018) or, for the thesis's reference-only values, in
+:mod:`savgs_drake.thesis`. The dataclasses here carry no defaults for what the YAML files provide, so
+a file missing a key is an error, never a silent fallback (the few defaults kept are model choices
+no file carries, each saying so). All values are SI: lengths in m, masses in kg, stiffness N/m,
+damping N s/m.
 
-Loading goes through Drake's :func:`pydrake.common.yaml.yaml_load_typed`, which rejects unknown keys;
-:meth:`validate` then checks every value against its allowed range and raises
-:class:`ParameterError` naming the key, the value and the range.
+Loading (:func:`load_typed_yaml`) goes through Drake's :func:`pydrake.common.yaml.yaml_load_typed`,
+which rejects unknown keys; missing keys are rejected before it, and :meth:`validate` then checks
+every value against its allowed range. Each failure is one :class:`ParameterError` line naming the
+file and the key (and the value and the range).
 
 Axis convention (stated once for the whole toolbox): Drake's world, x forward, y left, z up, gravity
 along -z. The thesis uses SAE axes (z down); signs are converted only where results are compared with
@@ -14,10 +19,12 @@ the thesis or reported.
 
 import dataclasses as dc
 import math
+import typing
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
+from pydrake.common.yaml import yaml_load, yaml_load_typed
 
 GRAVITY_M_PER_S2 = 9.81
 
@@ -26,7 +33,8 @@ HARDPOINT_NAMES = ("A", "B", "C", "D", "E", "G", "H")
 
 
 class ParameterError(ValueError):
-    """A parameter is outside its allowed range; the message names key, value and range."""
+    """A parameter file is missing a key, has an unknown one, or a value is outside its allowed range;
+    the message names the file and the key (and the value and the range)."""
 
 
 def _check(key: str, value: float, low: float, high: float, *, low_open=False, high_open=False):
@@ -50,25 +58,26 @@ class Hardpoints:
     origin on the ground directly below the wheel centre with the tyre undeflected and the suspension
     at its design position. The right-hand corner is the mirror image (y -> -y).
 
-    The thesis publishes no coordinates: these are ours, calibrated (``savgs-drake calibrate``) so that
-    the equivalent properties at the 90 deg trim reproduce seed 6.1.2 (see docs in README).
+    The thesis publishes no coordinates: the corner files' are ours, E and G calibrated
+    (``savgs-drake calibrate``) so that the equivalent properties at the 90 deg trim reproduce
+    seed 6.1.2 (see docs in README).
     F (strut top eye, the single-link tip) follows from G, the link length and the link angle;
     I (tyre contact point) lies one tyre radius below H.
     """
 
-    A: list[float] = dc.field(default_factory=lambda: [-0.50, 0.15])
+    A: list[float]
     """Lower wishbone, chassis pivot."""
-    B: list[float] = dc.field(default_factory=lambda: [-0.10, 0.17])
+    B: list[float]
     """Lower wishbone, hub (lower ball joint)."""
-    C: list[float] = dc.field(default_factory=lambda: [-0.44, 0.47])
+    C: list[float]
     """Upper wishbone, chassis pivot."""
-    D: list[float] = dc.field(default_factory=lambda: [-0.14, 0.50])
+    D: list[float]
     """Upper wishbone, hub (upper ball joint)."""
-    E: list[float] = dc.field(default_factory=lambda: [-0.22, 0.164])
+    E: list[float]
     """Strut bottom eye on the lower wishbone."""
-    G: list[float] = dc.field(default_factory=lambda: [-0.30, 0.60])
+    G: list[float]
     """Single-link pivot on the chassis."""
-    H: list[float] = dc.field(default_factory=lambda: [0.0, 0.341])
+    H: list[float]
     """Wheel centre, centre of the unsprung mass."""
 
     def validate(self, prefix="hardpoints_m"):
@@ -86,11 +95,11 @@ class Hardpoints:
 class Tyre:
     """Vertical tyre: linear spring and damper between road and contact point (seed Table 3.5)."""
 
-    stiffness_N_per_m: float = 275_000.0
-    """k_t, Table 3.5: 275 N/mm front and rear."""
-    damping_Ns_per_m: float = 300.0
+    stiffness_N_per_m: float
+    """k_t, Table 3.5 (front and rear alike)."""
+    damping_Ns_per_m: float
     """c_t, Table 3.5."""
-    radius_m: float = 0.341
+    radius_m: float
     """Unloaded radius, chapter 4 (rigid-ring geometric filter radius)."""
 
     def validate(self, prefix="tyre"):
@@ -115,17 +124,15 @@ class Damper:
     (:mod:`savgs_drake.damper_calibration`, ``savgs-drake calibrate-damper``).
     """
 
-    linear_Ns_per_m: float = 5736.9
-    """c: effective linear coefficient of our geometry, calibrated to c_eq (seed 6.1.2)."""
-    thesis_linear_Ns_per_m: float = 9937.0
-    """Table 3.5 coefficient (rear), reference only: it over-predicts c_eq with our geometry."""
-    thesis_c0_Ns_per_m: float = 24236.0
-    """Fig 3.6 caption c0 (rear), reference only (our c0 = c / linear_fraction)."""
-    linear_fraction: float = 0.41
+    linear_Ns_per_m: float
+    """c: effective linear coefficient of our geometry, calibrated to c_eq (seed 6.1.2). The thesis's
+    own coefficients (Table 3.5 c_s, Fig 3.6 c0) are reference only, in
+    :data:`savgs_drake.thesis.TABLE_3_5_DAMPER_NS_PER_M` and ``FIG_3_6_DAMPER_C0_NS_PER_M``."""
+    linear_fraction: float
     """c = 0.41 c0, Table 3.4."""
-    knee_speed_m_per_s: float = 0.0726
+    knee_speed_m_per_s: float
     """Knee v_k of the digressive curve (ours, calibrated on ISO class C at 100 km/h)."""
-    high_speed_slope_ratio: float = 0.15
+    high_speed_slope_ratio: float
     """r: blow-off slope / c0 above the knee (ours: Fig 3.6 has no numbers)."""
 
     @property
@@ -135,8 +142,6 @@ class Damper:
 
     def validate(self, prefix="damper"):
         _positive(f"{prefix}.linear_Ns_per_m", self.linear_Ns_per_m, 1e6)
-        _positive(f"{prefix}.thesis_linear_Ns_per_m", self.thesis_linear_Ns_per_m, 1e6)
-        _positive(f"{prefix}.thesis_c0_Ns_per_m", self.thesis_c0_Ns_per_m, 1e6)
         _check(f"{prefix}.linear_fraction", self.linear_fraction, 0.0, 1.0, low_open=True)
         _positive(f"{prefix}.knee_speed_m_per_s", self.knee_speed_m_per_s, 10.0)
         _check(f"{prefix}.high_speed_slope_ratio", self.high_speed_slope_ratio, 0.0,
@@ -147,15 +152,15 @@ class Damper:
 class SingleLink:
     """The SAVGS single link (seed Table 3.6)."""
 
-    length_m: float = 0.011
+    length_m: float
     """G-F length, Table 3.6: 15.0 mm front, 11.0 mm rear (the text's 'cm' in 7.2 is a typo)."""
-    inertia_kg_m2: float = 0.16
+    inertia_kg_m2: float
     """SL equivalent inertia about G including the reflected rotor and gearbox, Table 3.6."""
-    mass_kg: float = 0.2
+    mass_kg: float
     """Link body mass (ours; the 6 kg actuator of Table 3.6 is part of the sprung mass)."""
-    trim_angle_deg: float = 90.0
+    trim_angle_deg: float
     """Delta theta_SL at the design trim (seed 3.1.6)."""
-    velocity_servo_damping_Nms_per_rad: float = 2000.0
+    velocity_servo_damping_Nms_per_rad: float
     """Implicit damping of the ideal link-velocity drive used for synthesis models (seed 4.2 (a))."""
 
     def validate(self, prefix="link"):
@@ -171,22 +176,23 @@ class SingleLink:
 class Corner:
     """One SAVGS corner: masses, spring, damper, tyre, link and hardpoints."""
 
-    name: str = "rear"
-    sprung_mass_kg: float = 313.0
-    """Sprung mass carried by this corner (chapter 4 rear quarter car: 313 kg)."""
-    unsprung_mass_kg: float = 53.0
-    """Unsprung mass at H (chapter 4: 53 kg; Table 3.5 full car: 62.5 kg)."""
-    wishbone_mass_kg: float = 0.5
+    name: str
+    """``front`` or ``rear``."""
+    sprung_mass_kg: float
+    """Sprung mass carried by this corner (rear: the chapter-4 quarter car; front: Table 3.5)."""
+    unsprung_mass_kg: float
+    """Unsprung mass at H (rear: chapter 4; front: Table 3.5 full car)."""
+    wishbone_mass_kg: float
     """Mass of each wishbone (ours: the thesis's linkage is massless; a small mass keeps Drake's
     mass matrix regular and adds about 0.3 kg to the effective unsprung mass)."""
-    spring_stiffness_N_per_m: float = 158_000.0
-    """k_s, Table 3.5 (front 92 N/mm, rear 158 N/mm)."""
-    sprung_cm_m: list[float] = dc.field(default_factory=lambda: [-0.6, 0.45])
+    spring_stiffness_N_per_m: float
+    """k_s, Table 3.5."""
+    sprung_cm_m: list[float]
     """Reference point of the sprung mass in frame S [y, z], used for suspension deflection."""
-    damper: Damper = dc.field(default_factory=Damper)
-    tyre: Tyre = dc.field(default_factory=Tyre)
-    link: SingleLink = dc.field(default_factory=SingleLink)
-    hardpoints_m: Hardpoints = dc.field(default_factory=Hardpoints)
+    damper: Damper
+    tyre: Tyre
+    link: SingleLink
+    hardpoints_m: Hardpoints
 
     def validate(self) -> "Corner":
         if self.name not in ("front", "rear"):
@@ -210,6 +216,61 @@ class Corner:
                 + self.link.mass_kg)
 
 
+def _has_default(field: dc.Field) -> bool:
+    return field.default is not dc.MISSING or field.default_factory is not dc.MISSING
+
+
+def _missing_keys(schema, node) -> list[str]:
+    """Dotted names of the fields of the dataclass ``schema`` (and of its nested dataclasses) that
+    have no default and are absent from the parsed YAML mapping ``node``."""
+    if not isinstance(node, Mapping):
+        return []  # not a mapping: yaml_load_typed names the problem
+    hints = typing.get_type_hints(schema)
+    missing = []
+    for f in dc.fields(schema):
+        if f.name in node:
+            if dc.is_dataclass(hints[f.name]):
+                missing += [f"{f.name}.{k}" for k in _missing_keys(hints[f.name], node[f.name])]
+        elif not _has_default(f):
+            missing.append(f.name)
+    return missing
+
+
+def _placeholder(schema):
+    """An instance of ``schema`` for yaml_load_typed to load into. Fields without a default hold the
+    type's empty value (0.0, 0, "", []); :func:`_missing_keys` has checked that the YAML overwrites
+    every one of them, so none survives a load."""
+    hints = typing.get_type_hints(schema)
+    kwargs = {}
+    for f in dc.fields(schema):
+        if not _has_default(f):
+            t = hints[f.name]
+            kwargs[f.name] = _placeholder(t) if dc.is_dataclass(t) else (typing.get_origin(t) or t)()
+    return schema(**kwargs)
+
+
+def _load_typed(schema, source: str, *, filename=None, data=None):
+    node = yaml_load(filename=filename, data=data)
+    missing = _missing_keys(schema, node)
+    if missing:
+        raise ParameterError(f"{source}: missing key{'s' if len(missing) > 1 else ''} "
+                             f"{', '.join(missing)} (no defaults: every value comes from the file)")
+    try:
+        # yaml_load_typed rejects unknown keys and type mismatches; validate() rejects values.
+        return yaml_load_typed(schema=schema, filename=filename, data=data,
+                               defaults=_placeholder(schema)).validate()
+    except (RuntimeError, ParameterError) as err:
+        raise ParameterError(f"{source}: {err}") from err
+
+
+def load_typed_yaml(schema, path: str | Path):
+    """Load ``path`` into the dataclass ``schema`` and validate it. A missing key (one whose field has
+    no default), an unknown key, a type mismatch or a value out of range is one ParameterError line
+    naming the file and the key."""
+    path = Path(path)
+    return _load_typed(schema, path.name, filename=str(path))
+
+
 def models_dir() -> Path:
     """The folder of model data (SDF template, YAML) shipped with ``savgs_drake.systems``."""
     return Path(str(resources.files("savgs_drake.systems") / "models"))
@@ -223,49 +284,42 @@ def load_corner(corner: str | Path = "rear") -> Corner:
         path = Path(corner)
     else:
         raise ParameterError(f"corner = {corner!r} is not one of ['front', 'rear'] or a .yaml path")
-    try:
-        params = yaml_load_typed(schema=Corner, filename=str(path))
-    except RuntimeError as err:  # unknown keys and type mismatches
-        raise ParameterError(f"{path.name}: {err}") from err
-    return params.validate()
+    return load_typed_yaml(Corner, path)
 
 
 def load_corner_from_string(text: str) -> Corner:
-    """Load and validate a corner from YAML text (handy in tests and notebooks)."""
-    try:
-        params = yaml_load_typed(schema=Corner, data=text)
-    except RuntimeError as err:
-        raise ParameterError(str(err)) from err
-    return params.validate()
+    """Load and validate a corner from YAML text (a complete corner file; handy in notebooks)."""
+    return _load_typed(Corner, "YAML text", data=text)
 
 
 @dc.dataclass
 class Vehicle:
     """The GT car of seed Table 3.5 (full-car quantities). Springs, dampers and tyres live once, in
-    the corner files (``corner_front.yaml``, ``corner_rear.yaml``); Table 3.5's c_s (5321 / 9937 Ns/m)
-    is kept there only as ``thesis_linear_Ns_per_m``, never read by a model."""
+    the corner files (``corner_front.yaml``, ``corner_rear.yaml``). Table 3.5's damper c_s is not
+    model data: it is in :data:`savgs_drake.thesis.TABLE_3_5_DAMPER_NS_PER_M`, read only by the
+    corner report."""
 
-    sprung_mass_kg: float = 1325.0
+    sprung_mass_kg: float
     """m_s, Table 3.5."""
-    unsprung_mass_front_kg: float = 62.5
+    unsprung_mass_front_kg: float
     """m_u_f, Table 3.5."""
-    unsprung_mass_rear_kg: float = 62.5
+    unsprung_mass_rear_kg: float
     """m_u_r, Table 3.5."""
-    wheelbase_m: float = 2.6
+    wheelbase_m: float
     """l, Table 3.5."""
-    cm_height_m: float = 0.424
+    cm_height_m: float
     """h_CM, Table 3.5."""
-    front_weight_fraction: float = 0.57
-    """Weight distribution F/R 57/43, Table 3.5."""
-    track_front_m: float = 1.669
+    front_weight_fraction: float
+    """Front share of the weight, Table 3.5 (F/R weight distribution)."""
+    track_front_m: float
     """t_f, Table 3.5."""
-    track_rear_m: float = 1.615
+    track_rear_m: float
     """t_r, Table 3.5."""
-    Ixx_kg_m2: float = 300.0
+    Ixx_kg_m2: float
     """Chassis roll inertia, Table 3.5."""
-    Iyy_kg_m2: float = 1500.0
+    Iyy_kg_m2: float
     """Chassis pitch inertia, Table 3.5."""
-    Izz_kg_m2: float = 1500.0
+    Izz_kg_m2: float
     """Chassis yaw inertia, Table 3.5."""
 
     def validate(self) -> "Vehicle":
@@ -290,47 +344,48 @@ class Vehicle:
 class Actuator:
     """PMSM (Kollmorgen AKM33H), gearbox (Danaher UT075-40) and converters, seed Table 3.6."""
 
-    pole_pairs: int = 4
+    pole_pairs: int
     """Number of pole pairs, Table 3.6."""
-    resistance_ohm: float = 0.91
+    resistance_ohm: float
     """dq resistance, Table 3.6."""
-    inductance_H: float = 2.05e-3
-    """dq inductance, Table 3.6 (2.05 mH)."""
-    magnet_flux_Vs_per_rad: float = 61.8e-3
-    """Flux linkage due to the rotor magnets, Table 3.6 (61.8 mVs/rad)."""
-    stray_loss_Vs_per_rad: float = 4.6e-3
-    """Stray losses coefficient, Table 3.6 (4.6 mVs/rad)."""
-    core_resistance_ohm: float = 250.0
+    inductance_H: float
+    """dq inductance, Table 3.6 (given there in mH)."""
+    magnet_flux_Vs_per_rad: float
+    """Flux linkage due to the rotor magnets, Table 3.6 (given there in mVs/rad)."""
+    stray_loss_Vs_per_rad: float
+    """Stray losses coefficient, Table 3.6 (given there in mVs/rad)."""
+    core_resistance_ohm: float
     """Core (iron) loss parallel resistance, Table 3.6."""
-    static_friction_Nm: float = 0.026
+    static_friction_Nm: float
     """Motor static friction, Table 3.6."""
-    winding_damping_Nms_per_rad: float = 3.8e-5
+    winding_damping_Nms_per_rad: float
     """Winding (damping) coefficient, Table 3.6."""
-    gear_ratio: float = 40.0
+    gear_ratio: float
     """Gearbox ratio, Table 3.6."""
-    gear_efficiency: float = 0.90
+    gear_efficiency: float
     """Gearbox efficiency, Table 3.6."""
-    gear_max_torque_Nm: float = 205.0
+    gear_max_torque_Nm: float
     """Gearbox maximum acceleration torque, Table 3.6."""
-    gear_static_torque_Nm: float = 97.0
+    gear_static_torque_Nm: float
     """Gearbox static output torque, Table 3.6."""
-    gear_max_speed_rpm: float = 137.5
+    gear_max_speed_rpm: float
     """Gearbox maximum output speed, Table 3.6."""
-    current_continuous_A: float = 8.0
+    current_continuous_A: float
     """Maximum continuous phase current amplitude, Table 3.6."""
-    current_peak_A: float = 21.0
+    current_peak_A: float
     """Maximum peak phase current amplitude, Table 3.6."""
-    dc_voltage_V: float = 320.0
+    dc_voltage_V: float
     """Maximum DC voltage, Table 3.6."""
-    dcdc_efficiency: float = 0.95
+    dcdc_efficiency: float
     """DC-DC converter efficiency, Table 3.6."""
-    dcac_efficiency: float = 0.98
+    dcac_efficiency: float
     """DC-AC converter efficiency, Table 3.6."""
-    actuator_mass_kg: float = 6.0
+    actuator_mass_kg: float
     """Actuator mass (part of the sprung mass), Table 3.6."""
     thermal_window_s: float = 60.0
     """Window over which the RMS phase current is held to the continuous rating (ours: the motor's
-    winding heats over minutes; shorter runs are held to the peak current only)."""
+    winding heats over minutes; shorter runs are held to the peak current only). A model choice of
+    ours, not Table 3.6 data, so ``actuator.yaml`` does not carry it (a file may still set it)."""
 
     def validate(self) -> "Actuator":
         if not isinstance(self.pole_pairs, int) or self.pole_pairs < 1:
@@ -354,16 +409,6 @@ class Actuator:
         return self
 
 
-def load_typed_yaml(schema, path: str | Path):
-    """Load ``path`` into the dataclass ``schema`` (unknown keys rejected) and validate it; errors
-    become ParameterError naming the file."""
-    path = Path(path)
-    try:
-        return yaml_load_typed(schema=schema, filename=str(path)).validate()
-    except RuntimeError as err:
-        raise ParameterError(f"{path.name}: {err}") from err
-
-
 def _load(schema, name_or_path, stem):
     if isinstance(name_or_path, str | Path) and Path(name_or_path).suffix in (".yaml", ".yml"):
         return load_typed_yaml(schema, name_or_path)
@@ -382,22 +427,23 @@ def load_actuator(path: str | Path | None = None) -> Actuator:
 
 @dc.dataclass
 class ActuatorLimits:
-    """Operating limits the inner loop must never break (seed 4.2, 4.4.1, 5.4.4)."""
+    """Operating limits the inner loop must never break (seed 4.2, 4.4.1, 5.4.4); the values differ
+    between the chapter-4 and the full-car profiles (``inner_loop_*.yaml``)."""
 
-    torque_Nm: float = 200.0
-    """Link torque, +-200 N m (gearbox peak 205 N m, Table 3.6; seed 4.4.1)."""
-    link_speed_rad_per_s: float = 13.0
-    """Link speed, +-13 rad/s (gearbox 137.5 rpm = 14.4 rad/s; seed 4.4.1)."""
-    power_max_W: float = 500.0
-    """Electrical power drawn (driving), at most +500 W (seed 5.4.4)."""
-    power_min_W: float = -1500.0
-    """Electrical power regenerated, at least -1500 W (seed 5.4.4)."""
-    current_A: float = 21.0
+    torque_Nm: float
+    """Link torque, symmetric (seed 4.4.1; below the gearbox peak of Table 3.6)."""
+    link_speed_rad_per_s: float
+    """Link speed, symmetric (seed 4.4.1; below the gearbox maximum speed of Table 3.6)."""
+    power_max_W: float
+    """Electrical power drawn (driving), at most (seed 4.4.1, 5.4.4)."""
+    power_min_W: float
+    """Electrical power regenerated, at least (negative; seed 4.4.1, 5.4.4)."""
+    current_A: float
     """Phase current amplitude, peak (Table 3.6)."""
-    angle_min_deg: float = 0.0
-    """Link angle reference range, lower end (0 deg, seed 4.2)."""
-    angle_max_deg: float = 160.0
-    """Link angle reference range, upper end (180 deg in chapter 4, 160 deg from chapter 5 on)."""
+    angle_min_deg: float
+    """Link angle reference range, lower end (seed 4.2)."""
+    angle_max_deg: float
+    """Link angle reference range, upper end (seed 4.2 in chapter 4, 6.3 from chapter 5 on)."""
 
     def validate(self, prefix="limits"):
         _positive(f"{prefix}.torque_Nm", self.torque_Nm, 1e4)
@@ -415,22 +461,23 @@ class InnerLoop:
     """Cascade position / speed / current controller of the single link (ours: the thesis takes
     it from earlier work, seed Fig 4.2, and publishes no gains)."""
 
-    position_bandwidth_hz: float = 15.3
-    """Position loop gain K_theta / (2 pi). 15.3 Hz gives a measured small-signal link-velocity
-    bandwidth of ~18 Hz on the loaded corner (the thesis models the inner loop as a 17.8 Hz lag,
+    position_bandwidth_hz: float
+    """Position loop gain K_theta / (2 pi). The files' value gives a measured small-signal
+    link-velocity bandwidth of ~18 Hz on the loaded corner (the thesis models the inner loop as a 17.8 Hz lag,
     W_lp in seed 6.2.2; the sampled speed loop adds the difference)."""
-    speed_bandwidth_hz: float = 90.0
+    speed_bandwidth_hz: float
     """Speed loop crossover (PI, integral corner at a fifth of it)."""
-    speed_integral_ratio: float = 0.2
+    speed_integral_ratio: float
     """Integral corner frequency / speed bandwidth."""
-    speed_margin_rad_per_s: float = 1.0
+    speed_margin_rad_per_s: float
     """The speed reference stays this far inside the speed limit."""
-    braking_deceleration_rad_per_s2: float = 400.0
+    braking_deceleration_rad_per_s2: float
     """Deceleration assumed when approaching the angle limits (sets the braking speed curve)."""
+    limits: ActuatorLimits
     prediction_margin: float = 0.02
     """Fraction by which the power limits are tightened at the predicted end-of-step speed (the
-    prediction uses a load torque estimated from the last step)."""
-    limits: ActuatorLimits = dc.field(default_factory=ActuatorLimits)
+    prediction uses a load torque estimated from the last step). A model choice of ours that no
+    inner-loop file carries (a file may still set it)."""
 
     def validate(self) -> "InnerLoop":
         _positive("position_bandwidth_hz", self.position_bandwidth_hz, 200.0)

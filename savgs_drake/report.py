@@ -9,6 +9,7 @@ import json
 import math
 from pathlib import Path
 
+import control
 import numpy as np
 
 from savgs_drake import lti, qecl, thesis
@@ -39,9 +40,9 @@ def corner_summary(corner: str, angle_deg: float = 90.0) -> dict:
         "thesis_equivalent": ref,
         "spring_free_length_m": handles.spring_free_length_m,
         "damper_effective_Ns_per_m": params.damper.linear_Ns_per_m,
-        "damper_thesis_Ns_per_m": params.damper.thesis_linear_Ns_per_m,
+        "damper_thesis_Ns_per_m": thesis.TABLE_3_5_DAMPER_NS_PER_M[corner],
         "c_eq_with_thesis_damper_Ns_per_m":
-            params.damper.thesis_linear_Ns_per_m * eq.installation_ratio**2,
+            thesis.TABLE_3_5_DAMPER_NS_PER_M[corner] * eq.installation_ratio**2,
         "trim": tr.as_json(),
         "linearisation": lin.as_json(),
         "two_mass_modes": lti.modes(A, drop_zero=True),
@@ -73,8 +74,8 @@ def summary_table(summaries) -> str:
         lines.append(f"| {s['corner']} | installation ratio R_SD | "
                      f"{eq['installation_ratio']:.4f} | - | - |")
         tr = s["trim"]
-        lines.append(f"| {s['corner']} | link holding torque (N m) | {tr['link_torque_Nm']:.2f} | - | - |")
-        lines.append(f"| {s['corner']} | tyre force / supported weight (N) | {tr['tyre_force_N']:.1f} / "
+        lines.append(f"| {s['corner']} | link holding torque (N m) | {tr['link_torque_Nm'][s['corner']]:.2f} | - | - |")
+        lines.append(f"| {s['corner']} | tyre force / supported weight (N) | {tr['tyre_force_N'][s['corner']]:.1f} / "
                      f"{tr['supported_weight_N']:.1f} | - | - |")
     lines += ["", "| corner | mode | Drake linearisation | 2-mass QECL (our k_eq, c_eq) | thesis QCL |",
               "|---|---|---|---|---|"]
@@ -153,7 +154,7 @@ def plot_bode_vs_thesis(lin, f_hz=None, fig=None):
     f_hz = np.logspace(-1, 2, 300) if f_hz is None else f_hz
     G = lin.frequency_response(f_hz)
     Gd = lin.discrete_frequency_response(f_hz)
-    Gq = lti.frequency_response(*thesis.qcl("si"), f_hz)
+    Gq = lti.frequency_response(control.ss(*thesis.qcl("si")), f_hz)
     fig = fig or plt.figure(figsize=(12, 9))
     axes = fig.subplots(3, 3, sharex=True)
     for i in range(3):

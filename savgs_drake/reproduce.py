@@ -7,6 +7,7 @@ Runs the 2 Hz sine (0.01 m), the random road (approach 1) on several seeds, the 
 """
 
 import copy
+import dataclasses as dc
 import json
 from pathlib import Path
 
@@ -16,12 +17,7 @@ import numpy as np
 from savgs_drake import metrics, thesis
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.damper_calibration import equivalent_coefficient
-from savgs_drake.diagrams.quarter_car import (
-    design_corner,
-    design_damper_Ns_per_m,
-    design_linearisation,
-    quarter_car_design,
-)
+from savgs_drake.design import design_damper_Ns_per_m, design_linearisation, quarter_car_design
 from savgs_drake.h2_bound import h2_frontier
 from savgs_drake.hinf import design_quarter_car, lft, load_weights
 from savgs_drake.inner_loop import SimulationDiverged
@@ -43,6 +39,22 @@ FRONTIER_BUDGETS_RAD_PER_S = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 6.0)
 CASES = ("sine", "random", "bump", "force-sine", "force-random")
 
 
+@dc.dataclass
+class Chapter4Setup:
+    """What every chapter-4 case shares, computed once by the caller: the synthesis plant's damper
+    (the road equivalent), the synthesis plant and the QA-SAVGS design."""
+
+    damper_Ns_per_m: float
+    linearisation: object
+    design: object
+
+
+def chapter4_setup(corner: str = "rear") -> Chapter4Setup:
+    c = design_damper_Ns_per_m(corner)
+    lin = design_linearisation(corner, c)
+    return Chapter4Setup(c, lin, quarter_car_design(corner, linearisation=lin))
+
+
 def _plt():
     import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
@@ -50,12 +62,14 @@ def _plt():
 
 
 def run_chapter4(seeds=(0, 1, 2), progress=print, durations=None, *, workers=1, scheduler=None,
-                 progress_bar=False):
+                 progress_bar=False, setup: Chapter4Setup | None = None):
     """Simulate every case for both schemes, on ``workers`` processes (or a dask ``scheduler``).
     Returns {case: {"passive": [runs], "qa-savgs": [runs]}}."""
     durations = durations or {}
-    cases = [(scheme, case, seed, durations.get(case)) for case in CASES
-             for seed in (seeds if case == "random" else (seeds[0],)) for scheme in ("passive", "qa-savgs")]
+    design = (setup or chapter4_setup()).design
+    cases = [(scheme, case, seed, durations.get(case), design if scheme == "qa-savgs" else None)
+             for case in CASES for seed in (seeds if case == "random" else (seeds[0],))
+             for scheme in ("passive", "qa-savgs")]
     progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
     results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
                         desc="chapter 4")
@@ -65,17 +79,17 @@ def run_chapter4(seeds=(0, 1, 2), progress=print, durations=None, *, workers=1, 
     return runs
 
 
-def _case(scheme, case, seed, duration_s):
+def _case(scheme, case, seed, duration_s, design=None):
     """One chapter-4 run (a top-level function, so dask workers can run it)."""
-    return run_case(scheme, case, seed=seed, duration_s=duration_s)
+    return run_case(scheme, case, seed=seed, duration_s=duration_s, design=design)
 
 
-def _frontier_case(scale, seed, duration_s, passive):
+def _frontier_case(scale, seed, duration_s, passive, linearisation):
     """QA-SAVGS with W_act3 scaled by ``scale`` on the random road, scored against the ``passive``
-    metrics of the same road (a dask-able case)."""
+    metrics of the same road (a dask-able case), designed on ``linearisation``."""
     w = copy.deepcopy(load_weights(None))
     w.w_act3.gain *= scale
-    design = design_quarter_car(design_linearisation("rear"), w)
+    design = design_quarter_car(linearisation, w)
     try:
         run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
     except SimulationDiverged as err:
@@ -90,30 +104,33 @@ def _frontier_case(scale, seed, duration_s, passive):
 
 
 def run_frontier(seed=0, duration_s=None, progress=print, *, passive=None, workers=1,
-                 scheduler=None, progress_bar=False):
+                 scheduler=None, progress_bar=False, setup: Chapter4Setup | None = None):
     """The random-road frontier: QA-SAVGS designs over a sweep of the link-rate weight (each one
     simulated on the nonlinear corner, seed ``seed``) beside the H2 bound of the same synthesis
     plant (:mod:`savgs_drake.h2_bound`): the best RCI any linear controller with these two
     measurements reaches at each rms link rate, with RHI not worse than passive, and without.
     ``passive``: the passive metrics of that road and seed, when the caller has them."""
     progress(f"[frontier] W_act3 x {list(FRONTIER_ACT3_SCALES)}")
+    setup = setup or chapter4_setup()
+    lin = setup.linearisation
     passive = passive or run_case("passive", "random", seed=seed, duration_s=duration_s).metrics
-    sweep = map_cases(_frontier_case, [(k, seed, duration_s, passive) for k in FRONTIER_ACT3_SCALES],
+    sweep = map_cases(_frontier_case, [(k, seed, duration_s, passive, lin)
+                                       for k in FRONTIER_ACT3_SCALES],
                       workers=workers, scheduler=scheduler, progress=progress_bar, desc="frontier")
     progress("[frontier] H2 bound")
-    lin = design_linearisation("rear")
     keys = ("budget_rad_per_s", "rci_improvement_pct", "rhi_improvement_pct", "budget_binding",
             "rhi_floor_met")
     bound = {name: [{k: fp.as_json()[k] for k in keys} for fp in h2_frontier(
         lin, FRONTIER_BUDGETS_RAD_PER_S, rhi_floor_pct=floor)]
         for name, floor in (("rhi_not_worse", 0.0), ("no_rhi_floor", None))}
     return {"seed": seed, "duration_s": duration_s or DEFAULT_DURATIONS_S["random"],
-            "design_damper_Ns_per_m": design_damper_Ns_per_m("rear"), "sweep": sweep, "h2": bound}
+            "design_damper_Ns_per_m": setup.damper_Ns_per_m, "sweep": sweep, "h2": bound}
 
 
-def h2_at(rate_rad_per_s: float) -> float:
-    """The H2 bound's RCI improvement (%) at one rms link rate, RHI not worse than passive."""
-    (fp,) = h2_frontier(design_linearisation("rear"), (rate_rad_per_s,), rhi_floor_pct=0.0)
+def h2_at(rate_rad_per_s: float, linearisation) -> float:
+    """The H2 bound's RCI improvement (%) at one rms link rate, RHI not worse than passive, on the
+    synthesis plant ``linearisation``."""
+    (fp,) = h2_frontier(linearisation, (rate_rad_per_s,), rhi_floor_pct=0.0)
     return fp.rci_improvement_pct
 
 
@@ -304,20 +321,22 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, 
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    progress("design: road-equivalent damper, linearisation, H-infinity synthesis")
+    setup = chapter4_setup("rear")
+    design = setup.design
     runs = run_chapter4(seeds, progress, durations, workers=workers, scheduler=scheduler,
-                        progress_bar=progress_bar)
+                        progress_bar=progress_bar, setup=setup)
     summary = summarise(runs)
-    design = quarter_car_design("rear")
     # The sweep's passive reference is the chapter's own passive run of that seed and road.
     frontier = run_frontier(seeds[0], (durations or {}).get("random"), progress,
                             passive=runs["random"]["passive"][0].metrics, workers=workers,
-                            scheduler=scheduler, progress_bar=progress_bar)
+                            scheduler=scheduler, progress_bar=progress_bar, setup=setup)
     rnd = summary["random"]
     chosen = {"rci_pct": float(np.mean([r["improvement_pct"]["rci_m_per_s2"] for r in rnd])),
               "rhi_pct": float(np.mean([r["improvement_pct"]["rhi_m"] for r in rnd])),
               "link_rate_rms_rad_per_s": float(np.mean([metrics.rms(a.signals["link_speed_rad_per_s"])
                                                         for a in runs["random"]["qa-savgs"]]))}
-    chosen["h2_bound_rci_pct"] = h2_at(chosen["link_rate_rms_rad_per_s"])
+    chosen["h2_bound_rci_pct"] = h2_at(chosen["link_rate_rms_rad_per_s"], setup.linearisation)
     equivalents = damper_equivalents(runs)
     progress("figures")
     names = {"sine": "fig4_8_sine", "random": "fig4_10_random", "bump": "fig4_12_bump",
@@ -362,7 +381,7 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, 
 
 
 def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):
-    c_lin = design_corner("rear").damper.linear_Ns_per_m
+    c_lin = frontier["design_damper_Ns_per_m"]
     c_cal = load_corner("rear").damper.linear_Ns_per_m
     lines = ["# Chapter 4 reproduced: quarter car, passive vs QA-SAVGS", "",
              f"H-infinity design on our linearisation: gamma = {design.gamma:.4f}, controller order "

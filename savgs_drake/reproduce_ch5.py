@@ -15,7 +15,8 @@ from savgs_drake import metrics as mt
 from savgs_drake import thesis
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.damper_calibration import equivalent_coefficient
-from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, full_car_design
+from savgs_drake.design import full_car_design, quarter_car_design
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.full_car import simulate_full_car
 from savgs_drake.metrics import improvement_pct
 from savgs_drake.monitor import OperatingPoints, plot_envelope
@@ -29,7 +30,15 @@ THESIS_RCI = thesis.CHAPTER5_RCI
 THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 
 
-def _case(road, seed, scheme, length_m, bump_duration_s):
+def chapter5_designs() -> dict:
+    """The designs every chapter-5 case shares, computed once: Q1-SAVGS's two axle designs and
+    F-SAVGS's full-car design, by scheme."""
+    return {"passive": None,
+            "q1-savgs": {axle: quarter_car_design(axle) for axle in ("front", "rear")},
+            "f-savgs": full_car_design()}
+
+
+def _case(road, seed, scheme, length_m, bump_duration_s, design=None):
     """One chapter-5 run (a top-level function, so dask workers can run it)."""
     if road == "bump-left":
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="bump-left",
@@ -37,16 +46,19 @@ def _case(road, seed, scheme, length_m, bump_duration_s):
     else:
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed,
                                                                    length_m=length_m))
-    return simulate_full_car(cfg)
+    return simulate_full_car(cfg, design=design)
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0, *,
-                 workers=1, scheduler=None, progress_bar=False):
+                 workers=1, scheduler=None, progress_bar=False, designs=None):
     """Every chapter-5 case, on ``workers`` processes (or a dask ``scheduler``); the same runs, bit
-    for bit, whatever the worker count (:mod:`savgs_drake.parallel`)."""
-    cases = [(road, seed, scheme, length_m, bump_duration_s)
+    for bit, whatever the worker count (:mod:`savgs_drake.parallel`). ``designs``: as
+    :func:`chapter5_designs` (computed when None)."""
+    designs = designs or chapter5_designs()
+    cases = [(road, seed, scheme, length_m, bump_duration_s, designs[scheme])
              for road in ("A", "C") for seed in seeds for scheme in SCHEMES]
-    cases += [("bump-left", 0, scheme, length_m, bump_duration_s) for scheme in SCHEMES]
+    cases += [("bump-left", 0, scheme, length_m, bump_duration_s, designs[scheme])
+              for scheme in SCHEMES]
     progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
     results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
                         desc="chapter 5")
@@ -200,8 +212,10 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    progress("designs: Q1-SAVGS (both axles) and F-SAVGS")
+    designs = chapter5_designs()
     runs = run_chapter5(seeds, length_m, progress, bump_duration_s, workers=workers,
-                        scheduler=scheduler, progress_bar=progress_bar)
+                        scheduler=scheduler, progress_bar=progress_bar, designs=designs)
     summary = summarise(runs)
     progress("figures")
     acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
@@ -229,7 +243,7 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     atomic_savefig(fig, out / "fig5_14_envelope_road_C.png", dpi=100)
     res = checks(summary)
     refs = passive_references(runs)
-    design = full_car_design()
+    design = designs["f-savgs"]
     atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m, refs))
     data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}

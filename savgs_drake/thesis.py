@@ -11,6 +11,13 @@ EQUIVALENT_PROPERTIES = {
     "rear": {"alpha_m_per_rad": 0.0185, "k_eq_N_per_m": 58963.0, "c_eq_Ns_per_m": 2027.4},
 }
 
+# Damper coefficients (reference only: our damper is calibrated to c_eq instead, see params.Damper).
+TABLE_3_5_DAMPER_NS_PER_M = {"front": 5321.0, "rear": 9937.0}
+"""Table 3.5's linear damper coefficient c_s (= 0.41 c0, Table 3.4), per axle; with our geometry it
+over-predicts c_eq of seed 6.1.2 (the corner report shows by how much)."""
+FIG_3_6_DAMPER_C0_NS_PER_M = {"front": 12980.0, "rear": 24236.0}
+"""Fig 3.6 caption: maximum slope c0 of the nonlinear damper curve, per axle (ours: c / 0.41)."""
+
 QCL_MODES = [
     # Modes of the published QCL A matrix (seed 4.3.1), rear corner at 90 deg.
     {"frequency_hz": 1.69, "damping_ratio": 0.116},

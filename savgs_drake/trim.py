@@ -16,28 +16,77 @@ from savgs_drake.kinematics import CornerKinematics, TrimError
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, load_corner
 from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
 
-__all__ = ["TrimError", "TrimResult", "trim", "trim_context", "zero_inputs"]
+__all__ = ["Trim", "TrimError", "trim", "trim_context", "zero_inputs"]
 
 
 @dc.dataclass
-class TrimResult:
-    corner: str
+class Trim:
+    """A static equilibrium of a corner (``model`` = its name) or of the full car
+    (``model = "full_car"``) with every link at ``angle_deg``: one type for both.
+
+    ``link_torque_Nm`` and ``tyre_force_N`` hold one value per corner (the corner's name, or the
+    car's ``CORNERS``); ``outputs`` the suspension outputs at the trim (:func:`force_outputs`:
+    ``suspension_deflection_m`` for a corner, ``front_left_suspension_deflection_m`` for the car),
+    which controllers take as their operating point. Pickles without its Drake objects
+    (``diagram``, ``handles``, ``context``), so studies can ship it to workers."""
+
+    model: str
     angle_deg: float
+    link_drive: str
+    damper_model: str
+    loop_closure: str
     state: np.ndarray
-    link_torque_Nm: float
-    tyre_force_N: float
+    link_torque_Nm: dict
+    tyre_force_N: dict
     supported_weight_N: float
     residual: float
     """Largest generalised acceleration left at the fixed point (m/s^2 or rad/s^2)."""
     iterations: int
-    diagram: Diagram = dc.field(repr=False, default=None)
-    handles: CornerHandles = dc.field(repr=False, default=None)
-    context: Context = dc.field(repr=False, default=None)
+    outputs: dict
+    diagram: Diagram = dc.field(repr=False, default=None, compare=False)
+    handles: object = dc.field(repr=False, default=None, compare=False)
+    context: Context = dc.field(repr=False, default=None, compare=False)
+
+    def __getstate__(self):
+        return {**self.__dict__, "diagram": None, "handles": None, "context": None}
+
+    @property
+    def front_share(self) -> float:
+        """Fraction of the tyre load on the front axle (full car)."""
+        front = sum(f for c, f in self.tyre_force_N.items() if c.startswith("front"))
+        return front / sum(self.tyre_force_N.values())
+
+    def check_matches(self, model: str, damper_model: str, angle_deg: float):
+        """ValueError unless this trim is of ``model`` with ``damper_model`` at ``angle_deg``."""
+        mine = (self.model, self.damper_model, self.angle_deg)
+        if mine != (model, damper_model, float(angle_deg)):
+            raise ValueError(f"trim = (model {self.model!r}, damper_model {self.damper_model!r}, "
+                             f"angle_deg {self.angle_deg}) does not match the diagram's (model "
+                             f"{model!r}, damper_model {damper_model!r}, angle_deg {angle_deg})")
+        return self
 
     def as_json(self):
-        return {"corner": self.corner, "angle_deg": self.angle_deg,
-                "link_torque_Nm": self.link_torque_Nm, "tyre_force_N": self.tyre_force_N,
-                "supported_weight_N": self.supported_weight_N, "residual": self.residual}
+        d = {"model": self.model, "angle_deg": self.angle_deg, "link_drive": self.link_drive,
+             "damper_model": self.damper_model, "loop_closure": self.loop_closure,
+             "link_torque_Nm": self.link_torque_Nm, "tyre_force_N": self.tyre_force_N,
+             "supported_weight_N": self.supported_weight_N, "residual": self.residual,
+             "iterations": self.iterations}
+        if self.model == "full_car":
+            d["front_share"] = self.front_share
+        return d
+
+
+def force_outputs(forces, root_context: Context, corners, *, prefixed: bool = True) -> dict:
+    """The :class:`~savgs_drake.systems.suspension_forces.SuspensionForces` outputs at the trim
+    (suspension and tyre deflections, strut length, rate and forces), by name: one entry per
+    corner, ``<corner>_<name>`` when ``prefixed``."""
+    ctx = forces.GetMyContextFromRoot(root_context)
+    out = {}
+    for i in range(1, forces.num_output_ports()):  # 0 is the generalised force
+        port = forces.get_output_port(i)
+        for corner, value in zip(corners, port.Eval(ctx), strict=True):
+            out[f"{corner}_{port.get_name()}" if prefixed else port.get_name()] = float(value)
+    return out
 
 
 def zero_inputs(diagram: Diagram, context: Context):
@@ -68,7 +117,7 @@ def newton_fixed_point(residual, x, step, tol, max_iter, failure):
 
 
 def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_deg: float,
-                 set_link_torque, *, tol=1e-9, max_iter=25) -> TrimResult:
+                 set_link_torque, *, tol=1e-9, max_iter=25) -> Trim:
     """Put ``context`` (of ``root``, whose inputs are already fixed) at the trim; return the result.
 
     ``set_link_torque(context, torque_Nm)`` writes the link holding torque wherever ``root`` takes
@@ -78,44 +127,56 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
     plant = handles.plant
     params = handles.params
     pc = plant.GetMyMutableContextFromRoot(context)
-    kin = CornerKinematics(handles)
     theta = math.radians(angle_deg)
     qi = handles.q_index
     weight = params.supported_mass_kg * GRAVITY_M_PER_S2
-    q = kin.configuration(0.0, theta, heave_m=-weight / params.tyre.stiffness_N_per_m)
-    unknown = [qi["heave"], qi["lower_wishbone_pivot"], qi["lower_ball_joint"],
-               qi["upper_wishbone_pivot"]]
+    # Start from the rigid loop's configuration (the ball-constrained corner's kinematics).
+    kin = CornerKinematics(handles)
+    rigid = kin.h
+    q_rigid = kin.configuration(0.0, theta, heave_m=-weight / params.tyre.stiffness_N_per_m)
+    q = np.zeros(plant.num_positions())
+    for joint, i in qi.items():
+        q[i] = q_rigid[rigid.q_index[joint]]
+    unknown = [qi[j] for j in ("heave", "lower_wishbone_pivot", "lower_ball_joint",
+                               "upper_wishbone_pivot") if j in qi]
+    n = len(unknown)
     torque = 0.0
     nq = plant.num_positions()
     h = handles.time_step_s
 
     def residual(x):
         qq = q.copy()
-        qq[unknown] = x[:4]
+        qq[unknown] = x[:n]
         plant.SetPositions(pc, qq)
         plant.SetVelocities(pc, np.zeros(plant.num_velocities()))
-        set_link_torque(context, x[4])
+        set_link_torque(context, x[n])
         return plant.EvalUniquePeriodicDiscreteUpdate(pc).value()[nq:] / h
 
     x, r, iteration = newton_fixed_point(
-        residual, np.concatenate([q[unknown], [torque]]), np.array([1e-6] * 4 + [1e-3]), tol,
+        residual, np.concatenate([q[unknown], [torque]]), np.array([1e-6] * n + [1e-3]), tol,
         max_iter, f"no static equilibrium found at angle_deg = {angle_deg}")
-    tyre_force = float(handles.tyre.GetOutputPort("tyre_force_N").Eval(
-        handles.tyre.GetMyContextFromRoot(context))[0])
-    return TrimResult(
-        corner=params.name, angle_deg=float(angle_deg),
-        state=plant.GetPositionsAndVelocities(pc).copy(), link_torque_Nm=float(x[4]),
-        tyre_force_N=tyre_force, supported_weight_N=float(weight),
-        residual=float(np.max(np.abs(r))), iterations=iteration, diagram=root, handles=handles,
-        context=context)
+    forces = handles.forces
+    tyre_force = float(forces.GetOutputPort("tyre_force_N").Eval(
+        forces.GetMyContextFromRoot(context))[0])
+    outputs = force_outputs(handles.forces, context, [params.name], prefixed=False)
+    return Trim(
+        model=params.name, angle_deg=float(angle_deg), link_drive=handles.link_drive,
+        damper_model=handles.damper_model, loop_closure=handles.loop_closure,
+        state=plant.GetPositionsAndVelocities(pc).copy(),
+        link_torque_Nm={params.name: float(x[n])}, tyre_force_N={params.name: tyre_force},
+        supported_weight_N=float(weight), residual=float(np.max(np.abs(r))),
+        iterations=iteration, outputs=outputs, diagram=root, handles=handles, context=context)
 
 
 def trim(corner: str | Corner = "rear", link_angle_deg: float = 90.0, *,
-         link_drive: str = "velocity", damper_model: str = "linear") -> TrimResult:
-    """Trim a freshly built corner Diagram at ``link_angle_deg`` (Delta theta_SL, 0..180 deg)."""
+         link_drive: str = "velocity", damper_model: str = "linear",
+         **plant_kwargs) -> Trim:
+    """Trim a freshly built corner Diagram at ``link_angle_deg`` (Delta theta_SL, 0..180 deg);
+    ``plant_kwargs`` go to :func:`make_corner_plant` (``loop_closure``, ``time_step_s``)."""
     _check_angle(link_angle_deg)
     params = load_corner(corner) if isinstance(corner, str) else corner
-    diagram, handles = make_corner_plant(params, link_drive=link_drive, damper_model=damper_model)
+    diagram, handles = make_corner_plant(params, link_drive=link_drive, damper_model=damper_model,
+                                         **plant_kwargs)
     context = diagram.CreateDefaultContext()
     zero_inputs(diagram, context)
     return trim_context(diagram, context, handles, link_angle_deg,

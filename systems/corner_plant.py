@@ -44,20 +44,28 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
-    ExternallyAppliedSpatialForceMultiplexer,
+    DiscreteContactApproximation,
+    MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.multibody.tree import JacobianWrtVariable, LinearSpringDamper
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain
-from savgs_drake.systems.strut import DAMPER_MODELS, Strut
-from savgs_drake.systems.suspension_sensor import SuspensionSensor
-from savgs_drake.systems.tyre import Tyre
+from savgs_drake.systems.suspension_forces import (
+    DAMPER_MODELS,
+    CornerLinkage,
+    Mount,
+    SuspensionForces,
+)
 
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
 
 LINK_DRIVES = ("torque", "velocity")
 DEFAULT_TIME_STEP_S = 1e-3
+FORCE_OUTPUTS = ("suspension_deflection_m", "suspension_deflection_rate_m_per_s",
+                 "tyre_deflection_m", "tyre_force_N", "strut_length_m", "strut_rate_m_per_s",
+                 "strut_force_N", "damper_force_N")
+"""Outputs of :class:`SuspensionForces` that the corner and the car export (one per corner)."""
 JOINTS = ("heave", "lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot",
           "single_link_pivot")
 
@@ -107,30 +115,66 @@ HEAVE_JOINT = """<joint name="heave" type="prismatic">
       <child>chassis</child>
       <axis><xyz>0 0 1</xyz><limit><effort>0</effort></limit></axis>
     </joint>"""
+LOOP_CLOSURES = ("ball", "bushing")
+DEFAULT_LOOP_CLOSURE = "ball"
+LOOP_BUSHING_STIFFNESS_N_PER_M = 1e7
+"""Axial stiffness of the C-D bushing (numerical model, not vehicle data): 0.3-0.5 mm under the
+static upper-arm force, its hub mode far above the suspension's (k 2e7 diverges at a 2 ms step)."""
+LOOP_BUSHING_DAMPING_NS_PER_M = 1e4
 MOUNT_MASS_KG = 0.1
 """Mass of the corner's chassis link when it is a mount welded to the full car's body."""
 
 
+def _lumped(masses):
+    """Mass, CM (y, z) and planar-offset inertia terms of point masses and bodies in frame S:
+    ``masses`` = [(m, (y, z), (ixx, iyy, izz) about its own CM)]. Returns (m, y, z, ixx, iyy, izz,
+    iyz) about the combined CM."""
+    m = sum(mi for mi, _, _ in masses)
+    y = sum(mi * p[0] for mi, p, _ in masses) / m
+    z = sum(mi * p[1] for mi, p, _ in masses) / m
+    ixx = iyy = izz = iyz = 0.0
+    for mi, p, (jx, jy, jz) in masses:
+        dy, dz = p[0] - y, p[1] - z
+        ixx += jx + mi * (dy * dy + dz * dz)
+        iyy += jy + mi * dz * dz
+        izz += jz + mi * dy * dy
+        iyz -= mi * dy * dz
+    return m, y, z, ixx, iyy, izz, iyz
+
+
 def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = False,
-               model_name: str | None = None) -> str:
+               model_name: str | None = None, loop_closure: str = "ball") -> str:
     """The corner SDF text: the template filled with this corner's numbers. ``mounted``: no heave
-    slider, the chassis link is a light mount for welding to a car body."""
+    slider, the chassis link is a light mount for welding to a car body. ``loop_closure``:
+    ``ball`` (upper wishbone body and a ball constraint at D) or ``bushing`` (no upper wishbone
+    body: its mass lumped half at C on the chassis, half at D on the hub; the caller adds the C-D
+    spring-damper, :func:`add_loop_closure`)."""
+    if loop_closure not in LOOP_CLOSURES:
+        raise ValueError(f"loop_closure = {loop_closure!r} is not one of {list(LOOP_CLOSURES)}")
     g = CornerGeometry.from_params(params)
     lw_len = np.linalg.norm(g.B - g.A)
     uw_len = np.linalg.norm(g.D - g.C)
     mw = params.wishbone_mass_kg
     damping = params.link.velocity_servo_damping_Nms_per_rad if link_drive == "velocity" else 0.0
+    # Hub and wheel about the longitudinal axis: a disc of tyre radius about its diameter.
+    hub_i = params.unsprung_mass_kg * params.tyre.radius_m**2 / 4
+    hub = [(params.unsprung_mass_kg, g.H[1:], (hub_i,) * 3)]
+    chassis = [(MOUNT_MASS_KG if mounted else params.sprung_mass_kg, tuple(params.sprung_cm_m),
+                (10.0,) * 3)]
+    if loop_closure == "bushing":
+        hub.append((mw / 2, g.D[1:], (0.0,) * 3))
+        chassis.append((mw / 2, g.C[1:], (0.0,) * 3))
+    hub_m, hub_y, hub_z, hub_ixx, hub_iyy, hub_izz, hub_iyz = _lumped(hub)
+    ch_m, ch_y, ch_z, *_ = _lumped(chassis)
     values = dict(
         model_name=model_name or f"savgs_corner_{params.name}",
         chassis_joint="" if mounted else HEAVE_JOINT,
-        sprung_mass=MOUNT_MASS_KG if mounted else params.sprung_mass_kg,
-        cm_y=params.sprung_cm_m[0], cm_z=params.sprung_cm_m[1],
+        chassis_mass=ch_m, chassis_cm_y=ch_y, chassis_cm_z=ch_z,
         wishbone_mass=mw,
         lw_cm_y=(g.A[1] + g.B[1]) / 2, lw_cm_z=(g.A[2] + g.B[2]) / 2, lw_ixx=mw * lw_len**2 / 12,
         uw_cm_y=(g.C[1] + g.D[1]) / 2, uw_cm_z=(g.C[2] + g.D[2]) / 2, uw_ixx=mw * uw_len**2 / 12,
-        unsprung_mass=params.unsprung_mass_kg,
-        # Hub and wheel about the longitudinal axis: a disc of tyre radius about its diameter.
-        hub_ixx=params.unsprung_mass_kg * params.tyre.radius_m**2 / 4,
+        hub_mass=hub_m, hub_cm_y=hub_y, hub_cm_z=hub_z, hub_ixx=hub_ixx, hub_iyy=hub_iyy,
+        hub_izz=hub_izz, hub_iyz=hub_iyz,
         link_mass=params.link.mass_kg,
         link_inertia=params.link.inertia_kg_m2,
         link_effort=1e5,
@@ -139,9 +183,26 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
     for name in ("A", "B", "C", "D", "G", "H"):
         p = getattr(g, name)
         values[f"{name}_y"], values[f"{name}_z"] = p[1], p[2]
+    values = {k: v if isinstance(v, str) else repr(float(v)) for k, v in values.items()}
+    fragment = ""
+    if loop_closure == "ball":
+        fragment = Template((models_dir() / "savgs_corner_upper_wishbone.sdf.in").read_text())
+        fragment = fragment.substitute(values)
     template = Template((models_dir() / "savgs_corner.sdf").read_text())
-    return template.substitute({k: v if isinstance(v, str) else repr(float(v))
-                                for k, v in values.items()})
+    return template.substitute(values, upper_wishbone=fragment)
+
+
+def add_loop_closure(plant, instance, params: Corner, loop_closure: str):
+    """With ``loop_closure = "bushing"``, the C-D spring-damper of the corner model ``instance``
+    (before ``Finalize``): the upper wishbone, a two-force member, as a stiff Drake
+    ``LinearSpringDamper`` of its length. Nothing to add for ``ball`` (the SDF has it)."""
+    if loop_closure == "ball":
+        return None
+    g = CornerGeometry.from_params(params)
+    return plant.AddForceElement(LinearSpringDamper(
+        plant.GetBodyByName("chassis", instance), g.C, plant.GetBodyByName("hub", instance), g.D,
+        float(np.linalg.norm(g.D - g.C)), LOOP_BUSHING_STIFFNESS_N_PER_M,
+        LOOP_BUSHING_DAMPING_NS_PER_M))
 
 
 @dc.dataclass
@@ -151,12 +212,12 @@ class CornerHandles:
     params: Corner
     geometry: CornerGeometry
     plant: object
-    strut: object
-    tyre: object
-    sensor: object
+    forces: object
+    """The :class:`SuspensionForces` system (strut, tyre and sensor)."""
     link_drive: str
     damper_model: str
     time_step_s: float
+    loop_closure: str
     spring_free_length_m: float
     design_strut_force_N: float
     q_index: dict
@@ -209,31 +270,42 @@ def spring_free_length(plant, geometry: CornerGeometry, params: Corner):
     return l_design + f_sd / params.spring_stiffness_N_per_m, f_sd
 
 
-def add_corner_forces(builder, plant, instance, params: Corner, geometry: CornerGeometry,
-                      free_length_m: float, damper_model: str, prefix: str = ""):
-    """Add the strut, tyre and suspension sensor of the corner model ``instance`` (bodies found by
-    name in it), connected to the plant's pose and velocity outputs. Returns the three systems."""
-    body = {n: plant.GetBodyByName(n, instance).index() for n in
-            ("chassis", "lower_wishbone", "hub", "single_link")}
-    strut = builder.AddNamedSystem(f"{prefix}strut", Strut(
-        params.spring_stiffness_N_per_m, free_length_m, params.damper, damper_model,
-        body["lower_wishbone"], geometry.E, body["single_link"], geometry.F0))
-    tyre = builder.AddNamedSystem(f"{prefix}tyre", Tyre(params.tyre, body["hub"], geometry.H))
-    sensor = builder.AddNamedSystem(f"{prefix}suspension_sensor", SuspensionSensor(
-        body["chassis"], _yz(params.sprung_cm_m), body["hub"], geometry.H))
-    for s in (strut, tyre, sensor):
-        builder.Connect(plant.get_body_poses_output_port(), s.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        s.GetInputPort("body_spatial_velocities"))
-    return strut, tyre, sensor
+def corner_linkage(plant, instance, params: Corner, geometry: CornerGeometry,
+                   free_length_m: float, damper_model: str, mount: Mount) -> CornerLinkage:
+    """The :class:`CornerLinkage` of the corner model ``instance`` (joints found by name in it)."""
+    joints = [plant.GetJointByName(j, instance) for j in
+              ("lower_wishbone_pivot", "lower_ball_joint", "single_link_pivot")]
+
+    def yz(p):
+        return (float(p[1]), float(p[2]))
+
+    g = geometry
+    return CornerLinkage(
+        params=params, mount=mount, A=yz(g.A), B=yz(g.B), E=yz(g.E), G=yz(g.G), H=yz(g.H),
+        F0=yz(g.F0), cm=tuple(float(c) for c in params.sprung_cm_m), free_length_m=free_length_m,
+        damper_model=damper_model, q=tuple(j.position_start() for j in joints),
+        v=tuple(j.velocity_start() for j in joints))
+
+
+def rigid_corner_plant(params: Corner):
+    """A bare finalised MultibodyPlant of the corner with the ball-constrained (rigid) loop, for
+    kinematics and the design-pose balance, whatever loop closure the simulated plant uses."""
+    plant = MultibodyPlant(DEFAULT_TIME_STEP_S)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
+    Parser(plant).AddModelsFromString(render_sdf(params), "sdf")
+    plant.Finalize()
+    return plant
 
 
 def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_model: str = "linear",
-                      time_step_s: float = DEFAULT_TIME_STEP_S):
+                      time_step_s: float = DEFAULT_TIME_STEP_S,
+                      loop_closure: str = DEFAULT_LOOP_CLOSURE):
     """Build the corner Diagram. Returns ``(diagram, handles)``.
 
     ``link_drive``: ``torque`` (input ``link_torque_Nm``) or ``velocity`` (ideal velocity drive,
     input ``link_rate_rad_per_s``). ``damper_model``: ``linear`` or ``nonlinear``.
+    ``loop_closure``: ``ball`` or ``bushing`` (:func:`render_sdf`).
     The spring free length is chosen so that the design pose is the static equilibrium with the
     link at its trim angle (the thesis's nominal equilibrium, seed 3.1.6).
     """
@@ -249,28 +321,31 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     plant, _ = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
-    Parser(plant).AddModelsFromString(render_sdf(params, link_drive=link_drive), "sdf")
+    (instance,) = Parser(plant).AddModelsFromString(
+        render_sdf(params, link_drive=link_drive, loop_closure=loop_closure), "sdf")
+    add_loop_closure(plant, instance, params, loop_closure)
     plant.SetUseSampledOutputPorts(False)  # Linearize needs direct-feedthrough outputs
     plant.Finalize()
 
-    free_length, f_sd = spring_free_length(plant, geometry, params)
-    strut, tyre, sensor = add_corner_forces(builder, plant, plant.GetModelInstanceByName(
-        f"savgs_corner_{params.name}"), params, geometry, free_length, damper_model)
-    mux = builder.AddNamedSystem("spatial_force_mux", ExternallyAppliedSpatialForceMultiplexer(2))
-    builder.Connect(strut.GetOutputPort("spatial_force"), mux.get_input_port(0))
-    builder.Connect(tyre.GetOutputPort("spatial_force"), mux.get_input_port(1))
-    builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
-
+    free_length, f_sd = spring_free_length(rigid_corner_plant(params), geometry, params)
     nq, nv = plant.num_positions(), plant.num_velocities()
-    q_index = {j: plant.GetJointByName(j).position_start() for j in JOINTS}
-    v_index = {j: plant.GetJointByName(j).velocity_start() for j in JOINTS}
+    q_index = {j: plant.GetJointByName(j).position_start() for j in JOINTS if plant.HasJointNamed(j)}
+    v_index = {j: plant.GetJointByName(j).velocity_start() for j in JOINTS if plant.HasJointNamed(j)}
+    linkage = corner_linkage(plant, plant.GetModelInstanceByName(f"savgs_corner_{params.name}"),
+                             params, geometry, free_length, damper_model,
+                             Mount(heave_q=q_index["heave"], heave_v=v_index["heave"]))
+    forces = builder.AddNamedSystem("suspension_forces", SuspensionForces([linkage], nq, nv))
+    builder.Connect(plant.get_state_output_port(), forces.GetInputPort("state"))
 
     def selector(rows, width):
         return MatrixGain(np.eye(width)[rows, :].reshape(len(rows), width))
 
     ext = builder.AddNamedSystem("external_force_map",
                                  MatrixGain(np.eye(nv)[:, [v_index["heave"]]]))
-    builder.Connect(ext.get_output_port(), plant.get_applied_generalized_force_input_port())
+    total = builder.AddNamedSystem("generalized_forces", Adder(2, nv))
+    builder.Connect(forces.GetOutputPort("generalized_force"), total.get_input_port(0))
+    builder.Connect(ext.get_output_port(), total.get_input_port(1))
+    builder.Connect(total.get_output_port(), plant.get_applied_generalized_force_input_port())
 
     accel = builder.AddNamedSystem("sprung_acceleration", selector([v_index["heave"]], nv))
     builder.Connect(plant.get_generalized_acceleration_output_port(), accel.get_input_port())
@@ -283,8 +358,8 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         builder.Connect(plant.get_state_output_port(), s.get_input_port())
 
     holding = None
-    builder.ExportInput(tyre.GetInputPort("road_height_m"), "road_height_m")
-    builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"), "road_height_rate_m_per_s")
+    builder.ExportInput(forces.GetInputPort("road_height_m"), "road_height_m")
+    builder.ExportInput(forces.GetInputPort("road_height_rate_m_per_s"), "road_height_rate_m_per_s")
     builder.ExportInput(ext.get_input_port(), "external_force_N")
     if link_drive == "torque":
         builder.ExportInput(plant.get_actuation_input_port(), "link_torque_Nm")
@@ -300,25 +375,16 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     for port, name in [
         (accel.get_output_port(), "sprung_acceleration_m_per_s2"),
         (height.get_output_port(), "sprung_height_m"),
-        (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
-        (sensor.GetOutputPort("suspension_deflection_rate_m_per_s"),
-         "suspension_deflection_rate_m_per_s"),
-        (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
-        (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
         (angle.get_output_port(), "link_angle_rad"),
         (speed.get_output_port(), "link_speed_rad_per_s"),
-        (strut.GetOutputPort("strut_length_m"), "strut_length_m"),
-        (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
-        (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
-        (strut.GetOutputPort("damper_force_N"), "damper_force_N"),
         (plant.get_state_output_port(), "state"),
-    ]:
+    ] + [(forces.GetOutputPort(n), n) for n in FORCE_OUTPUTS]:
         builder.ExportOutput(port, name)
     handles = CornerHandles(
-        params=params, geometry=geometry, plant=plant, strut=strut, tyre=tyre, sensor=sensor,
+        params=params, geometry=geometry, plant=plant, forces=forces,
         link_drive=link_drive, damper_model=damper_model, time_step_s=time_step_s,
-        spring_free_length_m=free_length, design_strut_force_N=f_sd, q_index=q_index,
-        v_index=v_index, holding_torque_source=holding)
+        loop_closure=loop_closure, spring_free_length_m=free_length, design_strut_force_N=f_sd,
+        q_index=q_index, v_index=v_index, holding_torque_source=holding)
     diagram = builder.Build()
     diagram.set_name(f"savgs_corner_{params.name}")
     return diagram, handles

@@ -11,6 +11,10 @@
     - lateral_acceleration_m_per_s2
     - <corner>_link_torque_Nm | <corner>_link_rate_rad_per_s       (x4)
     output_ports:
+    - sprung_acceleration_m_per_s2, link_angle_rad, link_speed_rad_per_s, tyre_deflection_m,
+      tyre_force_N, suspension_deflection_m, suspension_deflection_rate_m_per_s, strut_length_m,
+      strut_rate_m_per_s, strut_force_N, damper_force_N   (one entry per corner, CORNERS order)
+    - body_pose ([heave m, pitch rad, roll rad]), body_rate, body_acceleration
     - <corner>_sprung_acceleration_m_per_s2, <corner>_tyre_deflection_m, <corner>_tyre_force_N,
       <corner>_suspension_deflection_m, <corner>_link_angle_rad, <corner>_link_speed_rad_per_s,
       <corner>_strut_force_N, <corner>_strut_rate_m_per_s, <corner>_damper_force_N  (x4)
@@ -43,22 +47,29 @@ from string import Template
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import (
-    AddMultibodyPlant,
-    ExternallyAppliedSpatialForceMultiplexer,
-    MultibodyPlantConfig,
-)
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain, Multiplexer
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Demultiplexer,
+    Gain,
+    MatrixGain,
+    Multiplexer,
+)
 from savgs_drake.systems.corner_plant import (
+    DEFAULT_LOOP_CLOSURE,
     DEFAULT_TIME_STEP_S,
+    FORCE_OUTPUTS,
     LINK_DRIVES,
     CornerGeometry,
-    add_corner_forces,
-    make_corner_plant,
+    add_loop_closure,
+    corner_linkage,
     render_sdf,
+    rigid_corner_plant,
+    spring_free_length,
 )
-from savgs_drake.systems.strut import DAMPER_MODELS
+from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces
 
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, Vehicle, load_corner, load_vehicle, models_dir
 
@@ -97,11 +108,12 @@ class FullCarHandles:
     layout: dict
     instances: dict
     geometry: dict
-    forces: dict
-    """corner -> (strut, tyre, sensor)."""
+    forces: object
+    """The :class:`SuspensionForces` system of the four corners (``CORNERS`` order)."""
     link_drive: str
     damper_model: str
     time_step_s: float
+    loop_closure: str
     q_index: dict
     v_index: dict
     holding_torque_sources: dict = dc.field(default_factory=dict)
@@ -119,9 +131,11 @@ def render_body_sdf(vehicle: Vehicle) -> str:
 
 def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corner = None, *,
                         link_drive: str = "torque", damper_model: str = "linear",
-                        time_step_s: float = DEFAULT_TIME_STEP_S):
+                        time_step_s: float = DEFAULT_TIME_STEP_S,
+                        loop_closure: str = DEFAULT_LOOP_CLOSURE):
     """Build the full car. Returns ``(diagram, handles)``. Defaults: the GT of Table 3.5 with the
-    calibrated front and rear corners."""
+    calibrated front and rear corners; ``loop_closure`` as the corner's
+    (:func:`savgs_drake.systems.corner_plant.render_sdf`)."""
     if link_drive not in LINK_DRIVES:
         raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
     if damper_model not in DAMPER_MODELS:
@@ -139,8 +153,9 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     instances, geometry = {}, {}
     for name in CORNERS:
         p = params[name.split("_")[0]]
-        (inst,) = parser.AddModelsFromString(
-            render_sdf(p, link_drive=link_drive, mounted=True, model_name=name), "sdf")
+        (inst,) = parser.AddModelsFromString(render_sdf(
+            p, link_drive=link_drive, mounted=True, model_name=name, loop_closure=loop_closure), "sdf")
+        add_loop_closure(plant, inst, p, loop_closure)
         instances[name] = inst
         geometry[name] = CornerGeometry.from_params(p)
         x, y = layout[name]
@@ -151,30 +166,36 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     plant.SetUseSampledOutputPorts(False)
     plant.Finalize()
 
-    free = {axle: make_corner_plant(params[axle])[1].spring_free_length_m for axle in params}
-    forces = {}
-    mux = builder.AddNamedSystem("spatial_force_mux",
-                                 ExternallyAppliedSpatialForceMultiplexer(2 * len(CORNERS)))
-    for k, name in enumerate(CORNERS):
-        axle = name.split("_")[0]
-        forces[name] = add_corner_forces(builder, plant, instances[name], params[axle],
-                                         geometry[name], free[axle], damper_model, f"{name}_")
-        strut, tyre, _ = forces[name]
-        builder.Connect(strut.GetOutputPort("spatial_force"), mux.get_input_port(2 * k))
-        builder.Connect(tyre.GetOutputPort("spatial_force"), mux.get_input_port(2 * k + 1))
-    builder.Connect(mux.get_output_port(), plant.get_applied_spatial_force_input_port())
-
+    free = {axle: spring_free_length(rigid_corner_plant(params[axle]), CornerGeometry.from_params(
+        params[axle]), params[axle])[0] for axle in params}
     q_index = {j: plant.GetJointByName(j).position_start() for j in BODY_JOINTS}
     v_index = {j: plant.GetJointByName(j).velocity_start() for j in BODY_JOINTS}
     for name in CORNERS:
         for j in CORNER_JOINTS:
+            if not plant.HasJointNamed(j, instances[name]):
+                continue  # the upper wishbone with the bushing loop closure
             joint = plant.GetJointByName(j, instances[name])
             q_index[f"{name}/{j}"] = joint.position_start()
             v_index[f"{name}/{j}"] = joint.velocity_start()
+    linkages = []
+    for name in CORNERS:
+        x, y = layout[name]
+        mount = Mount(heave_q=q_index["heave"], heave_v=v_index["heave"],
+                      pitch_q=q_index["pitch"], pitch_v=v_index["pitch"],
+                      roll_q=q_index["roll"], roll_v=v_index["roll"],
+                      p_BS=(x, y, -vehicle.cm_height_m), mirror=1.0 if y > 0 else -1.0,
+                      body_height_m=vehicle.cm_height_m)
+        axle = name.split("_")[0]
+        linkages.append(corner_linkage(plant, instances[name], params[axle], geometry[name],
+                                       free[axle], damper_model, mount))
+    forces = builder.AddNamedSystem("suspension_forces", SuspensionForces(
+        linkages, plant.num_positions(), plant.num_velocities()))
+    builder.Connect(plant.get_state_output_port(), forces.GetInputPort("state"))
+
     nq, nv = plant.num_positions(), plant.num_velocities()
     handles = FullCarHandles(vehicle, params, plant, layout, instances, geometry, forces,
-                             link_drive, damper_model, time_step_s, q_index, v_index)
-    _add_loads(builder, plant, vehicle, v_index, nv)
+                             link_drive, damper_model, time_step_s, loop_closure, q_index, v_index)
+    _add_loads(builder, plant, vehicle, v_index, nv, forces)
     _add_link_inputs(builder, plant, params, handles)
     _export_outputs(builder, plant, handles, nq, nv)
     diagram = builder.Build()
@@ -182,8 +203,9 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     return diagram, handles
 
 
-def _add_loads(builder, plant, vehicle, v_index, nv):
-    """pitch/roll torques and D'Alembert acceleration loads -> generalised forces."""
+def _add_loads(builder, plant, vehicle, v_index, nv, forces):
+    """pitch/roll torques and D'Alembert acceleration loads -> generalised forces, added to the
+    suspension forces'."""
     m_h = vehicle.sprung_mass_kg * vehicle.cm_height_m
     M = np.zeros((nv, 4))
     M[v_index["pitch"], 0] = 1.0
@@ -191,7 +213,10 @@ def _add_loads(builder, plant, vehicle, v_index, nv):
     M[v_index["pitch"], 2] = -m_h
     M[v_index["roll"], 3] = m_h
     loads = builder.AddNamedSystem("load_map", MatrixGain(M))
-    builder.Connect(loads.get_output_port(), plant.get_applied_generalized_force_input_port())
+    total = builder.AddNamedSystem("generalized_forces", Adder(2, nv))
+    builder.Connect(forces.GetOutputPort("generalized_force"), total.get_input_port(0))
+    builder.Connect(loads.get_output_port(), total.get_input_port(1))
+    builder.Connect(total.get_output_port(), plant.get_applied_generalized_force_input_port())
     mux = builder.AddNamedSystem("load_inputs", Multiplexer(4))
     builder.Connect(mux.get_output_port(), loads.get_input_port())
     for k, name in enumerate(("pitch_torque_Nm", "roll_torque_Nm",
@@ -228,32 +253,49 @@ def _export_outputs(builder, plant, handles, nq, nv):
 
     qi, vi = handles.q_index, handles.v_index
     nx = nq + nv
-    for name in CORNERS:
-        strut, tyre, sensor = handles.forces[name]
+    forces = handles.forces
+    n = len(CORNERS)
+    for signal in FORCE_OUTPUTS:
+        builder.ExportOutput(forces.GetOutputPort(signal), signal)
+        demux = builder.AddNamedSystem(f"{signal}_by_corner", Demultiplexer(n, 1))
+        builder.Connect(forces.GetOutputPort(signal), demux.get_input_port())
+        for k, name in enumerate(CORNERS):
+            builder.ExportOutput(demux.get_output_port(k), f"{name}_{signal}")
+    for port in ("road_height_m", "road_height_rate_m_per_s"):
+        mux = builder.AddNamedSystem(f"{port}_by_corner", Multiplexer(n))
+        builder.Connect(mux.get_output_port(), forces.GetInputPort(port))
+        for k, name in enumerate(CORNERS):
+            builder.ExportInput(mux.get_input_port(k), f"{name}_{port}")
+    acc = np.zeros((n, nv))
+    for k, name in enumerate(CORNERS):
         x, y = handles.layout[name]
-        acc = np.zeros((1, nv))
-        acc[0, vi["heave"]], acc[0, vi["pitch"]], acc[0, vi["roll"]] = 1.0, -x, y
-        a = builder.AddNamedSystem(f"{name}_sprung_acceleration", MatrixGain(acc))
-        builder.Connect(plant.get_generalized_acceleration_output_port(), a.get_input_port())
-        builder.ExportInput(tyre.GetInputPort("road_height_m"), f"{name}_road_height_m")
-        builder.ExportInput(tyre.GetInputPort("road_height_rate_m_per_s"),
-                            f"{name}_road_height_rate_m_per_s")
-        ang = builder.AddNamedSystem(f"{name}_link_angle",
-                                     selector([qi[f"{name}/single_link_pivot"]], nx))
-        spd = builder.AddNamedSystem(f"{name}_link_speed",
-                                     selector([nq + vi[f"{name}/single_link_pivot"]], nx))
-        for s in (ang, spd):
-            builder.Connect(plant.get_state_output_port(), s.get_input_port())
-        for port, out in ((a.get_output_port(), "sprung_acceleration_m_per_s2"),
-                          (tyre.GetOutputPort("tyre_deflection_m"), "tyre_deflection_m"),
-                          (tyre.GetOutputPort("tyre_force_N"), "tyre_force_N"),
-                          (sensor.GetOutputPort("suspension_deflection_m"), "suspension_deflection_m"),
-                          (ang.get_output_port(), "link_angle_rad"),
-                          (spd.get_output_port(), "link_speed_rad_per_s"),
-                          (strut.GetOutputPort("strut_force_N"), "strut_force_N"),
-                          (strut.GetOutputPort("strut_rate_m_per_s"), "strut_rate_m_per_s"),
-                          (strut.GetOutputPort("damper_force_N"), "damper_force_N")):
-            builder.ExportOutput(port, f"{name}_{out}")
+        acc[k, vi["heave"]], acc[k, vi["pitch"]], acc[k, vi["roll"]] = 1.0, -x, y
+    a = builder.AddNamedSystem("sprung_acceleration", MatrixGain(acc))
+    builder.Connect(plant.get_generalized_acceleration_output_port(), a.get_input_port())
+    links = [qi[f"{c}/single_link_pivot"] for c in CORNERS]
+    ang = builder.AddNamedSystem("link_angle", selector(links, nx))
+    spd = builder.AddNamedSystem("link_speed", selector([nq + vi[f"{c}/single_link_pivot"]
+                                                         for c in CORNERS], nx))
+    for sys in (ang, spd):
+        builder.Connect(plant.get_state_output_port(), sys.get_input_port())
+    for port, signal in ((a.get_output_port(), "sprung_acceleration_m_per_s2"),
+                         (ang.get_output_port(), "link_angle_rad"),
+                         (spd.get_output_port(), "link_speed_rad_per_s")):
+        builder.ExportOutput(port, signal)
+        demux = builder.AddNamedSystem(f"{signal}_by_corner", Demultiplexer(n, 1))
+        builder.Connect(port, demux.get_input_port())
+        for k, name in enumerate(CORNERS):
+            builder.ExportOutput(demux.get_output_port(k), f"{name}_{signal}")
+    body = [qi[j] for j in BODY_JOINTS]
+    for sys_name, rows, width, src, signal in (
+            ("body_pose", body, nx, plant.get_state_output_port(), "body_pose"),
+            ("body_rate", [nq + i for i in [vi[j] for j in BODY_JOINTS]], nx,
+             plant.get_state_output_port(), "body_rate"),
+            ("body_acceleration", [vi[j] for j in BODY_JOINTS], nv,
+             plant.get_generalized_acceleration_output_port(), "body_acceleration")):
+        sel = builder.AddNamedSystem(sys_name, selector(rows, width))
+        builder.Connect(src, sel.get_input_port())
+        builder.ExportOutput(sel.get_output_port(), signal)
     for j, unit in (("heave", "m"), ("pitch", "rad"), ("roll", "rad")):
         pos = builder.AddNamedSystem(f"{j}_position", selector([qi[j]], nx))
         rate = builder.AddNamedSystem(f"{j}_rate", selector([nq + vi[j]], nx))

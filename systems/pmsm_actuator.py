@@ -108,6 +108,23 @@ class PmsmModel:
         lo, hi = (-qb - root) / (2 * qa), (-qb + root) / (2 * qa)
         return smax(lo, -a.current_peak_A), smin(hi, a.current_peak_A)
 
+    def _torques(self, i_q, w_m):
+        """Shaft loss torques, motor torque and link torque for current ``i_q`` (inside the
+        limits) at motor speed ``w_m``."""
+        a = self.p
+        t_core, t_stray, t_mech = self._shaft_losses(i_q, w_m)
+        t_m = self.kt * i_q - t_core - t_stray - t_mech
+        if t_m * w_m >= 0:
+            t_l = a.gear_efficiency * a.gear_ratio * t_m
+        else:
+            t_l = a.gear_ratio * t_m / a.gear_efficiency
+        return t_core, t_stray, t_mech, t_m, t_l
+
+    def link_torque(self, i_q, w_l):
+        """Link torque for a current ``i_q`` already inside the drive's limits (the torque part of
+        :meth:`evaluate` alone)."""
+        return self._torques(i_q, self.p.gear_ratio * w_l)[4]
+
     # -- forward model -----------------------------------------------------------------------
     def evaluate(self, i_command, w_l, current_limits=None) -> OperatingPoint:
         """The operating point for a current command at link speed ``w_l``; ``current_limits``
@@ -117,12 +134,7 @@ class PmsmModel:
         i_q = smin(smax(i_command, lo), hi)
         w_m = a.gear_ratio * w_l
         t_em = self.kt * i_q
-        t_core, t_stray, t_mech = self._shaft_losses(i_q, w_m)
-        t_m = t_em - t_core - t_stray - t_mech
-        if t_m * w_m >= 0:
-            t_l = a.gear_efficiency * a.gear_ratio * t_m
-        else:
-            t_l = a.gear_ratio * t_m / a.gear_efficiency
+        t_core, t_stray, t_mech, t_m, t_l = self._torques(i_q, w_m)
         p_cu = 1.5 * a.resistance_ohm * i_q * i_q
         p_ac = p_cu + t_em * w_m
         p_bus = p_ac / self.eta_conv if p_ac >= 0 else p_ac * self.eta_conv

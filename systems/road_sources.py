@@ -13,22 +13,28 @@
     output_ports:
     - external_force_N
 
-* :class:`SineRoad` - amplitude, frequency (seed 3.3.1).
-* :class:`SmoothedBump` - eq. 3.5: h_b/2 (1 - cos(2 pi V t / w_b)) for 0 <= t - t0 <= w_b / V.
-* :func:`random_road_profile` + :class:`ProfileRoad` - approach 1 (eq. 3.6-3.7): the
+Every source is a Drake ``TrajectorySource`` (native, converts to AutoDiffXd) built by
+:func:`road_source` or :func:`force_source` from samples; the profile functions below give the
+samples.
+
+* :func:`sine` - amplitude, frequency (seed 3.3.1).
+* :func:`smoothed_bump` - eq. 3.5: h_b/2 (1 - cos(2 pi V t / w_b)) for 0 <= t - t0 <= w_b / V.
+* :func:`random_road_profile` - approach 1 (eq. 3.6-3.7): the
   Ornstein-Uhlenbeck process dz/dt + alpha V z = w, w white of intensity 2 sigma^2 alpha V, drawn
   exactly on a fine grid from ``numpy.random.default_rng(seed)`` (the same profile on every
   machine), then passed through the rigid-ring geometric filter of the tyre (radius 0.341 m).
 * :func:`iso8608_profile` - approach 2 (eq. 3.8-3.9), harmonic sum for classes A..H, used by the
-  full car; it shares :class:`ProfileRoad`. The sum starts at ISO 8608's 0.011 cycles/m, not the
+  full car. The sum starts at ISO 8608's 0.011 cycles/m, not the
   text's 0.1 (a text defect: at 100 km/h 0.1 cycles/m is 2.78 Hz, above the body modes, while the
   thesis's own PSDs peak near 2 Hz, seed 6.4.1 and 7.2.1).
-* :class:`SineForce` - one cycle of F0 sin(2 pi f t) (seed 4.4.1: 2132 N at 2.8 Hz; the text's
+* :func:`sine_force` - one cycle of F0 sin(2 pi f t) (seed 4.4.1: 2132 N at 2.8 Hz; the text's
   "t in [0, 1.8] s" would be five cycles and contradicts "one cycle": one cycle is used).
-* :class:`ProfileForce` + :func:`random_force_profile` - a seeded random force (ours: Gaussian
+* :func:`random_force_profile` - a seeded random force (ours: Gaussian
   white noise through a 2nd-order 10 Hz low-pass, 400 N rms; the thesis gives no numbers).
 
-Random sources take an explicit ``seed``; sampled profiles are linearly interpolated in time.
+Random sources take an explicit ``seed``; sampled profiles are linearly interpolated in time, the
+analytic ones (sine, bump, sine force) are cubic Hermite through their exact heights and rates at
+1 ms knots (the plant step, so the plant sees the exact values).
 Every road profile starts at zero height, where the car is trimmed (flat road), so no step at
 t = 0 is counted as tyre or suspension deflection.
 """
@@ -37,111 +43,107 @@ import dataclasses as dc
 import math
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
-from scipy.signal import lfilter
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Demultiplexer, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+from scipy.signal import butter, lfilter
+
+SOURCE_STEP_S = 1e-3
+"""Knot spacing of the analytic sources (the plant step): the plant samples its inputs at the
+knots, where the cubic Hermite interpolant holds the exact height and rate."""
 
 
-class SineRoad(LeafSystem):
-    """z = A sin(2 pi f t), dz/dt = 2 pi f A cos(2 pi f t)."""
-
-    def __init__(self, amplitude_m: float, frequency_hz: float):
-        super().__init__()
-        if not frequency_hz > 0:
-            raise ValueError(f"frequency_hz = {frequency_hz!r} is outside the allowed range (0, inf)")
-        self._a, self._w = amplitude_m, 2 * math.pi * frequency_hz
-        self.DeclareVectorOutputPort("road_height_m", 1, self._height)
-        self.DeclareVectorOutputPort("road_height_rate_m_per_s", 1, self._rate)
-
-    def _height(self, context, out):
-        out.SetAtIndex(0, self._a * math.sin(self._w * context.get_time()))
-
-    def _rate(self, context, out):
-        out.SetAtIndex(0, self._a * self._w * math.cos(self._w * context.get_time()))
-
-
-class SmoothedBump(LeafSystem):
-    """Seed eq. 3.5 starting at ``start_s``: height h_b, width w_b, crossed at speed V."""
-
-    def __init__(self, height_m: float, width_m: float, speed_m_per_s: float, start_s: float = 0.0):
-        super().__init__()
-        if not width_m > 0:
-            raise ValueError(f"width_m = {width_m!r} is outside the allowed range (0, inf)")
-        if not speed_m_per_s > 0:
-            raise ValueError(f"speed_m_per_s = {speed_m_per_s!r} is outside the allowed range (0, inf)")
-        self._h, self._w, self._v, self._t0 = height_m, width_m, speed_m_per_s, start_s
-        self.duration_s = width_m / speed_m_per_s
-        self.DeclareVectorOutputPort("road_height_m", 1, self._height)
-        self.DeclareVectorOutputPort("road_height_rate_m_per_s", 1, self._rate)
-
-    def _phase(self, t):
-        tau = t - self._t0
-        return tau if 0.0 <= tau <= self.duration_s else None
-
-    def _height(self, context, out):
-        tau = self._phase(context.get_time())
-        out.SetAtIndex(0, 0.0 if tau is None else
-                       self._h / 2 * (1 - math.cos(2 * math.pi * self._v / self._w * tau)))
-
-    def _rate(self, context, out):
-        tau = self._phase(context.get_time())
-        k = 2 * math.pi * self._v / self._w
-        out.SetAtIndex(0, 0.0 if tau is None else self._h / 2 * k * math.sin(k * tau))
+def trajectory_source(trajectory: PiecewisePolynomial, value_name: str,
+                      rate_name: str | None = None) -> Diagram:
+    """A Drake ``TrajectorySource`` of ``trajectory`` (held at its end values beyond its span, rates
+    zero there) with its value exported as ``value_name`` and, if given, its time derivative as
+    ``rate_name``. Native and scalar-convertible (AutoDiffXd)."""
+    rows = trajectory.rows()
+    builder = DiagramBuilder()
+    order = 0 if rate_name is None else 1
+    src = builder.AddNamedSystem("trajectory", TrajectorySource(
+        trajectory, output_derivative_order=order, zero_derivatives_beyond_limits=True))
+    if rate_name is None:
+        builder.ExportOutput(src.get_output_port(), value_name)
+    else:
+        split = builder.AddNamedSystem("value_and_rate", Demultiplexer([rows, rows]))
+        builder.Connect(src.get_output_port(), split.get_input_port())
+        builder.ExportOutput(split.get_output_port(0), value_name)
+        builder.ExportOutput(split.get_output_port(1), rate_name)
+    diagram = builder.Build()
+    diagram.set_name(value_name.removesuffix("_m").removesuffix("_N") + "_source")
+    return diagram
 
 
-class ProfileRoad(LeafSystem):
-    """A sampled road height z(t) (uniform step), linearly interpolated; the rate is the slope of
-    the current interval, so height and rate are consistent."""
-
-    def __init__(self, t_s: np.ndarray, z_m: np.ndarray):
-        super().__init__()
-        t_s, z_m = np.asarray(t_s, float), np.asarray(z_m, float)
-        if t_s.ndim != 1 or t_s.shape != z_m.shape or len(t_s) < 2:
-            raise ValueError("t_s and z_m must be 1-D arrays of the same length >= 2")
-        self._t, self._z = t_s, z_m
-        self._slope = np.diff(z_m) / np.diff(t_s)
-        self.DeclareVectorOutputPort("road_height_m", 1, self._height)
-        self.DeclareVectorOutputPort("road_height_rate_m_per_s", 1, self._rate)
-
-    def _index(self, t):
-        return int(np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, len(self._slope) - 1))
-
-    def _height(self, context, out):
-        t = context.get_time()
-        k = self._index(t)
-        out.SetAtIndex(0, self._z[k] + self._slope[k] * (min(t, self._t[-1]) - self._t[k]))
-
-    def _rate(self, context, out):
-        t = context.get_time()
-        out.SetAtIndex(0, self._slope[self._index(t)] if t <= self._t[-1] else 0.0)
+def _trajectory(t_s, values, rates=None) -> PiecewisePolynomial:
+    t_s = np.asarray(t_s, float)
+    values = np.atleast_2d(np.asarray(values, float))
+    if t_s.ndim != 1 or len(t_s) < 2 or values.shape[1] != len(t_s):
+        raise ValueError("t_s must be 1-D (length >= 2) and the profiles must have one sample per "
+                         f"time; got t_s {t_s.shape}, profiles {values.shape}")
+    if not np.all(np.diff(t_s) > 0):
+        raise ValueError("t_s must be strictly increasing")
+    if rates is None:
+        return PiecewisePolynomial.FirstOrderHold(t_s, values)
+    return PiecewisePolynomial.CubicHermite(t_s, values, np.atleast_2d(np.asarray(rates, float)))
 
 
-class SineForce(LeafSystem):
-    """One cycle of F0 sin(2 pi f (t - t0)), zero elsewhere."""
-
-    def __init__(self, amplitude_N: float = 2132.0, frequency_hz: float = 2.8, start_s: float = 0.0,
-                 cycles: float = 1.0):
-        super().__init__()
-        self._f0, self._f, self._t0 = amplitude_N, frequency_hz, start_s
-        self._end = start_s + cycles / frequency_hz
-        self.DeclareVectorOutputPort("external_force_N", 1, self._force)
-
-    def _force(self, context, out):
-        t = context.get_time()
-        on = self._t0 <= t <= self._end
-        out.SetAtIndex(0, self._f0 * math.sin(2 * math.pi * self._f * (t - self._t0)) if on else 0.0)
+def road_source(t_s, z_m, rate_m_per_s=None) -> Diagram:
+    """Road heights ``z_m`` (one row per wheel, or 1-D) sampled at ``t_s``: outputs
+    ``road_height_m`` and ``road_height_rate_m_per_s``. Without ``rate_m_per_s`` the profile is
+    linearly interpolated and the rate is the slope of the current interval (height and rate
+    consistent); with it, cubic Hermite through the exact heights and rates at the samples."""
+    return trajectory_source(_trajectory(t_s, z_m, rate_m_per_s), "road_height_m",
+                             "road_height_rate_m_per_s")
 
 
-class ProfileForce(LeafSystem):
-    """A sampled force F(t), linearly interpolated (zero after the last sample)."""
+def force_source(t_s, force_N, rate_N_per_s=None) -> Diagram:
+    """A sampled force: output ``external_force_N`` (interpolated as in :func:`road_source`)."""
+    return trajectory_source(_trajectory(t_s, force_N, rate_N_per_s), "external_force_N")
 
-    def __init__(self, t_s: np.ndarray, force_N: np.ndarray):
-        super().__init__()
-        self._t, self._f = np.asarray(t_s, float), np.asarray(force_N, float)
-        self.DeclareVectorOutputPort("external_force_N", 1, self._force)
 
-    def _force(self, context, out):
-        t = context.get_time()
-        out.SetAtIndex(0, float(np.interp(t, self._t, self._f, right=0.0)))
+def knots(duration_s: float, step_s: float = SOURCE_STEP_S) -> np.ndarray:
+    """Sample times 0, step, ..., covering ``duration_s``."""
+    if not duration_s > 0:
+        raise ValueError(f"duration_s = {duration_s!r} is outside the allowed range (0, inf)")
+    return np.arange(int(math.ceil(duration_s / step_s - 1e-9)) + 1) * step_s
+
+
+def sine(t_s, amplitude: float, frequency_hz: float):
+    """A sin(2 pi f t) and its rate at ``t_s`` (seed 3.3.1)."""
+    if not frequency_hz > 0:
+        raise ValueError(f"frequency_hz = {frequency_hz!r} is outside the allowed range (0, inf)")
+    w = 2 * math.pi * frequency_hz
+    return amplitude * np.sin(w * t_s), amplitude * w * np.cos(w * t_s)
+
+
+def smoothed_bump(t_s, height_m: float, width_m: float, speed_m_per_s: float,
+                  start_s: float = 0.0):
+    """Seed eq. 3.5 at ``t_s``: h_b/2 (1 - cos(2 pi V (t - t0) / w_b)) for 0 <= t - t0 <= w_b / V,
+    zero elsewhere; returns (height, rate)."""
+    if not width_m > 0:
+        raise ValueError(f"width_m = {width_m!r} is outside the allowed range (0, inf)")
+    if not speed_m_per_s > 0:
+        raise ValueError(f"speed_m_per_s = {speed_m_per_s!r} is outside the allowed range (0, inf)")
+    tau = np.asarray(t_s, float) - start_s
+    on = (tau >= 0.0) & (tau <= width_m / speed_m_per_s)
+    k = 2 * math.pi * speed_m_per_s / width_m
+    return (np.where(on, height_m / 2 * (1 - np.cos(k * tau)), 0.0),
+            np.where(on, height_m / 2 * k * np.sin(k * tau), 0.0))
+
+
+def bump_duration_s(width_m: float, speed_m_per_s: float) -> float:
+    return width_m / speed_m_per_s
+
+
+def sine_force(t_s, amplitude_N: float = 2132.0, frequency_hz: float = 2.8, start_s: float = 0.0,
+               cycles: float = 1.0):
+    """``cycles`` cycles of F0 sin(2 pi f (t - t0)) from ``start_s``, zero elsewhere; returns
+    (force, rate)."""
+    tau = np.asarray(t_s, float) - start_s
+    on = (tau >= 0.0) & (tau <= cycles / frequency_hz)
+    f, fd = sine(tau, amplitude_N, frequency_hz)
+    return np.where(on, f, 0.0), np.where(on, fd, 0.0)
 
 
 @dc.dataclass
@@ -199,8 +201,6 @@ def random_force_profile(seed: int, duration_s: float, *, rms_N: float = 400.0,
                          cutoff_hz: float = 10.0, sample_s: float = 1e-3):
     """A seeded random force: white noise through a 2nd-order Butterworth low-pass, scaled to
     ``rms_N``."""
-    from scipy.signal import butter, lfilter
-
     n = int(round(duration_s / sample_s)) + 1
     rng = np.random.default_rng(seed)
     b, a = butter(2, cutoff_hz * 2 * sample_s)

@@ -1,4 +1,5 @@
-"""Shared fixtures: corners and their linearisations are built once per test session."""
+"""Shared fixtures: corners and their linearisations are built once per test session; edited copies
+of the packaged model files for tests of the loaders."""
 
 import matplotlib
 import pytest
@@ -23,3 +24,37 @@ def linear_corners():
     from savgs_drake.linearise import linearise
 
     return {c: linearise(c) for c in ("front", "rear")}
+
+
+def _merge(into: dict, change: dict):
+    for key, value in change.items():
+        if isinstance(value, dict) and isinstance(into.get(key), dict):
+            _merge(into[key], value)
+        else:
+            into[key] = value
+
+
+@pytest.fixture
+def packaged_yaml(tmp_path):
+    """``packaged_yaml(stem, change="", drop=(), name=None)``: a copy of ``systems/models/<stem>.yaml``
+    in tmp_path (as ``name``, default ``<stem>.yaml``) with the YAML text ``change`` merged in and the
+    dotted keys of ``drop`` removed; returns its path. The files hold every value (no defaults), so a
+    test changes one key of a complete file rather than writing a partial one."""
+    from pydrake.common.yaml import yaml_dump, yaml_load
+
+    from savgs_drake.params import models_dir
+
+    def make(stem, change="", drop=(), name=None):
+        data = yaml_load(filename=str(models_dir() / f"{stem}.yaml"))
+        _merge(data, yaml_load(data=change) if change else {})
+        for key in drop:
+            *parents, leaf = key.split(".")
+            node = data
+            for p in parents:
+                node = node[p]
+            del node[leaf]
+        path = tmp_path / (name or f"{stem}.yaml")
+        path.write_text(yaml_dump(data))
+        return path
+
+    return make

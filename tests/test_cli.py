@@ -26,9 +26,11 @@ def test_equivalent_json_keys(capsys):
 
 def test_trim_json_keys(capsys):
     data = _json(capsys, ["trim", "--corner", "rear", "--angle-deg", "60", "--json"])
-    assert set(data) == {"corner", "angle_deg", "link_torque_Nm", "tyre_force_N",
-                         "supported_weight_N", "residual"}
-    assert data["tyre_force_N"] == pytest.approx(data["supported_weight_N"])
+    assert set(data) == {"model", "angle_deg", "link_drive", "damper_model", "loop_closure",
+                         "link_torque_Nm", "tyre_force_N", "supported_weight_N", "residual",
+                         "iterations"}
+    assert data["model"] == "rear" and set(data["link_torque_Nm"]) == {"rear"}
+    assert data["tyre_force_N"]["rear"] == pytest.approx(data["supported_weight_N"])
 
 
 def test_linearise_json_and_save(capsys, tmp_path):

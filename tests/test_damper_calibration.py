@@ -12,11 +12,11 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.road_sources import (
-    ProfileRoad,
     RandomRoadApproach1,
     iso8608_profile,
     iso8608_tracks,
     random_road_profile,
+    road_source,
 )
 from scipy import integrate, signal
 
@@ -157,7 +157,7 @@ def test_passive_corner_with_linear_damper_matches_the_stationary_two_mass_model
     builder = DiagramBuilder()
     corner, ch = make_corner_plant(params, link_drive="velocity", damper_model="linear")
     builder.AddSystem(corner)
-    src = builder.AddSystem(ProfileRoad(t, z))
+    src = builder.AddSystem(road_source(t, z))
     builder.Connect(src.GetOutputPort("road_height_m"), corner.GetInputPort("road_height_m"))
     builder.Connect(src.GetOutputPort("road_height_rate_m_per_s"),
                     corner.GetInputPort("road_height_rate_m_per_s"))
@@ -173,7 +173,7 @@ def test_passive_corner_with_linear_damper_matches_the_stationary_two_mass_model
     plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), res.state)
     hold = ch.holding_torque_source
     hold.get_mutable_source_value(hold.GetMyMutableContextFromRoot(context)).SetAtIndex(
-        0, res.link_torque_Nm)
+        0, res.link_torque_Nm[params.name])
     Simulator(diagram, context).AdvanceTo(duration)
     acc = logs["sprung_acceleration_m_per_s2"].FindLog(context).data()[0]
     tyre = logs["tyre_deflection_m"].FindLog(context).data()[0]

@@ -111,15 +111,14 @@ def test_units_are_scaled_to_the_thesis_cm(linear_corners):
     assert abs(G(0)[0, 1]) == pytest.approx(1 / 275_000, rel=0.05)
 
 
-def test_bad_weights_are_rejected(tmp_path):
-    f = tmp_path / "w.yaml"
-    f.write_text("w_perf1: {gain: 1.0, zeros: [], poles: [1.0]}\n")
-    with pytest.raises(ParameterError, match="w_perf1.poles"):
+def test_bad_weights_are_rejected(packaged_yaml):
+    f = packaged_yaml("hinf_quarter_car", "w_perf1: {gain: 1.0, zeros: [], poles: [1.0]}")
+    with pytest.raises(ParameterError, match=r"hinf_quarter_car\.yaml: w_perf1\.poles"):
         load_weights(f)
 
 
 def test_full_car_design_reaches_its_gamma_and_beats_open_loop():
-    from savgs_drake.diagrams.full_car import full_car_design
+    from savgs_drake.design import full_car_design
 
     d = full_car_design()
     norm = closed_loop_hinf_norm(d)

@@ -21,3 +21,10 @@ def test_qcl_unit_readings_differ_only_by_scaling():
     assert cm[2][0, 0] == pytest.approx(0.01 * si[2][0, 0])
     with pytest.raises(ValueError, match="units"):
         thesis.qcl("inch")
+
+
+def test_table_3_5_dampers_are_0_41_of_the_fig_3_6_curve_slopes():
+    # Table 3.4's rule, c_s = 0.41 c0, holds for the transcribed pairs (to the printed digits).
+    for axle in ("front", "rear"):
+        c_s, c0 = thesis.TABLE_3_5_DAMPER_NS_PER_M[axle], thesis.FIG_3_6_DAMPER_C0_NS_PER_M[axle]
+        assert c_s == pytest.approx(0.41 * c0, rel=2e-4)

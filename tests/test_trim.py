@@ -12,27 +12,26 @@ from savgs_drake.trim import TrimError, holding_torque_setter, trim, trim_contex
 def test_tyre_carries_the_weight_and_residual_is_tiny(corner_name, angle):
     res = trim(corner_name, angle)
     assert res.residual < 1e-8
-    assert res.tyre_force_N == pytest.approx(res.supported_weight_N, rel=1e-9)
+    assert res.tyre_force_N[res.model] == pytest.approx(res.supported_weight_N, rel=1e-9)
 
 
 def test_holding_torque_is_strut_force_times_lever(corner_params):
     res = trim(corner_params["rear"], 90.0)
     h = res.handles
-    ctx = h.strut.GetMyContextFromRoot(res.context)
-    f_sd = h.strut.GetOutputPort("strut_force_N").Eval(ctx)[0]
+    f_sd = res.diagram.GetOutputPort("strut_force_N").Eval(res.context)[0]
     # Lever of the strut line about G at 90 deg, from the hardpoints.
     F = h.geometry.link_tip(math.pi / 2)
     E = h.geometry.E
     u = (F - E) / np.linalg.norm(F - E)
     lever = np.cross(F - h.geometry.G, u)[0]
     # Gravity on the 0.2 kg link adds a few mN m.
-    assert res.link_torque_Nm == pytest.approx(-f_sd * lever, abs=0.05)
+    assert res.link_torque_Nm["rear"] == pytest.approx(-f_sd * lever, abs=0.05)
 
 
 def test_velocity_and_torque_drives_trim_alike():
     a = trim("front", 120.0, link_drive="velocity")
     b = trim("front", 120.0, link_drive="torque")
-    assert a.link_torque_Nm == pytest.approx(b.link_torque_Nm, rel=1e-9)
+    assert a.link_torque_Nm["front"] == pytest.approx(b.link_torque_Nm["front"], rel=1e-9)
 
 
 def test_bad_angle_and_no_convergence_are_reported(corner_params):
@@ -46,3 +45,15 @@ def test_bad_angle_and_no_convergence_are_reported(corner_params):
     with pytest.raises(TrimError, match="no static equilibrium"):
         trim_context(diagram, context, handles, 90.0, holding_torque_setter(diagram, handles),
                      max_iter=1, tol=0.0)
+
+
+def test_trim_ships_to_workers_without_its_drake_objects_and_names_a_mismatch():
+    import pickle
+
+    res = trim("rear", 90.0)
+    back = pickle.loads(pickle.dumps(res))
+    assert back.diagram is None and back.context is None and back.handles is None
+    assert np.array_equal(back.state, res.state) and back.outputs == res.outputs
+    assert res.outputs["suspension_deflection_m"] > 0
+    with pytest.raises(ValueError, match="does not match the diagram's"):
+        res.check_matches("front", "linear", 90.0)

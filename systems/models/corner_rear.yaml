@@ -7,10 +7,8 @@ unsprung_mass_kg: 53.0           # chapter 4 quarter car
 wishbone_mass_kg: 0.5            # ours (thesis: massless linkage)
 spring_stiffness_N_per_m: 158000.0   # Table 3.5, k_s_r = 158 N/mm
 sprung_cm_m: [-0.6, 0.45]
-damper:
+damper:                          # Table 3.5 c_s and Fig 3.6 c0 (reference only): savgs_drake/thesis.py
   linear_Ns_per_m: 5736.9        # calibrated: c_eq_r = 2027.4 Ns/m (seed 6.1.2) / R_SD^2
-  thesis_linear_Ns_per_m: 9937.0 # Table 3.5, c_s_r (= 0.41 c0)
-  thesis_c0_Ns_per_m: 24236.0           # Fig 3.6 caption, rear (reference; ours = c / 0.41)
   linear_fraction: 0.41          # Table 3.4
   knee_speed_m_per_s: 0.0726   # calibrated: savgs-drake calibrate-damper (ISO 8608 C, 100 km/h, 1 km, seed 0)
   high_speed_slope_ratio: 0.15   # ours

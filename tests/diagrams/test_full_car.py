@@ -35,9 +35,9 @@ def test_left_bump_excites_pitch_and_roll_and_only_the_left_wheels():
 
 def test_bad_full_car_configuration():
     with pytest.raises(ValueError, match="scheme = 'g-savgs'"):
-        make_full_car_diagram(FullCarConfig(scheme="g-savgs"))
+        make_full_car_diagram(FullCarConfig(scheme="g-savgs"), trim=None)
     with pytest.raises(ValueError, match=r"speed_kmh = 500.0 is outside the allowed range \[1, 300\]"):
-        make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)))
+        make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)), trim=None)
 
 
 def test_f_savgs_beats_q1_and_passive_on_road_a(road_a):

@@ -27,11 +27,11 @@ def test_qa_savgs_improves_comfort_on_a_short_random_road():
 
 def test_bad_configuration_is_rejected():
     with pytest.raises(ValueError, match="scheme = 'magic'"):
-        make_quarter_car_diagram(QuarterCarConfig(scheme="magic"))
+        make_quarter_car_diagram(QuarterCarConfig(scheme="magic"), trim=None)
     with pytest.raises(ValueError, match="road = 'ice'"):
-        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")))
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")), trim=None)
     with pytest.raises(ValueError, match=r"duration_s = 0.1 is outside the allowed range \[0.5, 600\]"):
-        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)))
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)), trim=None)
 
 
 def test_after_the_bump_the_corner_returns_to_its_trim():

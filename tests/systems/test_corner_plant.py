@@ -39,10 +39,13 @@ def test_sdf_holds_each_hardpoint_once(corner_params):
     # The template itself carries no coordinates: every number is a placeholder.
     from savgs_drake.params import models_dir
 
-    template = (models_dir() / "savgs_corner.sdf").read_text()
+    template = "".join((models_dir() / f).read_text() for f in
+                       ("savgs_corner.sdf", "savgs_corner_upper_wishbone.sdf.in"))
+    # E is used by the suspension forces, not the SDF; H enters as the hub's centre of mass.
     for name in HARDPOINT_NAMES:
-        if name not in ("E",):  # E is used by the strut system, not the SDF
-            assert f"${{{name}_y}}" in template or name == "E"
+        if name not in ("E", "H"):
+            assert f"${{{name}_y}}" in template, name
+    assert "${hub_cm_y}" in template
 
 
 def test_design_pose_is_static_with_tyre_carrying_the_weight(corner_name, corner_params):
@@ -114,3 +117,26 @@ def test_static_load_deflects_by_the_series_wheel_rate(corner_params):
 def test_bad_options_raise(corner_params, kwargs, match):
     with pytest.raises(ValueError, match=match):
         make_corner_plant(corner_params["rear"], **kwargs)
+
+
+def test_bushing_loop_closure_trims_and_vibrates_like_the_ball():
+    """The C-D bushing (the option measured against the ball constraint): same trim to 1e-4, no
+    SAP constraint, and the body and wheel-hop modes within 0.1 % (its extra hub mode sits near
+    100 Hz)."""
+    import numpy as np
+
+    from savgs_drake.linearise import linearise
+    from savgs_drake.trim import trim
+
+    ball = trim("rear", 90.0, loop_closure="ball")
+    bush = trim("rear", 90.0, loop_closure="bushing")
+    assert bush.handles.plant.num_constraints() == 0
+    assert bush.link_torque_Nm["rear"] == pytest.approx(ball.link_torque_Nm["rear"], rel=1e-4)
+    assert bush.tyre_force_N["rear"] == pytest.approx(ball.tyre_force_N["rear"], rel=1e-9)
+
+    def modes_hz(loop_closure):
+        ev = np.linalg.eigvals(linearise("rear", 90.0, loop_closure=loop_closure).A)
+        ev = ev[(np.imag(ev) > 0) & (np.abs(ev) / (2 * np.pi) < 50.0)]
+        return np.sort(np.abs(ev)) / (2 * np.pi)
+
+    np.testing.assert_allclose(modes_hz("bushing"), modes_hz("ball"), rtol=1e-3)

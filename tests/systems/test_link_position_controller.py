@@ -25,7 +25,7 @@ def test_holds_the_trim_with_the_static_holding_torque():
     run = run_reference(t, np.full(2, MID))
     torque = run.points["link_torque_Nm"]
     assert np.max(np.abs(run.points["link_angle_rad"] - MID)) < 1e-6
-    assert torque[-1] == pytest.approx(trim("rear", 90.0).link_torque_Nm, rel=1e-6)
+    assert torque[-1] == pytest.approx(trim("rear", 90.0).link_torque_Nm["rear"], rel=1e-6)
     assert not run.limits.limits_violated
 
 
@@ -109,8 +109,7 @@ def test_no_limit_is_ever_exceeded_under_aggressive_references(ref, corner, prof
     ("limits: {angle_min_deg: 90, angle_max_deg: 45}", "limits.angle_max_deg = 45.0"),
     ("speed_margin_rad_per_s: 20", "speed_margin_rad_per_s = 20.0"),
 ])
-def test_limits_with_the_wrong_sign_are_rejected(tmp_path, text, needle):
-    f = tmp_path / "inner.yaml"
-    f.write_text(text + "\n")
+def test_limits_with_the_wrong_sign_are_rejected(packaged_yaml, text, needle):
+    f = packaged_yaml("inner_loop_full_car", text)
     with pytest.raises(ParameterError, match=needle.replace(".", r"\.")):
         load_inner_loop(f)

@@ -4,16 +4,20 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.autodiffutils import AutoDiffXd
 from savgs_drake.systems.road_sources import (
-    ProfileRoad,
     RandomRoadApproach1,
-    SineForce,
-    SineRoad,
-    SmoothedBump,
+    bump_duration_s,
+    force_source,
+    knots,
     ou_profile,
     random_force_profile,
     random_road_profile,
     rigid_ring_filter,
+    road_source,
+    sine,
+    sine_force,
+    smoothed_bump,
 )
 from scipy import signal
 
@@ -66,24 +70,34 @@ def test_geometric_filter_only_lifts_and_smooths():
     assert np.std(np.diff(filt)) < np.std(np.diff(raw))
 
 
+def _bump_source():
+    t = knots(1.5)
+    return road_source(t, *smoothed_bump(t, 0.05, 2.0, 5.56, start_s=0.5))
+
+
 def test_smoothed_bump_height_width_duration():
-    bump = SmoothedBump(0.05, 2.0, 5.56, start_s=0.5)
-    assert bump.duration_s == pytest.approx(2.0 / 5.56)
+    bump = _bump_source()
+    duration = bump_duration_s(2.0, 5.56)
+    assert duration == pytest.approx(2.0 / 5.56)
     assert _eval(bump, 0.49, "road_height_m") == 0.0
-    assert _eval(bump, 0.5 + bump.duration_s / 2, "road_height_m") == pytest.approx(0.05)
-    assert _eval(bump, 0.5 + bump.duration_s + 0.01, "road_height_m") == 0.0
-    t = 0.5 + 0.3 * bump.duration_s
-    h = 1e-6
-    rate = (_eval(bump, t + h, "road_height_m") - _eval(bump, t - h, "road_height_m")) / (2 * h)
-    assert _eval(bump, t, "road_height_rate_m_per_s") == pytest.approx(rate, rel=1e-6)
+    assert _eval(bump, 0.5 + duration / 2, "road_height_m") == pytest.approx(0.05, rel=1e-6)
+    assert _eval(bump, 0.5 + duration + 0.01, "road_height_m") == 0.0
+    assert _eval(bump, 3.0, "road_height_m") == 0.0  # beyond the samples: held at zero
+    # At the knots (the plant's samples) height and rate are eq. 3.5's exactly.
+    t = 0.5 + 0.2
+    k = 2 * math.pi * 5.56 / 2.0
+    assert _eval(bump, t, "road_height_m") == pytest.approx(0.025 * (1 - math.cos(k * 0.2)), rel=1e-12)
+    assert _eval(bump, t, "road_height_rate_m_per_s") == pytest.approx(0.025 * k * math.sin(k * 0.2),
+                                                                       rel=1e-9)
 
 
 def test_sine_road_and_force_sources():
-    road = SineRoad(0.01, 2.0)
+    t = knots(2.0)
+    road = road_source(t, *sine(t, 0.01, 2.0))
     assert _eval(road, 0.125, "road_height_m") == pytest.approx(0.01)
     assert _eval(road, 0.0, "road_height_rate_m_per_s") == pytest.approx(0.01 * 4 * math.pi)
-    force = SineForce(2132.0, 2.8, start_s=0.5)
-    assert _eval(force, 0.5 + 0.25 / 2.8, "external_force_N") == pytest.approx(2132.0)
+    force = force_source(t, *sine_force(t, 2132.0, 2.8, start_s=0.5))
+    assert _eval(force, 0.5 + 0.25 / 2.8, "external_force_N") == pytest.approx(2132.0, rel=1e-6)
     assert _eval(force, 0.5 + 1.01 / 2.8, "external_force_N") == 0.0
     t, f = random_force_profile(2, 30.0)
     assert np.sqrt(np.mean(f**2)) == pytest.approx(400.0)
@@ -92,9 +106,23 @@ def test_sine_road_and_force_sources():
 def test_profile_road_height_and_rate_are_consistent():
     t = np.linspace(0, 1, 11)
     z = t**2
-    road = ProfileRoad(t, z)
+    road = road_source(t, z)
     assert _eval(road, 0.55, "road_height_m") == pytest.approx(0.5**2 + (0.6**2 - 0.5**2) / 2)
     assert _eval(road, 0.55, "road_height_rate_m_per_s") == pytest.approx((0.36 - 0.25) / 0.1)
+    assert _eval(road, 2.0, "road_height_rate_m_per_s") == 0.0  # still beyond the profile
+
+
+def test_sources_convert_to_autodiff_and_serve_several_wheels():
+    t = np.linspace(0, 1, 11)
+    road = road_source(t, np.vstack([t, 2 * t]))
+    ad = road.ToAutoDiffXd()
+    ctx = ad.CreateDefaultContext()
+    ctx.SetTime(0.5)
+    z = ad.GetOutputPort("road_height_m").Eval(ctx)
+    assert isinstance(z[0], AutoDiffXd)
+    assert [float(v.value()) for v in z] == pytest.approx([0.5, 1.0])
+    with pytest.raises(ValueError, match="strictly increasing"):
+        road_source([0.0, 0.0], [0.0, 1.0])
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -103,7 +131,7 @@ def test_profile_road_height_and_rate_are_consistent():
 ])
 def test_bad_bump_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        SmoothedBump(**kwargs)
+        smoothed_bump(knots(1.0), **kwargs)
 
 
 @pytest.mark.parametrize("road_class", ["A", "C"])

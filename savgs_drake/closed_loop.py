@@ -1,0 +1,111 @@
+"""Linearisation of a whole nonlinear closed loop at its trim (``savgs-drake linearise
+--closed-loop``).
+
+The scheme's diagram is built as for a simulation, on a flat road (so the trim is an equilibrium
+of the sampled loop: plant, inner loops, H-infinity controller and integrators), put at its trim,
+converted to AutoDiffXd as a whole (``ToAutoDiffXd``: every system in it is scalar-convertible) and
+differentiated through Drake's own discrete update. The result is the
+discrete closed loop at the plant step: stable when every eigenvalue is inside the unit circle.
+Modes are reported through s = ln(z) / h, least damped first.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
+
+from savgs_drake.lti import discrete_modes
+
+N_MODES_REPORTED = 5
+
+
+@dc.dataclass
+class ClosedLoop:
+    car: str
+    scheme: str
+    time_step_s: float
+    A: np.ndarray
+    """Discrete closed-loop state matrix (Drake's state order)."""
+
+    @property
+    def eigenvalues(self):
+        return np.linalg.eigvals(self.A)
+
+    @property
+    def max_abs_eigenvalue(self) -> float:
+        return float(np.max(np.abs(self.eigenvalues)))
+
+    @property
+    def stable(self) -> bool:
+        return self.max_abs_eigenvalue < 1.0
+
+    def modes(self, n: int | None = N_MODES_REPORTED):
+        """The ``n`` least-damped modes (all when None), least damped first."""
+        ms = sorted(discrete_modes(self.A, self.time_step_s), key=lambda m: m["damping_ratio"])
+        return ms if n is None else ms[:n]
+
+    def as_json(self):
+        return {"car": self.car, "scheme": self.scheme, "n_states": int(self.A.shape[0]),
+                "time_step_s": self.time_step_s, "stable": self.stable,
+                "max_abs_eigenvalue": self.max_abs_eigenvalue, "modes": self.modes()}
+
+
+def linearise_diagram(diagram, context, *, tolerance: float = 1e-6):
+    """The discrete closed loop x+ = A x of a diagram with no inputs about ``context``, which must
+    be a fixed point of its (unique, periodic) discrete update to ``tolerance``: the Jacobian of
+    Drake's ``EvalUniquePeriodicDiscreteUpdate`` on the AutoDiffXd-converted diagram (Drake's
+    ``Linearize`` takes a single discrete state group only; a closed loop has one per system).
+    Returns A over the concatenated discrete state groups."""
+    ad = diagram.ToAutoDiffXd()
+    ctx = ad.CreateDefaultContext()
+    ctx.SetTimeStateAndParametersFrom(context)
+    groups = context.get_discrete_state()
+    sizes = [groups.get_vector(i).size() for i in range(groups.num_groups())]
+    x0 = np.concatenate([groups.get_vector(i).CopyToVector() for i in range(len(sizes))])
+    seeded = InitializeAutoDiff(x0)[:, 0]
+    mutable = ctx.get_mutable_discrete_state()
+    start = 0
+    for i, n in enumerate(sizes):
+        mutable.get_mutable_vector(i).SetFromVector(seeded[start:start + n])
+        start += n
+    update = ad.EvalUniquePeriodicDiscreteUpdate(ctx)
+    nxt = np.concatenate([update.get_vector(i).CopyToVector() for i in range(len(sizes))])
+    values = ExtractValue(nxt)[:, 0]
+    drift = float(np.max(np.abs(values - x0))) if len(x0) else 0.0
+    if drift > tolerance:
+        raise ValueError(f"the context is not an equilibrium of the closed loop: the discrete "
+                         f"update moves the state by {drift:.3g} (tolerance {tolerance:g})")
+    return ExtractGradient(nxt)
+
+
+def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
+                trim=None) -> ClosedLoop:
+    """The closed loop of ``scheme`` on the ``car`` (``quarter`` or ``full``) linearised at its
+    90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None."""
+    if car == "quarter":
+        from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
+        from savgs_drake.quarter_car import prepare_quarter_car
+
+        config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
+                                  damper_model=damper_model)
+        if trim is None or (design is None and scheme != "passive"):
+            computed, design = prepare_quarter_car(config, design=design)
+            trim = trim or computed
+        diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
+        step = handles.corner.time_step_s
+    elif car == "full":
+        from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
+        from savgs_drake.full_car import prepare_full_car
+
+        config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),
+                               damper_model=damper_model)
+        if trim is None or (design is None and scheme != "passive"):
+            computed, design = prepare_full_car(config, design=design)
+            trim = trim or computed
+        diagram, handles = make_full_car_diagram(config, trim=trim, design=design)
+        step = handles.car_handles.time_step_s
+    else:
+        raise ValueError(f"car = {car!r} is not one of ['quarter', 'full']")
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    return ClosedLoop(car, scheme, step, linearise_diagram(diagram, context))

@@ -1,0 +1,118 @@
+"""The inner link-position loops and PMSM actuators of every corner of a car, as one System.
+
+.. pydrake_system::
+
+    name: LinkDrives
+    input_ports:
+    - link_angle_reference_rad
+    - link_angle_rad
+    - link_speed_rad_per_s
+    output_ports:
+    - link_torque_Nm
+    - current_command_A
+    - torque_reference_Nm
+    - angle_reference_clamped_rad
+    - q_current_A
+    - phase_current_A
+    - voltage_V
+    - electrical_power_W
+    - mechanical_power_W
+    - losses_W
+
+Every port holds one entry per corner (``losses_W``: the six ``LOSS_NAMES`` powers of corner 0,
+then corner 1, ...). Per corner this is exactly :class:`LinkPositionController_` followed by
+:class:`PmsmActuator_` (seed Fig 4.2): the same :class:`InnerLoopLaw` and :class:`PmsmModel`
+equations. Because the actuator has no state, the operating point the controller predicts for its
+current command at the sampled speed *is* the actuator's, so it is computed once and every output
+reads it: one cached evaluation and one discrete update per step for the whole car, instead of two
+systems and 14 ports per corner.
+
+Discrete state (period ``time_step_s``), per corner: [speed-loop integral (N m), previous link
+speed (rad/s), previous link torque (N m)]. :meth:`set_holding_torques` preloads the integrals
+with the trim holding torques. Double and AutoDiffXd.
+"""
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs
+from savgs_drake.systems.link_position_controller import InnerLoopLaw
+from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
+
+from savgs_drake.params import Actuator, InnerLoop
+
+STATES_PER_CORNER = 3
+
+
+@TemplateSystem.define("LinkDrives_", T_list=SCALARS)
+def LinkDrives_(T):
+    class Impl(LeafSystem_[T]):
+        def _construct(self, inner: InnerLoop, actuator: Actuator, link_inertias_kg_m2,
+                       time_step_s: float, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            inertias = tuple(float(j) for j in link_inertias_kg_m2)
+            self._args = (inner, actuator, inertias, time_step_s)
+            self.laws = [InnerLoopLaw(inner, actuator, j, time_step_s, T) for j in inertias]
+            n = self.num_corners = len(inertias)
+            for name in ("link_angle_reference_rad", "link_angle_rad", "link_speed_rad_per_s"):
+                self.DeclareVectorInputPort(name, n)
+            self._state = self.DeclareDiscreteState(STATES_PER_CORNER * n)
+            self._cached = declare_cached(self, "operating points", self._calc)
+            self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
+            for name, fn in (
+                    ("link_torque_Nm", lambda r: r[0].link_torque_Nm),
+                    ("current_command_A", lambda r: r[0].current_A),
+                    ("torque_reference_Nm", lambda r: r[0].link_torque_Nm),
+                    ("angle_reference_clamped_rad", lambda r: r[2]),
+                    ("q_current_A", lambda r: r[0].current_A),
+                    ("phase_current_A", lambda r: sabs(r[0].current_A)),
+                    ("voltage_V", lambda r: r[0].voltage_V),
+                    ("electrical_power_W", lambda r: r[0].electrical_power_W),
+                    ("mechanical_power_W", lambda r: r[0].link_torque_Nm * r[5])):
+                self.DeclareVectorOutputPort(name, n, self._output(fn))
+            self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._calc_losses)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, *other._args, converter=converter)
+
+        def set_holding_torques(self, context, torques_Nm):
+            """Preload each corner's integral and previous torque with its trim holding torque."""
+            x = context.get_mutable_discrete_state(self._state)
+            for k, t in enumerate(torques_Nm):
+                x.SetAtIndex(STATES_PER_CORNER * k, t)
+                x.SetAtIndex(STATES_PER_CORNER * k + 2, t)
+
+        def _calc(self, context):
+            ref = self.get_input_port(0).Eval(context).tolist()
+            theta = self.get_input_port(1).Eval(context).tolist()
+            w = self.get_input_port(2).Eval(context).tolist()
+            x = context.get_discrete_state(self._state).CopyToVector().tolist()
+            rows = []
+            for k, law in enumerate(self.laws):
+                state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
+                rows.append(law.command(ref[k], theta[k], w[k], state) + (w[k],))
+            return rows
+
+        def _output(self, fn):
+            def calc(context, output):
+                output.SetFromVector(np.array([fn(r) for r in self._cached.Eval(context)]))
+            return calc
+
+        def _calc_losses(self, context, output):
+            output.SetFromVector(np.array([p for r in self._cached.Eval(context)
+                                           for p in r[0].losses_W]))
+
+        def _update(self, context, discrete_state):
+            x = context.get_discrete_state(self._state).CopyToVector().tolist()
+            new = []
+            for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context), strict=True)):
+                op, _, _, e, saturated, w = r
+                state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
+                new.extend(law.next_state(state, op, w, e, saturated))
+            discrete_state.get_mutable_vector(self._state).SetFromVector(
+                np.array(new, dtype=float if T is float else object))
+
+    return Impl
+
+
+LinkDrives = LinkDrives_[None]
