@@ -1,8 +1,10 @@
 """Benchmark: the quarter car (rear corner), simulated seconds per wall second of the simulation
 alone, the best of ``--repeats`` runs:
 
-* ``bare_corner`` / ``actuated_corner``: the corner with a constant link torque, and with the
-  actuator + inner position loop, on a 1 cm road step from the trim (``actuator_overhead_fraction``);
+* ``held_corner`` / ``actuated_corner``: the corner with its link held by the ideal velocity drive,
+  and with the actuator + inner position loop, on a 1 cm road step from the trim
+  (``actuator_overhead_fraction``). (Before this version the bare corner had a constant link torque,
+  under which the road step sets the link spinning: not a comparable case, so its key is gone.)
 * ``passive`` / ``qa_savgs``: the chapter-4 schemes on the random road (``qa_over_passive_wall_time``).
 
 Run: ``python benchmarks/bench_actuator.py [--seconds 5] [--repeats 5] [--baseline REF]``; prints
@@ -19,9 +21,9 @@ from pydrake.systems.analysis import Simulator
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 
+from savgs_drake.analysis.trim import trim
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.quarter_car import prepare_quarter_car
-from savgs_drake.trim import trim
+from savgs_drake.studies.designs import prepare_quarter_car
 
 
 def _advance(diagram, context, seconds):
@@ -32,8 +34,8 @@ def _advance(diagram, context, seconds):
     return seconds / (time.perf_counter() - t0)
 
 
-def _bare(params, seconds):
-    tr = trim(params, 90.0, link_drive="torque", damper_model="nonlinear")
+def _held(params, seconds):
+    tr = trim(params, 90.0, link_drive="velocity", damper_model="nonlinear")
     tr.diagram.GetInputPort("road_height_m").FixValue(tr.context, [0.01])
     return _advance(tr.diagram, tr.context, seconds)
 
@@ -58,7 +60,7 @@ def _scheme(config, tr, design):
 def measure(seconds: float, repeats: int) -> dict:
     params = load_corner("rear")
     tr = trim(params, 90.0, link_drive="torque", damper_model="nonlinear")
-    bare = max(_bare(params, seconds) for _ in range(repeats))
+    held = max(_held(params, seconds) for _ in range(repeats))
     act = max(_actuated(params, seconds, tr) for _ in range(repeats))
     rates = {}
     for key, scheme in (("passive", "passive"), ("qa_savgs", "qa-savgs")):
@@ -66,8 +68,8 @@ def measure(seconds: float, repeats: int) -> dict:
         case = prepare_quarter_car(cfg)
         rates[key] = max(_scheme(cfg, *case) for _ in range(repeats))
     return {"simulated_s": seconds, "repeats": repeats,
-            "bare_corner_sim_s_per_wall_s": bare, "actuated_corner_sim_s_per_wall_s": act,
-            "actuator_overhead_fraction": bare / act - 1.0,
+            "held_corner_sim_s_per_wall_s": held, "actuated_corner_sim_s_per_wall_s": act,
+            "actuator_overhead_fraction": held / act - 1.0,
             "passive_sim_s_per_wall_s": rates["passive"],
             "qa_savgs_sim_s_per_wall_s": rates["qa_savgs"],
             "qa_over_passive_wall_time": rates["passive"] / rates["qa_savgs"]}

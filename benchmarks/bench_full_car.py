@@ -13,7 +13,8 @@ import time
 
 from pydrake.systems.analysis import Simulator
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
-from savgs_drake.full_car import prepare_full_car
+
+from savgs_drake.studies.designs import prepare_full_car
 
 SCHEMES = {"passive": "passive", "q1_savgs": "q1-savgs", "f_savgs": "f-savgs"}
 
@@ -58,8 +59,8 @@ def main(argv=None):
         ours.append(measure(args.length_m, 1))
         theirs.append(baseline(args.baseline, "bench_full_car.py", ["--length-m", str(args.length_m)]))
     current, base = best(ours), best(theirs)
-    current["f_over_passive_wall_time"] = (current["passive_sim_s_per_wall_s"]
-                                           / current["f_savgs_sim_s_per_wall_s"])
+    for d in (current, base):
+        d["f_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d["f_savgs_sim_s_per_wall_s"]
     print(json.dumps({**current, "repeats": args.repeats,
                       "baseline": {"ref": args.baseline, **base},
                       "speedup_over_baseline": speedups(current, base)}, indent=2))

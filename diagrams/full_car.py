@@ -16,7 +16,11 @@ rear corner linearisations), fed by that corner's sprung acceleration and suspen
 suspension deflections and the heave, pitch and roll accelerations to the four link rates,
 integrated into the four references.
 Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see the front
-profile delayed by wheelbase / V) or ``bump-left``, the smoothed bump under the left wheels only.
+profile delayed by wheelbase / V), ``bump-left``, the smoothed bump under the left wheels only, or
+``flat``; one 4-wheel ``TrajectorySource``. The four inner loops and actuators are one
+``LinkDrives``; the logs are a few row loggers on the car's multiplexed signals.
+The builder only builds: the trim and the design come from the caller
+(:func:`savgs_drake.studies.designs.prepare_full_car`).
 """
 
 import dataclasses as dc
@@ -36,7 +40,7 @@ from savgs_drake.systems.road_sources import (
     smoothed_bump,
 )
 
-from savgs_drake.monitor import log_rows
+from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.params import load_actuator, load_inner_loop
 
 FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs")
@@ -101,7 +105,7 @@ class FullCarDiagramHandles:
     car_handles: object
     loggers: dict
     trim: object
-    """The full car's :class:`savgs_drake.trim.Trim` the diagram starts from."""
+    """The full car's :class:`savgs_drake.analysis.trim.Trim` the diagram starts from."""
     drives: object = None
     """The :class:`LinkDrives` of the SAVGS schemes (None when passive)."""
     design: object = None
@@ -163,22 +167,22 @@ def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers
 
 def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None):
     """Build the scheme of ``config`` and nothing else. ``trim``: the full car's
-    :class:`savgs_drake.trim.Trim` at 90 deg with the config's damper model (and the same
+    :class:`savgs_drake.analysis.trim.Trim` at 90 deg with the config's damper model (and the same
     ``front``, ``rear`` corner parameters, when given instead of the packaged ones); ``design``:
     for ``q1-savgs`` the two axles' quarter-car designs ``{"front": ..., "rear": ...}``
-    (:func:`savgs_drake.design.quarter_car_design`), for ``f-savgs`` the full-car design
-    (:func:`savgs_drake.design.full_car_design`). The caller computes both
-    (:func:`savgs_drake.full_car.prepare_full_car`). Returns ``(diagram, handles)``; call
+    (:func:`savgs_drake.studies.designs.quarter_car_design`), for ``f-savgs`` the full-car design
+    (:func:`savgs_drake.studies.designs.full_car_design`). The caller computes both
+    (:func:`savgs_drake.studies.designs.prepare_full_car`). Returns ``(diagram, handles)``; call
     ``handles.start(context)`` before simulating."""
     config.validate()
     trim.check_matches("full_car", config.damper_model, 90.0)
     if config.scheme == "q1-savgs" and not (isinstance(design, dict)
                                            and set(design) == {"front", "rear"}):
         raise ValueError("scheme = 'q1-savgs' needs design = {'front': ..., 'rear': ...} "
-                         "(savgs_drake.design.quarter_car_design per axle)")
+                         "(savgs_drake.studies.designs.quarter_car_design per axle)")
     if config.scheme == "f-savgs" and design is None:
         raise ValueError("scheme = 'f-savgs' needs design = a full-car design "
-                         "(savgs_drake.design.full_car_design)")
+                         "(savgs_drake.studies.designs.full_car_design)")
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,

@@ -23,7 +23,7 @@ from savgs_drake.systems.actuated_corner import (
     make_actuated_corner,
 )
 
-from savgs_drake.monitor import add_actuator_logging
+from savgs_drake.analysis.monitor import add_actuator_logging
 from savgs_drake.params import Actuator, Corner, InnerLoop
 
 

@@ -35,7 +35,7 @@ from savgs_drake.systems.road_sources import (
     smoothed_bump,
 )
 
-from savgs_drake.monitor import add_actuator_logging
+from savgs_drake.analysis.monitor import add_actuator_logging
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 
 SCHEMES = ("passive", "qa-savgs")
@@ -96,7 +96,7 @@ class QuarterCarHandles:
     loggers: dict
     corner: object
     trim: object
-    """The :class:`savgs_drake.trim.Trim` the diagram starts from."""
+    """The :class:`savgs_drake.analysis.trim.Trim` the diagram starts from."""
     actuated: object = None
     design: object = None
     holding: object = None
@@ -140,9 +140,9 @@ def _add_sources(builder, road: RoadConfig):
 
 def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
     """Build the scheme of ``config`` and nothing else. ``trim``: the corner's
-    :class:`savgs_drake.trim.Trim` at the trim angle with the config's damper model; ``design``: the
-    H-infinity design (:func:`savgs_drake.design.quarter_car_design`), required for QA-SAVGS. The
-    caller computes both (:func:`savgs_drake.quarter_car.prepare_quarter_car`). Returns
+    :class:`savgs_drake.analysis.trim.Trim` at the trim angle with the config's damper model; ``design``: the
+    H-infinity design (:func:`savgs_drake.studies.designs.quarter_car_design`), required for QA-SAVGS. The
+    caller computes both (:func:`savgs_drake.studies.designs.prepare_quarter_car`). Returns
     ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
     params = load_corner(config.corner)
@@ -159,7 +159,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
     else:
         if design is None:
             raise ValueError(f"scheme = {config.scheme!r} needs design = an H-infinity design "
-                             "(savgs_drake.design.quarter_car_design)")
+                             "(savgs_drake.studies.designs.quarter_car_design)")
         inner = load_inner_loop(config.inner_profile)
         corner, ah = make_actuated_corner(params, load_actuator(), inner,
                                           damper_model=config.damper_model)

@@ -184,13 +184,13 @@ def _print(args, data, text):
 
 def _run(args):
     if args.command == "report":
-        from savgs_drake.report import write_report
+        from savgs_drake.reporting.corners import write_report
 
         out = write_report(args.out, args.angle_deg,
                            progress=(lambda m: print(m, file=sys.stderr)))
         _print(args, out["summaries"], out["table"] + f"\n\nwritten to {args.out}/")
     elif args.command == "equivalent":
-        from savgs_drake.kinematics import equivalent_properties
+        from savgs_drake.analysis.kinematics import equivalent_properties
         from savgs_drake.params import load_corner
         from savgs_drake.systems.corner_plant import make_corner_plant
 
@@ -198,14 +198,14 @@ def _run(args):
         eq = equivalent_properties(handles, args.angle_deg).as_json()
         _print(args, eq, "\n".join(f"{k}: {v}" for k, v in eq.items() if "table" not in k))
     elif args.command == "trim":
-        from savgs_drake.trim import trim
+        from savgs_drake.analysis.trim import trim
 
         res = trim(args.corner, args.angle_deg).as_json()
         _print(args, res, "\n".join(f"{k}: {v}" for k, v in res.items()))
     elif args.command == "linearise" and args.closed_loop:
         _closed_loop(args)
     elif args.command == "linearise":
-        from savgs_drake.linearise import linearise
+        from savgs_drake.linear.corner import linearise
 
         if args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear":
             raise ParameterError("--car, --scheme and --damper-model apply only with --closed-loop")
@@ -220,7 +220,7 @@ def _run(args):
         _print(args, data, f"{data['n_states']} states\ninputs {data['inputs']}\n"
                            f"outputs {data['outputs']}\nmodes:\n{modes}")
     elif args.command == "actuator":
-        from savgs_drake.inner_loop import actuator_report
+        from savgs_drake.studies.inner_loop import actuator_report
 
         if args.plot is not None and not args.plot.parent.is_dir():
             raise ParameterError(f"--plot = {str(args.plot)!r}: folder does not exist")
@@ -231,7 +231,7 @@ def _run(args):
             _check_output_file("--save", args.save, ".npz")
         run = _simulate(args)
         if args.save is not None:
-            from savgs_drake.atomic import save_signals
+            from savgs_drake.reporting.atomic import save_signals
 
             save_signals(args.save, run.time_s, run.signals)
         m = run.metrics
@@ -239,16 +239,16 @@ def _run(args):
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
         progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
-        from savgs_drake.parallel import default_workers
+        from savgs_drake.studies.parallel import default_workers
 
         par = {"workers": args.workers or default_workers(), "scheduler": args.scheduler,
                "progress_bar": sys.stderr.isatty()}
         if args.chapter == "chapter4":
-            from savgs_drake.reproduce import write_chapter4
+            from savgs_drake.studies.chapter4 import write_chapter4
 
             data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress, **par)
         else:
-            from savgs_drake.reproduce_ch5 import write_chapter5
+            from savgs_drake.studies.chapter5 import write_chapter5
 
             data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
                                   progress=progress, **par)
@@ -256,7 +256,7 @@ def _run(args):
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
     elif args.command == "road":
-        from savgs_drake.atomic import atomic_write_text
+        from savgs_drake.reporting.atomic import atomic_write_text
         from savgs_drake.systems.road_sources import iso8608_tracks
 
         if not args.save.parent.is_dir():
@@ -267,7 +267,7 @@ def _run(args):
         print(f"ISO 8608 class {args.road_class}, {args.length_m:g} m, seed {args.seed}: "
               f"rms left {np.std(left) * 1e3:.2f} mm, right {np.std(right) * 1e3:.2f} mm -> {args.save}")
     elif args.command == "calibrate":
-        from savgs_drake.calibration import calibrate
+        from savgs_drake.analysis.calibration import calibrate
         from savgs_drake.params import load_corner
 
         res = calibrate(load_corner(args.corner))
@@ -289,7 +289,7 @@ def _run(args):
 
 
 def _calibrate_damper(args):
-    from savgs_drake import damper_calibration as dcal
+    from savgs_drake.studies import damper_calibration as dcal
 
     road = dict(road_class=args.road_class, speed_kmh=args.speed_kmh, length_m=args.length_m,
                 seed=args.seed)
@@ -331,7 +331,7 @@ def _design(args):
     line on stderr and exit status 2, before any work."""
     import os
 
-    from savgs_drake.design import PLANTS, synthesise
+    from savgs_drake.synthesis.design import PLANTS, synthesise
 
     try:
         if args.plant not in PLANTS[args.car]:
@@ -357,9 +357,9 @@ def _design(args):
 
 
 def _closed_loop(args):
-    from savgs_drake.closed_loop import closed_loop
     from savgs_drake.diagrams.full_car import FULL_SCHEMES
     from savgs_drake.diagrams.quarter_car import SCHEMES
+    from savgs_drake.studies.closed_loop import closed_loop
 
     schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
     scheme = args.scheme or schemes[-1]
@@ -386,7 +386,7 @@ def _simulate(args):
             raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
         if road not in ROADS:
             raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
-        from savgs_drake.quarter_car import run_case
+        from savgs_drake.studies.chapter4 import run_case
 
         return run_case(scheme, road, seed=args.seed, duration_s=args.duration)
     scheme, road = args.scheme or "f-savgs", args.road or "A"
@@ -395,11 +395,13 @@ def _simulate(args):
     if road not in FULL_ROADS:
         raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
     from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-    from savgs_drake.full_car import simulate_full_car
+    from savgs_drake.studies.designs import prepare_full_car
+    from savgs_drake.studies.full_car import simulate_full_car
 
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
         kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m))
-    return simulate_full_car(cfg)
+    trim, design = prepare_full_car(cfg)
+    return simulate_full_car(cfg, trim=trim, design=design)
 
 
 def main(argv=None):

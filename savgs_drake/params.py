@@ -121,7 +121,7 @@ class Damper:
     slope falls to the blow-off slope r c0. The thesis chooses c0 so that the linear model matches
     the nonlinear one on an average (ISO 8608 class C) road (Fig 3.6 caption); here c is fixed by
     c_eq (seed 6.1.2) and the knee v_k is what is calibrated to that rule
-    (:mod:`savgs_drake.damper_calibration`, ``savgs-drake calibrate-damper``).
+    (:mod:`savgs_drake.studies.damper_calibration`, ``savgs-drake calibrate-damper``).
     """
 
     linear_Ns_per_m: float

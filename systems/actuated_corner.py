@@ -78,7 +78,7 @@ def make_actuated_corner(params: Corner, actuator: Actuator, inner: InnerLoop, *
 
 def start_at_trim(handles: ActuatedCornerHandles, context: Context, trim):
     """Set ``context`` (any root context containing the actuated corner) to the static equilibrium
-    ``trim`` (a :class:`savgs_drake.trim.Trim` of this corner, computed by the caller): plant state,
+    ``trim`` (a :class:`savgs_drake.analysis.trim.Trim` of this corner, computed by the caller): plant state,
     and the inner loop's integral preloaded with the holding torque. Inputs are not touched (the
     caller connects or fixes them; road flat and still at the trim)."""
     params = handles.corner.params

@@ -31,7 +31,7 @@ numbers come from the corner YAML. Loop constraints need a discrete plant with t
 shortest). ``external_force_N`` acts upward on the sprung mass. In ``velocity`` drive the link
 joint carries a large implicit damping b and the actuation is b * link_rate + holding torque: an
 ideal velocity source (seed 4.2 (a)); the holding torque lives in the ``link_holding_torque``
-ConstantVectorSource and is set by :func:`savgs_drake.trim.trim`.
+ConstantVectorSource and is set by :func:`savgs_drake.analysis.trim.trim`.
 """
 
 from __future__ import annotations

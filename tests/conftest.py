@@ -21,7 +21,7 @@ def corner_params():
 
 @pytest.fixture(scope="session")
 def linear_corners():
-    from savgs_drake.linearise import linearise
+    from savgs_drake.linear.corner import linearise
 
     return {c: linearise(c) for c in ("front", "rear")}
 
@@ -58,3 +58,12 @@ def packaged_yaml(tmp_path):
         return path
 
     return make
+
+
+@pytest.fixture(scope="session")
+def rear_qa_design():
+    """The chapter-4 QA-SAVGS design of the rear corner (its own 60 s passive run + synthesis),
+    computed once for the session, as a study computes it once for its cases."""
+    from savgs_drake.studies.designs import quarter_car_design
+
+    return quarter_car_design("rear")

@@ -101,7 +101,7 @@ def test_simulate_rejects_bad_duration():
 
 
 def test_reproduce_writes_report_metrics_and_figures(tmp_path):
-    from savgs_drake.reproduce import write_chapter4
+    from savgs_drake.studies.chapter4 import write_chapter4
 
     short = {"sine": 2.0, "random": 2.0, "bump": 1.5, "force-sine": 1.5, "force-random": 2.0}
     data = write_chapter4(tmp_path, seeds=(0,), progress=lambda m: None, durations=short)
@@ -141,7 +141,7 @@ def test_simulate_full_car_json_lists_per_corner(capsys):
 
 
 def test_reproduce_chapter5_short(tmp_path):
-    from savgs_drake.reproduce_ch5 import write_chapter5
+    from savgs_drake.studies.chapter5 import write_chapter5
 
     data = write_chapter5(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
                           bump_duration_s=1.5)

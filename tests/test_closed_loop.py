@@ -9,9 +9,10 @@ from pydrake.systems.primitives import Linearize
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 
 from savgs_drake.cli import main
-from savgs_drake.closed_loop import closed_loop, linearise_diagram
-from savgs_drake.lti import modes
-from savgs_drake.quarter_car import prepare_quarter_car
+from savgs_drake.linear.closed_loop import linearise_diagram
+from savgs_drake.linear.lti import modes
+from savgs_drake.studies.closed_loop import closed_loop
+from savgs_drake.studies.designs import prepare_quarter_car
 
 
 def test_jacobian_of_the_discrete_update_is_drakes_linearize_where_that_applies():
@@ -47,7 +48,7 @@ def test_f_savgs_closed_loop_is_stable_and_its_wheel_hop_band_is_the_synthesis_m
     its trim, and every closed-loop pole of the synthesis LFT F_l(P, K) in the wheel-hop band
     (10-12 Hz, where the inner loops track) has a Drake pole within 3 %. Below 3 Hz they part: the
     implemented integrators leak (the 0.5 Hz washout), the synthesis model's do not."""
-    from savgs_drake.design import full_car_design
+    from savgs_drake.studies.designs import full_car_design
 
     design = full_car_design()
     cl = closed_loop("full", "f-savgs", damper_model="linear", design=design)

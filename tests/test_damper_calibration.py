@@ -20,11 +20,11 @@ from savgs_drake.systems.road_sources import (
 )
 from scipy import integrate, signal
 
-from savgs_drake import damper_calibration as dcal
-from savgs_drake.full_car import simulate_full_car
-from savgs_drake.kinematics import equivalent_properties
+from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.analysis.trim import trim
 from savgs_drake.params import load_corner
-from savgs_drake.trim import trim
+from savgs_drake.studies import damper_calibration as dcal
+from savgs_drake.studies.full_car import simulate_full_car
 
 
 def test_curve_is_stiffer_than_c_on_smooth_roads_and_softer_on_rough_ones(corner_params):

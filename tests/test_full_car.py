@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from savgs_drake.full_car import FCL_INPUTS, FCL_OUTPUTS, linearise_full_car
-from savgs_drake.seven_dof import seven_dof
+from savgs_drake.linear.full_car import FCL_INPUTS, FCL_OUTPUTS, linearise_full_car
+from savgs_drake.linear.seven_dof import seven_dof
 
 
 @pytest.fixture(scope="module")

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from savgs_drake.systems.corner_plant import make_corner_plant
 
-from savgs_drake.h2_bound import FrontierPoint, H2Options, H2Problem, h2_frontier, h2_point
-from savgs_drake.kinematics import equivalent_properties
-from savgs_drake.linearise import linearise
+from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.linear.corner import linearise
+from savgs_drake.synthesis.h2_bound import FrontierPoint, H2Options, H2Problem, h2_frontier, h2_point
 
 BUDGETS = (3.0, 4.0, 5.0)
 

@@ -4,7 +4,8 @@ import control
 import numpy as np
 import pytest
 
-from savgs_drake.hinf import (
+from savgs_drake.params import ParameterError, models_dir
+from savgs_drake.synthesis.hinf import (
     GAMMA_TOL,
     InfeasibleSynthesis,
     actuation_model,
@@ -19,7 +20,6 @@ from savgs_drake.hinf import (
     solve_hinf,
     with_link_washout,
 )
-from savgs_drake.params import ParameterError, models_dir
 
 
 def test_tiny_reference_plant_matches_octave():
@@ -118,7 +118,7 @@ def test_bad_weights_are_rejected(packaged_yaml):
 
 
 def test_full_car_design_reaches_its_gamma_and_beats_open_loop():
-    from savgs_drake.design import full_car_design
+    from savgs_drake.studies.designs import full_car_design
 
     d = full_car_design()
     norm = closed_loop_hinf_norm(d)
@@ -135,7 +135,7 @@ def test_thesis_qcl_with_thesis_weights_is_verified_at_its_true_optimum():
     verified bisection finds the optimum (about 2.55) and a controller that reaches its gamma."""
     from slycot import sb10ad
 
-    from savgs_drake.design import thesis_qcl_corner
+    from savgs_drake.synthesis.design import thesis_qcl_corner
 
     w = load_weights(models_dir() / "hinf_quarter_car_thesis.yaml")
     d = design_quarter_car(thesis_qcl_corner(), w)

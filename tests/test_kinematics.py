@@ -7,7 +7,7 @@ import pytest
 from savgs_drake.systems.corner_plant import make_corner_plant
 
 from savgs_drake import thesis
-from savgs_drake.kinematics import CornerKinematics, equivalent_properties
+from savgs_drake.analysis.kinematics import CornerKinematics, equivalent_properties
 
 
 @pytest.fixture(scope="module")

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from savgs_drake.systems.corner_plant import make_corner_plant
 
-from savgs_drake import lti, qecl
-from savgs_drake.kinematics import equivalent_properties
-from savgs_drake.linearise import INPUT_NAMES, OUTPUT_NAMES, trimmed_harness
-from savgs_drake.report import reduction_error_db
+from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.linear import lti, qecl
+from savgs_drake.linear.corner import INPUT_NAMES, OUTPUT_NAMES, trimmed_harness
+from savgs_drake.reporting.corners import reduction_error_db
 
 
 def test_names_and_size(linear_corners):

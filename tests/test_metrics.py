@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from savgs_drake.metrics import (
+from savgs_drake.analysis.metrics import (
     fundamental_amplitude,
     improvement_pct,
     ride_metrics,

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from savgs_drake.systems.pmsm_actuator import LOSS_NAMES, PmsmModel
 
-from savgs_drake.monitor import OperatingPoints, check_limits, envelope, windowed_rms
+from savgs_drake.analysis.monitor import OperatingPoints, check_limits, envelope, windowed_rms
 from savgs_drake.params import load_actuator, load_inner_loop
 
 ACT = load_actuator()

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from savgs_drake.parallel import map_cases
-from savgs_drake.reproduce import _case as quarter_case
-from savgs_drake.reproduce_ch5 import _case as full_case
+from savgs_drake.studies.chapter4 import _case as quarter_case
+from savgs_drake.studies.chapter5 import _case as full_case
+from savgs_drake.studies.parallel import map_cases
 
 
 def _fingerprint(run):

@@ -3,8 +3,6 @@
 import pytest
 from pydrake.common.yaml import yaml_load
 
-from savgs_drake.hinf import load_weights
-from savgs_drake.hinf_full_car import load_full_car_weights
 from savgs_drake.params import (
     ParameterError,
     load_actuator,
@@ -14,6 +12,8 @@ from savgs_drake.params import (
     load_vehicle,
     models_dir,
 )
+from savgs_drake.synthesis.hinf import load_weights
+from savgs_drake.synthesis.hinf_full_car import load_full_car_weights
 
 LOADERS = {  # every packaged model file and the loader that reads it
     "corner_front": load_corner,

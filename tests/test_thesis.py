@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from savgs_drake import lti, thesis
+from savgs_drake import thesis
+from savgs_drake.linear import lti
 
 
 def test_qcl_matrix_has_the_published_modes():

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from savgs_drake.trim import TrimError, holding_torque_setter, trim, trim_context, zero_inputs
+from savgs_drake.analysis.trim import TrimError, holding_torque_setter, trim, trim_context, zero_inputs
 
 
 @pytest.mark.parametrize("angle", [0.0, 45.0, 90.0, 160.0])

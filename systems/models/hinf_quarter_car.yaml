@@ -15,7 +15,7 @@
 #   bump).
 # Retuned again (issue 8) on the corrected plant: the damper calibrated to Table 3.4's rule and the
 # synthesis plant linearised with the damper's equivalent on this road (1.48 c). Chosen from a
-# linear screen of 144 weight sets (closed-loop rms on the approach-1 road, savgs_drake.h2_bound)
+# linear screen of 144 weight sets (closed-loop rms on the approach-1 road, savgs_drake.synthesis.h2_bound)
 # and then nonlinear runs (30 s, seeds 0-2): the tyre weight x2.5 and the deflection weight x2.1
 # keep RHI above passive, the acceleration weight's corner moves to 5 Hz, W_act3 is 2/3 of the old
 # one and the washout 0.3 Hz. Designs asking more link rate (W_act3 <= 1.5, or W_perf3 lower)
@@ -53,7 +53,7 @@ measurement_noise: 1.0e-3   # ours: small noise on both measurements makes D21 f
 inner_loop_lag_hz: 18.0     # ours, measured (savgs-drake actuator); thesis chapter 4: none
 loop_delay_s: 0.0015        # ours: one 1 ms sample + half a zero-order hold
 link_washout_hz: 0.3        # ours; thesis: pure integrator
-gamma_max: 1000.0           # upper end of the verified gamma bisection (savgs_drake.hinf.solve_hinf)
+gamma_max: 1000.0           # upper end of the verified gamma bisection (savgs_drake.synthesis.hinf.solve_hinf)
 units:
   deflection_m: 0.01        # thesis deflection unit (cm) in m
   road_rate_m_per_s: 0.01   # thesis road height rate unit (cm/s) in m/s

@@ -29,7 +29,7 @@ w_act3:           # 0.01, control effort (link rate)
 w_dist1: 0.7      # road height rate [cm/s]
 w_dist2: 0.3      # external force [N]
 measurement_noise: 1.0e-3   # ours: small noise on both measurements makes D21 full row rank
-gamma_max: 1000.0           # upper end of the verified gamma bisection (savgs_drake.hinf.solve_hinf)
+gamma_max: 1000.0           # upper end of the verified gamma bisection (savgs_drake.synthesis.hinf.solve_hinf)
 units:
   deflection_m: 0.01        # thesis deflection unit (cm) in m
   road_rate_m_per_s: 0.01   # thesis road height rate unit (cm/s) in m/s

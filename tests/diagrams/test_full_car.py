@@ -4,14 +4,19 @@ import numpy as np
 import pytest
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 
-from savgs_drake.full_car import simulate_full_car
+from savgs_drake.studies.designs import prepare_full_car
+from savgs_drake.studies.full_car import simulate_full_car
 
 
 @pytest.fixture(scope="module")
 def road_a():
     road = FullCarRoadConfig(kind="A", length_m=120.0, seed=4)
-    return {s: simulate_full_car(FullCarConfig(scheme=s, road=road)).metrics
-            for s in ("passive", "q1-savgs", "f-savgs")}
+    runs = {}
+    for s in ("passive", "q1-savgs", "f-savgs"):
+        config = FullCarConfig(scheme=s, road=road)
+        trim, design = prepare_full_car(config)
+        runs[s] = simulate_full_car(config, trim=trim, design=design).metrics
+    return runs
 
 
 def test_q1_savgs_improves_comfort_on_road_a_within_limits(road_a):

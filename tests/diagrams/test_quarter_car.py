@@ -4,22 +4,25 @@ import numpy as np
 import pytest
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 
-from savgs_drake.quarter_car import run_case, simulate_quarter_car
+from savgs_drake.studies.chapter4 import run_case
+from savgs_drake.studies.designs import prepare_quarter_car
+from savgs_drake.studies.quarter_car import simulate_quarter_car
 
 
 @pytest.mark.parametrize("scheme", ["passive", "qa-savgs"])
-def test_scheme_rests_at_the_trim_on_a_still_load(scheme):
+def test_scheme_rests_at_the_trim_on_a_still_load(scheme, rear_qa_design):
     # force-sine before its start time: nothing excites the car.
     cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="force-sine", duration_s=0.5,
                                                           start_s=10.0))
-    run = simulate_quarter_car(cfg)
+    trim, design = prepare_quarter_car(cfg, design=rear_qa_design if scheme != "passive" else None)
+    run = simulate_quarter_car(cfg, trim=trim, design=design)
     assert np.max(np.abs(run.signals["sprung_acceleration_m_per_s2"])) < 1e-3
     assert run.metrics["link_angle_min_deg"] == pytest.approx(90.0, abs=0.01)
 
 
-def test_qa_savgs_improves_comfort_on_a_short_random_road():
+def test_qa_savgs_improves_comfort_on_a_short_random_road(rear_qa_design):
     p = run_case("passive", "random", seed=5, duration_s=4.0).metrics
-    a = run_case("qa-savgs", "random", seed=5, duration_s=4.0).metrics
+    a = run_case("qa-savgs", "random", seed=5, duration_s=4.0, design=rear_qa_design).metrics
     assert a["rci_m_per_s2"] < p["rci_m_per_s2"]
     assert not a["limits_violated"]
     assert a["energy_balance_error"] < 0.01
@@ -34,9 +37,9 @@ def test_bad_configuration_is_rejected():
         make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)), trim=None)
 
 
-def test_after_the_bump_the_corner_returns_to_its_trim():
+def test_after_the_bump_the_corner_returns_to_its_trim(rear_qa_design):
     """The link and the suspension come back after the bump (no slow wind-up of the reference)."""
-    run = run_case("qa-savgs", "bump", duration_s=5.0)
+    run = run_case("qa-savgs", "bump", duration_s=5.0, design=rear_qa_design)
     susp = run.signals["suspension_deflection_m"]
     link_deg = np.degrees(run.signals["link_angle_rad"])
     assert abs(susp[-1] - susp[0]) < 3e-3

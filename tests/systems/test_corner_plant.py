@@ -5,8 +5,8 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from savgs_drake.systems.corner_plant import make_corner_plant, render_sdf
 
+from savgs_drake.analysis.trim import holding_torque_setter, trim_context, zero_inputs
 from savgs_drake.params import GRAVITY_M_PER_S2, HARDPOINT_NAMES
-from savgs_drake.trim import holding_torque_setter, trim_context, zero_inputs
 
 OUTPUTS = ["sprung_acceleration_m_per_s2", "sprung_height_m", "suspension_deflection_m",
            "suspension_deflection_rate_m_per_s", "tyre_deflection_m", "tyre_force_N",
@@ -92,7 +92,7 @@ def test_road_step_settles_to_the_same_deflections(corner_params):
 def test_static_load_deflects_by_the_series_wheel_rate(corner_params):
     """500 N down on the body (nonlinear damper, link held): the body sinks by
     F / (k_eq k_t / (k_eq + k_t)), with k_eq from the plant's kinematics."""
-    from savgs_drake.kinematics import equivalent_properties
+    from savgs_drake.analysis.kinematics import equivalent_properties
 
     params = corner_params["front"]
     diagram, handles = make_corner_plant(params, link_drive="velocity", damper_model="nonlinear")
@@ -125,8 +125,8 @@ def test_bushing_loop_closure_trims_and_vibrates_like_the_ball():
     100 Hz)."""
     import numpy as np
 
-    from savgs_drake.linearise import linearise
-    from savgs_drake.trim import trim
+    from savgs_drake.analysis.trim import trim
+    from savgs_drake.linear.corner import linearise
 
     ball = trim("rear", 90.0, loop_closure="ball")
     bush = trim("rear", 90.0, loop_closure="bushing")

@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from savgs_drake.systems.full_car_plant import CORNERS, corner_layout, make_full_car_plant
 
-from savgs_drake.full_car import trim_full_car
+from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.params import GRAVITY_M_PER_S2, load_vehicle
 
 

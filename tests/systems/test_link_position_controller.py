@@ -7,15 +7,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from savgs_drake.inner_loop import (
+from savgs_drake.analysis.trim import trim
+from savgs_drake.params import ParameterError, load_inner_loop
+from savgs_drake.studies.inner_loop import (
     aggressive_reference,
     energy_balance,
     measure_bandwidth,
     run_reference,
     sine_response,
 )
-from savgs_drake.params import ParameterError, load_inner_loop
-from savgs_drake.trim import trim
 
 MID = math.pi / 2
 

@@ -26,12 +26,18 @@ linear FCL (damper c) driven by the same four road profiles, in third-octave ban
 import copy
 import dataclasses as dc
 
+import control
 import numpy as np
 from scipy import optimize, signal
 
-from savgs_drake import lti
-from savgs_drake.metrics import rms
+from savgs_drake.analysis.metrics import rms
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
+from savgs_drake.linear import lti
+from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import Corner, load_corner
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.quarter_car import simulate_quarter_car
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.suspension_forces import damper_force
 
@@ -99,7 +105,6 @@ def with_damper_coefficient(params: Corner, c_Ns_per_m: float) -> Corner:
 @dc.dataclass
 class DamperCheck:
     """A nonlinear passive full-car run scored against the linear model (see module docstring)."""
-
     road: str
     speed_kmh: float
     length_m: float
@@ -138,8 +143,6 @@ class DamperCheck:
 
 
 def _passive_run(corners, road_class, speed_kmh, length_m, seed):
-    from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-    from savgs_drake.full_car import simulate_full_car
 
     config = FullCarConfig("passive", FullCarRoadConfig(road_class, seed, speed_kmh, length_m),
                            damper_model="nonlinear")
@@ -165,9 +168,7 @@ def third_octave_errors_db(t, nonlinear, linear, band_hz=PSD_BAND_HZ, nperseg_s=
 def linear_body_response(run, corners, *, fcl=None):
     """The linear FCL (damper c, links held) driven by the road heights the run saw: heave, pitch
     and roll accelerations on the run's time grid."""
-    import control
 
-    from savgs_drake.full_car import linearise_full_car
 
     fcl = fcl or linearise_full_car(90.0, road_input="height", front=corners["front"],
                                     rear=corners["rear"])
@@ -210,7 +211,6 @@ class DamperCalibration:
     """Knees per pass (the first entry is the starting point)."""
     check: DamperCheck
     """The calibrated knees scored on the calibration road."""
-
     def as_json(self):
         return {"knee_m_per_s": self.knee_m_per_s, "history": self.history,
                 "passes": len(self.history) - 1, "check": self.check.as_json()}
@@ -252,8 +252,6 @@ def quarter_car_road_equivalent(corner: str | Corner = "rear", *, seed=CHAPTER4_
                                 duration_s=CHAPTER4_DESIGN_ROAD_S) -> float:
     """Equivalent damper coefficient (N s/m) of the nonlinear passive quarter car on the chapter-4
     random road (approach 1, seed 3.3.3), from its logged damper force and strut rate."""
-    from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
-    from savgs_drake.quarter_car import simulate_quarter_car
 
     run = simulate_quarter_car(QuarterCarConfig(
         "passive", RoadConfig("random", seed, duration_s), corner=corner, damper_model="nonlinear"))

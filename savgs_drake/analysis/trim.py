@@ -1,4 +1,4 @@
-"""Static equilibrium (trim) of a corner with the single link held at an angle.
+"""Static equilibrium (trim) of a corner or of the full car with the single links held at an angle.
 
 The trim is the fixed point of the plant's own discrete (SAP) update: with all velocities zero, the
 next velocities must vanish. Unknowns: heave, lower-wishbone, hub and upper-wishbone angles and the
@@ -12,11 +12,12 @@ import math
 import numpy as np
 from pydrake.systems.framework import Context, Diagram
 
-from savgs_drake.kinematics import CornerKinematics, TrimError
+from savgs_drake.analysis.kinematics import CornerKinematics, TrimError
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, load_corner
 from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
+from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 
-__all__ = ["Trim", "TrimError", "trim", "trim_context", "zero_inputs"]
+__all__ = ["Trim", "TrimError", "trim", "trim_context", "trim_full_car", "zero_inputs"]
 
 
 @dc.dataclass
@@ -197,3 +198,69 @@ def holding_torque_setter(diagram: Diagram, handles: CornerHandles):
         def set_torque(context, value):
             port.FixValue(context, [value])
     return set_torque
+
+
+def supported_weight_N(handles) -> float:
+    """Total weight on the four tyres: body plus every corner's unsprung mass, linkage and mount."""
+    plant = handles.plant
+    ctx = plant.CreateDefaultContext()
+    return float(plant.CalcTotalMass(ctx) * GRAVITY_M_PER_S2)
+
+
+def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
+                  damper_model: str = "linear", tol: float = 1e-8, max_iter: int = 25,
+                  **plant_kwargs) -> Trim:
+    """Static equilibrium of the full car with every link at ``link_angle_deg`` (0..180): the fixed
+    point of Drake's discrete update, by Newton on body heave/pitch/roll, the corners' wishbone and
+    hub angles and the four link holding torques."""
+    if not 0.0 <= link_angle_deg <= 180.0:
+        raise ValueError(f"link_angle_deg = {link_angle_deg!r} is outside the allowed range [0, 180]")
+    diagram, h = make_full_car_plant(link_drive=link_drive, damper_model=damper_model, **plant_kwargs)
+    context = diagram.CreateDefaultContext()
+    zero_inputs(diagram, context)
+    plant = h.plant
+    pc = plant.GetMyMutableContextFromRoot(context)
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    q0 = np.zeros(nq)
+    theta = math.radians(link_angle_deg)
+    for c in CORNERS:
+        q0[h.q_index[f"{c}/single_link_pivot"]] = theta
+    weight = supported_weight_N(h)
+    q0[h.q_index["heave"]] = -weight / (4 * h.corner_params["front"].tyre.stiffness_N_per_m)
+    unknown = [h.q_index[j] for j in ("heave", "pitch", "roll")] + [
+        h.q_index[f"{c}/{j}"] for c in CORNERS
+        for j in ("lower_wishbone_pivot", "lower_ball_joint", "upper_wishbone_pivot")
+        if f"{c}/{j}" in h.q_index]
+    n = len(unknown)
+
+    def set_torques(torques):
+        for c, t in zip(CORNERS, torques, strict=True):
+            if link_drive == "velocity":
+                src = h.holding_torque_sources[c]
+                src.get_mutable_source_value(src.GetMyMutableContextFromRoot(context)).SetAtIndex(0, t)
+            else:
+                diagram.GetInputPort(f"{c}_link_torque_Nm").FixValue(context, [t])
+
+    def residual(x):
+        q = q0.copy()
+        q[unknown] = x[:n]
+        plant.SetPositions(pc, q)
+        plant.SetVelocities(pc, np.zeros(nv))
+        set_torques(x[n:])
+        return plant.EvalUniquePeriodicDiscreteUpdate(pc).value()[nq:] / h.time_step_s
+
+    x0 = np.concatenate([q0[unknown], np.zeros(len(CORNERS))])
+    step = np.array([1e-6] * n + [1e-3] * len(CORNERS))
+    x, r, iterations = newton_fixed_point(
+        residual, x0, step, tol, max_iter,
+        f"no full-car static equilibrium found at link_angle_deg = {link_angle_deg}")
+    residual(x)
+    outputs = force_outputs(h.forces, context, CORNERS)
+    return Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
+                damper_model=h.damper_model, loop_closure=h.loop_closure,
+                state=plant.GetPositionsAndVelocities(pc).copy(),
+                link_torque_Nm={c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)},
+                tyre_force_N={c: outputs[f"{c}_tyre_force_N"] for c in CORNERS},
+                supported_weight_N=weight, residual=float(np.max(np.abs(r))),
+                iterations=iterations, outputs=outputs, diagram=diagram, handles=h,
+                context=context)

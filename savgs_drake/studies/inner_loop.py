@@ -15,12 +15,19 @@ import math
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
+from savgs_drake.analysis.monitor import (
+    LimitReport,
+    OperatingPoints,
+    check_limits,
+    operating_points,
+    plot_envelope,
+)
+from savgs_drake.analysis.trim import trim
 from savgs_drake.diagrams.inner_loop_rig import make_inner_loop_rig
-from savgs_drake.monitor import LimitReport, OperatingPoints, check_limits, operating_points
 from savgs_drake.params import Actuator, Corner, InnerLoop, load_actuator, load_corner, load_inner_loop
+from savgs_drake.reporting.atomic import atomic_savefig
 from savgs_drake.systems.actuated_corner import start_at_trim
 from savgs_drake.systems.pmsm_actuator import PmsmModel
-from savgs_drake.trim import trim
 
 TRIM_ANGLE_DEG = 90.0
 
@@ -187,8 +194,6 @@ def actuator_report(corner: str = "rear", profile: str = "full_car", *, seed: in
 def _write_envelope_plot(path, run, inner, actuator, corner):
     import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
 
-    from savgs_drake.atomic import atomic_savefig
-    from savgs_drake.monitor import plot_envelope
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     plot_envelope([run.points], inner.limits, actuator, labels=[f"{corner}: aggressive run"], ax=ax)

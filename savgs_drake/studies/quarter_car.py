@@ -5,13 +5,12 @@ import dataclasses as dc
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from savgs_drake import metrics
-from savgs_drake.design import quarter_car_design
-from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
-from savgs_drake.inner_loop import SimulationDiverged, energy_balance
-from savgs_drake.monitor import check_limits, operating_points
+from savgs_drake.analysis import metrics
+from savgs_drake.analysis.monitor import check_limits, operating_points
+from savgs_drake.analysis.trim import trim as trim_corner
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, make_quarter_car_diagram
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.trim import trim as trim_corner
+from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
                      "suspension_deflection_m": 2.0}
@@ -30,24 +29,13 @@ class QuarterCarRun:
     design: object = None
 
 
-def prepare_quarter_car(config: QuarterCarConfig, *, design=None):
-    """What the builder needs for ``config``: ``(trim, design)``, the corner's trim at its trim
-    angle and, for QA-SAVGS, the H-infinity design of ``config.hinf_weights`` (unless given)."""
-    config.validate()
-    params = load_corner(config.corner)
-    tr = trim_corner(params, params.link.trim_angle_deg, link_drive="velocity",
-                     damper_model=config.damper_model)
-    if config.scheme == "qa-savgs" and design is None:
-        design = quarter_car_design(config.corner, config.hinf_weights or None)
-    return tr, design
-
-
-def simulate_quarter_car(config: QuarterCarConfig, *, design=None, trim=None) -> QuarterCarRun:
-    """Simulate ``config`` from the 90 deg trim and compute every metric (``design``, ``trim``:
-    computed by :func:`prepare_quarter_car` when not given)."""
-    if trim is None or design is None:
-        computed, design = prepare_quarter_car(config, design=design)
-        trim = trim or computed
+def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) -> QuarterCarRun:
+    """Simulate ``config`` from the trim and compute every metric. ``trim``: the corner's
+    (computed when None); ``design``: the H-infinity design QA-SAVGS needs
+    (:func:`savgs_drake.studies.designs.prepare_quarter_car` computes both)."""
+    if trim is None:
+        params = load_corner(config.corner)
+        trim = trim_corner(params, params.link.trim_angle_deg, damper_model=config.damper_model)
     diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
     context = diagram.CreateDefaultContext()
     handles.start(context)
@@ -96,12 +84,3 @@ def _actuator_metrics(points, config, handles):
             "max_abs_link_speed_rad_per_s": lim.max_abs_link_speed_rad_per_s,
             "limits_violated": lim.limits_violated, "violations": lim.violations,
             "energy_balance_error": energy_balance(points, actuator)["relative_error"]}
-
-
-def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
-             hinf_weights: str = "", design=None, trim=None, **road_kwargs) -> QuarterCarRun:
-    """Convenience: one scheme on one of the chapter-4 cases with its default duration."""
-    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
-                    **road_kwargs)
-    return simulate_quarter_car(QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights),
-                                design=design, trim=trim)

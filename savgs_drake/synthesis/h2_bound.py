@@ -21,9 +21,9 @@ Cost: J = E[acc^2] + rho (E[l^2] + delta E[u^2]) + mu E[tyre^2] + eps E[defl^2],
 link rate (after the inner loop) and u the rate command (``H2Options.link_rate = "command"``:
 rho E[u^2] instead). Defaults: delta = 0.1, eps = 100 s^-4.
 
-* Plant: ``lin`` (a :class:`~savgs_drake.linearise.LinearCorner` or its SI StateSpace; the caller
+* Plant: ``lin`` (a :class:`~savgs_drake.linear.corner.LinearCorner` or its SI StateSpace; the caller
   chooses which damper coefficient was linearised), external-force input dropped, with the
-  synthesis actuation model of :mod:`savgs_drake.hinf` on the link-rate input
+  synthesis actuation model of :mod:`savgs_drake.synthesis.hinf` on the link-rate input
   (``actuation_model``: the inner-loop lag, 18 Hz, and the sampling delay, 1.5 ms first-order
   Pade). No link washout: for a bound the washout belongs to the controller (a linear controller
   can implement it). With the lag, D12 = D22 = 0 from u; without it (``inner_loop_lag_hz = 0``,
@@ -84,7 +84,7 @@ each budget b (rms of the actual link rate l, rad/s, ``link_rate = "actual"``; o
    ``rhi_floor_met = False``.
 
 The RCI improvement is 1 - rms acc / rms acc passive, the RHI improvement 1 - rms tyre deflection /
-rms tyre deflection passive, in % (as :func:`savgs_drake.metrics.improvement_pct`).
+rms tyre deflection passive, in % (as :func:`savgs_drake.analysis.metrics.improvement_pct`).
 """
 
 import dataclasses as dc
@@ -95,9 +95,9 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from savgs_drake.hinf import actuation_model
-from savgs_drake.linearise import INPUT_NAMES, OUTPUT_NAMES, LinearCorner
-from savgs_drake.metrics import improvement_pct
+from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.linear.corner import INPUT_NAMES, OUTPUT_NAMES, LinearCorner
+from savgs_drake.synthesis.hinf import actuation_model
 from savgs_drake.systems.road_sources import RandomRoadApproach1
 
 ROAD_RATE, LINK_RATE = INPUT_NAMES[0], INPUT_NAMES[2]
@@ -247,7 +247,7 @@ class H2Problem:
 
     ``lin`` needs the road height rate and link rate inputs and the tyre deflection, sprung
     acceleration, suspension deflection and link angle outputs, found by the names of
-    :mod:`savgs_drake.linearise` or, for an unnamed StateSpace, at their positions there."""
+    :mod:`savgs_drake.linear.corner` or, for an unnamed StateSpace, at their positions there."""
 
     def __init__(self, lin: LinearCorner | control.StateSpace, options: H2Options | None = None):
         o = self.options = (options or H2Options()).validate()
@@ -455,7 +455,7 @@ def h2_point(lin: LinearCorner | control.StateSpace, rho: float, mu: float = 0.0
 
     Examples
     --------
-    >>> from savgs_drake.linearise import linearise
+    >>> from savgs_drake.linear.corner import linearise
     >>> p = h2_point(linearise("rear"), rho=1e8)
     >>> round(p.rci_improvement_pct, 3)  # link rate priced out: passive
     0.0

@@ -1,14 +1,14 @@
 """Verified H-infinity designs chosen by name (``savgs-drake design``): car, plant and weights.
 
-* ``car="quarter"``: QA-SAVGS (:func:`savgs_drake.hinf.design_quarter_car`) on ``plant="ours"``
+* ``car="quarter"``: QA-SAVGS (:func:`savgs_drake.synthesis.hinf.design_quarter_car`) on ``plant="ours"``
   (our Drake linearisation of the rear corner at 90 deg) or ``plant="thesis-qcl"`` (the QCL printed
   in seed 4.3.1, in its Table 4.1 reading: deflections and road height in cm), with the retuned
   weights (``hinf_quarter_car.yaml``) or the seed 4.3.3 ones (``hinf_quarter_car_thesis.yaml``);
-* ``car="full"``: F-SAVGS (:func:`savgs_drake.hinf_full_car.design_full_car`) on our FCL. There is
+* ``car="full"``: F-SAVGS (:func:`savgs_drake.synthesis.hinf_full_car.design_full_car`) on our FCL. There is
   one full-car weights file, ``hinf_full_car.yaml``: it *is* the seed 5.3.2 set (plus the scalings
   the thesis does not give), never retuned, so ``weights="retuned"`` and ``"thesis"`` both name it.
 
-Both cars go through the same verified bisection (:func:`savgs_drake.hinf.solve_hinf`).
+Both cars go through the same verified bisection (:func:`savgs_drake.synthesis.hinf.solve_hinf`).
 """
 
 import dataclasses as dc
@@ -17,7 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
+from savgs_drake import thesis
+from savgs_drake.linear.corner import LinearCorner, linearise
+from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import ParameterError, models_dir
+from savgs_drake.reporting.atomic import atomic_save_npz
+from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, GAMMA_TOL, design_quarter_car, load_weights
 
 PLANTS = {"quarter": ("ours", "thesis-qcl"), "full": ("ours",)}
 """Plants allowed for each car."""
@@ -41,10 +46,8 @@ def check_choice(car: str, plant: str, weights: str):
 
 def thesis_qcl_corner():
     """The printed QCL (seed 4.3.1) in its Table 4.1 (cm) reading, scaled to SI, as a
-    :class:`~savgs_drake.linearise.LinearCorner` (inputs road rate, force, link rate; outputs
+    :class:`~savgs_drake.linear.corner.LinearCorner` (inputs road rate, force, link rate; outputs
     tyre deflection, sprung acceleration, suspension deflection)."""
-    from savgs_drake import thesis
-    from savgs_drake.linearise import LinearCorner
 
     A, B, C, D = thesis.qcl("table4.1")
     return LinearCorner(corner="rear, thesis QCL", angle_deg=90.0, A=A, B=B, C=C, D=D,
@@ -56,19 +59,16 @@ def thesis_qcl_corner():
 @dc.dataclass
 class DesignRun:
     """One named synthesis and its verification."""
-
     car: str
     plant: str
     weights: str
     weights_file: str
     design: object
-    """:class:`~savgs_drake.hinf.HinfDesign` or :class:`~savgs_drake.hinf_full_car.FullCarDesign`."""
+    """:class:`~savgs_drake.synthesis.hinf.HinfDesign` or
+    :class:`~savgs_drake.synthesis.hinf_full_car.FullCarDesign`."""
     synthesis_time_s: float
     """Wall time of the synthesis alone (the plant's linearisation excluded)."""
-
     def as_json(self):
-        from savgs_drake.hinf import DESIGN_RELAXATION, GAMMA_TOL
-
         d, P = self.design, self.design.P
         data = d.as_json()
         return {"car": self.car, "plant": self.plant, "weights": self.weights,
@@ -86,8 +86,6 @@ class DesignRun:
         """Write the generalised plant ``P_A..P_D`` (last inputs the controls, last outputs the
         measurements), the controller of the LFT ``K_A..K_D`` (the one ``gamma`` was verified for),
         ``n_measurements``, ``n_controls`` and the gammas to ``path`` (.npz), atomically."""
-        from savgs_drake.atomic import atomic_save_npz
-
         d = self.design
         atomic_save_npz(Path(path), P_A=d.P.A, P_B=d.P.B, P_C=d.P.C, P_D=d.P.D, K_A=d.K_inf.A,
                         K_B=d.K_inf.B, K_C=d.K_inf.C, K_D=d.K_inf.D,
@@ -102,20 +100,17 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
     check_choice(car, plant, weights)
     weights_file = WEIGHT_FILES[car, weights]
     if car == "quarter":
-        from savgs_drake.hinf import design_quarter_car, load_weights
 
         if plant == "thesis-qcl":
             lin = thesis_qcl_corner()
         else:
-            from savgs_drake.linearise import linearise
 
             lin = linearise("rear", 90.0)
         w = load_weights(models_dir() / weights_file)
         t0 = time.perf_counter()
         design = design_quarter_car(lin, w)
     else:
-        from savgs_drake.full_car import linearise_full_car
-        from savgs_drake.hinf_full_car import design_full_car, load_full_car_weights
+        from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
 
         fcl = linearise_full_car(90.0, road_input="height")
         w = load_full_car_weights(models_dir() / weights_file)
@@ -123,51 +118,3 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
         design = design_full_car(fcl, w)
     elapsed = time.perf_counter() - t0
     return DesignRun(car, plant, weights, weights_file, design, float(np.round(elapsed, 3)))
-
-
-# -- The designs the schemes use (computed by the caller, passed to the diagram builders) -----------
-def design_damper_Ns_per_m(corner: str = "rear") -> float:
-    """The damper coefficient of the chapter-4 synthesis plant: the equivalent coefficient
-    -E[F v] / E[v^2] of the nonlinear passive corner on the chapter-4 random road, measured on a
-    60 s record of its own seed (:func:`savgs_drake.damper_calibration.quarter_car_road_equivalent`)."""
-    from savgs_drake.damper_calibration import quarter_car_road_equivalent
-
-    return quarter_car_road_equivalent(corner)
-
-
-def design_corner(corner: str = "rear", damper_Ns_per_m: float | None = None):
-    """The corner parameters linearised for the chapter-4 design: the damper is the road
-    equivalent (``damper_Ns_per_m``, measured by :func:`design_damper_Ns_per_m` when None)."""
-    from savgs_drake.damper_calibration import with_damper_coefficient
-    from savgs_drake.params import load_corner
-
-    c = design_damper_Ns_per_m(corner) if damper_Ns_per_m is None else damper_Ns_per_m
-    return with_damper_coefficient(load_corner(corner), c)
-
-
-def design_linearisation(corner: str = "rear", damper_Ns_per_m: float | None = None):
-    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg (the
-    design, the weight sweep and the H2 bound share it)."""
-    from savgs_drake.linearise import linearise
-
-    return linearise(design_corner(corner, damper_Ns_per_m), 90.0)
-
-
-def quarter_car_design(corner: str = "rear", weights: str | Path | None = None, *,
-                       linearisation=None):
-    """QA-SAVGS: the H-infinity design on ``linearisation`` (default :func:`design_linearisation`
-    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
-    from savgs_drake.hinf import design_quarter_car, load_weights
-
-    lin = design_linearisation(corner) if linearisation is None else linearisation
-    return design_quarter_car(lin, load_weights(weights or None))
-
-
-def full_car_design(weights: str | Path | None = None, *, fcl=None):
-    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None) at 90 deg with
-    the weights file ``weights`` (None: ``hinf_full_car.yaml``)."""
-    from savgs_drake.full_car import linearise_full_car
-    from savgs_drake.hinf_full_car import design_full_car, load_full_car_weights
-
-    fcl = linearise_full_car(90.0, road_input="height") if fcl is None else fcl
-    return design_full_car(fcl, load_full_car_weights(weights or None))

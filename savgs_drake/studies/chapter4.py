@@ -14,18 +14,25 @@ from pathlib import Path
 import control
 import numpy as np
 
-from savgs_drake import metrics, thesis
-from savgs_drake.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.damper_calibration import equivalent_coefficient
-from savgs_drake.design import design_damper_Ns_per_m, design_linearisation, quarter_car_design
-from savgs_drake.h2_bound import h2_frontier
-from savgs_drake.hinf import design_quarter_car, lft, load_weights
-from savgs_drake.inner_loop import SimulationDiverged
-from savgs_drake.metrics import improvement_pct
-from savgs_drake.monitor import OperatingPoints, plot_envelope
-from savgs_drake.parallel import map_cases
+from savgs_drake import thesis
+from savgs_drake.analysis import metrics
+from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.quarter_car import DEFAULT_DURATIONS_S, run_case
+from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.studies.damper_calibration import equivalent_coefficient
+from savgs_drake.studies.designs import (
+    design_damper_Ns_per_m,
+    design_linearisation,
+    prepare_quarter_car,
+    quarter_car_design,
+)
+from savgs_drake.studies.inner_loop import SimulationDiverged
+from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.quarter_car import DEFAULT_DURATIONS_S, QuarterCarRun, simulate_quarter_car
+from savgs_drake.synthesis.h2_bound import h2_frontier
+from savgs_drake.synthesis.hinf import design_quarter_car, lft, load_weights
 
 THESIS = {"random": thesis.CHAPTER4_RANDOM,
           "sine": {"acc_amplitude_m_per_s2": thesis.CHAPTER4_SINE_REDUCTION_PCT,
@@ -37,6 +44,19 @@ FRONTIER_ACT3_SCALES = (0.75, 1.0, 1.5, 2.0, 3.0)
 """The weight sweep of the frontier: the link-rate weight W_act3 scaled around the design's."""
 FRONTIER_BUDGETS_RAD_PER_S = (1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 6.0)
 CASES = ("sine", "random", "bump", "force-sine", "force-random")
+
+
+def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
+             hinf_weights: str = "", design=None, trim=None, **road_kwargs) -> QuarterCarRun:
+    """One scheme on one of the chapter-4 cases with its default duration; ``design`` and ``trim``
+    are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given."""
+    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
+                    **road_kwargs)
+    config = QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights)
+    if trim is None or (design is None and scheme != "passive"):
+        computed, design = prepare_quarter_car(config, design=design)
+        trim = trim or computed
+    return simulate_quarter_car(config, design=design, trim=trim)
 
 
 @dc.dataclass
@@ -107,7 +127,7 @@ def run_frontier(seed=0, duration_s=None, progress=print, *, passive=None, worke
                  scheduler=None, progress_bar=False, setup: Chapter4Setup | None = None):
     """The random-road frontier: QA-SAVGS designs over a sweep of the link-rate weight (each one
     simulated on the nonlinear corner, seed ``seed``) beside the H2 bound of the same synthesis
-    plant (:mod:`savgs_drake.h2_bound`): the best RCI any linear controller with these two
+    plant (:mod:`savgs_drake.synthesis.h2_bound`): the best RCI any linear controller with these two
     measurements reaches at each rms link rate, with RHI not worse than passive, and without.
     ``passive``: the passive metrics of that road and seed, when the caller has them."""
     progress(f"[frontier] W_act3 x {list(FRONTIER_ACT3_SCALES)}")
@@ -429,7 +449,7 @@ def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):
                     f"{m['power_mean_W']:.1f} | {m['power_peak_W']:.1f} | {m['max_abs_torque_Nm']:.1f} | "
                     f"{'BROKEN' if m['limits_violated'] else 'ok'} |")
     lines += ["", "## The frontier: what any linear controller can do here", "",
-              "The H2 bound (`savgs_drake.h2_bound`): the synthesis plant of this design (the same "
+              "The H2 bound (`savgs_drake.synthesis.h2_bound`): the synthesis plant of this design (the same "
               "linearisation, 18 Hz inner-loop lag and 1.5 ms delay) on the approach-1 road as an "
               "exact shaping filter, measuring sprung acceleration and suspension deflection like "
               "QA-SAVGS, with the cost E[a^2] + rho E[link rate^2] + mu E[tyre^2]; rho is tuned so "

@@ -13,7 +13,8 @@ from pathlib import Path
 import control
 import numpy as np
 
-from savgs_drake.hinf import (
+from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
+from savgs_drake.synthesis.hinf import (
     PeakGain,
     Zpk,
     actuation_model,
@@ -21,7 +22,6 @@ from savgs_drake.hinf import (
     verification_json,
     with_link_washout,
 )
-from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
 
 N_CORNERS = 4
 
@@ -99,7 +99,7 @@ def _named(zpk: Zpk, inp, out):
 
 def generalised_plant(fcl_height, w: FullCarWeights):
     """P with inputs [d1..d6, e1..e7, u1..u4] and outputs [z1..z15, y1..y7]; ``fcl_height`` is
-    :func:`savgs_drake.full_car.linearise_full_car` with ``road_input="height"``."""
+    :func:`savgs_drake.linear.full_car.linearise_full_car` with ``road_input="height"``."""
     G = control.ss(fcl_height.A, fcl_height.B, fcl_height.C, fcl_height.D)
     if w.link_washout_hz > 0:
         G = with_link_washout(G, w.link_washout_hz, count=N_CORNERS)

@@ -12,13 +12,14 @@ from pathlib import Path
 import control
 import numpy as np
 
-from savgs_drake import lti, qecl, thesis
-from savgs_drake.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.kinematics import CornerKinematics, equivalent_properties
-from savgs_drake.linearise import linearise
+from savgs_drake import thesis
+from savgs_drake.analysis.kinematics import CornerKinematics, equivalent_properties
+from savgs_drake.analysis.trim import trim
+from savgs_drake.linear import lti, qecl
+from savgs_drake.linear.corner import linearise
 from savgs_drake.params import load_corner
+from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.systems.corner_plant import make_corner_plant
-from savgs_drake.trim import trim
 
 CORNERS = ("front", "rear")
 
@@ -74,8 +75,9 @@ def summary_table(summaries) -> str:
         lines.append(f"| {s['corner']} | installation ratio R_SD | "
                      f"{eq['installation_ratio']:.4f} | - | - |")
         tr = s["trim"]
-        lines.append(f"| {s['corner']} | link holding torque (N m) | {tr['link_torque_Nm'][s['corner']]:.2f} | - | - |")
-        lines.append(f"| {s['corner']} | tyre force / supported weight (N) | {tr['tyre_force_N'][s['corner']]:.1f} / "
+        torque, tyre = tr["link_torque_Nm"][s["corner"]], tr["tyre_force_N"][s["corner"]]
+        lines.append(f"| {s['corner']} | link holding torque (N m) | {torque:.2f} | - | - |")
+        lines.append(f"| {s['corner']} | tyre force / supported weight (N) | {tyre:.1f} / "
                      f"{tr['supported_weight_N']:.1f} | - | - |")
     lines += ["", "| corner | mode | Drake linearisation | 2-mass QECL (our k_eq, c_eq) | thesis QCL |",
               "|---|---|---|---|---|"]

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from savgs_drake import thesis
-from savgs_drake.kinematics import equivalent_properties
+from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.params import Corner
 from savgs_drake.systems.corner_plant import make_corner_plant
 

@@ -11,18 +11,18 @@ from pathlib import Path
 
 import numpy as np
 
-from savgs_drake import metrics as mt
 from savgs_drake import thesis
-from savgs_drake.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.damper_calibration import equivalent_coefficient
-from savgs_drake.design import full_car_design, quarter_car_design
+from savgs_drake.analysis import metrics as mt
+from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-from savgs_drake.full_car import simulate_full_car
-from savgs_drake.metrics import improvement_pct
-from savgs_drake.monitor import OperatingPoints, plot_envelope
-from savgs_drake.parallel import map_cases
+from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.seven_dof import body_response, seven_dof
+from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.studies.damper_calibration import equivalent_coefficient
+from savgs_drake.studies.designs import full_car_design, quarter_car_design
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.parallel import map_cases
 from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "q1-savgs", "f-savgs")
@@ -52,7 +52,7 @@ def _case(road, seed, scheme, length_m, bump_duration_s, design=None):
 def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0, *,
                  workers=1, scheduler=None, progress_bar=False, designs=None):
     """Every chapter-5 case, on ``workers`` processes (or a dask ``scheduler``); the same runs, bit
-    for bit, whatever the worker count (:mod:`savgs_drake.parallel`). ``designs``: as
+    for bit, whatever the worker count (:mod:`savgs_drake.studies.parallel`). ``designs``: as
     :func:`chapter5_designs` (computed when None)."""
     designs = designs or chapter5_designs()
     cases = [(road, seed, scheme, length_m, bump_duration_s, designs[scheme])

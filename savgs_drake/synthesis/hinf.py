@@ -32,7 +32,7 @@ import scipy.linalg
 import scipy.linalg.lapack
 import scipy.optimize
 
-from savgs_drake.linearise import LinearCorner
+from savgs_drake.linear.corner import LinearCorner
 from savgs_drake.params import ParameterError, _check, _positive, load_typed_yaml, models_dir
 
 DESIGN_RELAXATION = 1.1

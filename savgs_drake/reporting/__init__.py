@@ -1,0 +1,1 @@
+"""Reporting: tables, figures and markdown, and the atomic writers."""

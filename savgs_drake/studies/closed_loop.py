@@ -1,0 +1,37 @@
+"""``savgs-drake linearise --closed-loop``: a scheme's closed loop built as for a simulation, on a
+flat road, at its trim, linearised (:mod:`savgs_drake.linear.closed_loop`)."""
+
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
+from savgs_drake.linear.closed_loop import ClosedLoop, linearise_diagram
+
+
+def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
+                trim=None) -> ClosedLoop:
+    """The closed loop of ``scheme`` on the ``car`` (``quarter`` or ``full``) linearised at its
+    90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None."""
+    if car == "quarter":
+        from savgs_drake.studies.designs import prepare_quarter_car
+
+        config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
+                                  damper_model=damper_model)
+        if trim is None or (design is None and scheme != "passive"):
+            computed, design = prepare_quarter_car(config, design=design)
+            trim = trim or computed
+        diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
+        step = handles.corner.time_step_s
+    elif car == "full":
+        from savgs_drake.studies.designs import prepare_full_car
+
+        config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),
+                               damper_model=damper_model)
+        if trim is None or (design is None and scheme != "passive"):
+            computed, design = prepare_full_car(config, design=design)
+            trim = trim or computed
+        diagram, handles = make_full_car_diagram(config, trim=trim, design=design)
+        step = handles.car_handles.time_step_s
+    else:
+        raise ValueError(f"car = {car!r} is not one of ['quarter', 'full']")
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    return ClosedLoop(car, scheme, step, linearise_diagram(diagram, context))

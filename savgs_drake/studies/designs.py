@@ -1,0 +1,79 @@
+"""The designs and trims the schemes use, computed by the caller and passed to the diagram builders
+(which only build): the chapter-4 QA-SAVGS design on the road-equivalent corner, the two axles'
+designs of Q1-SAVGS, the F-SAVGS design on the FCL, and ``prepare_*``, everything one run of a
+config needs."""
+
+from pathlib import Path
+
+from savgs_drake.analysis.trim import trim, trim_full_car
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig
+from savgs_drake.linear.corner import linearise
+from savgs_drake.linear.full_car import linearise_full_car
+from savgs_drake.params import load_corner
+from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent, with_damper_coefficient
+from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
+from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
+
+
+def design_damper_Ns_per_m(corner: str = "rear") -> float:
+    """The damper coefficient of the chapter-4 synthesis plant: the equivalent coefficient
+    -E[F v] / E[v^2] of the nonlinear passive corner on the chapter-4 random road, measured on a
+    60 s record of its own seed
+    (:func:`savgs_drake.studies.damper_calibration.quarter_car_road_equivalent`)."""
+    return quarter_car_road_equivalent(corner)
+
+
+def design_corner(corner: str = "rear", damper_Ns_per_m: float | None = None):
+    """The corner parameters linearised for the chapter-4 design: the damper is the road
+    equivalent (``damper_Ns_per_m``, measured by :func:`design_damper_Ns_per_m` when None)."""
+    c = design_damper_Ns_per_m(corner) if damper_Ns_per_m is None else damper_Ns_per_m
+    return with_damper_coefficient(load_corner(corner), c)
+
+
+def design_linearisation(corner: str = "rear", damper_Ns_per_m: float | None = None):
+    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg (the
+    design, the weight sweep and the H2 bound share it)."""
+    return linearise(design_corner(corner, damper_Ns_per_m), 90.0)
+
+
+def quarter_car_design(corner: str = "rear", weights: str | Path | None = None, *,
+                       linearisation=None):
+    """QA-SAVGS: the H-infinity design on ``linearisation`` (default :func:`design_linearisation`
+    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
+    lin = design_linearisation(corner) if linearisation is None else linearisation
+    return design_quarter_car(lin, load_weights(weights or None))
+
+
+def full_car_design(weights: str | Path | None = None, *, fcl=None):
+    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None) at 90 deg with
+    the weights file ``weights`` (None: ``hinf_full_car.yaml``)."""
+    fcl = linearise_full_car(90.0, road_input="height") if fcl is None else fcl
+    return design_full_car(fcl, load_full_car_weights(weights or None))
+
+
+def prepare_quarter_car(config: QuarterCarConfig, *, design=None):
+    """What the builder needs for ``config``: ``(trim, design)``, the corner's trim at its trim
+    angle and, for QA-SAVGS, the H-infinity design of ``config.hinf_weights`` (unless given)."""
+    config.validate()
+    params = load_corner(config.corner)
+    tr = trim(params, params.link.trim_angle_deg, link_drive="velocity",
+              damper_model=config.damper_model)
+    if config.scheme == "qa-savgs" and design is None:
+        design = quarter_car_design(config.corner, config.hinf_weights or None)
+    return tr, design
+
+
+def prepare_full_car(config, *, front=None, rear=None, design=None):
+    """What the builder needs for ``config``: ``(trim, design)``: the car's trim at 90 deg and the
+    scheme's design (Q1-SAVGS: both axles' quarter-car designs; F-SAVGS: the full-car design of
+    ``config.hinf_weights``), unless ``design`` is given."""
+    config.validate()
+    tr = trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
+                       front=front, rear=rear)
+    if design is None and config.scheme == "q1-savgs":
+        design = {axle: quarter_car_design(axle) for axle in ("front", "rear")}
+    elif design is None and config.scheme == "f-savgs":
+        design = full_car_design(config.hinf_weights or None)
+    return tr, design
+
+

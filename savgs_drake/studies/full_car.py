@@ -1,0 +1,86 @@
+"""Run a full-car scheme and score it with the chapter-5 metrics (``simulate --car full``)."""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from savgs_drake.analysis import metrics as mt
+from savgs_drake.analysis.monitor import OperatingPoints, check_limits, operating_points
+from savgs_drake.analysis.trim import trim_full_car
+from savgs_drake.diagrams.full_car import make_full_car_diagram
+from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.studies.inner_loop import SimulationDiverged
+from savgs_drake.systems.full_car_plant import CORNERS
+
+
+@dc.dataclass
+class FullCarRun:
+    config: object
+    time_s: np.ndarray
+    signals: dict
+    metrics: dict
+
+
+def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) -> FullCarRun:
+    """Simulate a full-car scheme from the trim and compute the chapter-5 metrics (``front``,
+    ``rear``: corner parameters instead of the packaged ones; ``trim``: the car's, computed when
+    None; ``design``: what the SAVGS schemes need, see
+    :func:`savgs_drake.studies.designs.prepare_full_car`)."""
+
+    if trim is None:
+        trim = trim_full_car(90.0, damper_model=config.damper_model, front=front, rear=rear)
+    diagram, handles = make_full_car_diagram(config, trim=trim, design=design, front=front,
+                                             rear=rear)
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    Simulator(diagram, context).AdvanceTo(config.road.duration_s)
+    pts = operating_points(handles.loggers, context)
+    sig, t = pts.signals, pts.time_s
+    for name, values in sig.items():
+        if not np.all(np.isfinite(values)):
+            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} is not finite")
+    dt = float(t[1] - t[0])
+    road = config.road
+    m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,
+         "speed_kmh": road.bump_speed_kmh if road.kind == "bump-left" else road.speed_kmh,
+         "duration_s": road.duration_s}
+    m["rci_m_per_s2"] = [mt.rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in CORNERS]
+    m["tyre_deflection_peak_m"] = [
+        float(np.max(np.abs(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])))
+        for c in CORNERS]
+    m["rhi_m"] = [mt.rms(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])
+                  for c in CORNERS]
+    m["suspension_travel_range_m"] = [float(np.ptp(sig[f"{c}_suspension_deflection_m"]))
+                                      for c in CORNERS]
+    for key in ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                "roll_acceleration_rad_per_s2"):
+        m[f"rms_{key}"] = mt.rms(sig[key])
+    # MCI, seed eq. 5.2-5.3: rms of the root-sum-square of pitch and roll accelerations.
+    m["mci_rad_per_s2"] = mt.rms(np.hypot(sig["pitch_acceleration_rad_per_s2"],
+                                          sig["roll_acceleration_rad_per_s2"]))
+    psd_2hz = []
+    for c in CORNERS:
+        f, pxx = mt.psd(sig[f"{c}_sprung_acceleration_m_per_s2"], dt, 4.0)
+        band = (f >= 1.5) & (f <= 2.5)
+        psd_2hz.append(float(np.mean(pxx[band])))
+    m["acc_psd_2hz_m2_per_s4_per_hz"] = psd_2hz
+    m["link_angle_range_deg"] = [[float(np.degrees(sig[f"{c}_link_angle_rad"].min())),
+                                  float(np.degrees(sig[f"{c}_link_angle_rad"].max()))]
+                                 for c in CORNERS]
+    if config.scheme == "passive":
+        m.update(power_mean_W=[0.0] * 4, power_peak_W=[0.0] * 4, limits_violated=False,
+                 violations=[])
+    else:
+        actuator, inner = load_actuator(), load_inner_loop(config.inner_profile)
+        violations, means, peaks = [], [], []
+        for c in CORNERS:
+            sub = OperatingPoints(t, {k.removeprefix(f"{c}_"): v for k, v in sig.items()
+                                      if k.startswith(f"{c}_")})
+            rep = check_limits(sub, inner.limits, actuator)
+            violations += [f"{c}: {v}" for v in rep.violations]
+            means.append(float(np.mean(sub["electrical_power_W"])))
+            peaks.append(float(np.max(sub["electrical_power_W"])))
+        m.update(power_mean_W=means, power_peak_W=peaks, limits_violated=bool(violations),
+                 violations=violations)
+    return FullCarRun(config, t, sig, m)
