@@ -115,7 +115,7 @@ HEAVE_JOINT = """<joint name="heave" type="prismatic">
       <child>chassis</child>
       <axis><xyz>0 0 1</xyz><limit><effort>0</effort></limit></axis>
     </joint>"""
-LOOP_CLOSURES = ("ball", "bushing")
+LOOP_CLOSURES = ("ball", "distance", "bushing")
 DEFAULT_LOOP_CLOSURE = "ball"
 LOOP_BUSHING_STIFFNESS_N_PER_M = 1e7
 """Axial stiffness of the C-D bushing (numerical model, not vehicle data): 0.3-0.5 mm under the
@@ -161,7 +161,7 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
     hub = [(params.unsprung_mass_kg, g.H[1:], (hub_i,) * 3)]
     chassis = [(MOUNT_MASS_KG if mounted else params.sprung_mass_kg, tuple(params.sprung_cm_m),
                 (10.0,) * 3)]
-    if loop_closure == "bushing":
+    if loop_closure != "ball":
         hub.append((mw / 2, g.D[1:], (0.0,) * 3))
         chassis.append((mw / 2, g.C[1:], (0.0,) * 3))
     hub_m, hub_y, hub_z, hub_ixx, hub_iyy, hub_izz, hub_iyz = _lumped(hub)
@@ -199,6 +199,10 @@ def add_loop_closure(plant, instance, params: Corner, loop_closure: str):
     if loop_closure == "ball":
         return None
     g = CornerGeometry.from_params(params)
+    if loop_closure == "distance":
+        return plant.AddDistanceConstraint(
+            plant.GetBodyByName("chassis", instance), g.C, plant.GetBodyByName("hub", instance), g.D,
+            float(np.linalg.norm(g.D - g.C)))
     return plant.AddForceElement(LinearSpringDamper(
         plant.GetBodyByName("chassis", instance), g.C, plant.GetBodyByName("hub", instance), g.D,
         float(np.linalg.norm(g.D - g.C)), LOOP_BUSHING_STIFFNESS_N_PER_M,

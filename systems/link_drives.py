@@ -42,6 +42,9 @@ from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
 from savgs_drake.params import Actuator, InnerLoop
 
 STATES_PER_CORNER = 3
+OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_reference_clamped_rad",
+           "q_current_A", "phase_current_A", "voltage_V", "electrical_power_W", "mechanical_power_W")
+"""One entry per corner each (``losses_W``, declared after them, has six per corner)."""
 
 
 @TemplateSystem.define("LinkDrives_", T_list=SCALARS)
@@ -59,18 +62,9 @@ def LinkDrives_(T):
             self._state = self.DeclareDiscreteState(STATES_PER_CORNER * n)
             self._cached = declare_cached(self, "operating points", self._calc)
             self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
-            for name, fn in (
-                    ("link_torque_Nm", lambda r: r[0].link_torque_Nm),
-                    ("current_command_A", lambda r: r[0].current_A),
-                    ("torque_reference_Nm", lambda r: r[0].link_torque_Nm),
-                    ("angle_reference_clamped_rad", lambda r: r[2]),
-                    ("q_current_A", lambda r: r[0].current_A),
-                    ("phase_current_A", lambda r: sabs(r[0].current_A)),
-                    ("voltage_V", lambda r: r[0].voltage_V),
-                    ("electrical_power_W", lambda r: r[0].electrical_power_W),
-                    ("mechanical_power_W", lambda r: r[0].link_torque_Nm * r[5])):
-                self.DeclareVectorOutputPort(name, n, self._output(fn))
-            self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._calc_losses)
+            for name in OUTPUTS:
+                self.DeclareVectorOutputPort(name, n, self._output(name))
+            self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._output("losses_W"))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -91,21 +85,31 @@ def LinkDrives_(T):
             for k, law in enumerate(self.laws):
                 state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
                 rows.append(law.command(ref[k], theta[k], w[k], state) + (w[k],))
-            return rows
+            # Every output's vector, built once per step: the port callbacks only copy.
+            ops = [r[0] for r in rows]
+            out = {
+                "link_torque_Nm": [op.link_torque_Nm for op in ops],
+                "current_command_A": [op.current_A for op in ops],
+                "angle_reference_clamped_rad": [r[2] for r in rows],
+                "phase_current_A": [sabs(op.current_A) for op in ops],
+                "voltage_V": [op.voltage_V for op in ops],
+                "electrical_power_W": [op.electrical_power_W for op in ops],
+                "mechanical_power_W": [op.link_torque_Nm * r[5] for op, r in zip(ops, rows, strict=True)],
+                "losses_W": [p for op in ops for p in op.losses_W],
+            }
+            out["torque_reference_Nm"] = out["link_torque_Nm"]
+            out["q_current_A"] = out["current_command_A"]
+            return rows, {k: np.array(v) for k, v in out.items()}
 
-        def _output(self, fn):
+        def _output(self, name):
             def calc(context, output):
-                output.SetFromVector(np.array([fn(r) for r in self._cached.Eval(context)]))
+                output.SetFromVector(self._cached.Eval(context)[1][name])
             return calc
-
-        def _calc_losses(self, context, output):
-            output.SetFromVector(np.array([p for r in self._cached.Eval(context)
-                                           for p in r[0].losses_W]))
 
         def _update(self, context, discrete_state):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             new = []
-            for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context), strict=True)):
+            for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context)[0], strict=True)):
                 op, _, _, e, saturated, w = r
                 state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
                 new.extend(law.next_state(state, op, w, e, saturated))

@@ -239,14 +239,15 @@ def SuspensionForces_(T):
                 body = (m.cos(theta), m.sin(theta), m.cos(phi), m.sin(phi))
             Q = [self._zero] * self._nv
             rows = [self._corner(c, x, body, z[k], zd[k], Q) for k, c in enumerate(self.corners)]
-            return Q, list(zip(*rows, strict=True))
+            # Every output's vector, built once: the port callbacks only copy.
+            return np.array(Q), [np.array(r) for r in zip(*rows, strict=True)]
 
         def _calc_generalized(self, context, output):
-            output.SetFromVector(np.array(self._cache.Eval(context)[0]))
+            output.SetFromVector(self._cache.Eval(context)[0])
 
         def _calc_row(self, k):
             def calc(context, output):
-                output.SetFromVector(np.array(self._cache.Eval(context)[1][k]))
+                output.SetFromVector(self._cache.Eval(context)[1][k])
             return calc
 
     return Impl

@@ -4,6 +4,7 @@ flat road, at its trim, linearised (:mod:`savgs_drake.linear.closed_loop`)."""
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.linear.closed_loop import ClosedLoop, linearise_diagram
+from savgs_drake.studies.designs import prepare_full_car, prepare_quarter_car
 
 
 def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
@@ -11,8 +12,6 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
     """The closed loop of ``scheme`` on the ``car`` (``quarter`` or ``full``) linearised at its
     90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None."""
     if car == "quarter":
-        from savgs_drake.studies.designs import prepare_quarter_car
-
         config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
                                   damper_model=damper_model)
         if trim is None or (design is None and scheme != "passive"):
@@ -21,8 +20,6 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
         diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
         step = handles.corner.time_step_s
     elif car == "full":
-        from savgs_drake.studies.designs import prepare_full_car
-
         config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),
                                damper_model=damper_model)
         if trim is None or (design is None and scheme != "passive"):

@@ -23,6 +23,7 @@ from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import ParameterError, models_dir
 from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, GAMMA_TOL, design_quarter_car, load_weights
+from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
 
 PLANTS = {"quarter": ("ours", "thesis-qcl"), "full": ("ours",)}
 """Plants allowed for each car."""
@@ -100,18 +101,11 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
     check_choice(car, plant, weights)
     weights_file = WEIGHT_FILES[car, weights]
     if car == "quarter":
-
-        if plant == "thesis-qcl":
-            lin = thesis_qcl_corner()
-        else:
-
-            lin = linearise("rear", 90.0)
+        lin = thesis_qcl_corner() if plant == "thesis-qcl" else linearise("rear", 90.0)
         w = load_weights(models_dir() / weights_file)
         t0 = time.perf_counter()
         design = design_quarter_car(lin, w)
     else:
-        from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
-
         fcl = linearise_full_car(90.0, road_input="height")
         w = load_full_car_weights(models_dir() / weights_file)
         t0 = time.perf_counter()

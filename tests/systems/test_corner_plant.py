@@ -119,24 +119,26 @@ def test_bad_options_raise(corner_params, kwargs, match):
         make_corner_plant(corner_params["rear"], **kwargs)
 
 
-def test_bushing_loop_closure_trims_and_vibrates_like_the_ball():
-    """The C-D bushing (the option measured against the ball constraint): same trim to 1e-4, no
-    SAP constraint, and the body and wheel-hop modes within 0.1 % (its extra hub mode sits near
-    100 Hz)."""
+@pytest.mark.parametrize("closure, constraints", [("bushing", 0), ("distance", 1)])
+def test_other_loop_closures_trim_and_vibrate_like_the_ball(closure, constraints):
+    """The measured options (``render_sdf``): the C-D bushing and the rigid C-D distance
+    constraint, the upper wishbone's mass lumped at C and D. Same trim to 1e-4 and the body and
+    wheel-hop modes within 0.1 % (the bushing adds a hub mode near 100 Hz)."""
     import numpy as np
 
     from savgs_drake.analysis.trim import trim
     from savgs_drake.linear.corner import linearise
 
     ball = trim("rear", 90.0, loop_closure="ball")
-    bush = trim("rear", 90.0, loop_closure="bushing")
-    assert bush.handles.plant.num_constraints() == 0
-    assert bush.link_torque_Nm["rear"] == pytest.approx(ball.link_torque_Nm["rear"], rel=1e-4)
-    assert bush.tyre_force_N["rear"] == pytest.approx(ball.tyre_force_N["rear"], rel=1e-9)
+    other = trim("rear", 90.0, loop_closure=closure)
+    assert other.handles.plant.num_constraints() == constraints
+    assert not other.handles.plant.HasJointNamed("upper_wishbone_pivot")
+    assert other.link_torque_Nm["rear"] == pytest.approx(ball.link_torque_Nm["rear"], rel=1e-4)
+    assert other.tyre_force_N["rear"] == pytest.approx(ball.tyre_force_N["rear"], rel=1e-9)
 
     def modes_hz(loop_closure):
         ev = np.linalg.eigvals(linearise("rear", 90.0, loop_closure=loop_closure).A)
         ev = ev[(np.imag(ev) > 0) & (np.abs(ev) / (2 * np.pi) < 50.0)]
         return np.sort(np.abs(ev)) / (2 * np.pi)
 
-    np.testing.assert_allclose(modes_hz("bushing"), modes_hz("ball"), rtol=1e-3)
+    np.testing.assert_allclose(modes_hz(closure), modes_hz("ball"), rtol=1e-3)
