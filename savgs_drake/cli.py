@@ -91,6 +91,13 @@ def _parser():
     r.add_argument("--json", action="store_true")
     corner_cmd("equivalent", "equivalent properties from the plant kinematics")
     corner_cmd("trim", "static equilibrium with the link held at an angle")
+    q = corner_cmd("qecl", "the hand-derived equivalent quarter-car model (seed 3.1.9) of a corner")
+    q.add_argument("--save", type=Path, help="write A, B, C, D and the names to this .npz file")
+    f = sub.add_parser("fecl", help="the hand-derived 19-state full-car equivalent model (seed "
+                                    "3.1.10): parameters from the Drake plant, modes")
+    f.add_argument("--angle-deg", type=_angle, default=90.0)
+    f.add_argument("--save", type=Path, help="write A, B, C, D and the names to this .npz file")
+    f.add_argument("--json", action="store_true")
     lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model, or "
                      "(--closed-loop) a whole scheme's nonlinear closed loop at its trim")
     lin.add_argument("--save", type=Path, help="write A, B, C, D and names to this .npz file")
@@ -281,6 +288,8 @@ def _run(args):
         _calibrate_damper(args)
     elif args.command == "design":
         _design(args)
+    elif args.command in ("qecl", "fecl"):
+        _equivalent_model(args)
     elif args.command == "sdf":
         from savgs_drake.params import load_corner
         from savgs_drake.systems.corner_plant import render_sdf
@@ -354,6 +363,24 @@ def _design(args):
                        f"({'verified' if data['verified'] else 'NOT verified'}), controller order "
                        f"{data['order']}, {data['synthesis_time_s']:.2f} s"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
+
+
+def _equivalent_model(args):
+    from savgs_drake.linear.fecl import fecl, fecl_parameters
+    from savgs_drake.linear.qecl import corner_qecl
+
+    if args.save is not None:
+        _check_output_file("--save", args.save, ".npz")
+    model = (corner_qecl(args.corner, args.angle_deg) if args.command == "qecl"
+             else fecl(fecl_parameters(args.angle_deg)))
+    if args.save is not None:
+        model.save(args.save)
+    data = model.as_json()
+    params = data["parameters"]
+    modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.4f}"
+                      for m in data["modes"])
+    _print(args, data, "\n".join(f"{k}: {v:.6g}" for k, v in params.items())
+           + f"\nmodes:\n{modes}" + (f"\nwritten to {args.save}" if args.save else ""))
 
 
 def _closed_loop(args):

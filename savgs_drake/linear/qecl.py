@@ -12,7 +12,15 @@ deflection, compression positive). States [zd_s, zd_u, dl_s, dl_t, z_lin]; input
 zd_lin]; outputs [dl_t, zdd_s, dl_s] (SI).
 """
 
+import dataclasses as dc
+
 import numpy as np
+
+from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.linear import lti
+from savgs_drake.params import load_corner
+from savgs_drake.reporting.atomic import atomic_save_npz
+from savgs_drake.systems.corner_plant import make_corner_plant
 
 STATE_NAMES = ["sprung_velocity_m_per_s", "unsprung_velocity_m_per_s", "suspension_deflection_m",
                "tyre_deflection_m", "z_lin_m"]
@@ -37,3 +45,39 @@ def qecl(m_s, m_u, k_eq, c_eq, k_t, c_t):
     C = np.vstack([np.eye(5)[3], A[0], np.eye(5)[2]])
     D = np.vstack([np.zeros(3), B[0], np.zeros(3)])
     return A, B, C, D
+
+
+@dc.dataclass
+class Qecl:
+    """The QECL of one corner with the parameters it was built from (SI)."""
+
+    corner: str
+    parameters: dict
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+
+    def modes(self):
+        return lti.modes(self.A, drop_zero=True)
+
+    def as_json(self):
+        return {"corner": self.corner, "parameters": self.parameters, "states": STATE_NAMES,
+                "inputs": INPUT_NAMES, "outputs": OUTPUT_NAMES, "modes": self.modes()}
+
+    def save(self, path):
+        atomic_save_npz(path, A=self.A, B=self.B, C=self.C, D=self.D,
+                        state_names=np.array(STATE_NAMES), input_names=np.array(INPUT_NAMES),
+                        output_names=np.array(OUTPUT_NAMES))
+
+
+def corner_qecl(corner: str = "rear", angle_deg: float = 90.0) -> Qecl:
+    """The QECL of the quarter-car ``corner`` (its YAML masses and tyre, k_eq, c_eq and alpha from
+    the Drake kinematics at ``angle_deg``)."""
+    params = load_corner(corner)
+    eq = equivalent_properties(make_corner_plant(params)[1], angle_deg, table_step_deg=90.0)
+    p = {"ms": params.sprung_mass_kg, "mu": params.unsprung_mass_kg, "k_eq": eq.k_eq_N_per_m,
+         "c_eq": eq.c_eq_Ns_per_m, "kt": params.tyre.stiffness_N_per_m,
+         "ct": params.tyre.damping_Ns_per_m, "alpha": eq.alpha_m_per_rad, "angle_deg": angle_deg}
+    A, B, C, D = qecl(p["ms"], p["mu"], p["k_eq"], p["c_eq"], p["kt"], p["ct"])
+    return Qecl(corner, p, A, B, C, D)
