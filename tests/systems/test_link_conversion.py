@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDiff
+from savgs_drake.systems.corner_plant import make_corner_plant
+from savgs_drake.systems.link_conversion import ConversionTable, LinkConversion, LinkConversion_
 
 from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.params import load_corner
-from savgs_drake.systems.corner_plant import make_corner_plant
-from savgs_drake.systems.link_conversion import ConversionTable, LinkConversion, LinkConversion_
 
 LIMITS = (0.0, math.radians(160.0))
 
