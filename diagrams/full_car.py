@@ -28,9 +28,14 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+from savgs_drake.systems.hinf_controller import (
+    discrete_controller,
+    link_angle_integrator,
+    make_hinf_link_reference,
+)
+from savgs_drake.systems.link_conversion import LinkConversion
 from savgs_drake.systems.link_drives import LinkDrives
 from savgs_drake.systems.road_sources import (
     delayed,
@@ -43,7 +48,7 @@ from savgs_drake.systems.road_sources import (
 from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.params import load_actuator, load_inner_loop
 
-FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs")
+FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs", "fe-savgs")
 FULL_ROADS = tuple("ABCDEFGH") + ("bump-left", "flat")
 """ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
@@ -109,6 +114,8 @@ class FullCarDiagramHandles:
     drives: object = None
     """The :class:`LinkDrives` of the SAVGS schemes (None when passive)."""
     design: object = None
+    z_lin_reference: object = None
+    """FE-SAVGS: the source of the four z_lin references (zero; chapter 7 drives them)."""
 
     def start(self, context):
         """Put ``context`` at the trim the diagram was built with."""
@@ -183,6 +190,9 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     if config.scheme == "f-savgs" and design is None:
         raise ValueError("scheme = 'f-savgs' needs design = a full-car design "
                          "(savgs_drake.studies.designs.full_car_design)")
+    if config.scheme == "fe-savgs" and not (hasattr(design, "hinf") and hasattr(design, "tables")):
+        raise ValueError("scheme = 'fe-savgs' needs design = an FE-SAVGS design with its conversion "
+                         "tables (savgs_drake.studies.designs.fe_savgs_design)")
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
@@ -200,8 +210,10 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
             builder.Connect(lock.get_output_port(), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
     elif config.scheme == "q1-savgs":
         _add_q1_savgs(builder, car, ch, config, handles)
-    else:
+    elif config.scheme == "f-savgs":
         _add_f_savgs(builder, car, ch, config, handles)
+    else:
+        _add_fe_savgs(builder, car, ch, config, handles)
     for s in CORNER_SIGNALS:
         handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
@@ -271,3 +283,59 @@ def _add_f_savgs(builder, car, ch, config, handles):
         builder.Connect(car.GetOutputPort(name), ref.GetInputPort(name))
     for k, c in enumerate(CORNERS):
         builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"), refs.get_input_port(k))
+
+
+FE_MEASUREMENTS = ("tracking_error_m", "suspension_deflection_rate_m_per_s", "body_acceleration")
+
+
+def _add_fe_savgs(builder, car, ch, config, handles):
+    """FE-SAVGS (seed 6.3, Fig 6.8): the FECL controller from [z_lin tracking errors, suspension
+    extension rates, heave/pitch/roll accelerations] to z_lin rate commands, alpha^-1 at each link
+    (:class:`LinkConversion`), integrated and saturated into the link references. The z_lin
+    references are a zero source here (``handles.z_lin_reference``; chapter 7 drives them)."""
+    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
+    design, n = handles.design, len(CORNERS)
+    lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
+    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
+        [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
+    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
+    ref = builder.AddNamedSystem("z_lin_reference", ConstantVectorSource(np.zeros(n)))
+    handles.z_lin_reference = ref
+    both = builder.AddNamedSystem("z_lin_and_reference", Multiplexer([n, n]))
+    builder.Connect(ref.get_output_port(), both.get_input_port(0))
+    builder.Connect(conv.GetOutputPort("z_lin_m"), both.get_input_port(1))
+    err = builder.AddNamedSystem("tracking_error", MatrixGain(np.hstack([np.eye(n), -np.eye(n)])))
+    builder.Connect(both.get_output_port(), err.get_input_port())
+    # The FECL's dl_s' is between the body point above each wheel and the wheel; the plant's
+    # sensor sits at the corner's sprung reference point S, laterally offset: remove S's roll part.
+    offsets = []
+    for c in CORNERS:
+        p = ch.corner_params[c.split("_")[0]]
+        mirror = 1.0 if c.endswith("left") else -1.0
+        offsets.append(mirror * (p.sprung_cm_m[0] - p.hardpoints_m.H[0]))
+    rates = builder.AddNamedSystem("suspension_and_body_rates", Multiplexer([n, 3]))
+    builder.Connect(car.GetOutputPort("suspension_deflection_rate_m_per_s"), rates.get_input_port(0))
+    builder.Connect(car.GetOutputPort("body_rate"), rates.get_input_port(1))
+    at_wheel = np.hstack([np.eye(n), np.zeros((n, 3))])
+    at_wheel[:, n + 2] = -np.array(offsets)
+    wheel = builder.AddNamedSystem("suspension_rate_at_wheels", MatrixGain(at_wheel))
+    builder.Connect(rates.get_output_port(), wheel.get_input_port())
+    meas = builder.AddNamedSystem("fe_measurements", Multiplexer([n, n, 3]))
+    builder.Connect(err.get_output_port(), meas.get_input_port(0))
+    builder.Connect(wheel.get_output_port(), meas.get_input_port(1))
+    builder.Connect(car.GetOutputPort("body_acceleration"), meas.get_input_port(2))
+    K = builder.AddNamedSystem("fe_savgs_hinf", discrete_controller(
+        design.hinf.K, time_step_s=ch.time_step_s, input_offsets=np.zeros(2 * n + 3)))
+    builder.Connect(meas.get_output_port(), K.get_input_port())
+    builder.Connect(K.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))
+    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
+        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
+        angle_max_rad=hi))
+    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
+                    integ.GetInputPort("link_rate_reference_rad_per_s"))
+    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
+    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
+    for k in range(n):
+        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
+    handles.loggers["z_lin_m"] = log_rows(builder, conv.GetOutputPort("z_lin_m"),
+                                          [f"{c}_z_lin_m" for c in CORNERS])

@@ -66,3 +66,44 @@ def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_
     diagram = builder.Build()
     diagram.set_name("hinf_link_reference")
     return diagram
+
+
+def zoh(A, B, time_step_s):
+    """Zero-order-hold discretisation (exact for inputs held over the step)."""
+    n, m = A.shape[0], B.shape[1]
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A * time_step_s, B * time_step_s
+    E = sla.expm(M)
+    return E[:n, :n], E[:n, n:]
+
+
+def discrete_controller(K, *, time_step_s: float, input_offsets) -> AffineSystem:
+    """The strictly proper controller ``K`` (python-control StateSpace) sampled at the plant step
+    (zero-order hold) as a Drake discrete ``AffineSystem`` from the measurements, minus their trim
+    values ``input_offsets``, to its outputs."""
+    A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
+    if np.abs(D).max() > 0:
+        raise ValueError("the controller must be strictly proper (D = 0)")
+    Ad, Bd = zoh(A, B, time_step_s)
+    y0 = np.asarray(input_offsets, float)
+    return AffineSystem(Ad, Bd, -Bd @ y0, C, np.zeros((C.shape[0], B.shape[1])),
+                        np.zeros(C.shape[0]), time_step_s)
+
+
+def link_angle_integrator(n: int, *, time_step_s: float, trim_angle_rad: float,
+                          angle_min_rad: float, angle_max_rad: float):
+    """Link rate references (n) -> link angle references (n): a discrete integrator of the
+    deviation from the trim angle (forward Euler at the plant step; the state starts at zero, the
+    trim) and a Drake ``Saturation`` to the design range."""
+    builder = DiagramBuilder()
+    integ = builder.AddNamedSystem("link_rate_integrators", AffineSystem(
+        np.eye(n), time_step_s * np.eye(n), np.zeros(n), np.eye(n), np.zeros((n, n)),
+        np.full(n, trim_angle_rad), time_step_s))
+    sat = builder.AddNamedSystem("link_angle_saturation",
+                                 Saturation([angle_min_rad] * n, [angle_max_rad] * n))
+    builder.Connect(integ.get_output_port(), sat.get_input_port())
+    builder.ExportInput(integ.get_input_port(), "link_rate_reference_rad_per_s")
+    builder.ExportOutput(sat.get_output_port(), "link_angle_reference_rad")
+    diagram = builder.Build()
+    diagram.set_name("link_angle_integrator")
+    return diagram

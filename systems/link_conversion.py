@@ -15,10 +15,15 @@ equivalent actuator's extension; the car has link angles. From the Drake kinemat
 ``alpha_table`` and ``beta_table`` of :func:`savgs_drake.analysis.kinematics.equivalent_properties`,
 linearly interpolated):
 
-* ``link_rate_rad_per_s`` = z_lin rate / alpha(theta): the link rate that gives the commanded z_lin
-  rate at the present angle (seed Fig 6.9's alpha^-1);
-* ``z_lin_m`` = beta(theta) - beta(theta_trim): the actuator displacement from the trim, what the
-  FECL's z_lin states hold.
+* ``link_rate_rad_per_s`` = -z_lin rate / alpha(theta): the link rate that gives the commanded
+  z_lin rate at the present angle (seed Fig 6.9's alpha^-1);
+* ``z_lin_m`` = -(beta(theta) - beta(theta_trim)): the actuator displacement from the trim, what
+  the FECL's z_lin states hold.
+
+The minus sign is the thesis's (eq. 3.2: alpha = -(1/R_SD) dl_SD/dtheta): a larger link angle moves
+F away from E, stretching the spring at a fixed suspension pose, which is the equivalent actuator
+*retracting*. Measured on the Drake car: its response to a link rate is that of the FECL to
+-alpha x link rate (test).
 
 Safe where alpha vanishes (0 and 180 deg, the ends of the hump): the divisor never drops below
 ``alpha_floor_fraction`` x the corner's peak alpha, so the rate stays finite and of the right sign;
@@ -101,15 +106,15 @@ def LinkConversion_(T):
                 alpha = _interp(tab.angle_rad, tab.alpha_m_per_rad, theta[k])
                 if alpha < self._floor[k]:
                     alpha = 0.0 * alpha + self._floor[k]
-                rate = zd[k] / alpha
-                if (theta[k] >= hi and rate > 0) or (theta[k] <= lo and rate < 0):
+                rate = -zd[k] / alpha
+                if (theta[k] >= hi and rate > 0) or (theta[k] <= lo and rate < 0):  # outward
                     rate = 0.0 * rate
                 out.append(rate)
             output.SetFromVector(np.array(out))
 
         def _calc_z_lin(self, context, output):
             theta = self.get_input_port(1).Eval(context).tolist()
-            output.SetFromVector(np.array([_interp(t.angle_rad, t.beta_m, theta[k]) - self._beta0[k]
+            output.SetFromVector(np.array([self._beta0[k] - _interp(t.angle_rad, t.beta_m, theta[k])
                                            for k, t in enumerate(self.tables)]))
 
     return Impl

@@ -59,7 +59,8 @@ def test_symmetric_inputs_do_not_roll_and_an_extending_actuator_lifts_its_corner
 
 def test_against_the_drake_fcl(model):
     """Frequency responses, 0.3-25 Hz, from each corner's road rate and its actuator (z_lin rate =
-    alpha x link rate) to the body accelerations and its own tyre deflection. Tolerances: heave and
+    -alpha x link rate) to the body accelerations and its own tyre deflection, in magnitude and
+    sign (the real part of their ratio at 0.5-2 Hz is positive). Tolerances: heave and
     pitch 1.5 dB, own tyre deflection 2 dB, roll 3 dB (the FECL's roll mode is 3.10 Hz, the Drake
     car's 2.82 Hz; the heave and pitch modes agree within 0.6 % and 1.7 %)."""
     fcl = linearise_full_car(90.0)
@@ -69,7 +70,7 @@ def test_against_the_drake_fcl(model):
     tol = {"heave_acceleration_m_per_s2": 1.5, "pitch_acceleration_rad_per_s2": 1.5,
            "roll_acceleration_rad_per_s2": 3.0}
     for c in CORNERS:
-        alpha = p.alpha_f if c.startswith("front") else p.alpha_r
+        alpha = -(p.alpha_f if c.startswith("front") else p.alpha_r)
         for out, bound in (tol | {f"{c}_tyre_deflection_m": 2.0}).items():
             for e_in, d_in, scale in ((f"{c}_road_height_rate_m_per_s",) * 2 + (1.0,),
                                       (f"{c}_z_lin_rate_m_per_s", f"{c}_link_rate_rad_per_s", alpha)):
@@ -77,6 +78,7 @@ def test_against_the_drake_fcl(model):
                 b = Gd[fcl.outputs.index(out), fcl.inputs.index(d_in)] / scale
                 err = np.max(np.abs(20 * np.log10(np.abs(a) / np.abs(b))))
                 assert err < bound, (c, out, e_in, err)
+                assert np.all(np.real(a / b)[(f > 0.5) & (f < 2.0)] > 0), (c, out, e_in)
 
 
 def test_cli_fecl_and_qecl(capsys, tmp_path):

@@ -10,8 +10,10 @@ Sign conventions (thesis quantities are positive at the trim):
 
 * jounce x = upward travel of the wheel centre H relative to the chassis (z up, Drake);
 * installation ratio R_SD = -dl_SD/dx > 0 (the strut shortens in jounce);
-* alpha = (1/R_SD) dl_SD/dtheta_SL: z_lin rate per link rate, positive when the link lengthens the
-  strut, i.e. pushes body and wheel apart (seed eq. 3.1-3.2 up to the SAE sign of z);
+* alpha = (1/R_SD) dl_SD/dtheta_SL > 0: the magnitude of the equivalent actuator's rate per link
+  rate. A larger link angle lengthens E-F, stretching the spring at a fixed pose: the equivalent
+  actuator (in series with the spring) *retracts*, z_lin rate = -alpha x link rate, the thesis's
+  eq. 3.2 with its minus sign (:mod:`savgs_drake.systems.link_conversion`);
 * beta(theta) = integral of alpha from 0 to theta: the equivalent actuator displacement (Fig 6.9);
 * k_eq = k_s R_SD^2 + F_SD dR_SD/dx, i.e. seed eq. 3.4 with z_H downwards: the second derivative of
   the spring energy along the wheel travel; c_eq = c_s R_SD^2.

@@ -2,7 +2,8 @@
 
 Seven degrees of freedom (body heave, pitch, roll; four wheel hops) with, at each corner, the
 equivalent spring k_eq and damper c_eq (seed 3.1.9) in series with the equivalent linear actuator
-z_lin (z_lin rate = alpha x link rate), on a tyre k_t, c_t. States, inputs and outputs in the
+z_lin (z_lin rate = -alpha x link rate: the link retracts it as its angle grows, see
+:mod:`savgs_drake.systems.link_conversion`), on a tyre k_t, c_t. States, inputs and outputs in the
 thesis's order (seed 3.1.10)::
 
     x = [z_CM', theta', phi', z_u1..4', dl_s1..4, dl_t1..4, z_lin1..4]          (19)
@@ -12,10 +13,10 @@ thesis's order (seed 3.1.10)::
 in Drake's axes (z up; theta about +y, nose down; phi about +x, left side up; corners 1 FL, 2 FR,
 3 RL, 4 RR): the body point above wheel i is z_i = z_CM - x_i theta + y_i phi (x_i = a_f or -a_r,
 y_i = +-t/2), dl_si = z_i - z_ui is the suspension extension, dl_ti = z_ri - z_ui the tyre
-compression, z_lin the actuator's extension (the sense of our alpha, which pushes body and wheel
-apart). The thesis writes the same equations in SAE axes (z down), where its dl_s (= z_u - z_i)
-is also an extension and its dl_t (= z_r - z_u) a tyre extension: every sign difference is the axes'
-(compare sparsity, not signs). The equations, written once, as the code below:
+compression, z_lin the equivalent actuator's extension (pushing body and wheel apart). The thesis
+writes the same equations in SAE axes (z down), where its dl_s (= z_u - z_i) is also an extension
+and its dl_t (= z_r - z_u) a tyre extension: every sign difference is the axes' (compare
+sparsity, not signs). The equations, written once, as the code below:
 
     f_si  = k_eq (dl_si - z_lini) + c_eq (dl_si' - z_lini')      (pulls body and wheel together)
     m_s z_CM'' = -sum f_si,   I_yy theta'' = sum x_i f_si + T_p,   I_xx phi'' = -sum y_i f_si + T_r

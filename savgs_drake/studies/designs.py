@@ -3,16 +3,23 @@
 designs of Q1-SAVGS, the F-SAVGS design on the FCL, and ``prepare_*``, everything one run of a
 config needs."""
 
+import dataclasses as dc
 from pathlib import Path
 
+from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.analysis.trim import trim, trim_full_car
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig
 from savgs_drake.linear.corner import linearise
+from savgs_drake.linear.fecl import Fecl, fecl, fecl_parameters
 from savgs_drake.linear.full_car import linearise_full_car
-from savgs_drake.params import load_corner
+from savgs_drake.params import load_corner, load_vehicle
 from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent, with_damper_coefficient
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
+from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
+from savgs_drake.systems.corner_plant import make_corner_plant
+from savgs_drake.systems.full_car_plant import full_car_corner_params
+from savgs_drake.systems.link_conversion import ConversionTable
 
 
 def design_damper_Ns_per_m(corner: str = "rear") -> float:
@@ -51,6 +58,28 @@ def full_car_design(weights: str | Path | None = None, *, fcl=None):
     return design_full_car(fcl, load_full_car_weights(weights or None))
 
 
+@dc.dataclass
+class FeSavgsDesign:
+    """FE-SAVGS: the H-infinity design on the FECL and each axle's alpha/beta conversion table."""
+
+    hinf: FeDesign
+    tables: dict
+    """axle -> :class:`savgs_drake.systems.link_conversion.ConversionTable`."""
+    fecl: Fecl
+
+
+def fe_savgs_design(weights: str | Path | None = None, *, table_step_deg: float = 2.0):
+    """FE-SAVGS on the FECL of our plant at 90 deg, with the weights file ``weights`` (None: the
+    seed 6.2.2 set, ``hinf_fe_savgs_thesis.yaml``), and the full car's corners' conversion
+    tables from the Drake kinematics."""
+    model = fecl(fecl_parameters(90.0))
+    v = load_vehicle()
+    params = full_car_corner_params(v, load_corner("front"), load_corner("rear"))
+    tables = {a: ConversionTable.from_equivalent(equivalent_properties(
+        make_corner_plant(params[a])[1], 90.0, table_step_deg=table_step_deg)) for a in params}
+    return FeSavgsDesign(design_fe_savgs(model, load_fe_weights(weights or None)), tables, model)
+
+
 def prepare_quarter_car(config: QuarterCarConfig, *, design=None):
     """What the builder needs for ``config``: ``(trim, design)``, the corner's trim at its trim
     angle and, for QA-SAVGS, the H-infinity design of ``config.hinf_weights`` (unless given)."""
@@ -74,6 +103,8 @@ def prepare_full_car(config, *, front=None, rear=None, design=None):
         design = {axle: quarter_car_design(axle) for axle in ("front", "rear")}
     elif design is None and config.scheme == "f-savgs":
         design = full_car_design(config.hinf_weights or None)
+    elif design is None and config.scheme == "fe-savgs":
+        design = fe_savgs_design(config.hinf_weights or None)
     return tr, design
 
 

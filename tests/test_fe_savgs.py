@@ -1,0 +1,45 @@
+"""FE-SAVGS (seed 6.2-6.3): verified synthesis on the FECL and the scheme on the Drake car."""
+
+import numpy as np
+import pytest
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+
+from savgs_drake.params import models_dir
+from savgs_drake.studies.closed_loop import closed_loop
+from savgs_drake.studies.designs import fe_savgs_design, prepare_full_car
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.synthesis.hinf import GAMMA_TOL
+from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, load_fe_weights
+
+
+@pytest.fixture(scope="module")
+def design():
+    return fe_savgs_design()
+
+
+def test_synthesis_reaches_its_gamma(design):
+    d = design.hinf
+    assert d.closed_loop.verifies(d.gamma) and d.closed_loop.ab13dd_agrees
+    assert d.gamma_opt / (1 + GAMMA_TOL) <= d.closed_loop.norm < d.gamma
+    assert d.K.ninputs == 11 and d.K.noutputs == 4 and np.allclose(d.K.D, 0.0)
+    # The published set (no loop delay, W_act / 3) is also solvable with the same regularisations.
+    thesis = design_fe_savgs(design.fecl, load_fe_weights(models_dir() / "hinf_fe_savgs_thesis.yaml"))
+    assert thesis.closed_loop.verifies(thesis.gamma)
+
+
+@pytest.mark.parametrize("damper_model", ["linear", "nonlinear"])
+def test_closed_loop_on_the_drake_car_is_stable_at_its_trim(design, damper_model):
+    """The sampled loop (plant, inner loops, conversions, controller, integrators), linearised at
+    the trim; the nonlinear damper enters with its steepest slope (at rest)."""
+    cl = closed_loop("full", "fe-savgs", damper_model=damper_model, design=design)
+    assert cl.stable, cl.modes()
+
+
+def test_a_short_road_keeps_every_limit(design):
+    config = FullCarConfig(scheme="fe-savgs", road=FullCarRoadConfig(kind="A", length_m=60.0))
+    trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=config.road))
+    m = simulate_full_car(config, trim=trim, design=design).metrics
+    assert not m["limits_violated"], m["violations"]
+    # The links work the whole range; the inner loop's braking curve lands on the limits (within
+    # 0.01 deg).
+    assert all(-0.01 <= lo and hi <= 160.01 for lo, hi in m["link_angle_range_deg"])
