@@ -107,7 +107,7 @@ def _parser():
                           "damped modes")
     lin.add_argument("--car", choices=["quarter", "full"], default="quarter")
     lin.add_argument("--scheme", help="with --closed-loop; quarter: passive | qa-savgs (default); "
-                                      "full: passive | q1-savgs | f-savgs (default)")
+                                      "full: passive | q1-savgs | f-savgs (default) | fe-savgs")
     lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
                      help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
                           "linearised at rest; linear: the synthesis model's)")
@@ -121,9 +121,9 @@ def _parser():
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "f-savgs"], default=None,
-                     help="quarter: passive | qa-savgs (default); "
-                          "full: passive | q1-savgs | f-savgs (default)")
+    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "f-savgs", "fe-savgs"],
+                     default=None, help="quarter: passive | qa-savgs (default); "
+                                        "full: passive | q1-savgs | f-savgs (default) | fe-savgs")
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
@@ -389,7 +389,7 @@ def _closed_loop(args):
     from savgs_drake.studies.closed_loop import closed_loop
 
     schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
-    scheme = args.scheme or schemes[-1]
+    scheme = args.scheme or ("qa-savgs" if args.car == "quarter" else "f-savgs")
     if scheme not in schemes:
         raise ParameterError(f"--scheme = {scheme!r} is not one of {list(schemes)} for --car {args.car}")
     if args.save is not None or args.corner != "rear" or args.angle_deg != 90.0:
