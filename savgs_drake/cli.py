@@ -8,7 +8,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   Q1-SAVGS and F-SAVGS on ISO roads A and C and the left-side bump;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
-* ``simulate --car full --scheme {passive,q1-savgs,f-savgs} --road {A..H,bump-left} [--speed-kmh V]
+* ``simulate --car full --scheme {passive,q1-savgs,f-savgs,fe-savgs} --road {A..H,bump-left,flat}
+  [--speed-kmh V]
   [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
   front_left, front_right, rear_left, rear_right); ``--save FILE.npz`` on either car writes every
   logged signal under its port name with ``time_s``;
