@@ -139,12 +139,12 @@ def _parser():
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
-    rep.add_argument("chapter", choices=["chapter4", "chapter5"])
+    rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6"])
     rep.add_argument("--out", type=Path, default=None, help="output folder (default out/<chapter>)")
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
-                     help="chapter 5: ISO road length (default 1000)")
+                     help="chapters 5 and 6: ISO road length (default 1000)")
     rep.add_argument("--workers", type=_ranged("--workers", int, 1, 256), default=None,
                      help="processes of the local dask cluster (default: one per core; 1 = serial)")
     rep.add_argument("--scheduler", default=None,
@@ -255,10 +255,15 @@ def _run(args):
             from savgs_drake.studies.chapter4 import write_chapter4
 
             data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress, **par)
-        else:
+        elif args.chapter == "chapter5":
             from savgs_drake.studies.chapter5 import write_chapter5
 
             data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
+                                  progress=progress, **par)
+        else:
+            from savgs_drake.studies.chapter6 import write_chapter6
+
+            data = write_chapter6(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
                                   progress=progress, **par)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])

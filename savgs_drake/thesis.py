@@ -89,3 +89,10 @@ CHAPTER5_BUMP_REDUCTION_PCT = {"rms_pitch": 44.0, "rms_roll": 67.0}
 # Table 7.2 (lines 2562-2600): passive rms on road A, 1 km at 100 km/h.
 TABLE_7_2_PASSIVE_A = {"heave_acceleration_m_per_s2": 0.3171, "pitch_acceleration_rad_per_s2": 0.3743,
                        "roll_acceleration_rad_per_s2": 0.9395}
+
+CHAPTER6_FE_SAVGS_ROAD_A_IMPROVEMENT_PCT = {"heave": 46.0, "pitch": 26.0, "roll": 12.5}
+"""Seed 6.4 / Table 7.2, FE-SAVGS on ISO road A against passive: z_CM'' rms 0.3171 -> 0.1704 m/s^2
+(46 %), theta'' 26 %, phi'' 12.5 % (the issue's reading of the table)."""
+CHAPTER6_HEAVE_PSD_2HZ_REDUCTION_DB = {"fe-savgs": {"A": 12.6, "C": 11.3},
+                                       "f-savgs": {"A": 8.0, "C": 6.5}}
+"""Seed 6.4.1 (Fig 6.10): heave acceleration PSD near 2 Hz, reduction against passive (dB)."""

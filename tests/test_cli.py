@@ -194,3 +194,19 @@ def test_calibrate_damper_check_only_json(capsys):
     assert set(check["equivalent_ratio"]) == {"front_left", "front_right", "rear_left", "rear_right"}
     assert {"max_equivalent_error", "max_psd_error_db", "met", "knee_m_per_s"} <= set(check)
     assert check["road"] == "C" and check["speed_kmh"] == 100.0
+
+
+def test_reproduce_chapter6_short(tmp_path):
+    from savgs_drake.studies.chapter6 import write_chapter6
+
+    data = write_chapter6(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
+                          bump_duration_s=1.5)
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
+            "fig6_11_tyre_psd_road_C.png"} <= names
+    report = (tmp_path / "report.md").read_text()
+    assert "FE-SAVGS heave rms improvement >= 46.0 %" in report  # the thesis target beside ours
+    checks = {c["check"]: c for c in data["checks"]}
+    assert "no actuator limit broken" in checks and "links within 0-160 deg (0.01 deg)" in checks
+    row = data["summary"]["A"][0]["fe-savgs"]
+    assert set(row["improvement_pct"]) == {"heave", "pitch", "roll"}
