@@ -13,6 +13,7 @@ from savgs_drake.params import (
     models_dir,
 )
 from savgs_drake.synthesis.hinf import load_weights
+from savgs_drake.synthesis.hinf_fe_savgs import load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import load_full_car_weights
 
 LOADERS = {  # every packaged model file and the loader that reads it
@@ -26,6 +27,8 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "hinf_quarter_car_thesis": load_weights,
     "hinf_full_car": load_full_car_weights,
     "hinf_full_car_road_holding": load_full_car_weights,
+    "hinf_fe_savgs": load_fe_weights,
+    "hinf_fe_savgs_thesis": load_fe_weights,
 }
 
 
