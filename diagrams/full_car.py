@@ -28,7 +28,13 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    Demultiplexer,
+    Gain,
+    MatrixGain,
+    Multiplexer,
+)
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.hinf_controller import (
     discrete_controller,
@@ -48,7 +54,7 @@ from savgs_drake.systems.road_sources import (
 from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.params import load_actuator, load_inner_loop
 
-FULL_SCHEMES = ("passive", "q1-savgs", "f-savgs", "fe-savgs")
+FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs")
 FULL_ROADS = tuple("ABCDEFGH") + ("bump-left", "flat")
 """ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
@@ -190,6 +196,9 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     if config.scheme == "f-savgs" and design is None:
         raise ValueError("scheme = 'f-savgs' needs design = a full-car design "
                          "(savgs_drake.studies.designs.full_car_design)")
+    if config.scheme == "q2-savgs" and not hasattr(design, "alpha_trim"):
+        raise ValueError("scheme = 'q2-savgs' needs design = a Q2-SAVGS design "
+                         "(savgs_drake.studies.designs.q2_savgs_design)")
     if config.scheme == "fe-savgs" and not (hasattr(design, "hinf") and hasattr(design, "tables")):
         raise ValueError("scheme = 'fe-savgs' needs design = an FE-SAVGS design with its conversion "
                          "tables (savgs_drake.studies.designs.fe_savgs_design)")
@@ -210,6 +219,8 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
             builder.Connect(lock.get_output_port(), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
     elif config.scheme == "q1-savgs":
         _add_q1_savgs(builder, car, ch, config, handles)
+    elif config.scheme == "q2-savgs":
+        _add_q2_savgs(builder, car, ch, config, handles)
     elif config.scheme == "f-savgs":
         _add_f_savgs(builder, car, ch, config, handles)
     else:
@@ -339,3 +350,40 @@ def _add_fe_savgs(builder, car, ch, config, handles):
         builder.Connect(split.get_output_port(k), refs.get_input_port(k))
     handles.loggers["z_lin_m"] = log_rows(builder, conv.GetOutputPort("z_lin_m"),
                                           [f"{c}_z_lin_m" for c in CORNERS])
+
+
+def _add_q2_savgs(builder, car, ch, config, handles):
+    """Q2-SAVGS (seed Table 3.7): per corner, its axle's QECL design from [sprung acceleration,
+    suspension deflection] to the equivalent link rate v (z_lin rate = -alpha_trim v), through
+    alpha^-1 at the present angle (:class:`LinkConversion`), integrated (with the design's
+    washout) and saturated into the link reference."""
+    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
+    design, n, tr = handles.design, len(CORNERS), handles.trim
+    lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
+    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
+        [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
+    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
+    zlin_rates = builder.AddNamedSystem("z_lin_rate_commands", Multiplexer(n))
+    for k, c in enumerate(CORNERS):
+        axle = c.split("_")[0]
+        K = builder.AddNamedSystem(f"{c}_q2_hinf", discrete_controller(
+            design.hinf[axle].K, time_step_s=ch.time_step_s,
+            input_offsets=[0.0, tr.outputs[f"{c}_suspension_deflection_m"]]))
+        meas = builder.AddNamedSystem(f"{c}_q2_measurements", Multiplexer(2))
+        builder.Connect(car.GetOutputPort(f"{c}_sprung_acceleration_m_per_s2"), meas.get_input_port(0))
+        builder.Connect(car.GetOutputPort(f"{c}_suspension_deflection_m"), meas.get_input_port(1))
+        builder.Connect(meas.get_output_port(), K.get_input_port())
+        to_zlin = builder.AddNamedSystem(f"{c}_equivalent_rate", Gain(-design.alpha_trim[axle], 1))
+        builder.Connect(K.get_output_port(), to_zlin.get_input_port())
+        builder.Connect(to_zlin.get_output_port(), zlin_rates.get_input_port(k))
+    builder.Connect(zlin_rates.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))
+    washout = design.hinf["rear"].weights.link_washout_hz
+    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
+        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
+        angle_max_rad=hi, washout_hz=washout))
+    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
+                    integ.GetInputPort("link_rate_reference_rad_per_s"))
+    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
+    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
+    for k in range(n):
+        builder.Connect(split.get_output_port(k), refs.get_input_port(k))

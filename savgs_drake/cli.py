@@ -8,7 +8,7 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   Q1-SAVGS and F-SAVGS on ISO roads A and C and the left-side bump;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
-* ``simulate --car full --scheme {passive,q1-savgs,f-savgs,fe-savgs} --road {A..H,bump-left,flat}
+* ``simulate --car full --scheme {passive,q1-savgs,q2-savgs,f-savgs,fe-savgs} --road {A..H,bump-left,flat}
   [--speed-kmh V]
   [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
   front_left, front_right, rear_left, rear_right); ``--save FILE.npz`` on either car writes every
@@ -108,7 +108,8 @@ def _parser():
                           "damped modes")
     lin.add_argument("--car", choices=["quarter", "full"], default="quarter")
     lin.add_argument("--scheme", help="with --closed-loop; quarter: passive | qa-savgs (default); "
-                                      "full: passive | q1-savgs | f-savgs (default) | fe-savgs")
+                                      "full: passive | q1-savgs | q2-savgs | f-savgs (default) | "
+                                      "fe-savgs")
     lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
                      help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
                           "linearised at rest; linear: the synthesis model's)")
@@ -122,9 +123,10 @@ def _parser():
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "f-savgs", "fe-savgs"],
-                     default=None, help="quarter: passive | qa-savgs (default); "
-                                        "full: passive | q1-savgs | f-savgs (default) | fe-savgs")
+    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "q2-savgs", "f-savgs",
+                                          "fe-savgs"],
+                     default=None, help="quarter: passive | qa-savgs (default); full: passive | "
+                                        "q1-savgs | q2-savgs | f-savgs (default) | fe-savgs")
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")

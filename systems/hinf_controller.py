@@ -91,13 +91,14 @@ def discrete_controller(K, *, time_step_s: float, input_offsets) -> AffineSystem
 
 
 def link_angle_integrator(n: int, *, time_step_s: float, trim_angle_rad: float,
-                          angle_min_rad: float, angle_max_rad: float):
+                          angle_min_rad: float, angle_max_rad: float, washout_hz: float = 0.0):
     """Link rate references (n) -> link angle references (n): a discrete integrator of the
     deviation from the trim angle (forward Euler at the plant step; the state starts at zero, the
-    trim) and a Drake ``Saturation`` to the design range."""
+    trim; leaking back to it at ``washout_hz``) and a Drake ``Saturation`` to the design range."""
     builder = DiagramBuilder()
     integ = builder.AddNamedSystem("link_rate_integrators", AffineSystem(
-        np.eye(n), time_step_s * np.eye(n), np.zeros(n), np.eye(n), np.zeros((n, n)),
+        np.exp(-2 * np.pi * washout_hz * time_step_s) * np.eye(n), time_step_s * np.eye(n),
+        np.zeros(n), np.eye(n), np.zeros((n, n)),
         np.full(n, trim_angle_rad), time_step_s))
     sat = builder.AddNamedSystem("link_angle_saturation",
                                  Saturation([angle_min_rad] * n, [angle_max_rad] * n))

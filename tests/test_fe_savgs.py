@@ -43,3 +43,27 @@ def test_a_short_road_keeps_every_limit(design):
     # The links work the whole range; the inner loop's braking curve lands on the limits (within
     # 0.01 deg).
     assert all(-0.01 <= lo and hi <= 160.01 for lo, hi in m["link_angle_range_deg"])
+
+
+def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():
+    """Q2-SAVGS designs each axle on its QECL (hand-derived) and applies it through alpha^-1;
+    Q1-SAVGS on the Drake linearisation. At the trim alpha^-1 is the design's own scaling and the
+    corner models agree (modes within 0.3 %), so the two closed loops linearised there share the
+    full car's slow drift: four unstable real poles (0.1-0.9 /s), within 5 % (measured 2.1 %) (the
+    links' drift to their limits measured on roads; not fixed here). A short road keeps every
+    limit. (Away from the trim the two differ: alpha(theta) falls towards the hump's ends.)"""
+    from savgs_drake.studies.designs import q2_savgs_design
+
+    q2 = q2_savgs_design()
+    assert all(h.closed_loop.verifies(h.gamma) for h in q2.hinf.values())
+    slow = {}
+    for scheme, design in (("q1-savgs", None), ("q2-savgs", q2)):
+        cl = closed_loop("full", scheme, design=design)
+        s = np.log(cl.eigenvalues.astype(complex)) / cl.time_step_s
+        slow[scheme] = np.sort(s[(s.real > 0) & (np.abs(s.imag) < 1e-9)].real)
+    assert len(slow["q1-savgs"]) == len(slow["q2-savgs"]) == 4
+    np.testing.assert_allclose(slow["q2-savgs"], slow["q1-savgs"], rtol=0.05)
+    road = FullCarRoadConfig(kind="A", length_m=40.0, seed=2)
+    config = FullCarConfig(scheme="q2-savgs", road=road)
+    trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=road))
+    assert not simulate_full_car(config, trim=trim, design=q2).metrics["limits_violated"]

@@ -6,12 +6,16 @@ config needs."""
 import dataclasses as dc
 from pathlib import Path
 
+import numpy as np
+
 from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.analysis.trim import trim, trim_full_car
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig
-from savgs_drake.linear.corner import linearise
+from savgs_drake.linear.corner import LinearCorner, linearise
 from savgs_drake.linear.fecl import Fecl, fecl, fecl_parameters
 from savgs_drake.linear.full_car import linearise_full_car
+from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
+from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import load_corner, load_vehicle
 from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent, with_damper_coefficient
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
@@ -80,6 +84,38 @@ def fe_savgs_design(weights: str | Path | None = None, *, table_step_deg: float 
     return FeSavgsDesign(design_fe_savgs(model, load_fe_weights(weights or None)), tables, model)
 
 
+@dc.dataclass
+class Q2SavgsDesign:
+    """Q2-SAVGS (seed Table 3.7): per axle, the chapter-4 design on that corner's QECL (its input
+    the equivalent link rate at the trim, v = -z_lin rate / alpha_trim, so the chapter-4 weights
+    keep their meaning), the alpha/beta table and alpha at the trim."""
+
+    hinf: dict
+    tables: dict
+    alpha_trim: dict
+
+
+def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
+    """Q2-SAVGS on the QECL of each axle's corner, its damper the chapter-4 road equivalent."""
+    hinf, tables, alpha = {}, {}, {}
+    for axle in ("front", "rear"):
+        params = design_corner(axle)
+        eq = equivalent_properties(make_corner_plant(params)[1], 90.0, table_step_deg=2.0)
+        A, B, C, D = qecl(params.sprung_mass_kg, params.unsprung_mass_kg, eq.k_eq_N_per_m,
+                          eq.c_eq_Ns_per_m, params.tyre.stiffness_N_per_m,
+                          params.tyre.damping_Ns_per_m)
+        a = eq.alpha_m_per_rad
+        scale = np.diag([1.0, 1.0, -a])  # z_lin rate = -alpha v
+        lin = LinearCorner(corner=f"{axle}, QECL", angle_deg=90.0, A=A, B=B @ scale, C=C,
+                           D=D @ scale, inputs=["road_height_rate_m_per_s", "external_force_N",
+                                                "link_rate_rad_per_s"],
+                           outputs=list(QECL_OUTPUTS), discrete=None)
+        hinf[axle] = design_quarter_car(lin, load_weights(weights or None))
+        tables[axle] = ConversionTable.from_equivalent(eq)
+        alpha[axle] = a
+    return Q2SavgsDesign(hinf, tables, alpha)
+
+
 def prepare_quarter_car(config: QuarterCarConfig, *, design=None):
     """What the builder needs for ``config``: ``(trim, design)``, the corner's trim at its trim
     angle and, for QA-SAVGS, the H-infinity design of ``config.hinf_weights`` (unless given)."""
@@ -103,6 +139,8 @@ def prepare_full_car(config, *, front=None, rear=None, design=None):
         design = {axle: quarter_car_design(axle) for axle in ("front", "rear")}
     elif design is None and config.scheme == "f-savgs":
         design = full_car_design(config.hinf_weights or None)
+    elif design is None and config.scheme == "q2-savgs":
+        design = q2_savgs_design()
     elif design is None and config.scheme == "fe-savgs":
         design = fe_savgs_design(config.hinf_weights or None)
     return tr, design
