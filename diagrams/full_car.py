@@ -299,6 +299,26 @@ def _add_f_savgs(builder, car, ch, config, handles):
 FE_MEASUREMENTS = ("tracking_error_m", "suspension_deflection_rate_m_per_s", "body_acceleration")
 
 
+def _add_conversion_and_references(builder, car, ch, tables, refs, lo, hi, *, washout_hz):
+    """The alpha/beta :class:`LinkConversion` of the four links (fed their angles) and, from its
+    link rates, the integrated and saturated references into ``refs``; returns the conversion,
+    whose ``z_lin_rate_m_per_s`` input the scheme's controller drives."""
+    n = len(CORNERS)
+    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
+        [tables[c.split("_")[0]] for c in CORNERS], lo, hi))
+    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
+    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
+        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
+        angle_max_rad=hi, washout_hz=washout_hz))
+    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
+                    integ.GetInputPort("link_rate_reference_rad_per_s"))
+    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
+    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
+    for k in range(n):
+        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
+    return conv
+
+
 def _add_fe_savgs(builder, car, ch, config, handles):
     """FE-SAVGS (seed 6.3, Fig 6.8): the FECL controller from [z_lin tracking errors, suspension
     extension rates, heave/pitch/roll accelerations] to z_lin rate commands, alpha^-1 at each link
@@ -307,9 +327,8 @@ def _add_fe_savgs(builder, car, ch, config, handles):
     inner, refs = _add_inner_loops(builder, car, ch, config, handles)
     design, n = handles.design, len(CORNERS)
     lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
-    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
-        [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
-    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
+    conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
+                                          washout_hz=0.0)
     ref = builder.AddNamedSystem("z_lin_reference", ConstantVectorSource(np.zeros(n)))
     handles.z_lin_reference = ref
     both = builder.AddNamedSystem("z_lin_and_reference", Multiplexer([n, n]))
@@ -339,15 +358,6 @@ def _add_fe_savgs(builder, car, ch, config, handles):
         design.hinf.K, time_step_s=ch.time_step_s, input_offsets=np.zeros(2 * n + 3)))
     builder.Connect(meas.get_output_port(), K.get_input_port())
     builder.Connect(K.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))
-    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
-        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
-        angle_max_rad=hi))
-    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
-                    integ.GetInputPort("link_rate_reference_rad_per_s"))
-    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
-    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
-    for k in range(n):
-        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
     handles.loggers["z_lin_m"] = log_rows(builder, conv.GetOutputPort("z_lin_m"),
                                           [f"{c}_z_lin_m" for c in CORNERS])
 
@@ -360,9 +370,8 @@ def _add_q2_savgs(builder, car, ch, config, handles):
     inner, refs = _add_inner_loops(builder, car, ch, config, handles)
     design, n, tr = handles.design, len(CORNERS), handles.trim
     lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
-    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
-        [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
-    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
+    conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
+                                          washout_hz=design.hinf["rear"].weights.link_washout_hz)
     zlin_rates = builder.AddNamedSystem("z_lin_rate_commands", Multiplexer(n))
     for k, c in enumerate(CORNERS):
         axle = c.split("_")[0]
@@ -377,13 +386,3 @@ def _add_q2_savgs(builder, car, ch, config, handles):
         builder.Connect(K.get_output_port(), to_zlin.get_input_port())
         builder.Connect(to_zlin.get_output_port(), zlin_rates.get_input_port(k))
     builder.Connect(zlin_rates.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))
-    washout = design.hinf["rear"].weights.link_washout_hz
-    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
-        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
-        angle_max_rad=hi, washout_hz=washout))
-    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
-                    integ.GetInputPort("link_rate_reference_rad_per_s"))
-    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
-    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
-    for k in range(n):
-        builder.Connect(split.get_output_port(k), refs.get_input_port(k))

@@ -32,20 +32,14 @@ def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_
     the trim values ``trim_outputs``) to link rates (rad/s), one per name in ``output_names``.
     Each rate is integrated (leaking back to ``trim_angle_rad`` with ``washout_hz`` > 0) and
     saturated to [angle_min_rad, angle_max_rad]. Returns the Diagram."""
-    A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
-    if np.abs(D).max() > 0:
-        raise ValueError("the controller must be strictly proper (D = 0)")
+    A, B, C = _strictly_proper(K)
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     if m != len(input_names) or p != len(output_names):
         raise ValueError(f"controller is {p}x{m}, names are {len(output_names)}x{len(input_names)}")
     leak = -2 * np.pi * washout_hz * np.eye(p)
     Aa = np.block([[A, np.zeros((n, p))], [C, leak]])
     Ba = np.vstack([B, np.zeros((p, m))])
-    M = np.zeros((n + p + m, n + p + m))
-    M[:n + p, :n + p] = Aa * time_step_s
-    M[:n + p, n + p:] = Ba * time_step_s
-    E = sla.expm(M)
-    Ad, Bd = E[:n + p, :n + p], E[:n + p, n + p:]
+    Ad, Bd = zoh(Aa, Ba, time_step_s)
     Cd = np.hstack([np.zeros((p, n)), np.eye(p)])
     y0 = np.asarray(trim_outputs, float)
     theta0 = np.broadcast_to(np.asarray(trim_angle_rad, float), (p,)).copy()
@@ -68,6 +62,15 @@ def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_
     return diagram
 
 
+def _strictly_proper(K):
+    """(A, B, C) of the controller ``K``; ValueError unless D = 0 (no feedthrough from the
+    measurements, so no algebraic loop with the plant's acceleration outputs)."""
+    A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
+    if np.abs(D).max() > 0:
+        raise ValueError("the controller must be strictly proper (D = 0)")
+    return A, B, C
+
+
 def zoh(A, B, time_step_s):
     """Zero-order-hold discretisation (exact for inputs held over the step)."""
     n, m = A.shape[0], B.shape[1]
@@ -81,9 +84,7 @@ def discrete_controller(K, *, time_step_s: float, input_offsets) -> AffineSystem
     """The strictly proper controller ``K`` (python-control StateSpace) sampled at the plant step
     (zero-order hold) as a Drake discrete ``AffineSystem`` from the measurements, minus their trim
     values ``input_offsets``, to its outputs."""
-    A, B, C, D = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
-    if np.abs(D).max() > 0:
-        raise ValueError("the controller must be strictly proper (D = 0)")
+    A, B, C = _strictly_proper(K)
     Ad, Bd = zoh(A, B, time_step_s)
     y0 = np.asarray(input_offsets, float)
     return AffineSystem(Ad, Bd, -Bd @ y0, C, np.zeros((C.shape[0], B.shape[1])),

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from savgs_drake.studies.chapter4 import _case as quarter_case
-from savgs_drake.studies.chapter5 import _case as full_case
+from savgs_drake.studies.full_car import road_case as full_case
 from savgs_drake.studies.parallel import map_cases
 
 

@@ -156,10 +156,8 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
     x, r, iteration = newton_fixed_point(
         residual, np.concatenate([q[unknown], [torque]]), np.array([1e-6] * n + [1e-3]), tol,
         max_iter, f"no static equilibrium found at angle_deg = {angle_deg}")
-    forces = handles.forces
-    tyre_force = float(forces.GetOutputPort("tyre_force_N").Eval(
-        forces.GetMyContextFromRoot(context))[0])
     outputs = force_outputs(handles.forces, context, [params.name], prefixed=False)
+    tyre_force = outputs["tyre_force_N"]
     return Trim(
         model=params.name, angle_deg=float(angle_deg), link_drive=handles.link_drive,
         damper_model=handles.damper_model, loop_closure=handles.loop_closure,

@@ -15,13 +15,13 @@ from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
-from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.reporting.figures import psd_figure
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import full_car_design, quarter_car_design
-from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import map_cases
 from savgs_drake.systems.full_car_plant import CORNERS
 
@@ -38,17 +38,6 @@ def chapter5_designs() -> dict:
             "f-savgs": full_car_design()}
 
 
-def _case(road, seed, scheme, length_m, bump_duration_s, design=None):
-    """One chapter-5 run (a top-level function, so dask workers can run it)."""
-    if road == "bump-left":
-        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="bump-left",
-                                                                   bump_duration_s=bump_duration_s))
-    else:
-        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed,
-                                                                   length_m=length_m))
-    return simulate_full_car(cfg, design=design)
-
-
 def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0, *,
                  workers=1, scheduler=None, progress_bar=False, designs=None):
     """Every chapter-5 case, on ``workers`` processes (or a dask ``scheduler``); the same runs, bit
@@ -60,7 +49,7 @@ def run_chapter5(seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration
     cases += [("bump-left", 0, scheme, length_m, bump_duration_s, designs[scheme])
               for scheme in SCHEMES]
     progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
-    results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
+    results = map_cases(road_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
                         desc="chapter 5")
     runs = {road: {s: [] for s in SCHEMES} for road in ("A", "C", "bump-left")}
     for (road, _, scheme, *_), run in zip(cases, results, strict=True):
@@ -166,26 +155,6 @@ def _plt():
     return plt
 
 
-def _psd_figure(plt, road, by_scheme, keys, titles, path):
-    fig, axes = plt.subplots(len(keys), 1, figsize=(7, 2.4 * len(keys)), sharex=True)
-    for scheme in SCHEMES:
-        for ax, key in zip(axes, keys, strict=True):
-            spectra = []
-            for run in by_scheme[scheme]:
-                f, pxx = mt.psd(run.signals[key], run.time_s[1] - run.time_s[0], 8.0)
-                spectra.append(pxx)
-            ax.semilogx(f, 10 * np.log10(np.mean(spectra, axis=0) + 1e-300), label=scheme, lw=0.9)
-    for ax, t in zip(axes, titles, strict=True):
-        ax.set_ylabel(t, fontsize=8)
-        ax.set_xlim(0.3, 30)
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("frequency (Hz)")
-    fig.suptitle(f"road {road}: PSDs (dB), mean over seeds")
-    fig.tight_layout()
-    atomic_savefig(fig, path, dpi=100)
-
-
 def _time_figure(plt, runs_by_scheme, keys, titles, path, title, window=None):
     fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.2 * len(keys)), sharex=True)
     for scheme in SCHEMES:
@@ -220,11 +189,11 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     progress("figures")
     acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
     for road, fig_no in (("C", "5_7"), ("A", "5_8")):
-        _psd_figure(plt, road, runs[road], acc_keys, [f"{c} acc." for c in CORNERS],
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, acc_keys, [f"{c} acc." for c in CORNERS],
                     out / f"fig{fig_no}_acc_psd_road_{road}.png")
     rot = ["pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
     for road, fig_no in (("C", "5_9"), ("A", "5_10")):
-        _psd_figure(plt, road, runs[road], rot, ["pitch acc.", "roll acc."],
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, rot, ["pitch acc.", "roll acc."],
                     out / f"fig{fig_no}_pitch_roll_psd_road_{road}.png")
     _time_figure(plt, runs["A"], ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2",
                                   *rot], ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],

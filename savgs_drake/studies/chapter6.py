@@ -16,9 +16,10 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.studies.chapter5 import _case
+from savgs_drake.reporting.atomic import atomic_write_text
+from savgs_drake.reporting.figures import psd_figure
 from savgs_drake.studies.designs import fe_savgs_design, full_car_design
+from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import map_cases
 from savgs_drake.systems.full_car_plant import CORNERS
 
@@ -41,7 +42,7 @@ def run_chapter6(seeds=(0, 1), length_m=1000.0, progress=print, bump_duration_s=
     cases += [("bump-left", 0, scheme, length_m, bump_duration_s, designs[scheme])
               for scheme in SCHEMES]
     progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
-    results = map_cases(_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
+    results = map_cases(road_case, cases, workers=workers, scheduler=scheduler, progress=progress_bar,
                         desc="chapter 6")
     runs = {road: {s: [] for s in SCHEMES} for road in ("A", "C", "bump-left")}
     for (road, _, scheme, *_), run in zip(cases, results, strict=True):
@@ -119,26 +120,6 @@ def _plt():
     return plt
 
 
-def _psd_figure(plt, road, by_scheme, keys, titles, path):
-    fig, axes = plt.subplots(len(keys), 1, figsize=(7, 2.3 * len(keys)), sharex=True)
-    for scheme in SCHEMES:
-        for ax, key in zip(axes, keys, strict=True):
-            spectra = []
-            for run in by_scheme[scheme]:
-                f, pxx = mt.psd(run.signals[key], run.time_s[1] - run.time_s[0], 8.0)
-                spectra.append(pxx)
-            ax.semilogx(f, 10 * np.log10(np.mean(spectra, axis=0) + 1e-300), label=scheme, lw=0.9)
-    for ax, t in zip(axes, titles, strict=True):
-        ax.set_ylabel(t, fontsize=8)
-        ax.set_xlim(0.3, 30)
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("frequency (Hz)")
-    fig.suptitle(f"road {road}: PSDs (dB), mean over seeds")
-    fig.tight_layout()
-    atomic_savefig(fig, path, dpi=100)
-
-
 def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bump_duration_s=4.0,
                    workers=1, scheduler=None, progress_bar=False):
     plt = _plt()
@@ -151,10 +132,10 @@ def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bu
     summary = summarise(runs)
     progress("figures")
     for road in ("A", "C"):
-        _psd_figure(plt, road, runs[road], list(BODY.values()),
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, list(BODY.values()),
                     ["heave (m/s^2)^2/Hz", "pitch (rad/s^2)^2/Hz", "roll (rad/s^2)^2/Hz"],
                     out / f"fig6_10_body_psd_road_{road}.png")
-        _psd_figure(plt, road, runs[road], [f"{c}_tyre_deflection_m" for c in CORNERS],
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, [f"{c}_tyre_deflection_m" for c in CORNERS],
                     [f"{c} tyre (m^2/Hz)" for c in CORNERS], out / f"fig6_11_tyre_psd_road_{road}.png")
     res = checks(summary)
     data = {"designs": {"f-savgs": designs["f-savgs"].as_json(),

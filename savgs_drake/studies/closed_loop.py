@@ -14,21 +14,18 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
     if car == "quarter":
         config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
                                   damper_model=damper_model)
-        if trim is None or (design is None and scheme != "passive"):
-            computed, design = prepare_quarter_car(config, design=design)
-            trim = trim or computed
-        diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
-        step = handles.corner.time_step_s
+        prepare, make = prepare_quarter_car, make_quarter_car_diagram
     elif car == "full":
         config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),
                                damper_model=damper_model)
-        if trim is None or (design is None and scheme != "passive"):
-            computed, design = prepare_full_car(config, design=design)
-            trim = trim or computed
-        diagram, handles = make_full_car_diagram(config, trim=trim, design=design)
-        step = handles.car_handles.time_step_s
+        prepare, make = prepare_full_car, make_full_car_diagram
     else:
         raise ValueError(f"car = {car!r} is not one of ['quarter', 'full']")
+    if trim is None or (design is None and scheme != "passive"):
+        computed, design = prepare(config, design=design)
+        trim = trim or computed
+    diagram, handles = make(config, trim=trim, design=design)
+    step = (handles.corner if car == "quarter" else handles.car_handles).time_step_s
     context = diagram.CreateDefaultContext()
     handles.start(context)
     return ClosedLoop(car, scheme, step, linearise_diagram(diagram, context))

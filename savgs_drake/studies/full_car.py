@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.monitor import OperatingPoints, check_limits, operating_points
 from savgs_drake.analysis.trim import trim_full_car
-from savgs_drake.diagrams.full_car import make_full_car_diagram
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.studies.inner_loop import SimulationDiverged
 from savgs_drake.systems.full_car_plant import CORNERS
@@ -84,3 +84,16 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
         m.update(power_mean_W=means, power_peak_W=peaks, limits_violated=bool(violations),
                  violations=violations)
     return FullCarRun(config, t, sig, m)
+
+
+def road_case(road, seed, scheme, length_m, bump_duration_s, design=None) -> FullCarRun:
+    """One study run: ``scheme`` on ISO road ``road`` (``seed``, ``length_m`` at 100 km/h) or on
+    ``bump-left`` (``bump_duration_s``), from the passive trim, with ``design``. A top-level
+    function of plain arguments, so dask workers can run it (chapters 5 and 6)."""
+    if road == "bump-left":
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="bump-left",
+                                                                   bump_duration_s=bump_duration_s))
+    else:
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed,
+                                                                   length_m=length_m))
+    return simulate_full_car(cfg, design=design)
