@@ -8,20 +8,24 @@
                   angle; heave, pitch and roll accelerations; for SAVGS schemes each actuator's
                   torque, speed and electrical power
 
-``passive``: every link locked at 90 deg by the ideal velocity drive. ``q1-savgs``: each corner
-driven through its PMSM actuator and inner position loop, whose reference is the integrated output
-of that axle's quarter-car H-infinity controller (the chapter-4 design repeated on our front and
-rear corner linearisations), fed by that corner's sprung acceleration and suspension deflection.
-``f-savgs``: one full-car H-infinity controller (our FCL, seed 5.3.2 weights) from the four
-suspension deflections and the heave, pitch and roll accelerations to the four link rates,
-integrated into the four references.
-Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see the front
-profile delayed by wheelbase / V), ``bump-left``, the smoothed bump under the left wheels only, or
-``flat``; one 4-wheel ``TrajectorySource``. The four inner loops and actuators are one
-``LinkDrives``; the logs are a few row loggers on the car's multiplexed signals.
-The builder only builds: the trim and the design come from the caller
-(:func:`savgs_drake.studies.designs.prepare_full_car`).
-"""
+``passive``: every link held at 90 deg by the ideal velocity drive (:func:`link_lock`).
+``q1-savgs``: each corner driven through its PMSM actuator and inner position loop, whose reference
+is the integrated output of that axle's quarter-car H-infinity controller (the chapter-4 design
+repeated on our front and rear corner linearisations), fed by that corner's sprung acceleration and
+suspension deflection. ``f-savgs``: one full-car H-infinity controller (our FCL, seed 5.3.2
+weights) from the four suspension deflections and the heave, pitch and roll accelerations to the
+four link rates, integrated into the four references. ``q2-savgs`` and ``fe-savgs``: the designs on
+the hand-derived QECL / FECL, applied through the alpha/beta conversion (seed 6.3). ``pid-savgs``:
+the attitude PID (seed 7.1.2) on the body pose, rates and accelerations, its increments added to 90
+deg as the four link references. ``fe-pid-savgs`` (seed Fig 7.1): the same PID's references through
+beta into the FE-SAVGS controller's z_lin references. Roads: ISO 8608 classes A..H (independent
+left and right tracks, the rear wheels see the front profile delayed by wheelbase / V),
+``bump-left``, the smoothed bump under the left wheels only, or ``flat``; one 4-wheel
+``TrajectorySource``. A manoeuvre (``FullCarConfig.manoeuvre``, on the flat road) drives the car's
+longitudinal and lateral acceleration inputs (:mod:`savgs_drake.systems.manoeuvre_sources`). The
+four inner loops and actuators are one ``LinkDrives``; the logs are a few row loggers on the car's
+multiplexed signals. The builder only builds: the trim and the design come from the caller
+(:func:`savgs_drake.studies.designs.prepare_full_car`). """
 
 import dataclasses as dc
 import math
@@ -29,12 +33,15 @@ import math
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
+    Adder,
     ConstantVectorSource,
     Demultiplexer,
     Gain,
     MatrixGain,
     Multiplexer,
 )
+from savgs_drake.systems.attitude_pid import AttitudePid
+from savgs_drake.systems.corner_plant import link_lock
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.hinf_controller import (
     discrete_controller,
@@ -43,6 +50,7 @@ from savgs_drake.systems.hinf_controller import (
 )
 from savgs_drake.systems.link_conversion import LinkConversion
 from savgs_drake.systems.link_drives import LinkDrives
+from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
 from savgs_drake.systems.road_sources import (
     delayed,
     iso8608_tracks,
@@ -50,11 +58,14 @@ from savgs_drake.systems.road_sources import (
     road_source,
     smoothed_bump,
 )
+from savgs_drake.systems.single_track import SingleTrackModel
 
 from savgs_drake.analysis.monitor import log_rows
-from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.params import AttitudePid as AttitudePidParams
+from savgs_drake.params import load_actuator, load_inner_loop, load_single_track, load_vehicle
 
-FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs")
+FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
+                "fe-pid-savgs")
 FULL_ROADS = tuple("ABCDEFGH") + ("bump-left", "flat")
 """ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
@@ -63,6 +74,8 @@ DRIVE_SIGNALS = ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_c
                  "voltage_V")
 BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
                 "roll_acceleration_rad_per_s2")
+POSE_SIGNALS = ("heave_m", "pitch_angle_rad", "roll_angle_rad")
+"""The logged body pose (absolute; the trim's is in ``Trim.outputs``)."""
 
 
 @dc.dataclass
@@ -101,12 +114,30 @@ class FullCarConfig:
     inner_profile: str = "full_car"
     hinf_weights: str = ""
     """F-SAVGS weights YAML ('' = systems/models/hinf_full_car.yaml)."""
+    manoeuvre: str = ""
+    """'' (a road case) or one of ``MANOEUVRES``, on the flat road."""
+    lateral_acceleration_m_per_s2: float = 5.0
+    """The target of ``steady-cornering`` and ``step-steer``."""
 
     def validate(self):
         if self.scheme not in FULL_SCHEMES:
             raise ValueError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
         self.road.validate()
+        if self.manoeuvre:
+            if self.manoeuvre not in MANOEUVRES:
+                raise ValueError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
+            if self.road.kind != "flat":
+                raise ValueError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
+                                 "manoeuvres run on the flat road")
         return self
+
+    def manoeuvre_profile(self):
+        """The :class:`ManoeuvreProfile` of ``manoeuvre`` (None for a road case)."""
+        if not self.manoeuvre:
+            return None
+        model = SingleTrackModel.of(load_vehicle(), load_single_track())
+        return manoeuvre_profile(self.manoeuvre, model,
+                                 lateral_acceleration_m_per_s2=self.lateral_acceleration_m_per_s2)
 
 
 @dc.dataclass
@@ -121,7 +152,14 @@ class FullCarDiagramHandles:
     """The :class:`LinkDrives` of the SAVGS schemes (None when passive)."""
     design: object = None
     z_lin_reference: object = None
-    """FE-SAVGS: the source of the four z_lin references (zero; chapter 7 drives them)."""
+    """FE-SAVGS: the source of the four z_lin references (zero; FE-PID-SAVGS: the PID's)."""
+    manoeuvre: object = None
+    """The :class:`ManoeuvreProfile` driving the car (None on a road)."""
+
+    @property
+    def duration_s(self) -> float:
+        """How long the case runs: the manoeuvre's, else the road's."""
+        return self.manoeuvre.duration_s if self.manoeuvre is not None else self.config.road.duration_s
 
     def start(self, context):
         """Put ``context`` at the trim the diagram was built with."""
@@ -202,6 +240,12 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     if config.scheme == "fe-savgs" and not (hasattr(design, "hinf") and hasattr(design, "tables")):
         raise ValueError("scheme = 'fe-savgs' needs design = an FE-SAVGS design with its conversion "
                          "tables (savgs_drake.studies.designs.fe_savgs_design)")
+    if config.scheme == "pid-savgs" and not isinstance(design, AttitudePidParams):
+        raise ValueError("scheme = 'pid-savgs' needs design = attitude PID gains "
+                         "(savgs_drake.params.load_attitude_pid)")
+    if config.scheme == "fe-pid-savgs" and not (hasattr(design, "fe") and hasattr(design, "pid")):
+        raise ValueError("scheme = 'fe-pid-savgs' needs design = an FE-PID-SAVGS design "
+                         "(savgs_drake.studies.designs.fe_pid_savgs_design)")
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
@@ -209,26 +253,41 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
-    for name in ("pitch_torque_Nm", "roll_torque_Nm", "longitudinal_acceleration_m_per_s2",
-                 "lateral_acceleration_m_per_s2"):
+    loads = ["pitch_torque_Nm", "roll_torque_Nm"]
+    handles.manoeuvre = config.manoeuvre_profile()
+    if handles.manoeuvre is None:
+        loads += ["longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"]
+    else:
+        src = builder.AddNamedSystem("manoeuvre", manoeuvre_source(handles.manoeuvre))
+        for name in ("longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"):
+            builder.Connect(src.GetOutputPort(name), car.GetInputPort(name))
+    for name in loads:
         zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))
         builder.Connect(zero.get_output_port(), car.GetInputPort(name))
     if config.scheme == "passive":
-        for c in CORNERS:
-            lock = builder.AddNamedSystem(f"{c}_link_lock", ConstantVectorSource([0.0]))
-            builder.Connect(lock.get_output_port(), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
+        lock = builder.AddSystem(link_lock([ch.corner_params[c.split("_")[0]].link for c in CORNERS]))
+        builder.Connect(car.GetOutputPort("link_angle_rad"), lock.get_input_port())
+        rates = builder.AddNamedSystem("link_lock_by_corner", Demultiplexer(len(CORNERS), 1))
+        builder.Connect(lock.get_output_port(), rates.get_input_port())
+        for k, c in enumerate(CORNERS):
+            builder.Connect(rates.get_output_port(k), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
     elif config.scheme == "q1-savgs":
         _add_q1_savgs(builder, car, ch, config, handles)
     elif config.scheme == "q2-savgs":
         _add_q2_savgs(builder, car, ch, config, handles)
     elif config.scheme == "f-savgs":
         _add_f_savgs(builder, car, ch, config, handles)
+    elif config.scheme == "fe-savgs":
+        _add_fe_savgs(builder, car, ch, config, handles, design)
+    elif config.scheme == "pid-savgs":
+        _add_pid_savgs(builder, car, ch, config, handles)
     else:
-        _add_fe_savgs(builder, car, ch, config, handles)
+        _add_fe_savgs(builder, car, ch, config, handles, design.fe, pid_gains=design.pid)
     for s in CORNER_SIGNALS:
         handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
                                                     BODY_SIGNALS)
+    handles.loggers["body_pose"] = log_rows(builder, car.GetOutputPort("body_pose"), POSE_SIGNALS)
     diagram = builder.Build()
     diagram.set_name(f"full_car_{config.scheme}")
     return diagram, handles
@@ -267,8 +326,8 @@ def _add_q1_savgs(builder, car, ch, config, handles):
         susp0 = tr.outputs[f"{c}_suspension_deflection_m"]
         ref = builder.AddNamedSystem(f"{c}_hinf", make_hinf_link_reference(
             design.K, time_step_s=ch.time_step_s, trim_outputs=[0.0, susp0],
-            trim_angle_rad=math.radians(90.0), angle_min_rad=math.radians(inner.limits.angle_min_deg),
-            angle_max_rad=math.radians(inner.limits.angle_max_deg),
+            trim_angle_rad=math.radians(90.0), angle_min_rad=math.radians(inner.reference_range_deg()[0]),
+            angle_max_rad=math.radians(inner.reference_range_deg()[1]),
             washout_hz=design.weights.link_washout_hz))
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
             builder.Connect(car.GetOutputPort(f"{c}_{name}"), ref.GetInputPort(name))
@@ -286,8 +345,8 @@ def _add_f_savgs(builder, car, ch, config, handles):
     design = handles.design
     ref = builder.AddNamedSystem("f_savgs_hinf", make_hinf_link_reference(
         design.K, time_step_s=ch.time_step_s, trim_outputs=trim, trim_angle_rad=math.radians(90.0),
-        angle_min_rad=math.radians(inner.limits.angle_min_deg),
-        angle_max_rad=math.radians(inner.limits.angle_max_deg),
+        angle_min_rad=math.radians(inner.reference_range_deg()[0]),
+        angle_max_rad=math.radians(inner.reference_range_deg()[1]),
         washout_hz=design.weights.link_washout_hz, input_names=F_MEASUREMENTS,
         output_names=[f"{c}_link_angle_reference_rad" for c in CORNERS]))
     for name in F_MEASUREMENTS:
@@ -319,20 +378,70 @@ def _add_conversion_and_references(builder, car, ch, tables, refs, lo, hi, *, wa
     return conv
 
 
-def _add_fe_savgs(builder, car, ch, config, handles):
+def _add_attitude_pid(builder, car, ch, inner, handles, gains):
+    """The attitude PID on the car's body pose, rates and accelerations; returns its System, whose
+    ``link_angle_reference_increment_rad`` are increments from 90 deg, held so that 90 deg plus
+    them stays in the inner loop's reference range."""
+    tr, trim_rad = handles.trim, math.radians(90.0)
+    lo, hi = map(math.radians, inner.reference_range_deg())
+    pid = builder.AddNamedSystem("attitude_pid", AttitudePid(
+        gains, time_step_s=ch.time_step_s,
+        trim_pose=[tr.outputs["heave_m"], tr.outputs["pitch_rad"], tr.outputs["roll_rad"]],
+        increment_min_rad=lo - trim_rad, increment_max_rad=hi - trim_rad))
+    for name in ("body_pose", "body_rate", "body_acceleration"):
+        builder.Connect(car.GetOutputPort(name), pid.GetInputPort(name))
+    handles.loggers["link_angle_reference_increment_rad"] = log_rows(
+        builder, pid.GetOutputPort("link_angle_reference_increment_rad"),
+        [f"{c}_link_angle_reference_increment_rad" for c in CORNERS])
+    return pid
+
+
+def _pid_link_references(builder, pid):
+    """90 deg + the PID's increments (one vector)."""
+    n = len(CORNERS)
+    mid = builder.AddNamedSystem("trim_link_angles", ConstantVectorSource(np.full(n, math.radians(90.0))))
+    total = builder.AddNamedSystem("pid_link_angle_references", Adder(2, n))
+    builder.Connect(mid.get_output_port(), total.get_input_port(0))
+    builder.Connect(pid.GetOutputPort("link_angle_reference_increment_rad"), total.get_input_port(1))
+    return total.get_output_port()
+
+
+def _add_pid_savgs(builder, car, ch, config, handles):
+    """PID-SAVGS (seed [10], 7.2): the attitude PID's references drive the inner loops directly."""
+    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
+    pid = _add_attitude_pid(builder, car, ch, inner, handles, handles.design)
+    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(len(CORNERS), 1))
+    builder.Connect(_pid_link_references(builder, pid), split.get_input_port())
+    for k in range(len(CORNERS)):
+        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
+
+
+def _add_fe_savgs(builder, car, ch, config, handles, design, pid_gains=None):
     """FE-SAVGS (seed 6.3, Fig 6.8): the FECL controller from [z_lin tracking errors, suspension
     extension rates, heave/pitch/roll accelerations] to z_lin rate commands, alpha^-1 at each link
     (:class:`LinkConversion`), integrated and saturated into the link references. The z_lin
-    references are a zero source here (``handles.z_lin_reference``; chapter 7 drives them)."""
+    references are a zero source (``handles.z_lin_reference``), or with ``pid_gains`` the
+    attitude PID's link references through beta (FE-PID-SAVGS, seed Fig 7.1)."""
     inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    design, n = handles.design, len(CORNERS)
-    lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
+    n = len(CORNERS)
+    lo, hi = map(math.radians, inner.reference_range_deg())
     conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
                                           washout_hz=0.0)
-    ref = builder.AddNamedSystem("z_lin_reference", ConstantVectorSource(np.zeros(n)))
-    handles.z_lin_reference = ref
+    if pid_gains is None:
+        ref = builder.AddNamedSystem("z_lin_reference", ConstantVectorSource(np.zeros(n)))
+        handles.z_lin_reference = ref
+        ref_port = ref.get_output_port()
+    else:
+        pid = _add_attitude_pid(builder, car, ch, inner, handles, pid_gains)
+        beta = builder.AddNamedSystem("z_lin_reference", LinkConversion(
+            [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
+        builder.Connect(_pid_link_references(builder, pid), beta.GetInputPort("link_angle_rad"))
+        still = builder.AddNamedSystem("z_lin_reference_rate_unused", ConstantVectorSource(np.zeros(n)))
+        builder.Connect(still.get_output_port(), beta.GetInputPort("z_lin_rate_m_per_s"))
+        handles.z_lin_reference = beta
+        ref_port = beta.GetOutputPort("z_lin_m")
     both = builder.AddNamedSystem("z_lin_and_reference", Multiplexer([n, n]))
-    builder.Connect(ref.get_output_port(), both.get_input_port(0))
+    builder.Connect(ref_port, both.get_input_port(0))
     builder.Connect(conv.GetOutputPort("z_lin_m"), both.get_input_port(1))
     err = builder.AddNamedSystem("tracking_error", MatrixGain(np.hstack([np.eye(n), -np.eye(n)])))
     builder.Connect(both.get_output_port(), err.get_input_port())
@@ -369,7 +478,7 @@ def _add_q2_savgs(builder, car, ch, config, handles):
     washout) and saturated into the link reference."""
     inner, refs = _add_inner_loops(builder, car, ch, config, handles)
     design, n, tr = handles.design, len(CORNERS), handles.trim
-    lo, hi = math.radians(inner.limits.angle_min_deg), math.radians(inner.limits.angle_max_deg)
+    lo, hi = map(math.radians, inner.reference_range_deg())
     conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
                                           washout_hz=design.hinf["rear"].weights.link_washout_hz)
     zlin_rates = builder.AddNamedSystem("z_lin_rate_commands", Multiplexer(n))

@@ -8,21 +8,21 @@
     - (logged: sprung acceleration, tyre and suspension deflection, link angle, road height,
        external force, and for QA-SAVGS every actuator signal)
 
-``passive``: the corner with its link locked at the trim angle by the ideal velocity drive at zero
-rate (a 2000 N m s/rad implicit lock holding the trim torque): the conventional suspension with the
-link as a rigid bracket. ``qa-savgs``: the same corner driven by the PMSM actuator and the inner
-position loop, whose reference is the integrated, saturated output of the H-infinity controller
-(sprung acceleration and suspension deflection fed back). Both share the plant, the damper model,
-the road and the logging; only the link drive differs.
-"""
+``passive``: the corner with its link held at the trim angle by the ideal velocity drive (a 2000 N
+m s/rad implicit servo holding the trim torque, commanded back to the trim angle at 5 Hz,
+:func:`link_lock`): the conventional suspension with the link as a rigid bracket. ``qa-savgs``: the
+same corner driven by the PMSM actuator and the inner position loop, whose reference is the
+integrated, saturated output of the H-infinity controller (sprung acceleration and suspension
+deflection fed back). Both share the plant, the damper model, the road and the logging; only the
+link drive differs. """
 
 import dataclasses as dc
 import math
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
-from savgs_drake.systems.corner_plant import make_corner_plant
+from savgs_drake.systems.corner_plant import link_lock, make_corner_plant
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
 from savgs_drake.systems.road_sources import (
     force_source,
@@ -153,7 +153,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
         corner, ch = make_corner_plant(params, link_drive="velocity",
                                        damper_model=config.damper_model)
         builder.AddSystem(corner)
-        lock = builder.AddNamedSystem("link_lock", ConstantVectorSource([0.0]))
+        lock = builder.AddSystem(link_lock([params.link]))
+        builder.Connect(corner.GetOutputPort("link_angle_rad"), lock.get_input_port())
         builder.Connect(lock.get_output_port(), corner.GetInputPort("link_rate_rad_per_s"))
         handles = QuarterCarHandles(config, {}, ch, trim, holding=ch.holding_torque_source)
     else:
@@ -168,8 +169,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
             design.K, time_step_s=ah.corner.time_step_s,
             trim_outputs=[0.0, trim.outputs["suspension_deflection_m"]],
             trim_angle_rad=math.radians(params.link.trim_angle_deg),
-            angle_min_rad=math.radians(inner.limits.angle_min_deg),
-            angle_max_rad=math.radians(inner.limits.angle_max_deg),
+            angle_min_rad=math.radians(inner.reference_range_deg()[0]),
+            angle_max_rad=math.radians(inner.reference_range_deg()[1]),
             washout_hz=design.weights.link_washout_hz))
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
             builder.Connect(corner.GetOutputPort(name), ref.GetInputPort(name))

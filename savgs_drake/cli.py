@@ -8,11 +8,15 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   Q1-SAVGS and F-SAVGS on ISO roads A and C and the left-side bump;
 * ``simulate --car quarter --scheme {passive,qa-savgs} --road {sine,bump,random,force-sine,
   force-random} [--seed N] [--duration S]``: one run and its metrics;
-* ``simulate --car full --scheme {passive,q1-savgs,q2-savgs,f-savgs,fe-savgs} --road {A..H,bump-left,flat}
-  [--speed-kmh V]
-  [--length-m L] [--seed N]``: a full-car run and the chapter-5 metrics (lists are per corner,
-  front_left, front_right, rear_left, rear_right); ``--save FILE.npz`` on either car writes every
-  logged signal under its port name with ``time_s``;
+* ``simulate --car full --scheme {passive,q1-savgs,q2-savgs,f-savgs,fe-savgs,pid-savgs,fe-pid-savgs}
+  --road {A..H,bump-left,flat} [--speed-kmh V] [--length-m L] [--seed N]``: a full-car run and the
+  chapter-5 metrics (lists are per corner, front_left, front_right, rear_left, rear_right); or
+  ``--manoeuvre {steady-cornering,step-steer,accel-brake,brake-in-turn}
+  [--lateral-acceleration-m-per-s2 A]`` on the flat road, adding the attitude figures
+  (``roll_angle_steady_deg``, ``roll_angle_peak_deg``, ``pitch_angle_peak_deg``,
+  ``pitch_angle_peak_braking_deg``, signed in Drake's axes); ``--save FILE.npz`` on either car
+  writes every logged signal under its port name with ``time_s`` (the full car's body pose as
+  ``heave_m``, ``pitch_angle_rad``, ``roll_angle_rad``);
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
@@ -124,12 +128,19 @@ def _parser():
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
     sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "q2-savgs", "f-savgs",
-                                          "fe-savgs"],
+                                          "fe-savgs", "pid-savgs", "fe-pid-savgs"],
                      default=None, help="quarter: passive | qa-savgs (default); full: passive | "
-                                        "q1-savgs | q2-savgs | f-savgs (default) | fe-savgs")
+                                        "q1-savgs | q2-savgs | f-savgs (default) | fe-savgs | "
+                                        "pid-savgs | fe-pid-savgs")
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
+    sim.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
+                                             "brake-in-turn"], default=None,
+                     help="full car: a manoeuvre on the flat road instead of --road")
+    sim.add_argument("--lateral-acceleration-m-per-s2", type=_ranged(
+        "--lateral-acceleration-m-per-s2", float, -10, 10), default=5.0,
+                     help="steady-cornering, step-steer: the target a_y, 0.5 <= |a_y| <= 10 (default 5)")
     sim.add_argument("--seed", type=_seed, default=0)
     sim.add_argument("--duration", type=_duration, default=None,
                      help="quarter car: simulated seconds, 0.5..600 (default per road)")
@@ -141,12 +152,12 @@ def _parser():
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
-    rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6"])
+    rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7"])
     rep.add_argument("--out", type=Path, default=None, help="output folder (default out/<chapter>)")
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
-                     help="chapters 5 and 6: ISO road length (default 1000)")
+                     help="chapters 5-7: ISO road length (default 1000)")
     rep.add_argument("--workers", type=_ranged("--workers", int, 1, 256), default=None,
                      help="processes of the local dask cluster (default: one per core; 1 = serial)")
     rep.add_argument("--scheduler", default=None,
@@ -262,10 +273,15 @@ def _run(args):
 
             data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
                                   progress=progress, **par)
-        else:
+        elif args.chapter == "chapter6":
             from savgs_drake.studies.chapter6 import write_chapter6
 
             data = write_chapter6(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
+                                  progress=progress, **par)
+        else:
+            from savgs_drake.studies.chapter7 import write_chapter7
+
+            data = write_chapter7(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
                                   progress=progress, **par)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])
@@ -416,6 +432,8 @@ def _simulate(args):
     from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES
 
     if args.car == "quarter":
+        if args.manoeuvre:
+            raise ParameterError(f"--manoeuvre = {args.manoeuvre!r} applies only to --car full")
         scheme, road = args.scheme or "qa-savgs", args.road or "random"
         if scheme not in SCHEMES:
             raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
@@ -424,7 +442,10 @@ def _simulate(args):
         from savgs_drake.studies.chapter4 import run_case
 
         return run_case(scheme, road, seed=args.seed, duration_s=args.duration)
-    scheme, road = args.scheme or "f-savgs", args.road or "A"
+    if args.manoeuvre and args.road is not None:
+        raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
+                             "manoeuvres run on the flat road (give one of the two)")
+    scheme, road = args.scheme or "f-savgs", "flat" if args.manoeuvre else (args.road or "A")
     if scheme not in FULL_SCHEMES:
         raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
     if road not in FULL_ROADS:
@@ -434,7 +455,9 @@ def _simulate(args):
     from savgs_drake.studies.full_car import simulate_full_car
 
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
-        kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m))
+        kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m),
+        manoeuvre=args.manoeuvre or "",
+        lateral_acceleration_m_per_s2=args.lateral_acceleration_m_per_s2)
     trim, design = prepare_full_car(cfg)
     return simulate_full_car(cfg, trim=trim, design=design)
 

@@ -162,6 +162,9 @@ class SingleLink:
     """Delta theta_SL at the design trim (seed 3.1.6)."""
     velocity_servo_damping_Nms_per_rad: float
     """Implicit damping of the ideal link-velocity drive used for synthesis models (seed 4.2 (a))."""
+    lock_bandwidth_hz: float
+    """The passive car's link lock (ours): the velocity drive commands 2 pi f (theta_trim - theta),
+    so a lasting change of the link's load (cornering, braking) does not creep the link away."""
 
     def validate(self, prefix="link"):
         _positive(f"{prefix}.length_m", self.length_m, 0.2)
@@ -170,6 +173,7 @@ class SingleLink:
         _check(f"{prefix}.trim_angle_deg", self.trim_angle_deg, 0.0, 180.0)
         _positive(f"{prefix}.velocity_servo_damping_Nms_per_rad",
                   self.velocity_servo_damping_Nms_per_rad, 1e7)
+        _positive(f"{prefix}.lock_bandwidth_hz", self.lock_bandwidth_hz, 100.0)
 
 
 @dc.dataclass
@@ -478,6 +482,15 @@ class InnerLoop:
     """Fraction by which the power limits are tightened at the predicted end-of-step speed (the
     prediction uses a load torque estimated from the last step). A model choice of ours that no
     inner-loop file carries (a file may still set it)."""
+    angle_guard_deg: float = 0.1
+    """The reference clamp and the braking curve aim this far inside the angle range, so that the
+    holding error at a limit under road loads stays inside it (ours; without it the links passed
+    160 deg by up to 0.03 deg on ISO road C). No inner-loop file carries it (a file may set it)."""
+
+    def reference_range_deg(self) -> tuple[float, float]:
+        """The range the link-angle references are held in: the angle limits, the guard inside."""
+        return (self.limits.angle_min_deg + self.angle_guard_deg,
+                self.limits.angle_max_deg - self.angle_guard_deg)
 
     def validate(self) -> "InnerLoop":
         _positive("position_bandwidth_hz", self.position_bandwidth_hz, 200.0)
@@ -488,6 +501,8 @@ class InnerLoop:
         _positive("braking_deceleration_rad_per_s2", self.braking_deceleration_rad_per_s2, 1e5)
         _check("prediction_margin", self.prediction_margin, 0.0, 0.5)
         self.limits.validate()
+        _check("angle_guard_deg", self.angle_guard_deg, 0.0,
+               0.5 * (self.limits.angle_max_deg - self.limits.angle_min_deg), high_open=True)
         return self
 
 
@@ -499,3 +514,74 @@ def load_inner_loop(profile: str | Path = "full_car") -> InnerLoop:
     if isinstance(profile, str | Path) and Path(profile).suffix in (".yaml", ".yml"):
         return _load(InnerLoop, profile, "")
     raise ParameterError(f"profile = {profile!r} is not one of ['full_car', 'chapter4'] or a .yaml path")
+
+
+@dc.dataclass
+class PidGains:
+    """One motion's gains on one axle, in the printed form of seed eqs 7.1-7.3: the link-angle
+    reference *rate* (rad/s) is ``p`` x the motion's rate + ``i`` x its displacement + ``d`` x its
+    acceleration (heave in m, pitch and roll in rad)."""
+
+    p: float
+    i: float
+    d: float
+
+    def validate(self, key):
+        for name in ("p", "i", "d"):
+            _check(f"{key}.{name}", getattr(self, name), 0.0, 1e4)
+
+
+@dc.dataclass
+class AxlePidGains:
+    front: PidGains
+    rear: PidGains
+
+    def validate(self, key):
+        self.front.validate(f"{key}.front")
+        self.rear.validate(f"{key}.rear")
+
+
+@dc.dataclass
+class AttitudePid:
+    """The attitude PID of seed 7.1.2 (``attitude_pid.yaml``; Table 7.1 as read in
+    ``attitude_pid_thesis.yaml``)."""
+
+    heave: AxlePidGains
+    pitch: AxlePidGains
+    roll: AxlePidGains
+    filter_time_constant_s: float
+    """The low-pass LF before the measurements (seed 7.1.2: 5 ms)."""
+
+    def validate(self) -> "AttitudePid":
+        for motion in ("heave", "pitch", "roll"):
+            getattr(self, motion).validate(motion)
+        _check("filter_time_constant_s", self.filter_time_constant_s, 0.0, 1.0)
+        return self
+
+
+def load_attitude_pid(path: str | Path | None = None) -> AttitudePid:
+    """``attitude_pid.yaml`` (the gains used) unless ``path`` (``attitude_pid_thesis.yaml``: Table
+    7.1 as read)."""
+    return _load(AttitudePid, path, "attitude_pid")
+
+
+@dc.dataclass
+class SingleTrackParams:
+    """The tyres and steering of the single-track model (``single_track.yaml``; ours, the thesis's
+    AutoSim vehicle publishes neither)."""
+
+    cornering_stiffness_front_N_per_rad: float
+    """Both front tyres together."""
+    cornering_stiffness_rear_N_per_rad: float
+    steering_ratio: float
+    """Steering-wheel angle / road-wheel angle."""
+
+    def validate(self) -> "SingleTrackParams":
+        _positive("cornering_stiffness_front_N_per_rad", self.cornering_stiffness_front_N_per_rad, 1e7)
+        _positive("cornering_stiffness_rear_N_per_rad", self.cornering_stiffness_rear_N_per_rad, 1e7)
+        _check("steering_ratio", self.steering_ratio, 1.0, 50.0)
+        return self
+
+
+def load_single_track(path: str | Path | None = None) -> SingleTrackParams:
+    return _load(SingleTrackParams, path, "single_track")

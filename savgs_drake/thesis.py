@@ -96,3 +96,13 @@ CHAPTER6_FE_SAVGS_ROAD_A_IMPROVEMENT_PCT = {"heave": 46.0, "pitch": 26.0, "roll"
 CHAPTER6_HEAVE_PSD_2HZ_REDUCTION_DB = {"fe-savgs": {"A": 12.6, "C": 11.3},
                                        "f-savgs": {"A": 8.0, "C": 6.5}}
 """Seed 6.4.1 (Fig 6.10): heave acceleration PSD near 2 Hz, reduction against passive (dB)."""
+
+CHAPTER7_FE_PID_ROAD_A_IMPROVEMENT_PCT = 39.55
+"""Table 7.2, FE-PID-SAVGS on ISO road A: z_CM'' rms 0.3171 -> 0.1917 m/s^2."""
+CHAPTER7_TARGETS = {
+    "steady_cornering_roll_reduction_pct": {"up_to_5": 90.0, "at_10": 50.0},
+    "step_steer_peak_roll_reduction_pct": {"up_to_5": 70.0, "up_to_10": 50.0},
+    "braking_pitch_correction_pct": 50.0,
+    "road_c_mean_power_per_actuator_W": 452.0,
+}
+"""Seed 7.2.3-7.2.6 (Figs 7.5, 7.6, 7.8; the power in 7.2.6), as the issue states them."""

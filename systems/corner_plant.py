@@ -50,7 +50,7 @@ from pydrake.multibody.plant import (
 )
 from pydrake.multibody.tree import JacobianWrtVariable, LinearSpringDamper
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, Gain, MatrixGain
+from pydrake.systems.primitives import Adder, AffineSystem, ConstantVectorSource, Gain, MatrixGain
 from savgs_drake.systems.suspension_forces import (
     DAMPER_MODELS,
     CornerLinkage,
@@ -392,3 +392,17 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     diagram = builder.Build()
     diagram.set_name(f"savgs_corner_{params.name}")
     return diagram, handles
+
+
+def link_lock(links) -> AffineSystem:
+    """The passive cars' link lock for the ideal velocity drive: link rate commands
+    2 pi f (theta_trim - theta) for each of ``links`` (:class:`savgs_drake.params.SingleLink`,
+    f = its ``lock_bandwidth_hz``); input ``link_angle_rad``, output ``link_rate_rad_per_s``, one
+    entry per link. A native Drake ``AffineSystem`` (no state), so it converts to AutoDiffXd."""
+    k = np.array([2 * math.pi * link.lock_bandwidth_hz for link in links])
+    theta0 = np.radians([link.trim_angle_deg for link in links])
+    n = len(k)
+    lock = AffineSystem(np.zeros((0, 0)), np.zeros((0, n)), np.zeros(0), np.zeros((n, 0)),
+                        -np.diag(k), k * theta0)
+    lock.set_name("link_lock")
+    return lock

@@ -2,9 +2,11 @@
 
 Cascade, link side, sampled with the plant (discrete, period h):
 
-1. reference clamp: theta_ref* = clip(theta_ref, angle_min, angle_max);
+1. reference clamp: theta_ref* = clip(theta_ref, angle_min + g, angle_max - g), g the angle guard
+   (0.1 deg: the holding error under road loads stays inside the limits);
 2. position loop: w_ref = K_theta (theta_ref* - theta), K_theta = 2 pi f_pos, limited to
-   +-(w_max - margin) and to the braking curve sqrt(2 a (theta_max - theta)) near the angle limits;
+   +-(w_max - margin) and to the braking curve sqrt(2 a (angle_max - g - theta)) near the angle
+   limits;
 3. speed loop: PI, T_ref = K_w (w_ref - w) + integral, K_w = J 2 pi f_speed, conditional
    integration as anti-windup;
 4. dynamic torque saturation: a one-step speed guard (predicts w at the next sample from the link
@@ -45,8 +47,7 @@ class InnerLoopLaw:
         self._k_theta = 2 * math.pi * inner.position_bandwidth_hz
         self._k_w = link_inertia_kg_m2 * 2 * math.pi * inner.speed_bandwidth_hz
         self._k_i = self._k_w * 2 * math.pi * inner.speed_bandwidth_hz * inner.speed_integral_ratio
-        self._theta_min = math.radians(lim.angle_min_deg)
-        self._theta_max = math.radians(lim.angle_max_deg)
+        self._theta_min, self._theta_max = map(math.radians, inner.reference_range_deg())
         self._w_ref_max = lim.link_speed_rad_per_s - inner.speed_margin_rad_per_s
         self._w_guard = lim.link_speed_rad_per_s - SPEED_GUARD_FRACTION * inner.speed_margin_rad_per_s
         self._a_brake = inner.braking_deceleration_rad_per_s2

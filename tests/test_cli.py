@@ -203,10 +203,30 @@ def test_reproduce_chapter6_short(tmp_path):
                           bump_duration_s=1.5)
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
-            "fig6_11_tyre_psd_road_C.png"} <= names
+            "fig6_11_tyre_psd_road_C.png", "fig6_12_road_C_time.png", "fig6_13_bump_left.png",
+            "fig6_14_envelope_road_C.png"} <= names
     report = (tmp_path / "report.md").read_text()
     assert "FE-SAVGS heave rms improvement >= 46.0 %" in report  # the thesis target beside ours
     checks = {c["check"]: c for c in data["checks"]}
-    assert "no actuator limit broken" in checks and "links within 0-160 deg (0.01 deg)" in checks
+    assert checks["no actuator limit broken"]["pass"] and checks["links within 0-160 deg"]["pass"]
     row = data["summary"]["A"][0]["fe-savgs"]
     assert set(row["improvement_pct"]) == {"heave", "pitch", "roll"}
+
+
+def test_reproduce_chapter7_short(tmp_path):
+    from savgs_drake.studies.chapter7 import write_chapter7
+
+    data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
+                          steady_ay=(3.0,), step_ay=(3.0,))
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.md", "metrics.json", "fig7_2_body_psd_road_A.png", "fig7_5_steady_cornering.png",
+            "fig7_6_step_steer.png", "fig7_8_accel_brake.png", "fig7_9b_envelope_accel_brake.png"} <= names
+    report = (tmp_path / "report.md").read_text()
+    assert "FE-PID-SAVGS heave rms improvement >= 39.55 %" in report  # the thesis target beside ours
+    moves = data["summary"]["manoeuvres"]
+    assert set(moves) == {"steady-cornering", "step-steer", "accel-brake", "brake-in-turn"}
+    sc = moves["steady-cornering"]
+    assert sc["passive"]["3.0"]["roll_angle_steady_deg"] > 0.5  # a left turn rolls left side up
+    assert abs(sc["pid-savgs"]["3.0"]["roll_angle_steady_deg"]) < 0.1 * sc["passive"]["3.0"][
+        "roll_angle_steady_deg"]
+    assert "pitch_angle_peak_braking_deg" in moves["accel-brake"]["passive"]["0.0"]

@@ -68,7 +68,7 @@ def test_cli_closed_loop_json(capsys):
                  "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) == {"car", "scheme", "n_states", "time_step_s", "stable",
-                         "max_abs_eigenvalue", "modes"}
+                         "max_abs_eigenvalue", "marginal_integrators", "modes"}
     assert data["stable"] and data["n_states"] == 10 and len(data["modes"]) == 5
     zetas = [m["damping_ratio"] for m in data["modes"]]
     assert zetas == sorted(zetas)

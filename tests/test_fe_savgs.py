@@ -40,9 +40,38 @@ def test_a_short_road_keeps_every_limit(design):
     trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=config.road))
     m = simulate_full_car(config, trim=trim, design=design).metrics
     assert not m["limits_violated"], m["violations"]
-    # The links work the whole range; the inner loop's braking curve lands on the limits (within
-    # 0.01 deg).
-    assert all(-0.01 <= lo and hi <= 160.01 for lo, hi in m["link_angle_range_deg"])
+    assert all(0.0 <= lo and hi <= 160.0 for lo, hi in m["link_angle_range_deg"])
+
+
+def _z_lin_range_m(table):
+    beta = np.array(table.beta_m)
+    sel = np.degrees(table.angle_rad) <= 160.0
+    b0 = np.interp(table.trim_angle_rad, table.angle_rad, beta)
+    return (b0 - beta[sel]).min(), (b0 - beta[sel]).max()
+
+
+def test_the_linear_design_asks_z_lin_a_link_can_give_on_road_a_but_not_on_road_c(design):
+    """Why W_trk is 3000 x the published one: the design on its own FECL, driven by ISO road
+    rates, keeps the equivalent actuators inside what a link gives over 0..160 deg on road A; on
+    road C (4 x rougher) it asks for more, which is where FE-SAVGS on the car falls behind."""
+    import control
+    from savgs_drake.diagrams.full_car import road_profiles
+
+    from savgs_drake.params import load_vehicle
+    from savgs_drake.synthesis.hinf_fe_savgs import fecl_closed_loop
+
+    cl = fecl_closed_loop(design.fecl, design.hinf)
+    assert np.max(np.linalg.eigvals(cl.A).real) < 0.0
+    reach = min(min(-lo, hi) for lo, hi in map(_z_lin_range_m, design.tables.values()))
+    assert 0.015 < reach < 0.03  # rear: -0.017..+0.019 m
+    peaks = {}
+    for road in ("A", "C"):
+        t, z, _ = road_profiles(FullCarRoadConfig(kind=road, length_m=200.0),
+                                load_vehicle().wheelbase_m)
+        rates = np.gradient(z, t[1] - t[0], axis=1)
+        y = control.forced_response(control.sample_system(cl, t[1] - t[0], "foh"), t, rates).outputs
+        peaks[road] = np.abs(y[3:7]).max()
+    assert peaks["A"] < 0.9 * reach < peaks["C"]
 
 
 def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():

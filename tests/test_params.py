@@ -6,9 +6,11 @@ from pydrake.common.yaml import yaml_load
 from savgs_drake.params import (
     ParameterError,
     load_actuator,
+    load_attitude_pid,
     load_corner,
     load_corner_from_string,
     load_inner_loop,
+    load_single_track,
     load_vehicle,
     models_dir,
 )
@@ -29,6 +31,9 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "hinf_full_car_road_holding": load_full_car_weights,
     "hinf_fe_savgs": load_fe_weights,
     "hinf_fe_savgs_thesis": load_fe_weights,
+    "attitude_pid": load_attitude_pid,
+    "attitude_pid_thesis": load_attitude_pid,
+    "single_track": load_single_track,
 }
 
 

@@ -254,6 +254,8 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
         f"no full-car static equilibrium found at link_angle_deg = {link_angle_deg}")
     residual(x)
     outputs = force_outputs(h.forces, context, CORNERS)
+    pose = diagram.GetOutputPort("body_pose").Eval(context)
+    outputs.update(heave_m=float(pose[0]), pitch_rad=float(pose[1]), roll_rad=float(pose[2]))
     return Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
                 damper_model=h.damper_model, loop_closure=h.loop_closure,
                 state=plant.GetPositionsAndVelocities(pc).copy(),

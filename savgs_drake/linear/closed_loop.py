@@ -19,6 +19,11 @@ from savgs_drake.linear.lti import discrete_modes
 N_MODES_REPORTED = 5
 
 
+INTEGRATOR_TOLERANCE = 1e-9
+"""|z - 1| below which a closed-loop eigenvalue is an integrator at rest, not a drift (the slowest
+drift measured here, Q1-SAVGS's, is 1e-4 from z = 1)."""
+
+
 @dc.dataclass
 class ClosedLoop:
     car: str
@@ -36,8 +41,16 @@ class ClosedLoop:
         return float(np.max(np.abs(self.eigenvalues)))
 
     @property
+    def marginal_integrators(self) -> int:
+        """Eigenvalues at z = 1 (to ``INTEGRATOR_TOLERANCE``): integrators that nothing drives back,
+        which hold their value (e.g. FE-PID-SAVGS's warp combination of the PID increments)."""
+        return int(np.sum(np.abs(self.eigenvalues - 1.0) < INTEGRATOR_TOLERANCE))
+
+    @property
     def stable(self) -> bool:
-        return self.max_abs_eigenvalue < 1.0
+        """Every mode decays (|z| < 1), apart from the :attr:`marginal_integrators`."""
+        z = self.eigenvalues
+        return bool(np.all(np.abs(z[np.abs(z - 1.0) >= INTEGRATOR_TOLERANCE]) < 1.0))
 
     def modes(self, n: int | None = N_MODES_REPORTED):
         """The ``n`` least-damped modes (all when None), least damped first."""
@@ -47,6 +60,7 @@ class ClosedLoop:
     def as_json(self):
         return {"car": self.car, "scheme": self.scheme, "n_states": int(self.A.shape[0]),
                 "time_step_s": self.time_step_s, "stable": self.stable,
+                "marginal_integrators": self.marginal_integrators,
                 "max_abs_eigenvalue": self.max_abs_eigenvalue, "modes": self.modes()}
 
 

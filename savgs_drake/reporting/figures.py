@@ -3,7 +3,9 @@
 import numpy as np
 
 from savgs_drake.analysis import metrics as mt
+from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.reporting.atomic import atomic_savefig
+from savgs_drake.systems.full_car_plant import CORNERS
 
 
 def psd_figure(plt, title, by_scheme, schemes, keys, titles, path):
@@ -24,5 +26,41 @@ def psd_figure(plt, title, by_scheme, schemes, keys, titles, path):
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("frequency (Hz)")
     fig.suptitle(f"{title}: PSDs (dB), mean over seeds")
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)
+
+
+def time_figure(plt, by_scheme, schemes, keys, titles, path, title, window=None):
+    """One panel per signal ``keys`` (link angles drawn in deg): each scheme's first run, over
+    ``window`` = (start, end) s (the whole run when None)."""
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.2 * len(keys)), sharex=True)
+    for scheme in schemes:
+        run = by_scheme[scheme][0]
+        t = run.time_s
+        keep = np.ones_like(t, bool) if window is None else (t >= window[0]) & (t <= window[1])
+        for ax, key in zip(axes, keys, strict=True):
+            y = run.signals[key]
+            if key.endswith("link_angle_rad"):
+                y = np.degrees(y)
+            ax.plot(t[keep], y[keep], lw=0.8, label=scheme)
+    for ax, lab in zip(axes, titles, strict=True):
+        ax.set_ylabel(lab, fontsize=8)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)
+
+
+def envelope_figure(plt, run, limits, actuator, path, title=None):
+    """The four actuators' torque-speed operating points of a full-car ``run`` inside the limit
+    boundary (seed Figs 5.14, 6.14)."""
+    pts = [OperatingPoints(run.time_s, {k.removeprefix(f"{c}_"): v for k, v in run.signals.items()
+                                        if k.startswith(f"{c}_")}) for c in CORNERS]
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    plot_envelope(pts, limits, actuator, labels=list(CORNERS), ax=ax)
+    if title:
+        ax.set_title(title)
     fig.tight_layout()
     atomic_savefig(fig, path, dpi=100)

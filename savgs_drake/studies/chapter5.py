@@ -14,11 +14,10 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
-from savgs_drake.reporting.figures import psd_figure
+from savgs_drake.reporting.atomic import atomic_write_text
+from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import full_car_design, quarter_car_design
 from savgs_drake.studies.full_car import road_case
@@ -155,27 +154,6 @@ def _plt():
     return plt
 
 
-def _time_figure(plt, runs_by_scheme, keys, titles, path, title, window=None):
-    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.2 * len(keys)), sharex=True)
-    for scheme in SCHEMES:
-        run = runs_by_scheme[scheme][0]
-        t = run.time_s
-        keep = np.ones_like(t, bool) if window is None else (t >= window[0]) & (t <= window[1])
-        for ax, key in zip(axes, keys, strict=True):
-            y = run.signals[key]
-            if key.endswith("link_angle_rad"):
-                y = np.degrees(y)
-            ax.plot(t[keep], y[keep], lw=0.8, label=scheme)
-    for ax, lab in zip(axes, titles, strict=True):
-        ax.set_ylabel(lab, fontsize=8)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("time (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    atomic_savefig(fig, path, dpi=100)
-
-
 def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0,
                    workers=1, scheduler=None, progress_bar=False):
     plt = _plt()
@@ -195,21 +173,16 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     for road, fig_no in (("C", "5_9"), ("A", "5_10")):
         psd_figure(plt, f"road {road}", runs[road], SCHEMES, rot, ["pitch acc.", "roll acc."],
                     out / f"fig{fig_no}_pitch_roll_psd_road_{road}.png")
-    _time_figure(plt, runs["A"], ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2",
-                                  *rot], ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],
-                 out / "fig5_11_road_A_time.png", "road A, 5-10 s", window=(5.0, 10.0))
-    _time_figure(plt, runs["bump-left"], ["rear_left_sprung_acceleration_m_per_s2",
-                                          "rear_left_tyre_deflection_m", *rot],
-                 ["RL acc. (m/s^2)", "RL tyre defl. (m)", "pitch acc.", "roll acc."],
-                 out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
-    inner, act = load_inner_loop("full_car"), load_actuator()
-    run = runs["C"]["f-savgs"][0]
-    pts = [OperatingPoints(run.time_s, {k.removeprefix(f"{c}_"): v for k, v in run.signals.items()
-                                        if k.startswith(f"{c}_")}) for c in CORNERS]
-    fig, ax = plt.subplots(figsize=(6.5, 5))
-    plot_envelope(pts, inner.limits, act, labels=list(CORNERS), ax=ax)
-    fig.tight_layout()
-    atomic_savefig(fig, out / "fig5_14_envelope_road_C.png", dpi=100)
+    time_figure(plt, runs["A"], SCHEMES,
+                ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2", *rot],
+                ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],
+                out / "fig5_11_road_A_time.png", "road A, 5-10 s", window=(5.0, 10.0))
+    time_figure(plt, runs["bump-left"], SCHEMES,
+                ["rear_left_sprung_acceleration_m_per_s2", "rear_left_tyre_deflection_m", *rot],
+                ["RL acc. (m/s^2)", "RL tyre defl. (m)", "pitch acc.", "roll acc."],
+                out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
+    envelope_figure(plt, runs["C"]["f-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
+                    out / "fig5_14_envelope_road_C.png")
     res = checks(summary)
     refs = passive_references(runs)
     design = designs["f-savgs"]

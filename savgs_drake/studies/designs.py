@@ -1,6 +1,7 @@
 """The designs and trims the schemes use, computed by the caller and passed to the diagram builders
 (which only build): the chapter-4 QA-SAVGS design on the road-equivalent corner, the two axles'
-designs of Q1-SAVGS, the F-SAVGS design on the FCL, and ``prepare_*``, everything one run of a
+designs of Q1-SAVGS, the F-SAVGS design on the FCL, Q2-, FE- and FE-PID-SAVGS on the hand-derived
+models, and ``prepare_*``, everything one run of a
 config needs."""
 
 import dataclasses as dc
@@ -16,7 +17,7 @@ from savgs_drake.linear.fecl import Fecl, fecl, fecl_parameters
 from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
 from savgs_drake.linear.qecl import qecl
-from savgs_drake.params import load_corner, load_vehicle
+from savgs_drake.params import AttitudePid, load_attitude_pid, load_corner, load_vehicle
 from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent, with_damper_coefficient
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
@@ -74,8 +75,8 @@ class FeSavgsDesign:
 
 def fe_savgs_design(weights: str | Path | None = None, *, table_step_deg: float = 2.0):
     """FE-SAVGS on the FECL of our plant at 90 deg, with the weights file ``weights`` (None: the
-    seed 6.2.2 set, ``hinf_fe_savgs_thesis.yaml``), and the full car's corners' conversion
-    tables from the Drake kinematics."""
+    set used, ``hinf_fe_savgs.yaml``; the seed 6.2.2 set is ``hinf_fe_savgs_thesis.yaml``), and
+    the full car's corners' conversion tables from the Drake kinematics."""
     model = fecl(fecl_parameters(90.0))
     v = load_vehicle()
     params = full_car_corner_params(v, load_corner("front"), load_corner("rear"))
@@ -93,6 +94,21 @@ class Q2SavgsDesign:
     hinf: dict
     tables: dict
     alpha_trim: dict
+
+
+@dc.dataclass
+class FePidSavgsDesign:
+    """FE-PID-SAVGS (seed 7.1): the FE-SAVGS design and the attitude PID's gains."""
+
+    fe: FeSavgsDesign
+    pid: AttitudePid
+
+
+def fe_pid_savgs_design(weights: str | Path | None = None, pid: str | Path | None = None, *,
+                        fe: FeSavgsDesign | None = None) -> FePidSavgsDesign:
+    """FE-SAVGS of ``weights`` (or ``fe``, already computed) with the PID gains of ``pid`` (None:
+    ``attitude_pid.yaml``)."""
+    return FePidSavgsDesign(fe or fe_savgs_design(weights), load_attitude_pid(pid))
 
 
 def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
@@ -143,6 +159,10 @@ def prepare_full_car(config, *, front=None, rear=None, design=None):
         design = q2_savgs_design()
     elif design is None and config.scheme == "fe-savgs":
         design = fe_savgs_design(config.hinf_weights or None)
+    elif design is None and config.scheme == "pid-savgs":
+        design = load_attitude_pid()
+    elif design is None and config.scheme == "fe-pid-savgs":
+        design = fe_pid_savgs_design(config.hinf_weights or None)
     return tr, design
 
 

@@ -34,7 +34,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
                                              rear=rear)
     context = diagram.CreateDefaultContext()
     handles.start(context)
-    Simulator(diagram, context).AdvanceTo(config.road.duration_s)
+    Simulator(diagram, context).AdvanceTo(handles.duration_s)
     pts = operating_points(handles.loggers, context)
     sig, t = pts.signals, pts.time_s
     for name, values in sig.items():
@@ -44,7 +44,9 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     road = config.road
     m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,
          "speed_kmh": road.bump_speed_kmh if road.kind == "bump-left" else road.speed_kmh,
-         "duration_s": road.duration_s}
+         "duration_s": handles.duration_s}
+    if handles.manoeuvre is not None:
+        m.update(manoeuvre_metrics(handles.manoeuvre, t, sig, trim))
     m["rci_m_per_s2"] = [mt.rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in CORNERS]
     m["tyre_deflection_peak_m"] = [
         float(np.max(np.abs(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])))
@@ -84,6 +86,53 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
         m.update(power_mean_W=means, power_peak_W=peaks, limits_violated=bool(violations),
                  violations=violations)
     return FullCarRun(config, t, sig, m)
+
+
+def _peak(x):
+    """The signed value of ``x`` where ``|x|`` is largest."""
+    return float(x[np.argmax(np.abs(x))])
+
+
+def manoeuvre_metrics(profile, time_s, signals, trim) -> dict:
+    """The attitude figures of a manoeuvre (seed 7.2.3-7.2.5), in deg from the trim's pose, signed
+    in Drake's axes (pitch positive nose down, roll positive left side up): ``roll_angle_steady_deg``
+    (mean over the steady window: steady cornering, brake-in-turn before braking),
+    ``roll_angle_peak_deg`` (step steer), ``pitch_angle_peak_deg`` (while accelerating) and
+    ``pitch_angle_peak_braking_deg`` (while braking: accel-brake, brake-in-turn);
+    ``pitch_angle_peak_after_stop_deg`` (accel-brake, at rest after the stop); ``manoeuvre`` and
+    the profile's peak accelerations."""
+    pitch = np.degrees(signals["pitch_angle_rad"] - trim.outputs["pitch_rad"])
+    roll = np.degrees(signals["roll_angle_rad"] - trim.outputs["roll_rad"])
+    w = profile.windows_s
+
+    def within(name):
+        lo, hi = w[name]
+        return (time_s >= lo) & (time_s <= hi)
+
+    out = {"manoeuvre": profile.kind,
+           "lateral_acceleration_peak_m_per_s2": _peak(profile.lateral_acceleration_m_per_s2),
+           "longitudinal_acceleration_peak_m_per_s2": _peak(profile.longitudinal_acceleration_m_per_s2)}
+    if "steady" in w:
+        out["roll_angle_steady_deg"] = float(np.mean(roll[within("steady")]))
+    if profile.kind == "step-steer":
+        out["roll_angle_peak_deg"] = _peak(roll[within("transient")])
+    if "acceleration" in w:
+        out["pitch_angle_peak_deg"] = _peak(pitch[within("acceleration")])
+    if "braking" in w:
+        out["pitch_angle_peak_braking_deg"] = _peak(pitch[within("braking")])
+        if profile.kind == "brake-in-turn":
+            out["roll_angle_peak_braking_deg"] = _peak(roll[within("braking")])
+    if "after_stop" in w:
+        out["pitch_angle_peak_after_stop_deg"] = _peak(pitch[within("after_stop")])
+    return out
+
+
+def manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None) -> FullCarRun:
+    """One manoeuvre run on the flat road from the passive trim (a top-level function of plain
+    arguments, for dask workers: chapter 7)."""
+    cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre=manoeuvre,
+                        lateral_acceleration_m_per_s2=lateral_acceleration_m_per_s2 or 5.0)
+    return simulate_full_car(cfg, design=design)
 
 
 def road_case(road, seed, scheme, length_m, bump_duration_s, design=None) -> FullCarRun:

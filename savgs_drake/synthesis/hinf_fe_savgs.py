@@ -141,6 +141,39 @@ def leak_unreachable_integrators(A, B2, leak_rad_per_s: float):
     return out
 
 
+def _actuator_lag(w: FeWeights) -> control.StateSpace:
+    """W_lp, followed by the loop delay's first-order Pade when the set has one."""
+    lag = control.tf([1.0], [1.0 / (2 * np.pi * w.actuator_lag_hz), 1.0])
+    if w.loop_delay_s > 0:
+        lag = lag * control.tf(*control.pade(w.loop_delay_s, 1))
+    return control.ss(lag)
+
+
+def fecl_closed_loop(model: Fecl, design: "FeDesign") -> control.StateSpace:
+    """The design's controller on the FECL it was designed for (no leaks, no noise; the actuator
+    through W_lp and the delay), zero z_lin references: inputs the four road height rates (m/s),
+    outputs [z_CM'', theta'', phi'', z_lin x4, z_lin rate commands x4] (SI). What the design
+    promises before the multibody car, its links' range and the inner loops have their say."""
+    n = N_CORNERS
+    G = control.ss(model.A, model.B, model.C, model.D,
+                   inputs=[f"rd{i}" for i in range(n)] + ["tp", "tr"] + [f"zl{i}" for i in range(n)],
+                   outputs=[f"zlin{i}" for i in range(n)] + [f"dlt{i}" for i in range(n)]
+                   + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"])
+    lag = _actuator_lag(design.weights)
+    blocks = [G]
+    for i in range(n):
+        blocks += [control.ss(lag.A, lag.B, lag.C, lag.D, inputs=[f"u{i}"], outputs=[f"zl{i}"]),
+                   _gain(-1.0, f"zlin{i}", f"err{i}")]
+    K = design.K
+    blocks.append(control.ss(K.A, K.B, K.C, K.D, inputs=[f"err{i}" for i in range(n)]
+                             + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"],
+                             outputs=[f"u{i}" for i in range(n)]))
+    cl = control.interconnect(blocks, inplist=[f"rd{i}" for i in range(n)],
+                              outlist=["az", "ath", "aph"] + [f"zlin{i}" for i in range(n)]
+                              + [f"u{i}" for i in range(n)], check_unused=False)
+    return control.ss(cl.A, cl.B, cl.C, cl.D)
+
+
 def generalised_plant(model: Fecl, w: FeWeights) -> control.StateSpace:
     """P with inputs [d1..d10, e1..e11 (measurement noise), a1..a4 (actuator disturbance),
     u1..u4] and outputs [z1..z15, y1..y11]."""
@@ -151,10 +184,7 @@ def generalised_plant(model: Fecl, w: FeWeights) -> control.StateSpace:
                    outputs=[f"zlin{i}" for i in range(n)] + [f"dlt{i}" for i in range(n)]
                    + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"])
     blocks = [G]
-    lag = control.tf([1.0], [1.0 / (2 * np.pi * w.actuator_lag_hz), 1.0])
-    if w.loop_delay_s > 0:
-        lag = lag * control.tf(*control.pade(w.loop_delay_s, 1))
-    lag = control.ss(lag)
+    lag = _actuator_lag(w)
     for i in range(n):
         blocks += [_named(w.w_ref, f"d{i}", f"ref{i}"), _named(w.w_rd, f"d{n + i}", f"rd{i}"),
                    control.summing_junction([f"u{i}", f"an{i}"], f"uc{i}"),

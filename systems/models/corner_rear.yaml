@@ -22,6 +22,7 @@ link:
   mass_kg: 0.2                   # ours
   trim_angle_deg: 90.0           # seed 3.1.6
   velocity_servo_damping_Nms_per_rad: 2000.0
+  lock_bandwidth_hz: 5.0         # ours: the passive link held at its trim angle
 hardpoints_m:                    # [y, z] in frame S: y outward, z up, origin on the ground
   A: [-0.50, 0.15]
   B: [-0.10, 0.17]

@@ -1,12 +1,20 @@
 # FE-SAVGS H-infinity weights used (savgs_drake.synthesis.hinf_fe_savgs' default): the published set
-# (hinf_fe_savgs_thesis.yaml, seed 6.2.2) with two differences, both measured on the closed loop
-# linearised at its trim (savgs-drake linearise --closed-loop --car full --scheme fe-savgs):
+# (hinf_fe_savgs_thesis.yaml, seed 6.2.2) with these differences, each measured (the closing note of
+# issue 10 and README, chapter 6, give the numbers):
 # 1. the sampled loop's 1.5 ms delay (ours, as in the F-SAVGS and QA-SAVGS plants): without it the
 #    loop is unstable even with the linear damper (72 Hz, damping ratio -0.20): the inner loops and
 #    the 1 ms sampling lag behind W_lp above 20 Hz;
-# 2. W_act x 3 (gain 45 instead of 15): with the published W_act, the nonlinear damper at rest
-#    (slope c0 = c / 0.41) makes it unstable at 90 Hz (damping ratio -0.15) and on ISO road A the
-#    heave acceleration is 42 % worse than passive; x 3 is stable with both dampers.
+# 2. W_trk x 3000 (0.006 -> 18): with the published W_trk the tracking loop is so weak that the
+#    equivalent actuators drift (linear closed loop on ISO road A: z_lin reaches 0.080 m) far beyond
+#    what a link gives over 0..160 deg (front -0.023..+0.026 m, rear -0.017..+0.019 m), so the links
+#    sit at their limits and the nonlinear car loses most of the design's gain; x 3000 keeps the
+#    linear z_lin within 0.012 m at no cost in the linear body rms (measured);
+# 3. W_act x 6 (gain 90 instead of 15): with the published W_act, the nonlinear damper at rest
+#    (slope c0 = c / 0.41) makes the loop unstable at 90 Hz (damping ratio -0.15);
+# 4. W_cmv x 2.2, W_cmp and W_cmr x 3: with the published body weights (W_trk x 1000, W_act x 3)
+#    road A heave improves by 26 %, pitch 9 %, roll -1 % (nonlinear car, seed 0, 500 m); heavier
+#    body weights with a heavier W_act (so that the loop stays stable at rest) give 47 / 32 / 15 %
+#    there (chosen on that one case; checked at trim on both dampers).
 # SI, zero-pole-gain form; the thesis's
 # expression beside each. W_td3 = W_td4 is garbled in the text (its gain is lost): read as W_td1,
 # front and rear treated alike as every other weight is. W_ref's text says a 2 Hz cut-off, its
@@ -23,28 +31,28 @@ w_rd:       # road height rates: 0.25
   poles: []
 w_tqp: 4350.0   # pitch torque, N m
 w_tqr: 2700.0   # roll torque, N m
-w_act:      # actuator speeds: 3 x 0.15 (s^2/(2 pi 10)^2 + 2 s/(2 pi 10) + 1) / (s^2/(2 pi 100)^2 + 2 s/(2 pi 100) + 1)
-  gain: 45.0
+w_act:      # actuator speeds: 6 x 0.15 (s^2/(2 pi 10)^2 + 2 s/(2 pi 10) + 1) / (s^2/(2 pi 100)^2 + 2 s/(2 pi 100) + 1)
+  gain: 90.0
   zeros: [-62.83185307179586, -62.83185307179586]
   poles: [-628.3185307179586, -628.3185307179586]
-w_trk:      # tracking errors: 0.006 (s / (2 pi 120) + 1) / (s / (2 pi 0.3) + 1)
-  gain: 1.5e-05
+w_trk:      # tracking errors: 3000 x 0.006 (s / (2 pi 120) + 1) / (s / (2 pi 0.3) + 1)
+  gain: 0.045
   zeros: [-753.9822368615503]
   poles: [-1.8849555921538759]
 w_td:       # tyre deflections: 0.5 (s / (2 pi 0.001) + 1) / (s^2 / (2 pi 5)^2 + 6 s / (2 pi 5) + 1)
   gain: 78539.81633974482
   zeros: [-0.006283185307179587]
   poles: [-183.10543837, -5.39012084]
-w_cmv:      # heave acceleration: 3 / (s / (2 pi 20) + 1)
-  gain: 376.99111843077515
+w_cmv:      # heave acceleration: 2.2 x 3 / (s / (2 pi 20) + 1)
+  gain: 829.3804605477053
   zeros: []
   poles: [-125.66370614359172]
-w_cmp:      # pitch acceleration: 4.8 / (s / (2 pi 1) + 1)
-  gain: 30.159289474462014
+w_cmp:      # pitch acceleration: 3 x 4.8 / (s / (2 pi 1) + 1)
+  gain: 90.47786842338604
   zeros: []
   poles: [-6.283185307179586]
-w_cmr:      # roll acceleration: 1.44 / (s / (2 pi 1) + 1)
-  gain: 9.047786842338605
+w_cmr:      # roll acceleration: 3 x 1.44 / (s / (2 pi 1) + 1)
+  gain: 27.143360527015815
   zeros: []
   poles: [-6.283185307179586]
 tracking_integrator_gain: 8.0   # M = 8 / s on the tracking-error measurements

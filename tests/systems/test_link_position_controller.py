@@ -52,8 +52,9 @@ def test_small_chirp_is_tracked_at_low_frequency():
 def test_reference_is_clamped_to_the_design_range():
     t = np.array([0.0, 0.05, 1.2])
     run = run_reference(t, np.array([MID, math.radians(250.0), math.radians(250.0)]))
-    assert run.points["angle_reference_clamped_rad"].max() == pytest.approx(math.radians(160.0))
-    assert run.limits.link_angle_max_deg < 160.0 + 0.05
+    guard = load_inner_loop().angle_guard_deg
+    assert run.points["angle_reference_clamped_rad"].max() == pytest.approx(math.radians(160.0 - guard))
+    assert 160.0 - guard - 0.05 < run.limits.link_angle_max_deg <= 160.0
 
 
 def test_energy_balance_within_one_percent():
@@ -98,8 +99,8 @@ def test_no_limit_is_ever_exceeded_under_aggressive_references(ref, corner, prof
     assert run.limits.max_abs_link_speed_rad_per_s <= lim.link_speed_rad_per_s
     assert lim.power_min_W * (1 + 1e-6) <= run.limits.min_power_W
     assert run.limits.max_power_W <= lim.power_max_W * (1 + 1e-6)
-    assert lim.angle_min_deg - 0.5 <= run.limits.link_angle_min_deg
-    assert run.limits.link_angle_max_deg <= lim.angle_max_deg + 0.5
+    assert lim.angle_min_deg <= run.limits.link_angle_min_deg
+    assert run.limits.link_angle_max_deg <= lim.angle_max_deg
 
 
 @pytest.mark.parametrize("text, needle", [
