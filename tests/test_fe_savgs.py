@@ -9,7 +9,7 @@ from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.studies.designs import fe_savgs_design, prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.synthesis.hinf import GAMMA_TOL
-from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, load_fe_weights
+from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, fecl_closed_loop, load_fe_weights
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +58,6 @@ def test_the_linear_design_asks_z_lin_a_link_can_give_on_road_a_but_not_on_road_
     from savgs_drake.diagrams.full_car import road_profiles
 
     from savgs_drake.params import load_vehicle
-    from savgs_drake.synthesis.hinf_fe_savgs import fecl_closed_loop
 
     cl = fecl_closed_loop(design.fecl, design.hinf)
     assert np.max(np.linalg.eigvals(cl.A).real) < 0.0
@@ -69,9 +68,30 @@ def test_the_linear_design_asks_z_lin_a_link_can_give_on_road_a_but_not_on_road_
         t, z, _ = road_profiles(FullCarRoadConfig(kind=road, length_m=200.0),
                                 load_vehicle().wheelbase_m)
         rates = np.gradient(z, t[1] - t[0], axis=1)
-        y = control.forced_response(control.sample_system(cl, t[1] - t[0], "foh"), t, rates).outputs
+        inputs = np.vstack([rates, np.zeros((2, len(t)))])
+        y = control.forced_response(control.sample_system(cl, t[1] - t[0], "foh"), t, inputs).outputs
         peaks[road] = np.abs(y[3:7]).max()
     assert peaks["A"] < 0.9 * reach < peaks["C"]
+
+
+def test_the_design_keeps_the_quasi_static_attitude_of_the_passive_car(design):
+    """Why W_trk is 30000 x the published one: a design that minimises body accelerations alone
+    yields to a lasting roll or pitch moment (cornering, braking) - with W_trk x 3000 its own loop
+    rolled 9.8 x the passive car per N m 2 s after a step of roll torque. A tracking weight that
+    binds at low frequency keeps the response within 2 x of passive, so the attitude PID of
+    FE-PID-SAVGS is not fought."""
+    import control
+
+    cl = fecl_closed_loop(design.fecl, design.hinf)
+    m = design.fecl
+    passive = control.ss(m.A, m.B[:, 4:6], np.eye(len(m.states))[[1, 2]], np.zeros((2, 2)))
+    t = np.linspace(0.0, 4.0, 4001)
+    for k, (name, inp) in enumerate((("pitch", 4), ("roll", 5))):
+        # angle = integral of the rate output (the torque step's response)
+        ours = np.cumsum(control.step_response(cl, t, input=inp).outputs[-2 + k]) * (t[1] - t[0])
+        ref = np.cumsum(control.step_response(passive, t, input=k).outputs[k]) * (t[1] - t[0])
+        ratio = ours[[1000, 2000, 4000]] / ref[[1000, 2000, 4000]]
+        assert np.all((0.5 < ratio) & (ratio < 2.0)), (name, ratio)
 
 
 def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():

@@ -151,14 +151,17 @@ def _actuator_lag(w: FeWeights) -> control.StateSpace:
 
 def fecl_closed_loop(model: Fecl, design: "FeDesign") -> control.StateSpace:
     """The design's controller on the FECL it was designed for (no leaks, no noise; the actuator
-    through W_lp and the delay), zero z_lin references: inputs the four road height rates (m/s),
-    outputs [z_CM'', theta'', phi'', z_lin x4, z_lin rate commands x4] (SI). What the design
-    promises before the multibody car, its links' range and the inner loops have their say."""
+    through W_lp and the delay), zero z_lin references. Inputs: the four road height rates (m/s),
+    T_p, T_r (N m); outputs: [z_CM'', theta'', phi'', z_lin x4, z_lin rate commands x4, theta',
+    phi'] (SI). What the design promises before the multibody car, its links' range and the inner
+    loops have their say."""
     n = N_CORNERS
-    G = control.ss(model.A, model.B, model.C, model.D,
+    rates = np.eye(len(model.states))[[1, 2]]  # theta', phi'
+    G = control.ss(model.A, model.B, np.vstack([model.C, rates]),
+                   np.vstack([model.D, np.zeros((2, model.B.shape[1]))]),
                    inputs=[f"rd{i}" for i in range(n)] + ["tp", "tr"] + [f"zl{i}" for i in range(n)],
                    outputs=[f"zlin{i}" for i in range(n)] + [f"dlt{i}" for i in range(n)]
-                   + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"])
+                   + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph", "thd", "phd"])
     lag = _actuator_lag(design.weights)
     blocks = [G]
     for i in range(n):
@@ -168,9 +171,9 @@ def fecl_closed_loop(model: Fecl, design: "FeDesign") -> control.StateSpace:
     blocks.append(control.ss(K.A, K.B, K.C, K.D, inputs=[f"err{i}" for i in range(n)]
                              + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"],
                              outputs=[f"u{i}" for i in range(n)]))
-    cl = control.interconnect(blocks, inplist=[f"rd{i}" for i in range(n)],
+    cl = control.interconnect(blocks, inplist=[f"rd{i}" for i in range(n)] + ["tp", "tr"],
                               outlist=["az", "ath", "aph"] + [f"zlin{i}" for i in range(n)]
-                              + [f"u{i}" for i in range(n)], check_unused=False)
+                              + [f"u{i}" for i in range(n)] + ["thd", "phd"], check_unused=False)
     return control.ss(cl.A, cl.B, cl.C, cl.D)
 
 
