@@ -65,7 +65,8 @@ def summarise(runs):
         rows = []
         for k, p in enumerate(by_scheme["passive"]):
             row = {"seed": p.config.road.seed,
-                   "passive": {n: p.metrics[f"rms_{key}"] for n, key in BODY.items()}}
+                   "passive": {n: p.metrics[f"rms_{key}"] for n, key in BODY.items()},
+                   "passive_link_angle_range_deg": p.metrics["link_angle_range_deg"]}
             for scheme in SCHEMES[1:]:
                 a = by_scheme[scheme][k]
                 m = a.metrics
@@ -175,8 +176,10 @@ def _report(summary, res, designs, seeds, length_m):
     for road, rows in summary.items():
         for row in rows:
             p = row["passive"]
+            held = row["passive_link_angle_range_deg"]
             lines.append(f"| {road} | {row['seed']} | passive | {p['heave']:.4f} | {p['pitch']:.4f} | "
-                         f"{p['roll']:.4f} | - | 90 | 0 |")
+                         f"{p['roll']:.4f} | - | {min(a for a, _ in held):.2f}-"
+                         f"{max(b for _, b in held):.2f} | 0 |")
             for s in SCHEMES[1:]:
                 r = row[s]
                 imp = r["improvement_pct"]
@@ -190,13 +193,12 @@ def _report(summary, res, designs, seeds, length_m):
                     f"{np.mean(r['power_mean_W']):.0f} |")
     lines += ["", "## Targets (thesis), met or missed", ""]
     lines += [f"- [{'x' if ok else ' '}] {c}: {m}" for c, m, ok in res]
-    lines += ["", "Weights: the published set with the loop delay, W_trk x 3000, W_act x 6, W_cmv "
+    lines += ["", "Weights: the published set with the loop delay, W_trk x 30000, W_act x 6, W_cmv "
               "x 2.2 and W_cmp, W_cmr x 3, each reasoned in `hinf_fe_savgs.yaml` (README, chapter 6). "
               "On road C the design asks more of the equivalent actuators than a link gives: its "
-              "linear closed loop on the FECL needs z_lin up to 0.05 m (rms 0.012-0.014 m), beyond "
-              "the link's range over 0-160 deg (front -0.023..+0.026 m, rear -0.017..+0.019 m) "
-              "13-25 % of the time, so the links sit at their limits (the links column) and "
-              "FE-SAVGS falls behind F-SAVGS there.", "",
+              "linear closed loop on the FECL needs more z_lin than the link's range over 0-160 deg "
+              "(front -0.023..+0.026 m, rear -0.017..+0.019 m; test), so the links reach their "
+              "limits (the links column) and FE-SAVGS falls behind F-SAVGS there.", "",
               "Figures: `fig6_10_body_psd_road_*.png`, `fig6_11_tyre_psd_road_*.png`, "
               "`fig6_12_road_C_time.png`, `fig6_13_bump_left.png`, `fig6_14_envelope_road_C.png`.", ""]
     return "\n".join(lines)
