@@ -217,7 +217,8 @@ def test_reproduce_chapter7_short(tmp_path):
     from savgs_drake.studies.chapter7 import write_chapter7
 
     data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          steady_ay=(3.0,), step_ay=(3.0,))
+                          steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5,
+                          longitudinal_schemes=("passive", "pid-savgs"))
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig7_2_body_psd_road_A.png", "fig7_5_steady_cornering.png",
             "fig7_6_step_steer.png", "fig7_8_accel_brake.png", "fig7_9b_envelope_accel_brake.png"} <= names

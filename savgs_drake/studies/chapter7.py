@@ -37,14 +37,15 @@ def chapter7_designs() -> dict:
 
 
 def run_chapter7(seeds=(0, 1), length_m=1000.0, progress=print, *, steady_ay=STEADY_AY,
-                 step_ay=STEP_AY, workers=1, scheduler=None, progress_bar=False, designs=None):
+                 step_ay=STEP_AY, longitudinal_schemes=SCHEMES, bump_duration_s=4.0, workers=1,
+                 scheduler=None, progress_bar=False, designs=None):
     designs = designs or chapter7_designs()
     roads = [("road", road, seed, s) for road in ("A", "C") for seed in seeds for s in SCHEMES]
     roads += [("road", "bump-left", 0, s) for s in SCHEMES]
     moves = [("steady-cornering", ay, s) for ay in steady_ay for s in ATTITUDE_SCHEMES]
     moves += [("step-steer", ay, s) for ay in step_ay for s in ATTITUDE_SCHEMES]
-    moves += [(m, 0.0, s) for m in ("accel-brake", "brake-in-turn") for s in SCHEMES]
-    cases = [(road, seed, s, length_m, 4.0, designs[s]) for _, road, seed, s in roads]
+    moves += [(m, 0.0, s) for m in ("accel-brake", "brake-in-turn") for s in longitudinal_schemes]
+    cases = [(road, seed, s, length_m, bump_duration_s, designs[s]) for _, road, seed, s in roads]
     cases += [(m, ay, s, designs[s]) for m, ay, s in moves]
     progress(f"{len(cases)} runs on {workers if scheduler is None else scheduler} worker(s)")
     road_runs = map_cases(road_case, cases[:len(roads)], workers=workers, scheduler=scheduler,
@@ -119,7 +120,7 @@ def checks(summary):
     ab = summary["manoeuvres"].get("accel-brake", {})
     if ab:
         p = ab["passive"]["0.0"]
-        for s in ("pid-savgs", "fe-pid-savgs"):
+        for s in [s for s in ("pid-savgs", "fe-pid-savgs") if s in ab]:
             a = ab[s]["0.0"]
             red = _reduction(p["pitch_angle_peak_braking_deg"], a["pitch_angle_peak_braking_deg"])
             res.append((f"accel-brake: {s} braking pitch corrected by >= "
@@ -167,15 +168,17 @@ def _reduction_figure(plt, summary, kind, key, path, title):
 
 
 def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, steady_ay=STEADY_AY,
-                   step_ay=STEP_AY, workers=1, scheduler=None, progress_bar=False):
+                   step_ay=STEP_AY, longitudinal_schemes=SCHEMES, bump_duration_s=4.0, workers=1,
+                   scheduler=None, progress_bar=False):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("designs: FE-SAVGS (FECL) and the attitude PID")
     designs = chapter7_designs()
     runs = run_chapter7(seeds, length_m, progress, steady_ay=steady_ay, step_ay=step_ay,
-                        workers=workers, scheduler=scheduler, progress_bar=progress_bar,
-                        designs=designs)
+                        longitudinal_schemes=longitudinal_schemes,
+                        bump_duration_s=bump_duration_s, workers=workers, scheduler=scheduler,
+                        progress_bar=progress_bar, designs=designs)
     summary = summarise(runs)
     progress("figures")
     for road in ("A", "C"):
@@ -191,16 +194,18 @@ def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, st
                       out / "fig7_5_steady_cornering.png", "steady cornering, R = 100 m")
     _reduction_figure(plt, summary, "step-steer", "roll_angle_peak_deg", out / "fig7_6_step_steer.png",
                       "step steer, 100 km/h: peak roll")
-    ab = {s: [runs["manoeuvres"]["accel-brake"][s][0.0]] for s in SCHEMES}
-    time_figure(plt, ab, SCHEMES, ["pitch_angle_rad", "pitch_acceleration_rad_per_s2",
+    ab = {s: [run] for s, run in ((s, runs["manoeuvres"]["accel-brake"][s][0.0])
+                                  for s in longitudinal_schemes)}
+    time_figure(plt, ab, list(ab), ["pitch_angle_rad", "pitch_acceleration_rad_per_s2",
                                    "rear_left_sprung_acceleration_m_per_s2", "rear_left_link_angle_rad"],
                 ["pitch (rad)", "pitch acc. (rad/s^2)", "RL acc. (m/s^2)", "RL link (deg)"],
                 out / "fig7_8_accel_brake.png", "acceleration and braking (seed Fig 7.7)")
     lim, act = load_inner_loop("full_car").limits, load_actuator()
     envelope_figure(plt, runs["roads"]["C"]["fe-pid-savgs"][0], lim, act,
                     out / "fig7_9a_envelope_road_C.png", "FE-PID-SAVGS, road C")
-    envelope_figure(plt, ab["fe-pid-savgs"][0], lim, act, out / "fig7_9b_envelope_accel_brake.png",
-                    "FE-PID-SAVGS, acceleration and braking")
+    last = list(ab)[-1]  # FE-PID-SAVGS unless a shorter list was asked for
+    envelope_figure(plt, ab[last][0], lim, act, out / "fig7_9b_envelope_accel_brake.png",
+                    f"{last}, acceleration and braking")
     res = checks(summary)
     data = {"summary": summary,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
@@ -245,7 +250,7 @@ def _report(summary, res, seeds, length_m):
                       and k != "link_angle_range_deg")
         lines += ["", f"## {kind} (deg from the trim; pitch positive nose down)", "",
                   "| scheme | " + " | ".join(keys) + " | mean power W |", "|---|" + "---|" * (len(keys) + 1)]
-        for s in SCHEMES:
+        for s in by:
             m = by[s]["0.0"]
             lines.append(f"| {s} | " + " | ".join(f"{m[k]:+.3f}" for k in keys)
                          + f" | {np.mean(m['power_mean_W']):.1f} |")
