@@ -101,22 +101,18 @@ def checks(summary):
         res.append((f"road A seed {row['seed']}: FE-PID-SAVGS heave rms improvement >= {tgt} % "
                     "and within 10 points of FE-SAVGS", f"FE-PID {v:.1f}%, FE {fe:.1f}%",
                     v >= tgt and abs(v - fe) <= 10.0))
-    sc = summary["manoeuvres"].get("steady-cornering", {})
-    for ay, p in sc.get("passive", {}).items():
-        r = {s: _reduction(p["roll_angle_steady_deg"], sc[s][ay]["roll_angle_steady_deg"])
-             for s in ("pid-savgs", "fe-pid-savgs")}
-        need = T["steady_cornering_roll_reduction_pct"]["up_to_5" if float(ay) <= 5.0 else "at_10"]
-        res.append((f"steady cornering a_y {ay} m/s^2: roll reduced >= {need:g} % (FE-PID)",
-                    f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%",
-                    r["fe-pid-savgs"] >= need))
-    st = summary["manoeuvres"].get("step-steer", {})
-    for ay, p in st.get("passive", {}).items():
-        r = {s: _reduction(p["roll_angle_peak_deg"], st[s][ay]["roll_angle_peak_deg"])
-             for s in ("pid-savgs", "fe-pid-savgs")}
-        need = T["step_steer_peak_roll_reduction_pct"]["up_to_5" if float(ay) <= 5.0 else "up_to_10"]
-        res.append((f"step steer a_y {ay} m/s^2: peak roll reduced >= {need:g} % (FE-PID)",
-                    f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%",
-                    r["fe-pid-savgs"] >= need))
+    for kind, key, target, above, what in (
+            ("steady-cornering", "roll_angle_steady_deg", "steady_cornering_roll_reduction_pct",
+             "at_10", "roll"),
+            ("step-steer", "roll_angle_peak_deg", "step_steer_peak_roll_reduction_pct", "up_to_10",
+             "peak roll")):
+        by = summary["manoeuvres"].get(kind, {})
+        for ay, p in by.get("passive", {}).items():
+            r = {s: _reduction(p[key], by[s][ay][key]) for s in ("pid-savgs", "fe-pid-savgs")}
+            need = T[target]["up_to_5" if float(ay) <= 5.0 else above]
+            res.append((f"{kind.replace('-', ' ')} a_y {ay} m/s^2: {what} reduced >= {need:g} % "
+                        "(FE-PID)", f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%",
+                        r["fe-pid-savgs"] >= need))
     ab = summary["manoeuvres"].get("accel-brake", {})
     if ab:
         p = ab["passive"]["0.0"]

@@ -141,6 +141,13 @@ def leak_unreachable_integrators(A, B2, leak_rad_per_s: float):
     return out
 
 
+FECL_SIGNALS_IN = ([f"rd{i}" for i in range(N_CORNERS)] + ["tp", "tr"]
+                   + [f"zl{i}" for i in range(N_CORNERS)])
+FECL_SIGNALS_OUT = ([f"zlin{i}" for i in range(N_CORNERS)] + [f"dlt{i}" for i in range(N_CORNERS)]
+                    + [f"dls{i}" for i in range(N_CORNERS)] + ["az", "ath", "aph"])
+"""The FECL's inputs and outputs (``linear/fecl.py`` order) as the interconnections here name them."""
+
+
 def _actuator_lag(w: FeWeights) -> control.StateSpace:
     """W_lp, followed by the loop delay's first-order Pade when the set has one."""
     lag = control.tf([1.0], [1.0 / (2 * np.pi * w.actuator_lag_hz), 1.0])
@@ -159,9 +166,7 @@ def fecl_closed_loop(model: Fecl, design: "FeDesign") -> control.StateSpace:
     rates = np.eye(len(model.states))[[1, 2]]  # theta', phi'
     G = control.ss(model.A, model.B, np.vstack([model.C, rates]),
                    np.vstack([model.D, np.zeros((2, model.B.shape[1]))]),
-                   inputs=[f"rd{i}" for i in range(n)] + ["tp", "tr"] + [f"zl{i}" for i in range(n)],
-                   outputs=[f"zlin{i}" for i in range(n)] + [f"dlt{i}" for i in range(n)]
-                   + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph", "thd", "phd"])
+                   inputs=FECL_SIGNALS_IN, outputs=FECL_SIGNALS_OUT + ["thd", "phd"])
     lag = _actuator_lag(design.weights)
     blocks = [G]
     for i in range(n):
@@ -182,10 +187,7 @@ def generalised_plant(model: Fecl, w: FeWeights) -> control.StateSpace:
     u1..u4] and outputs [z1..z15, y1..y11]."""
     n = N_CORNERS
     A = leak_unreachable_integrators(model.A, model.B[:, n + 2:], 2 * np.pi * w.road_warp_leak_hz)
-    G = control.ss(A, model.B, model.C, model.D,
-                   inputs=[f"rd{i}" for i in range(n)] + ["tp", "tr"] + [f"zl{i}" for i in range(n)],
-                   outputs=[f"zlin{i}" for i in range(n)] + [f"dlt{i}" for i in range(n)]
-                   + [f"dls{i}" for i in range(n)] + ["az", "ath", "aph"])
+    G = control.ss(A, model.B, model.C, model.D, inputs=FECL_SIGNALS_IN, outputs=FECL_SIGNALS_OUT)
     blocks = [G]
     lag = _actuator_lag(w)
     for i in range(n):
