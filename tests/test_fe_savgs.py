@@ -74,24 +74,48 @@ def test_the_linear_design_asks_z_lin_a_link_can_give_on_road_a_but_not_on_road_
     assert peaks["A"] < 0.9 * reach < peaks["C"]
 
 
-def test_the_design_keeps_the_quasi_static_attitude_of_the_passive_car(design):
-    """Why W_trk is 30000 x the published one: a design that minimises body accelerations alone
-    yields to a lasting roll or pitch moment (cornering, braking) - with W_trk x 3000 its own loop
-    rolled 9.8 x the passive car per N m 2 s after a step of roll torque. A tracking weight that
-    binds at low frequency keeps the response within 2 x of passive, so the attitude PID of
-    FE-PID-SAVGS is not fought."""
+def _attitude_compliance_ratio(design, t_s):
+    """Pitch and roll angle per N m of a step of pitch / roll torque on the design's own linear
+    loop (FECL + controller), over the passive FECL's (z_lin held), at the times ``t_s``."""
     import control
 
     cl = fecl_closed_loop(design.fecl, design.hinf)
     m = design.fecl
     passive = control.ss(m.A, m.B[:, 4:6], np.eye(len(m.states))[[1, 2]], np.zeros((2, 2)))
     t = np.linspace(0.0, 4.0, 4001)
+    idx = np.round(np.asarray(t_s) / (t[1] - t[0])).astype(int)
+    ratios = {}
     for k, (name, inp) in enumerate((("pitch", 4), ("roll", 5))):
         # angle = integral of the rate output (the torque step's response)
         ours = np.cumsum(control.step_response(cl, t, input=inp).outputs[-2 + k]) * (t[1] - t[0])
         ref = np.cumsum(control.step_response(passive, t, input=k).outputs[k]) * (t[1] - t[0])
-        ratio = ours[[1000, 2000, 4000]] / ref[[1000, 2000, 4000]]
+        ratios[name] = ours[idx] / ref[idx]
+    return ratios
+
+
+def test_the_design_keeps_the_quasi_static_attitude_of_the_passive_car(design):
+    """Why W_trk is 30000 x the published one: a design that minimises body accelerations alone
+    yields to a lasting roll or pitch moment (cornering, braking) - with W_trk x 3000 its own loop
+    rolled 9.8 x the passive car per N m 2 s after a step of roll torque. A tracking weight that
+    binds at low frequency keeps the response within 2 x of passive after 1 s."""
+    for name, ratio in _attitude_compliance_ratio(design, [1.0, 2.0, 4.0]).items():
         assert np.all((0.5 < ratio) & (ratio < 2.0)), (name, ratio)
+
+
+def test_the_fe_pid_design_does_not_yield_to_a_manoeuvre_moment(design):
+    """FE-PID-SAVGS's own FE design (W_trk x 150000, ``hinf_fe_pid_savgs.yaml``): in the 0.5-4 s
+    a step steer or a braking takes to build its roll or pitch, the chapter-6 design rolls more
+    than 1.5 x the passive car per N m (measured 2.1 x at 0.5 s), which the attitude PID cannot
+    undo through the z_lin references; this one stays within 1.2 x (measured 1.01 x roll, 0.86 x
+    pitch)."""
+    from savgs_drake.studies.designs import fe_pid_savgs_design
+
+    t = [0.5, 1.0, 2.0, 4.0]
+    ours = _attitude_compliance_ratio(fe_pid_savgs_design().fe, t)
+    chapter6 = _attitude_compliance_ratio(design, t)
+    assert chapter6["roll"][0] > 1.5, chapter6
+    for name, ratio in ours.items():
+        assert np.all((0.5 < ratio) & (ratio < 1.2)), (name, ratio)
 
 
 def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():

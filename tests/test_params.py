@@ -31,6 +31,7 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "hinf_full_car_road_holding": load_full_car_weights,
     "hinf_fe_savgs": load_fe_weights,
     "hinf_fe_savgs_thesis": load_fe_weights,
+    "hinf_fe_pid_savgs": load_fe_weights,
     "attitude_pid": load_attitude_pid,
     "attitude_pid_thesis": load_attitude_pid,
     "single_track": load_single_track,

@@ -31,9 +31,11 @@ STEP_AY = (1.0, 3.0, 5.0, 7.0, 10.0)
 
 
 def chapter7_designs() -> dict:
-    fe = fe_savgs_design()
-    return {"passive": None, "pid-savgs": load_attitude_pid(), "fe-savgs": fe,
-            "fe-pid-savgs": fe_pid_savgs_design(fe=fe)}
+    """Passive, the PID gains, the chapter-6 FE-SAVGS design and FE-PID-SAVGS's own FE design
+    (``hinf_fe_pid_savgs.yaml``: the heavier tracking weight, so the FE loop does not yield to
+    the manoeuvre's moments that the PID corrects)."""
+    return {"passive": None, "pid-savgs": load_attitude_pid(), "fe-savgs": fe_savgs_design(),
+            "fe-pid-savgs": fe_pid_savgs_design()}
 
 
 def run_chapter7(seeds=(0, 1), length_m=1000.0, progress=print, *, steady_ay=STEADY_AY,
@@ -90,6 +92,13 @@ def _reduction(passive, active):
     return improvement_pct(abs(passive), abs(active))
 
 
+def _at_limits(metrics, margin_deg=0.5):
+    """Whether a link came within ``margin_deg`` of the inner loop's reference range (the reach
+    bound: the links can lift or lower the body no further)."""
+    lo, hi = load_inner_loop("full_car").reference_range_deg()
+    return any(a <= lo + margin_deg or b >= hi - margin_deg for a, b in metrics["link_angle_range_deg"])
+
+
 def checks(summary):
     """(check, measured, met) per thesis target."""
     res = []
@@ -110,9 +119,11 @@ def checks(summary):
         for ay, p in by.get("passive", {}).items():
             r = {s: _reduction(p[key], by[s][ay][key]) for s in ("pid-savgs", "fe-pid-savgs")}
             need = T[target]["up_to_5" if float(ay) <= 5.0 else above]
+            sat = [s for s in ("pid-savgs", "fe-pid-savgs") if _at_limits(by[s][ay])]
+            why = f" (links at their limits: {', '.join(sat)})" if sat else ""
             res.append((f"{kind.replace('-', ' ')} a_y {ay} m/s^2: {what} reduced >= {need:g} % "
-                        "(FE-PID)", f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%",
-                        r["fe-pid-savgs"] >= need))
+                        "(FE-PID)", f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%"
+                        + why, r["fe-pid-savgs"] >= need))
     ab = summary["manoeuvres"].get("accel-brake", {})
     if ab:
         p = ab["passive"]["0.0"]
@@ -214,7 +225,9 @@ def _report(summary, res, seeds, length_m):
     lines = ["# Chapter 7 reproduced: passive, PID-SAVGS, FE-SAVGS and FE-PID-SAVGS", "",
              f"ISO 8608 A and C, {length_m:g} m at 100 km/h, seeds {list(seeds)}; the left bump at "
              "20 km/h; manoeuvres on the flat road (single-track model for a_y). Gains: "
-             "`attitude_pid.yaml`, FE-SAVGS: `hinf_fe_savgs.yaml`. Every number is from this run.",
+             "`attitude_pid.yaml`; FE-SAVGS: `hinf_fe_savgs.yaml`; FE-PID-SAVGS: `hinf_fe_pid_savgs.yaml` "
+             "(W_trk x 150000 instead of x 30000, its header gives the measured trade between "
+             "road comfort and attitude). Every number is from this run.",
              "", "## Body rms accelerations (Table 7.2's form; % = improvement against passive)", "",
              "| road | seed | scheme | heave m/s^2 | pitch rad/s^2 | roll rad/s^2 | mean power W |",
              "|---|---|---|---|---|---|---|"]

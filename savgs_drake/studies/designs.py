@@ -17,7 +17,7 @@ from savgs_drake.linear.fecl import Fecl, fecl, fecl_parameters
 from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
 from savgs_drake.linear.qecl import qecl
-from savgs_drake.params import AttitudePid, load_attitude_pid, load_corner, load_vehicle
+from savgs_drake.params import AttitudePid, load_attitude_pid, load_corner, load_vehicle, models_dir
 from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent, with_damper_coefficient
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
@@ -106,9 +106,11 @@ class FePidSavgsDesign:
 
 def fe_pid_savgs_design(weights: str | Path | None = None, pid: str | Path | None = None, *,
                         fe: FeSavgsDesign | None = None) -> FePidSavgsDesign:
-    """FE-SAVGS of ``weights`` (or ``fe``, already computed) with the PID gains of ``pid`` (None:
-    ``attitude_pid.yaml``)."""
-    return FePidSavgsDesign(fe or fe_savgs_design(weights), load_attitude_pid(pid))
+    """FE-SAVGS of ``weights`` (None: ``hinf_fe_pid_savgs.yaml``, the chapter-6 set with the
+    heavier tracking weight whose header gives the measured trade; or ``fe``, already computed)
+    with the PID gains of ``pid`` (None: ``attitude_pid.yaml``)."""
+    return FePidSavgsDesign(fe or fe_savgs_design(weights or models_dir() / "hinf_fe_pid_savgs.yaml"),
+                            load_attitude_pid(pid))
 
 
 def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
