@@ -62,12 +62,15 @@ from savgs_drake.systems.single_track import SingleTrackModel
 
 from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.params import AttitudePid as AttitudePidParams
-from savgs_drake.params import load_actuator, load_inner_loop, load_single_track, load_vehicle
+from savgs_drake.params import ParameterError, load_actuator, load_inner_loop, load_single_track, load_vehicle
 
 FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
                 "fe-pid-savgs")
-FULL_ROADS = tuple("ABCDEFGH") + ("bump-left", "flat")
+ISO_CLASSES = tuple("ABCDEFGH")
+FULL_ROADS = ISO_CLASSES + ("bump-left", "flat")
 """ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
+MIN_ISO_RECORD_S = 1.0
+"""The shortest ISO road record scored: the 1.5-2.5 Hz PSD band needs bins 1 Hz apart or closer."""
 CORNER_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
                   "link_angle_rad", "strut_rate_m_per_s", "damper_force_N")
 DRIVE_SIGNALS = ("link_torque_Nm", "electrical_power_W", "phase_current_A", "q_current_A",
@@ -92,11 +95,16 @@ class FullCarRoadConfig:
 
     def validate(self):
         if self.kind not in FULL_ROADS:
-            raise ValueError(f"road = {self.kind!r} is not one of {list(FULL_ROADS)}")
+            raise ParameterError(f"road = {self.kind!r} is not one of {list(FULL_ROADS)}")
         if not 1.0 <= self.speed_kmh <= 300.0:
-            raise ValueError(f"speed_kmh = {self.speed_kmh!r} is outside the allowed range [1, 300]")
+            raise ParameterError(f"speed_kmh = {self.speed_kmh!r} is outside the allowed range [1, 300]")
         if not 10.0 <= self.length_m <= 1e5:
-            raise ValueError(f"length_m = {self.length_m!r} is outside the allowed range [10, 100000]")
+            raise ParameterError(f"length_m = {self.length_m!r} is outside the allowed range [10, 100000]")
+        if self.kind in ISO_CLASSES and self.duration_s < MIN_ISO_RECORD_S:
+            raise ParameterError(
+                f"length_m = {self.length_m:g} at speed_kmh = {self.speed_kmh:g} is "
+                f"{self.duration_s:.3g} s of road; the metrics need at least {MIN_ISO_RECORD_S:g} s "
+                f"(length_m >= {MIN_ISO_RECORD_S * self.speed_kmh / 3.6:.4g} at this speed)")
         return self
 
     @property
@@ -121,13 +129,13 @@ class FullCarConfig:
 
     def validate(self):
         if self.scheme not in FULL_SCHEMES:
-            raise ValueError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
+            raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
         self.road.validate()
         if self.manoeuvre:
             if self.manoeuvre not in MANOEUVRES:
-                raise ValueError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
+                raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
             if self.road.kind != "flat":
-                raise ValueError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
+                raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
         return self
 

@@ -36,7 +36,7 @@ from savgs_drake.systems.road_sources import (
 )
 
 from savgs_drake.analysis.monitor import add_actuator_logging
-from savgs_drake.params import load_actuator, load_corner, load_inner_loop
+from savgs_drake.params import ParameterError, load_actuator, load_corner, load_inner_loop
 
 SCHEMES = ("passive", "qa-savgs")
 ROADS = ("sine", "bump", "random", "force-sine", "force-random", "flat")
@@ -65,12 +65,26 @@ class RoadConfig:
 
     def validate(self):
         if self.kind not in ROADS:
-            raise ValueError(f"road = {self.kind!r} is not one of {list(ROADS)}")
+            raise ParameterError(f"road = {self.kind!r} is not one of {list(ROADS)}")
         if not 0.5 <= self.duration_s <= 600.0:
-            raise ValueError(f"duration_s = {self.duration_s!r} is outside the allowed range [0.5, 600]")
+            raise ParameterError(f"duration_s = {self.duration_s!r} is outside the allowed range [0.5, 600]")
         if not 0 <= self.seed < 2**32:
-            raise ValueError(f"seed = {self.seed!r} is outside the allowed range [0, 2^32)")
+            raise ParameterError(f"seed = {self.seed!r} is outside the allowed range [0, 2^32)")
         return self
+
+    @property
+    def min_duration_s(self) -> float:
+        """The shortest record this road's metrics can be computed on: the sine's amplitudes fit
+        whole periods over the second half (two at least); the bump must have passed under the
+        wheel with 0.5 s of response; the force sine needs two periods after its start; random
+        roads one second."""
+        if self.kind == "sine":
+            return 4.0 / self.sine_frequency_hz
+        if self.kind == "bump":
+            return self.start_s + self.bump_width_m / self.bump_speed_m_per_s + 0.5
+        if self.kind == "force-sine":
+            return self.start_s + 2.0 / self.force_frequency_hz
+        return 1.0 if self.kind in ("random", "force-random") else 0.5
 
 
 @dc.dataclass
@@ -85,7 +99,7 @@ class QuarterCarConfig:
 
     def validate(self):
         if self.scheme not in SCHEMES:
-            raise ValueError(f"scheme = {self.scheme!r} is not one of {list(SCHEMES)}")
+            raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(SCHEMES)}")
         self.road.validate()
         return self
 

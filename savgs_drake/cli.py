@@ -37,10 +37,14 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   holds the generalised plant and the controller of the LFT;
 * ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
 
-Bad arguments exit with status 2 and a one-line reason.
+Bad arguments (a flag's value, an output path that cannot be written, a parameter file) exit with
+status 2 and one line naming the parameter, its value and what is allowed, before any work; a run
+that fails (divergence, a failed trim, an infeasible synthesis) exits 1 with one line; Ctrl-C
+exits 130 without a traceback.
 """
 
 import argparse
+import contextlib
 import json
 import sys
 from pathlib import Path
@@ -73,6 +77,61 @@ def _ranged(flag, cast, low, high, high_text=None):
     return parse
 
 
+def _probe_folder(folder: Path) -> str | None:
+    """Why nothing can be written in the existing folder ``folder`` (None if a file can)."""
+    import tempfile
+
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            return None
+    except OSError as err:
+        return f"cannot write in {str(folder)!r} ({err.strerror or err})"
+
+
+def _output_file(flag, suffixes):
+    """An argparse type for an output file: checked before any work (a file name ending in one of
+    ``suffixes`` in an existing folder one can write in, not a folder)."""
+    allowed = " or ".join(suffixes)
+
+    def parse(text):
+        path = Path(text)
+        if not text or path.is_dir():
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r} is a folder; give a {allowed} file name")
+        if path.suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: the file name must end in {allowed}")
+        if not path.parent.is_dir():
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: folder does not exist")
+        why = _probe_folder(path.parent)
+        if why:
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
+        return path
+
+    return parse
+
+
+def _output_folder(flag):
+    """An argparse type for an output folder: an existing folder or a new one, under a folder
+    one can write in; checked before any work."""
+
+    def parse(text):
+        path = Path(text)
+        if not text:
+            raise argparse.ArgumentTypeError(f"{flag} = '': give a folder name")
+        if path.exists() and not path.is_dir():
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r} is a file, not a folder")
+        base = path
+        while not base.exists():
+            base = base.parent
+        if not base.is_dir():
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {str(base)!r} is a file, not a folder")
+        why = _probe_folder(base)
+        if why:
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
+        return path
+
+    return parse
+
+
 _angle = _ranged("--angle-deg", float, 0, 180)
 _seed = _ranged("--seed", int, 0, 2**32 - 1, "[0, 2^32)")
 _duration = _ranged("--duration", float, 0.5, 600)
@@ -91,21 +150,25 @@ def _parser():
         return s
 
     r = sub.add_parser("report", help="trim and linearisation report of both corners (main job)")
-    r.add_argument("--out", type=Path, default=Path("out/corners"), help="output folder")
+    r.add_argument("--out", type=_output_folder("--out"), default=Path("out/corners"),
+                   help="output folder")
     r.add_argument("--angle-deg", type=_angle, default=90.0)
     r.add_argument("--json", action="store_true")
     corner_cmd("equivalent", "equivalent properties from the plant kinematics")
     corner_cmd("trim", "static equilibrium with the link held at an angle")
     q = corner_cmd("qecl", "the hand-derived equivalent quarter-car model (seed 3.1.9) of a corner")
-    q.add_argument("--save", type=Path, help="write A, B, C, D and the names to this .npz file")
+    q.add_argument("--save", type=_output_file("--save", (".npz",)),
+                   help="write A, B, C, D and the names to this .npz file")
     f = sub.add_parser("fecl", help="the hand-derived 19-state full-car equivalent model (seed "
                                     "3.1.10): parameters from the Drake plant, modes")
     f.add_argument("--angle-deg", type=_angle, default=90.0)
-    f.add_argument("--save", type=Path, help="write A, B, C, D and the names to this .npz file")
+    f.add_argument("--save", type=_output_file("--save", (".npz",)),
+                   help="write A, B, C, D and the names to this .npz file")
     f.add_argument("--json", action="store_true")
     lin = corner_cmd("linearise", "Drake linearisation reduced to a continuous LTI model, or "
                      "(--closed-loop) a whole scheme's nonlinear closed loop at its trim")
-    lin.add_argument("--save", type=Path, help="write A, B, C, D and names to this .npz file")
+    lin.add_argument("--save", type=_output_file("--save", (".npz",)),
+                     help="write A, B, C, D and names to this .npz file")
     lin.add_argument("--closed-loop", action="store_true",
                      help="linearise the closed loop of --car/--scheme (discrete, at the 90 deg "
                           "trim, flat road): n_states, stable, max_abs_eigenvalue, five least-"
@@ -123,7 +186,8 @@ def _parser():
     act.add_argument("--profile", choices=["full_car", "chapter4"], default="full_car",
                      help="limits: full_car (+500/-1500 W, 0..160 deg) or chapter4 (+-1500 W, 0..180 deg)")
     act.add_argument("--seed", type=_seed, default=0, help="seed of the random-walk part")
-    act.add_argument("--plot", type=Path, help="write the torque-speed envelope plot here (.png)")
+    act.add_argument("--plot", type=_output_file("--plot", (".png", ".svg", ".pdf")),
+                     help="write the torque-speed envelope plot here (.png, .svg or .pdf)")
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
@@ -139,21 +203,25 @@ def _parser():
                                              "brake-in-turn"], default=None,
                      help="full car: a manoeuvre on the flat road instead of --road")
     sim.add_argument("--lateral-acceleration-m-per-s2", type=_ranged(
-        "--lateral-acceleration-m-per-s2", float, -10, 10), default=5.0,
+        "--lateral-acceleration-m-per-s2", float, -10, 10), default=None,
                      help="steady-cornering, step-steer: the target a_y, 0.5 <= |a_y| <= 10 (default 5)")
-    sim.add_argument("--seed", type=_seed, default=0)
+    sim.add_argument("--seed", type=_seed, default=None,
+                     help="random roads (quarter: random, force-random; full: ISO classes): the "
+                          "road's seed (default 0)")
     sim.add_argument("--duration", type=_duration, default=None,
-                     help="quarter car: simulated seconds, 0.5..600 (default per road)")
-    sim.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), default=100.0,
+                     help="quarter car: simulated seconds, 0.5..600 (default per road; at least "
+                          "what the road's metrics need)")
+    sim.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), default=None,
                      help="full car on an ISO road (default 100)")
-    sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
-                     help="full car: ISO road length (default 1000)")
-    sim.add_argument("--save", type=Path, default=None,
+    sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
+                     help="full car: ISO road length (default 1000; at least 1 s of road)")
+    sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
     rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7"])
-    rep.add_argument("--out", type=Path, default=None, help="output folder (default out/<chapter>)")
+    rep.add_argument("--out", type=_output_folder("--out"), default=None,
+                     help="output folder (default out/<chapter>)")
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
@@ -167,7 +235,8 @@ def _parser():
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
     road.add_argument("--length-m", type=_ranged("--length-m", float, 1.0, 1e5), default=1000.0)
     road.add_argument("--seed", type=_seed, default=0)
-    road.add_argument("--save", type=Path, required=True, help="CSV file to write")
+    road.add_argument("--save", type=_output_file("--save", (".csv",)), required=True,
+                      help="CSV file to write")
     cal = sub.add_parser("calibrate", help="re-solve the calibrated hardpoints E and G")
     cal.add_argument("--corner", choices=["front", "rear"], default="rear")
     cal.add_argument("--json", action="store_true")
@@ -186,19 +255,29 @@ def _parser():
     return p
 
 
-def _check_output_file(flag, path: Path, suffix: str):
-    """Refuse, before any work, an output file that cannot be written as asked."""
-    if path.is_dir():
-        raise ParameterError(f"{flag} = {str(path)!r} is a folder; give a {suffix} file name")
-    if path.suffix != suffix:
-        raise ParameterError(f"{flag} = {str(path)!r}: the file name must end in {suffix}")
-    if not path.parent.is_dir():
-        raise ParameterError(f"{flag} = {str(path)!r}: folder does not exist")
+def _not_finite(data, key=""):
+    """The key path of the first NaN or infinity in ``data`` (None if every number is finite)."""
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, list | tuple):
+        items = ((f"[{k}]", v) for k, v in enumerate(data))
+    else:
+        return key if isinstance(data, float) and not np.isfinite(data) else None
+    for k, v in items:
+        bad = _not_finite(v, f"{key}.{k}" if key and not str(k).startswith("[") else f"{key}{k}")
+        if bad:
+            return bad
+    return None
 
 
 def _print(args, data, text):
+    """Print ``data`` as JSON (``--json``) or ``text``; a number that is not finite is a failed
+    run (RuntimeError naming it), never printed (JSON has no NaN)."""
+    bad = _not_finite(data)
+    if bad:
+        raise RuntimeError(f"{bad} is not finite: the run did not produce that figure")
     if args.json:
-        print(json.dumps(data, indent=2))
+        print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(text)
 
@@ -207,8 +286,10 @@ def _run(args):
     if args.command == "report":
         from savgs_drake.reporting.corners import write_report
 
-        out = write_report(args.out, args.angle_deg,
-                           progress=(lambda m: print(m, file=sys.stderr)))
+        from savgs_drake.reporting.atomic import atomic_folder
+
+        with atomic_folder(args.out) as tmp:
+            out = write_report(tmp, args.angle_deg, progress=(lambda m: print(m, file=sys.stderr)))
         _print(args, out["summaries"], out["table"] + f"\n\nwritten to {args.out}/")
     elif args.command == "equivalent":
         from savgs_drake.analysis.kinematics import equivalent_properties
@@ -230,8 +311,6 @@ def _run(args):
 
         if args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear":
             raise ParameterError("--car, --scheme and --damper-model apply only with --closed-loop")
-        if args.save is not None and not args.save.parent.is_dir():
-            raise ParameterError(f"--save = {str(args.save)!r}: folder does not exist")
         lin = linearise(args.corner, args.angle_deg)
         if args.save is not None:
             lin.save(args.save)
@@ -243,13 +322,9 @@ def _run(args):
     elif args.command == "actuator":
         from savgs_drake.studies.inner_loop import actuator_report
 
-        if args.plot is not None and not args.plot.parent.is_dir():
-            raise ParameterError(f"--plot = {str(args.plot)!r}: folder does not exist")
         data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
     elif args.command == "simulate":
-        if args.save is not None:
-            _check_output_file("--save", args.save, ".npz")
         run = _simulate(args)
         if args.save is not None:
             from savgs_drake.reporting.atomic import save_signals
@@ -264,25 +339,10 @@ def _run(args):
 
         par = {"workers": args.workers or default_workers(), "scheduler": args.scheduler,
                "progress_bar": sys.stderr.isatty()}
-        if args.chapter == "chapter4":
-            from savgs_drake.studies.chapter4 import write_chapter4
+        from savgs_drake.reporting.atomic import atomic_folder
 
-            data = write_chapter4(args.out, seeds=tuple(args.seeds), progress=progress, **par)
-        elif args.chapter == "chapter5":
-            from savgs_drake.studies.chapter5 import write_chapter5
-
-            data = write_chapter5(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
-                                  progress=progress, **par)
-        elif args.chapter == "chapter6":
-            from savgs_drake.studies.chapter6 import write_chapter6
-
-            data = write_chapter6(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
-                                  progress=progress, **par)
-        else:
-            from savgs_drake.studies.chapter7 import write_chapter7
-
-            data = write_chapter7(args.out, seeds=tuple(args.seeds), length_m=args.length_m,
-                                  progress=progress, **par)
+        with atomic_folder(args.out) as tmp:
+            data = _reproduce(args.chapter, tmp, args, progress, par)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
@@ -290,8 +350,6 @@ def _run(args):
         from savgs_drake.reporting.atomic import atomic_write_text
         from savgs_drake.systems.road_sources import iso8608_tracks
 
-        if not args.save.parent.is_dir():
-            raise ParameterError(f"--save = {str(args.save)!r}: folder does not exist")
         x, left, right = iso8608_tracks(args.road_class, args.length_m, args.seed)
         rows = "\n".join(f"{a:.3f},{b:.6e},{c:.6e}" for a, b, c in zip(x, left, right, strict=True))
         atomic_write_text(args.save, "distance_m,left_height_m,right_height_m\n" + rows + "\n")
@@ -319,6 +377,20 @@ def _run(args):
         from savgs_drake.systems.corner_plant import render_sdf
 
         print(render_sdf(load_corner(args.corner)))
+
+
+def _reproduce(chapter, out, args, progress, par):
+    """``write_chapterN`` of the chapter into the folder ``out``."""
+    seeds = tuple(args.seeds)
+    if chapter == "chapter4":
+        from savgs_drake.studies.chapter4 import write_chapter4
+
+        return write_chapter4(out, seeds=seeds, progress=progress, **par)
+    from savgs_drake.studies import chapter5, chapter6, chapter7
+
+    write = {"chapter5": chapter5.write_chapter5, "chapter6": chapter6.write_chapter6,
+             "chapter7": chapter7.write_chapter7}[chapter]
+    return write(out, seeds=seeds, length_m=args.length_m, progress=progress, **par)
 
 
 def _calibrate_damper(args):
@@ -354,29 +426,20 @@ def _add_design_parser(sub):
     d.add_argument("--weights", choices=["retuned", "thesis"], default="retuned",
                    help="quarter car: hinf_quarter_car.yaml (retuned) or the seed 4.3.3 set; "
                         "full car: both name hinf_full_car.yaml, the seed 5.3.2 set")
-    d.add_argument("--save", type=Path, help="write the generalised plant P_A..P_D, the controller "
+    d.add_argument("--save", type=_output_file("--save", (".npz",)),
+                   help="write the generalised plant P_A..P_D, the controller "
                    "K_A..K_D, n_measurements and n_controls to this .npz file")
     d.add_argument("--json", action="store_true")
 
 
 def _design(args):
-    """Bad input (a plant the car does not allow, an output file that cannot be written) is one
-    line on stderr and exit status 2, before any work."""
-    import os
-
+    """Bad input (a plant the car does not allow; the output file is checked by the parser) is
+    one line on stderr and exit status 2, before any work."""
     from savgs_drake.synthesis.design import PLANTS, synthesise
 
-    try:
-        if args.plant not in PLANTS[args.car]:
-            raise ParameterError(f"--plant = {args.plant!r} is not allowed with --car {args.car}; "
-                                 f"allowed: {', '.join(PLANTS[args.car])}")
-        if args.save is not None:
-            _check_output_file("--save", args.save, ".npz")
-            if not os.access(args.save.parent, os.W_OK):
-                raise ParameterError(f"--save = {str(args.save)!r}: folder is not writable")
-    except ParameterError as err:
-        print(f"savgs-drake design: error: {err}", file=sys.stderr)
-        raise SystemExit(2) from None
+    if args.plant not in PLANTS[args.car]:
+        raise ParameterError(f"--plant = {args.plant!r} is not allowed with --car {args.car}; "
+                             f"allowed: {', '.join(PLANTS[args.car])}")
     run = synthesise(args.car, args.plant, args.weights)
     if args.save is not None:
         run.save(args.save)
@@ -393,8 +456,6 @@ def _equivalent_model(args):
     from savgs_drake.linear.fecl import fecl, fecl_parameters
     from savgs_drake.linear.qecl import corner_qecl
 
-    if args.save is not None:
-        _check_output_file("--save", args.save, ".npz")
     model = (corner_qecl(args.corner, args.angle_deg) if args.command == "qecl"
              else fecl(fecl_parameters(args.angle_deg)))
     if args.save is not None:
@@ -427,6 +488,15 @@ def _closed_loop(args):
                        f"{data['max_abs_eigenvalue']:.6f}); least-damped modes:\n{modes}")
 
 
+def _refuse_flags(args, flags, why):
+    """ParameterError naming the first of ``flags`` (attribute names) that was given."""
+    for name in flags:
+        value = getattr(args, name)
+        if value is not None:
+            flag = "--" + name.replace("_", "-")
+            raise ParameterError(f"{flag} = {value!r} does not apply: {why}")
+
+
 def _simulate(args):
     from savgs_drake.diagrams.full_car import FULL_ROADS, FULL_SCHEMES
     from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES
@@ -439,9 +509,15 @@ def _simulate(args):
             raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
         if road not in ROADS:
             raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
+        _refuse_flags(args, ("speed_kmh", "length_m", "lateral_acceleration_m_per_s2"),
+                      "the quarter car's record is --duration")
+        if road not in ("random", "force-random"):
+            _refuse_flags(args, ("seed",), f"--road {road} is not random")
         from savgs_drake.studies.chapter4 import run_case
 
-        return run_case(scheme, road, seed=args.seed, duration_s=args.duration)
+        return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration)
+    _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
+                  "roads) or the manoeuvre's own")
     if args.manoeuvre and args.road is not None:
         raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
                              "manoeuvres run on the flat road (give one of the two)")
@@ -450,28 +526,52 @@ def _simulate(args):
         raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
     if road not in FULL_ROADS:
         raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
+    if road not in tuple("ABCDEFGH"):
+        _refuse_flags(args, ("seed", "speed_kmh", "length_m"),
+                      f"{args.manoeuvre or road} is not an ISO road" + (
+                          " (the bump is crossed at 20 km/h)" if road == "bump-left" else ""))
+    if args.manoeuvre not in ("steady-cornering", "step-steer"):
+        _refuse_flags(args, ("lateral_acceleration_m_per_s2",),
+                      "it sets the target of --manoeuvre steady-cornering or step-steer")
     from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
     from savgs_drake.studies.designs import prepare_full_car
     from savgs_drake.studies.full_car import simulate_full_car
 
-    cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
-        kind=road, seed=args.seed, speed_kmh=args.speed_kmh, length_m=args.length_m),
-        manoeuvre=args.manoeuvre or "",
-        lateral_acceleration_m_per_s2=args.lateral_acceleration_m_per_s2)
+    road_cfg = FullCarRoadConfig(kind=road, seed=args.seed or 0)
+    if args.speed_kmh is not None:
+        road_cfg.speed_kmh = args.speed_kmh
+    if args.length_m is not None:
+        road_cfg.length_m = args.length_m
+    cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "")
+    if args.lateral_acceleration_m_per_s2 is not None:
+        cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
+    cfg.validate()
     trim, design = prepare_full_car(cfg)
     return simulate_full_car(cfg, trim=trim, design=design)
 
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    import signal
+
     import matplotlib
+
+    # SIGTERM unwinds like Ctrl-C, so temporary files and folders are removed on the way out.
+    with contextlib.suppress(ValueError):  # only the main thread may set it
+        signal.signal(signal.SIGTERM, signal.default_int_handler)
 
     matplotlib.use("Agg")  # files only; the library never selects a backend (notebooks show inline)
     try:
         _run(args)
-    except (ParameterError, ValueError, RuntimeError) as err:
+    except ParameterError as err:  # bad input: the parameter, its value, what is allowed
+        print(f"savgs-drake {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except (ValueError, RuntimeError, OSError) as err:  # detected failure of the run itself
         print(f"savgs-drake {args.command}: error: {err}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print(f"savgs-drake {args.command}: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -284,8 +284,8 @@ def load_corner(corner: str | Path = "rear") -> Corner:
     """Load and validate a corner: ``"front"``, ``"rear"`` or a path to a YAML file."""
     if isinstance(corner, str) and corner in ("front", "rear"):
         path = models_dir() / f"corner_{corner}.yaml"
-    elif isinstance(corner, str | Path) and Path(corner).suffix in (".yaml", ".yml"):
-        path = Path(corner)
+    elif isinstance(corner, str | Path) and Path(corner).suffix.lower() in (".yaml", ".yml"):
+        path = _yaml_path(corner, "corner")
     else:
         raise ParameterError(f"corner = {corner!r} is not one of ['front', 'rear'] or a .yaml path")
     return load_typed_yaml(Corner, path)
@@ -413,20 +413,31 @@ class Actuator:
         return self
 
 
-def _load(schema, name_or_path, stem):
-    if isinstance(name_or_path, str | Path) and Path(name_or_path).suffix in (".yaml", ".yml"):
-        return load_typed_yaml(schema, name_or_path)
-    return load_typed_yaml(schema, models_dir() / f"{stem}.yaml")
+def _yaml_path(path, what="path") -> Path:
+    """``path`` as a Path if it names a YAML file (.yaml or .yml, any case) that exists;
+    ParameterError naming it otherwise."""
+    if not isinstance(path, str | Path) or Path(path).suffix.lower() not in (".yaml", ".yml"):
+        raise ParameterError(f"{what} = {str(path)!r} is not a .yaml or .yml file")
+    if not Path(path).is_file():
+        raise ParameterError(f"{what} = {str(path)!r}: no such file")
+    return Path(path)
+
+
+def load_model_yaml(schema, name_or_path, stem):
+    """The packaged ``stem``.yaml when ``name_or_path`` is None, else that YAML file."""
+    if name_or_path is None:
+        return load_typed_yaml(schema, models_dir() / f"{stem}.yaml")
+    return load_typed_yaml(schema, _yaml_path(name_or_path))
 
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """Load and validate the GT vehicle (``systems/models/vehicle_gt.yaml`` by default)."""
-    return _load(Vehicle, path, "vehicle_gt")
+    return load_model_yaml(Vehicle, path, "vehicle_gt")
 
 
 def load_actuator(path: str | Path | None = None) -> Actuator:
     """Load and validate the actuator (``systems/models/actuator.yaml`` by default)."""
-    return _load(Actuator, path, "actuator")
+    return load_model_yaml(Actuator, path, "actuator")
 
 
 @dc.dataclass
@@ -510,9 +521,9 @@ def load_inner_loop(profile: str | Path = "full_car") -> InnerLoop:
     """Load the inner-loop gains and limits: ``"full_car"`` (500 / -1500 W, 0..160 deg),
     ``"chapter4"`` (+-1500 W, 0..180 deg) or a YAML path."""
     if isinstance(profile, str) and profile in ("full_car", "chapter4"):
-        return _load(InnerLoop, None, f"inner_loop_{profile}")
-    if isinstance(profile, str | Path) and Path(profile).suffix in (".yaml", ".yml"):
-        return _load(InnerLoop, profile, "")
+        return load_model_yaml(InnerLoop, None, f"inner_loop_{profile}")
+    if isinstance(profile, str | Path) and Path(profile).suffix.lower() in (".yaml", ".yml"):
+        return load_typed_yaml(InnerLoop, _yaml_path(profile, "profile"))
     raise ParameterError(f"profile = {profile!r} is not one of ['full_car', 'chapter4'] or a .yaml path")
 
 
@@ -562,7 +573,7 @@ class AttitudePid:
 def load_attitude_pid(path: str | Path | None = None) -> AttitudePid:
     """``attitude_pid.yaml`` (the gains used) unless ``path`` (``attitude_pid_thesis.yaml``: Table
     7.1 as read)."""
-    return _load(AttitudePid, path, "attitude_pid")
+    return load_model_yaml(AttitudePid, path, "attitude_pid")
 
 
 @dc.dataclass
@@ -584,4 +595,4 @@ class SingleTrackParams:
 
 
 def load_single_track(path: str | Path | None = None) -> SingleTrackParams:
-    return _load(SingleTrackParams, path, "single_track")
+    return load_model_yaml(SingleTrackParams, path, "single_track")

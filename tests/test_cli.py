@@ -156,7 +156,7 @@ def test_reproduce_chapter5_short(tmp_path):
 def test_simulate_save_writes_every_logged_signal_under_its_port_name(tmp_path, capsys):
     quarter = tmp_path / "q.npz"
     data = _json(capsys, ["simulate", "--car", "quarter", "--scheme", "passive", "--road", "bump",
-                          "--duration", "1.0", "--json", "--save", str(quarter)])
+                          "--duration", "1.5", "--json", "--save", str(quarter)])
     saved = np.load(quarter)
     assert {"time_s", "sprung_acceleration_m_per_s2", "tyre_deflection_m", "strut_rate_m_per_s",
             "damper_force_N", "road_height_m"} <= set(saved.files)
@@ -166,7 +166,7 @@ def test_simulate_save_writes_every_logged_signal_under_its_port_name(tmp_path, 
         data["rci_m_per_s2"], rel=1e-12)
     full = tmp_path / "f.npz"
     _json(capsys, ["simulate", "--car", "full", "--scheme", "passive", "--road", "C",
-                   "--length-m", "10", "--json", "--save", str(full)])
+                   "--length-m", "30", "--json", "--save", str(full)])
     saved = np.load(full)
     for c in ("front_left", "front_right", "rear_left", "rear_right"):
         assert {f"{c}_strut_rate_m_per_s", f"{c}_damper_force_N", f"{c}_tyre_deflection_m",

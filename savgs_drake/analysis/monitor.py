@@ -20,6 +20,9 @@ LOGGED = ("link_torque_Nm", "link_speed_rad_per_s", "electrical_power_W", "q_cur
           "losses_W")
 TOLERANCE = 1e-6
 """Relative slack of the limit checks (the saturations land on the limits to rounding error)."""
+ANGLE_TOLERANCE_DEG = 1e-3
+"""Slack of the link-angle check: the inner loop holds its references 0.1 deg inside the range
+(``InnerLoop.angle_guard_deg``), so a link past an end by more than this is a breach."""
 
 
 @dc.dataclass
@@ -119,6 +122,15 @@ def check_limits(points: OperatingPoints, limits: ActuatorLimits, actuator: Actu
             k = int(np.argmax(over)) % len(points.time_s)
             violations.append(f"{name} {values.max():.6g} {unit} exceeds {bound:.6g} {unit} "
                               f"(first at t = {points.time_s[k]:.4f} s)")
+    lo, hi = theta.min(), theta.max()
+    if lo < limits.angle_min_deg - ANGLE_TOLERANCE_DEG:
+        k = int(np.argmax(theta < limits.angle_min_deg - ANGLE_TOLERANCE_DEG))
+        violations.append(f"link angle {lo:.6g} deg below {limits.angle_min_deg:.6g} deg "
+                          f"(first at t = {points.time_s[k]:.4f} s)")
+    if hi > limits.angle_max_deg + ANGLE_TOLERANCE_DEG:
+        k = int(np.argmax(theta > limits.angle_max_deg + ANGLE_TOLERANCE_DEG))
+        violations.append(f"link angle {hi:.6g} deg exceeds {limits.angle_max_deg:.6g} deg "
+                          f"(first at t = {points.time_s[k]:.4f} s)")
     rms = float(np.sqrt(np.mean(i**2)))
     window_rms = windowed_rms(points.time_s, i, actuator.thermal_window_s)
     if window_rms is not None and window_rms > actuator.current_continuous_A * (1 + TOLERANCE):

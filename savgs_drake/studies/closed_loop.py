@@ -4,6 +4,7 @@ flat road, at its trim, linearised (:mod:`savgs_drake.linear.closed_loop`)."""
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.linear.closed_loop import ClosedLoop, linearise_diagram
+from savgs_drake.params import ParameterError
 from savgs_drake.studies.designs import prepare_full_car, prepare_quarter_car
 
 
@@ -20,7 +21,7 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
                                damper_model=damper_model)
         prepare, make = prepare_full_car, make_full_car_diagram
     else:
-        raise ValueError(f"car = {car!r} is not one of ['quarter', 'full']")
+        raise ParameterError(f"car = {car!r} is not one of ['quarter', 'full']")
     if trim is None or (design is None and scheme != "passive"):
         computed, design = prepare(config, design=design)
         trim = trim or computed

@@ -82,7 +82,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
             rep = check_limits(sub, inner.limits, actuator)
             violations += [f"{c}: {v}" for v in rep.violations]
             means.append(float(np.mean(sub["electrical_power_W"])))
-            peaks.append(float(np.max(sub["electrical_power_W"])))
+            peaks.append(rep.max_power_W)  # the check's: sampled and end-of-step power
         m.update(power_mean_W=means, power_peak_W=peaks, limits_violated=bool(violations),
                  violations=violations)
     return FullCarRun(config, t, sig, m)

@@ -11,6 +11,8 @@ syntheses (cached per process). A failed case raises its error after the others 
 
 import os
 
+from savgs_drake.params import ParameterError
+
 WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 """One BLAS thread per worker process: the cores are the workers'."""
 
@@ -31,7 +33,7 @@ def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = 
     cases = [tuple(c) for c in cases]
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
-        raise ValueError(f"workers = {workers!r} is outside the allowed range [1, inf)")
+        raise ParameterError(f"workers = {workers!r} is outside the allowed range [1, inf)")
     if scheduler is None and workers == 1:
         out = []
         with _bar(len(cases), desc, progress) as bar:

@@ -79,7 +79,7 @@ def _actuator_metrics(points, config, handles):
     inner = load_inner_loop(config.inner_profile)
     lim = check_limits(points, inner.limits, actuator)
     p = points["electrical_power_W"]
-    return {"power_mean_W": float(np.mean(p)), "power_peak_W": float(np.max(p)),
+    return {"power_mean_W": float(np.mean(p)), "power_peak_W": lim.max_power_W,
             "max_abs_torque_Nm": lim.max_abs_torque_Nm,
             "max_abs_link_speed_rad_per_s": lim.max_abs_link_speed_rad_per_s,
             "limits_violated": lim.limits_violated, "violations": lim.violations,

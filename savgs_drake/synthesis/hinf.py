@@ -33,7 +33,7 @@ import scipy.linalg.lapack
 import scipy.optimize
 
 from savgs_drake.linear.corner import LinearCorner
-from savgs_drake.params import ParameterError, _check, _positive, load_typed_yaml, models_dir
+from savgs_drake.params import ParameterError, _check, _positive, load_model_yaml
 
 DESIGN_RELAXATION = 1.1
 """The controller is the central one at 1.1 x the optimal gamma (see :func:`solve_hinf`)."""
@@ -135,7 +135,7 @@ class QuarterCarWeights:
 
 
 def load_weights(path: str | Path | None = None) -> QuarterCarWeights:
-    return load_typed_yaml(QuarterCarWeights, path or models_dir() / "hinf_quarter_car.yaml")
+    return load_model_yaml(QuarterCarWeights, path or None, "hinf_quarter_car")
 
 
 @dc.dataclass(frozen=True)

@@ -28,7 +28,7 @@ import control
 import numpy as np
 
 from savgs_drake.linear.fecl import Fecl
-from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
+from savgs_drake.params import _check, _positive, load_model_yaml
 from savgs_drake.synthesis.hinf import PeakGain, Zpk, solve_hinf, verification_json
 
 N_CORNERS = 4
@@ -79,7 +79,7 @@ class FeWeights:
 def load_fe_weights(path: str | Path | None = None) -> FeWeights:
     """``hinf_fe_savgs.yaml`` (the set used) unless ``path``; ``hinf_fe_savgs_thesis.yaml`` is the
     published one."""
-    return load_typed_yaml(FeWeights, path or models_dir() / "hinf_fe_savgs.yaml")
+    return load_model_yaml(FeWeights, path or None, "hinf_fe_savgs")
 
 
 @dc.dataclass

@@ -13,7 +13,7 @@ from pathlib import Path
 import control
 import numpy as np
 
-from savgs_drake.params import _check, _positive, load_typed_yaml, models_dir
+from savgs_drake.params import _check, _positive, load_model_yaml
 from savgs_drake.synthesis.hinf import (
     PeakGain,
     Zpk,
@@ -64,7 +64,7 @@ class FullCarWeights:
 
 
 def load_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
-    return load_typed_yaml(FullCarWeights, path or models_dir() / "hinf_full_car.yaml")
+    return load_model_yaml(FullCarWeights, path or None, "hinf_full_car")
 
 
 @dc.dataclass
