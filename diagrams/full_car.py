@@ -100,6 +100,11 @@ class FullCarRoadConfig:
             raise ParameterError(f"speed_kmh = {self.speed_kmh!r} is outside the allowed range [1, 300]")
         if not 10.0 <= self.length_m <= 1e5:
             raise ParameterError(f"length_m = {self.length_m!r} is outside the allowed range [10, 100000]")
+        return self
+
+    def check_scored(self):
+        """ParameterError unless the record is long enough for every metric (the CLI's check; a
+        shorter road still simulates, its PSD figure is then None)."""
         if self.kind in ISO_CLASSES and self.duration_s < MIN_ISO_RECORD_S:
             raise ParameterError(
                 f"length_m = {self.length_m:g} at speed_kmh = {self.speed_kmh:g} is "

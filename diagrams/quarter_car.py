@@ -86,6 +86,14 @@ class RoadConfig:
             return self.start_s + 2.0 / self.force_frequency_hz
         return 1.0 if self.kind in ("random", "force-random") else 0.5
 
+    def check_scored(self):
+        """ParameterError unless the record is long enough for this road's metrics (the CLI's
+        check; a shorter record still simulates, the figures it cannot give are then None)."""
+        if self.duration_s < self.min_duration_s:
+            raise ParameterError(f"duration_s = {self.duration_s:g} is too short for the {self.kind} "
+                                 f"case: its metrics need at least {self.min_duration_s:.3g} s")
+        return self
+
 
 @dc.dataclass
 class QuarterCarConfig:

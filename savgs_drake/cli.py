@@ -284,9 +284,8 @@ def _print(args, data, text):
 
 def _run(args):
     if args.command == "report":
-        from savgs_drake.reporting.corners import write_report
-
         from savgs_drake.reporting.atomic import atomic_folder
+        from savgs_drake.reporting.corners import write_report
 
         with atomic_folder(args.out) as tmp:
             out = write_report(tmp, args.angle_deg, progress=(lambda m: print(m, file=sys.stderr)))
@@ -513,9 +512,13 @@ def _simulate(args):
                       "the quarter car's record is --duration")
         if road not in ("random", "force-random"):
             _refuse_flags(args, ("seed",), f"--road {road} is not random")
+        from savgs_drake.diagrams.quarter_car import RoadConfig
         from savgs_drake.studies.chapter4 import run_case
+        from savgs_drake.studies.quarter_car import DEFAULT_DURATIONS_S
 
-        return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration)
+        duration = args.duration or DEFAULT_DURATIONS_S.get(road, 10.0)
+        RoadConfig(kind=road, duration_s=duration).check_scored()
+        return run_case(scheme, road, seed=args.seed or 0, duration_s=duration)
     _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                   "roads) or the manoeuvre's own")
     if args.manoeuvre and args.road is not None:
@@ -546,6 +549,7 @@ def _simulate(args):
     if args.lateral_acceleration_m_per_s2 is not None:
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
     cfg.validate()
+    cfg.road.check_scored()
     trim, design = prepare_full_car(cfg)
     return simulate_full_car(cfg, trim=trim, design=design)
 

@@ -19,17 +19,23 @@ the thesis or reported.
 
 import dataclasses as dc
 import math
+import re
 import typing
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load, yaml_load_typed
+import yaml
+from pydrake.common.yaml import yaml_load_typed
 
 GRAVITY_M_PER_S2 = 9.81
 
 HARDPOINT_NAMES = ("A", "B", "C", "D", "E", "G", "H")
 """Hardpoints of seed Fig 3.3 given as data (F and I are derived, see :class:`Hardpoints`)."""
+MEMBERS = (("A", "B", "lower wishbone"), ("C", "D", "upper wishbone"), ("B", "D", "upright"),
+           ("A", "E", "lower wishbone (strut eye)"), ("B", "H", "upright (wheel centre)"))
+"""Rigid members between hardpoints; none may be shorter than ``MIN_MEMBER_LENGTH_M``."""
+MIN_MEMBER_LENGTH_M = 0.01
 
 
 class ParameterError(ValueError):
@@ -207,10 +213,25 @@ class Corner:
         _positive("spring_stiffness_N_per_m", self.spring_stiffness_N_per_m, 1e7)
         if len(self.sprung_cm_m) != 2:
             raise ParameterError(f"sprung_cm_m = {self.sprung_cm_m!r} must be a pair [y, z]")
+        for i, c in enumerate(self.sprung_cm_m):
+            _check(f"sprung_cm_m[{i}]", float(c), -2.0, 2.0)
         self.damper.validate()
         self.tyre.validate()
         self.link.validate()
-        self.hardpoints_m.validate()
+        hp = self.hardpoints_m
+        hp.validate()
+        for a, b, member in MEMBERS:
+            gap = math.dist(getattr(hp, a), getattr(hp, b))
+            if gap < MIN_MEMBER_LENGTH_M:
+                raise ParameterError(f"hardpoints_m.{a} and {b} are {gap:.4g} m apart: the {member} "
+                                     f"needs at least {MIN_MEMBER_LENGTH_M:g} m")
+        # The strut runs from E to the link's tip F, which circles G at the link length.
+        gap = math.dist(hp.E, hp.G)
+        if gap < self.link.length_m + MIN_MEMBER_LENGTH_M:
+            raise ParameterError(
+                f"hardpoints_m.E and G are {gap:.4g} m apart: the strut (E to the link tip, which "
+                f"circles G at link.length_m = {self.link.length_m:g} m) needs more than "
+                f"{self.link.length_m + MIN_MEMBER_LENGTH_M:.4g} m")
         return self
 
     @property
@@ -253,8 +274,67 @@ def _placeholder(schema):
     return schema(**kwargs)
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """PyYAML's safe loader that refuses a key given twice (YAML would keep the last silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} is given twice", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+# YAML 1.2 floats (PyYAML's 1.1 rules read 3.0e5 and 1e-3 as strings; Drake's parser reads floats).
+_StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(
+    r"^[-+]?(?:[0-9][0-9_]*\.[0-9_]*(?:[eE][-+]?[0-9]+)?|[0-9][0-9_]*[eE][-+]?[0-9]+"
+    r"|\.[0-9_]+(?:[eE][-+]?[0-9]+)?)$"), list("-+0123456789."))
+
+
+def _parse_yaml(source: str, filename=None, data=None):
+    """The YAML document as Python data; ParameterError naming the file, line and problem for a
+    syntax error or a duplicate key."""
+    try:
+        if filename is not None:
+            with open(filename) as f:
+                return yaml.load(f, Loader=_StrictLoader)
+        return yaml.load(data, Loader=_StrictLoader)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise ParameterError(f"{source}{where}: {getattr(err, 'problem', None) or err}") from None
+
+
+def _wrong_types(schema, node, prefix="") -> list[str]:
+    """``key = value is not a number`` for each number field (or list of numbers) of ``schema``
+    whose YAML value is not one, nested dataclasses included."""
+    if not isinstance(node, Mapping):
+        return []
+    hints = typing.get_type_hints(schema)
+    bad = []
+    for f in dc.fields(schema):
+        if f.name not in node:
+            continue
+        t, v, key = hints[f.name], node[f.name], prefix + f.name
+        if dc.is_dataclass(t):
+            bad += _wrong_types(t, v, key + ".")
+        elif t in (float, int) and (isinstance(v, bool) or not isinstance(v, int | float)):
+            bad.append(f"{key} = {v!r} is not a number")
+        elif typing.get_origin(t) is list and typing.get_args(t) in ((float,), (int,)):
+            if not isinstance(v, list) or any(isinstance(x, bool) or not isinstance(x, int | float)
+                                              for x in v):
+                bad.append(f"{key} = {v!r} is not a list of numbers")
+    return bad
+
+
 def _load_typed(schema, source: str, *, filename=None, data=None):
-    node = yaml_load(filename=filename, data=data)
+    node = _parse_yaml(source, filename=filename, data=data)
+    wrong = _wrong_types(schema, node)
+    if wrong:
+        raise ParameterError(f"{source}: {'; '.join(wrong)}")
     missing = _missing_keys(schema, node)
     if missing:
         raise ParameterError(f"{source}: missing key{'s' if len(missing) > 1 else ''} "

@@ -71,3 +71,12 @@ def test_a_bad_call_in_a_real_process_has_no_traceback(tmp_path):
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
     assert "--road = 'gravel' is not one of" in proc.stderr
     assert os.listdir(tmp_path) == []
+
+
+def test_a_run_beyond_the_model_s_physical_range_is_reported_not_scored(capsys):
+    """Road H at 300 km/h throws the passive car's wheels metres off the trim (tyre deflection
+    0.81 m used to be printed as a result): a diverged run, exit 1, one line, no JSON."""
+    code, err = _run(["simulate", "--car", "full", "--scheme", "passive", "--road", "H",
+                      "--speed-kmh", "300", "--length-m", "100", "--json"], capsys)
+    assert code == 1
+    assert err.count("\n") == 1 and "tyre_deflection_m moved" in err and "physical range" in err

@@ -74,5 +74,5 @@ def test_cli_closed_loop_json(capsys):
     assert zetas == sorted(zetas)
     # The body mode of the passive corner (nonlinear damper at rest: its steepest slope).
     assert any(1.5 < m["frequency_hz"] < 3.0 for m in data["modes"])
-    assert main(["linearise", "--closed-loop", "--car", "full", "--scheme", "qa-savgs"]) == 1
+    assert main(["linearise", "--closed-loop", "--car", "full", "--scheme", "qa-savgs"]) == 2
     assert "--scheme = 'qa-savgs' is not one of" in capsys.readouterr().err

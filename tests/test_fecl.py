@@ -96,5 +96,7 @@ def test_cli_fecl_and_qecl(capsys, tmp_path):
     assert main(["qecl", "--corner", "front", "--json"]) == 0
     q = json.loads(capsys.readouterr().out)
     assert q["corner"] == "front" and len(q["modes"]) == 2
-    assert main(["fecl", "--save", str(tmp_path / "x.txt")]) == 1
+    with pytest.raises(SystemExit) as stop:  # the parser refuses it before any work
+        main(["fecl", "--save", str(tmp_path / "x.txt")])
+    assert stop.value.code == 2
     assert "must end in .npz" in capsys.readouterr().err

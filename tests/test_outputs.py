@@ -62,3 +62,52 @@ def test_a_yaml_path_loads_that_file_whatever_the_suffix_case(tmp_path):
     assert load_actuator(tmp_path / "a.YAML").gear_ratio == 41
     with pytest.raises(ParameterError, match="no such file"):
         load_actuator(tmp_path / "missing.yaml")
+
+
+def _corner_text(**changes):
+    text = (models_dir() / "corner_rear.yaml").read_text()
+    for old, new in changes.items():
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    return text
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("sprung_mass_kg: 313.0", "sprung_mass_kg: heavy", "sprung_mass_kg = 'heavy' is not a number"),
+    ("sprung_mass_kg: 313.0", "sprung_mass_kg: [313.0", "at line"),
+    ("sprung_mass_kg: 313.0", "sprung_mass_kg: 313.0\nsprung_mass_kg: 999.0", "given twice"),
+])
+def test_corner_file_errors_name_the_file_the_key_or_the_line(old, new, message, tmp_path):
+    from savgs_drake.params import load_corner
+
+    (tmp_path / "c.yaml").write_text(_corner_text(**{old: new}))
+    with pytest.raises(ParameterError, match=message) as err:
+        load_corner(tmp_path / "c.yaml")
+    assert "c.yaml" in str(err.value)
+
+
+def test_corner_geometry_that_cannot_be_built_is_refused(tmp_path):
+    import dataclasses as dc
+
+    from savgs_drake.params import load_corner
+
+    rear = load_corner("rear")
+    with pytest.raises(ParameterError, match=r"sprung_cm_m\[0\] = nan"):
+        dc.replace(rear, sprung_cm_m=[float("nan"), 0.3]).validate()
+    with pytest.raises(ParameterError, match=r"sprung_cm_m\[1\] = 1000000000.0"):
+        dc.replace(rear, sprung_cm_m=[0.0, 1e9]).validate()
+    hp = dc.replace(rear.hardpoints_m, E=list(rear.hardpoints_m.G))
+    with pytest.raises(ParameterError, match="hardpoints_m.E and G are 0 m apart"):
+        dc.replace(rear, hardpoints_m=hp).validate()
+
+
+@pytest.mark.parametrize("field, value", [("gain", float("nan")), ("gain", 0.0),
+                                          ("poles", [float("nan")]), ("zeros", [float("inf")])])
+def test_a_weight_that_is_not_a_finite_number_is_refused_before_synthesis(field, value):
+    import dataclasses as dc
+
+    from savgs_drake.synthesis.hinf import load_weights
+
+    w = load_weights()
+    with pytest.raises(ParameterError, match=f"w_perf1.{field} = "):
+        dc.replace(w, w_perf1=dc.replace(w.w_perf1, **{field: value})).validate()

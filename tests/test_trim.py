@@ -57,3 +57,19 @@ def test_trim_ships_to_workers_without_its_drake_objects_and_names_a_mismatch():
     assert res.outputs["suspension_deflection_m"] > 0
     with pytest.raises(ValueError, match="does not match the diagram's"):
         res.check_matches("front", "linear", 90.0)
+
+
+def test_the_residual_is_the_force_balance_and_an_unbalanced_trim_is_refused():
+    """The step's acceleration residual reads 0 at any accepted trim (SAP rounds it away); the
+    reported residual is the vertical force balance, and a configuration whose tyres do not carry
+    the supported weight is a failed trim, never a result (issue 12, item 15)."""
+    import dataclasses as dc
+
+    from savgs_drake.analysis.trim import _balanced
+
+    res = trim("rear", 90.0)
+    assert res.as_json()["residual"] == res.residual < 1e-9
+    light = dc.replace(res, tyre_force_N={"rear": res.tyre_force_N["rear"] * (1 - 1e-4)})
+    assert light.residual == pytest.approx(1e-4, rel=1e-6)
+    with pytest.raises(TrimError, match="relative imbalance 0.0001"):
+        _balanced(light)

@@ -40,8 +40,10 @@ class Trim:
     link_torque_Nm: dict
     tyre_force_N: dict
     supported_weight_N: float
-    residual: float
-    """Largest generalised acceleration left at the fixed point (m/s^2 or rad/s^2)."""
+    acceleration_residual: float
+    """Largest generalised acceleration left at the fixed point of the discrete step (m/s^2 or
+    rad/s^2). SAP's regularisation rounds small imbalances away, so this reads 0 at any trim it
+    accepts: :attr:`residual` is the figure that means something."""
     iterations: int
     outputs: dict
     diagram: Diagram = dc.field(repr=False, default=None, compare=False)
@@ -50,6 +52,13 @@ class Trim:
 
     def __getstate__(self):
         return {**self.__dict__, "diagram": None, "handles": None, "context": None}
+
+    @property
+    def residual(self) -> float:
+        """The static force balance the trim must satisfy: |sum of the tyre forces - the supported
+        weight| / the supported weight (dimensionless; from the tyre deflections of the solved
+        configuration, so an equilibrium the step only rounds to zero still shows here)."""
+        return abs(sum(self.tyre_force_N.values()) - self.supported_weight_N) / self.supported_weight_N
 
     @property
     def front_share(self) -> float:
@@ -71,7 +80,7 @@ class Trim:
              "damper_model": self.damper_model, "loop_closure": self.loop_closure,
              "link_torque_Nm": self.link_torque_Nm, "tyre_force_N": self.tyre_force_N,
              "supported_weight_N": self.supported_weight_N, "residual": self.residual,
-             "iterations": self.iterations}
+             "acceleration_residual": self.acceleration_residual, "iterations": self.iterations}
         if self.model == "full_car":
             d["front_share"] = self.front_share
         return d
@@ -100,6 +109,19 @@ def zero_inputs(diagram: Diagram, context: Context):
 def _check_angle(angle_deg):
     if not (0.0 <= angle_deg <= 180.0):
         raise ValueError(f"angle_deg = {angle_deg!r} is outside the allowed range [0, 180]")
+
+
+FORCE_RESIDUAL_TOL = 1e-6
+"""Largest relative vertical force imbalance a trim may keep (:attr:`Trim.residual`)."""
+
+
+def _balanced(result: "Trim") -> "Trim":
+    """``result`` unless its static force balance fails (TrimError naming the imbalance)."""
+    if not result.residual <= FORCE_RESIDUAL_TOL:
+        raise TrimError(f"{result.model} at {result.angle_deg} deg: the tyres carry "
+                        f"{sum(result.tyre_force_N.values()):.6g} N of {result.supported_weight_N:.6g} N "
+                        f"supported (relative imbalance {result.residual:.3g} > {FORCE_RESIDUAL_TOL:g})")
+    return result
 
 
 def newton_fixed_point(residual, x, step, tol, max_iter, failure):
@@ -158,13 +180,13 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
         max_iter, f"no static equilibrium found at angle_deg = {angle_deg}")
     outputs = force_outputs(handles.forces, context, [params.name], prefixed=False)
     tyre_force = outputs["tyre_force_N"]
-    return Trim(
+    return _balanced(Trim(
         model=params.name, angle_deg=float(angle_deg), link_drive=handles.link_drive,
         damper_model=handles.damper_model, loop_closure=handles.loop_closure,
         state=plant.GetPositionsAndVelocities(pc).copy(),
         link_torque_Nm={params.name: float(x[n])}, tyre_force_N={params.name: tyre_force},
-        supported_weight_N=float(weight), residual=float(np.max(np.abs(r))),
-        iterations=iteration, outputs=outputs, diagram=root, handles=handles, context=context)
+        supported_weight_N=float(weight), acceleration_residual=float(np.max(np.abs(r))),
+        iterations=iteration, outputs=outputs, diagram=root, handles=handles, context=context))
 
 
 def trim(corner: str | Corner = "rear", link_angle_deg: float = 90.0, *,
@@ -256,11 +278,11 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
     outputs = force_outputs(h.forces, context, CORNERS)
     pose = diagram.GetOutputPort("body_pose").Eval(context)
     outputs.update(heave_m=float(pose[0]), pitch_rad=float(pose[1]), roll_rad=float(pose[2]))
-    return Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
+    return _balanced(Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
                 damper_model=h.damper_model, loop_closure=h.loop_closure,
                 state=plant.GetPositionsAndVelocities(pc).copy(),
                 link_torque_Nm={c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)},
                 tyre_force_N={c: outputs[f"{c}_tyre_force_N"] for c in CORNERS},
-                supported_weight_N=weight, residual=float(np.max(np.abs(r))),
+                supported_weight_N=weight, acceleration_residual=float(np.max(np.abs(r))),
                 iterations=iterations, outputs=outputs, diagram=diagram, handles=h,
-                context=context)
+                context=context))

@@ -19,7 +19,7 @@ from savgs_drake.analysis import metrics
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
-from savgs_drake.params import ParameterError, load_actuator, load_corner, load_inner_loop
+from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import (
@@ -52,9 +52,6 @@ def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None 
     are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given."""
     rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
                     **road_kwargs)
-    if rc.duration_s < rc.min_duration_s:
-        raise ParameterError(f"duration_s = {rc.duration_s:g} is too short for the {road} case: its "
-                             f"metrics need at least {rc.min_duration_s:.3g} s")
     config = QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights)
     if trim is None or (design is None and scheme != "passive"):
         computed, design = prepare_quarter_car(config, design=design)

@@ -11,6 +11,7 @@ from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.studies.inner_loop import SimulationDiverged
+from savgs_drake.studies.quarter_car import DIVERGENCE_BOUNDS
 from savgs_drake.systems.full_car_plant import CORNERS
 
 
@@ -40,6 +41,14 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     for name, values in sig.items():
         if not np.all(np.isfinite(values)):
             raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} is not finite")
+    for c in CORNERS:
+        for name, bound in DIVERGENCE_BOUNDS.items():
+            x = sig[f"{c}_{name}"]
+            worst = float(np.max(np.abs(x - x[0])))
+            if worst > bound:
+                raise SimulationDiverged(
+                    f"{config.scheme} on {config.road.kind}: {c}_{name} moved {worst:.3g} from the "
+                    f"trim, beyond the model's physical range +-{bound:g}")
     dt = float(t[1] - t[0])
     road = config.road
     m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,
@@ -65,7 +74,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     for c in CORNERS:
         f, pxx = mt.psd(sig[f"{c}_sprung_acceleration_m_per_s2"], dt, 4.0)
         band = (f >= 1.5) & (f <= 2.5)
-        psd_2hz.append(float(np.mean(pxx[band])))
+        psd_2hz.append(float(np.mean(pxx[band])) if band.any() else None)  # None: record < 1 s
     m["acc_psd_2hz_m2_per_s4_per_hz"] = psd_2hz
     m["link_angle_range_deg"] = [[float(np.degrees(sig[f"{c}_link_angle_rad"].min())),
                                   float(np.degrees(sig[f"{c}_link_angle_rad"].max()))]

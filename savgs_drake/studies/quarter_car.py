@@ -14,6 +14,9 @@ from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
                      "suspension_deflection_m": 2.0}
+"""Moves from the trim beyond which a run has left what the models describe (a tyre deflected
+past its radius, 50 g on the body, a strut longer than the car), for the quarter and the full car:
+a run that crosses one is reported as diverged, never scored."""
 
 
 DEFAULT_DURATIONS_S = {"sine": 6.0, "bump": 4.0, "random": 30.0, "force-sine": 4.0, "force-random": 10.0}
@@ -54,7 +57,11 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
                              sig["suspension_deflection_m"], sig["link_angle_rad"])
     m.update(_actuator_metrics(points, config, handles))
     road = config.road
-    if road.kind == "sine":
+    scored = road.duration_s >= road.min_duration_s  # else the figures below are None
+    if road.kind == "sine" and not scored:
+        m.update(acc_amplitude_m_per_s2=None, tyre_deflection_amplitude_m=None,
+                 suspension_deflection_amplitude_m=None)
+    elif road.kind == "sine":
         t_from = t[-1] / 2
         m["acc_amplitude_m_per_s2"] = metrics.fundamental_amplitude(
             t, sig["sprung_acceleration_m_per_s2"], road.sine_frequency_hz, t_from)
@@ -63,8 +70,8 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
         m["suspension_deflection_amplitude_m"] = metrics.fundamental_amplitude(
             t, sig["suspension_deflection_m"], road.sine_frequency_hz, t_from)
     if road.kind in ("bump", "force-sine"):
-        m["acc_settling_time_s"] = metrics.settling_time(t, sig["sprung_acceleration_m_per_s2"],
-                                                         road.start_s)
+        m["acc_settling_time_s"] = metrics.settling_time(
+            t, sig["sprung_acceleration_m_per_s2"], road.start_s) if scored else None
     m.update(scheme=config.scheme, road=road.kind, seed=road.seed, duration_s=road.duration_s)
     return QuarterCarRun(config, t, sig, m, handles.design)
 

@@ -66,6 +66,14 @@ class Zpk:
         return control.ss(control.zpk(self.zeros, self.poles, self.gain))
 
     def validate(self, key):
+        """Finite numbers (a NaN hangs slycot's realisation), a gain that is not zero, stable
+        poles and no more zeros than poles; ParameterError naming ``key`` otherwise."""
+        if not (math.isfinite(self.gain) and self.gain != 0.0):
+            raise ParameterError(f"{key}.gain = {self.gain!r} must be a finite number other than 0")
+        for name in ("zeros", "poles"):
+            values = getattr(self, name)
+            if not all(math.isfinite(v) for v in values):
+                raise ParameterError(f"{key}.{name} = {values!r} must all be finite numbers")
         if any(p >= 0 for p in self.poles):
             raise ParameterError(f"{key}.poles = {self.poles!r} must all be < 0 (stable weight)")
         if len(self.zeros) > len(self.poles):
