@@ -62,7 +62,16 @@ from savgs_drake.systems.single_track import SingleTrackModel
 
 from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.params import AttitudePid as AttitudePidParams
-from savgs_drake.params import ParameterError, load_actuator, load_inner_loop, load_single_track, load_vehicle
+from savgs_drake.params import (
+    ParameterError,
+    check_variation,
+    load_actuator,
+    load_corner,
+    load_inner_loop,
+    load_single_track,
+    load_vehicle,
+    varied_corner,
+)
 
 FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
                 "fe-pid-savgs")
@@ -131,11 +140,17 @@ class FullCarConfig:
     """'' (a road case) or one of ``MANOEUVRES``, on the flat road."""
     lateral_acceleration_m_per_s2: float = 5.0
     """The target of ``steady-cornering`` and ``step-steer``."""
+    payload_kg: float = 0.0
+    """Extra sprung mass at the sprung centre of mass of the simulated car (the designs stay the
+    nominal car's)."""
+    damper_scale: float = 1.0
+    """x every damper coefficient of the simulated car."""
 
     def validate(self):
         if self.scheme not in FULL_SCHEMES:
             raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
         self.road.validate()
+        check_variation(self.payload_kg, self.damper_scale)
         if self.manoeuvre:
             if self.manoeuvre not in MANOEUVRES:
                 raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
@@ -143,6 +158,14 @@ class FullCarConfig:
                 raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
         return self
+
+    def car_params(self, front=None, rear=None) -> dict:
+        """The simulated car as ``make_full_car_plant`` keywords: the payload (at the sprung
+        centre of mass, springs set for the nominal car) and the corners (``front``, ``rear`` or
+        the packaged ones) with the damper scale."""
+        return {"payload_kg": self.payload_kg,
+                "front": varied_corner(front or load_corner("front"), damper_scale=self.damper_scale),
+                "rear": varied_corner(rear or load_corner("rear"), damper_scale=self.damper_scale)}
 
     def manoeuvre_profile(self):
         """The :class:`ManoeuvreProfile` of ``manoeuvre`` (None for a road case)."""
@@ -262,7 +285,7 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     builder = DiagramBuilder()
     drive = "velocity" if config.scheme == "passive" else "torque"
     car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
-                                  front=front, rear=rear)
+                                  **config.car_params(front, rear))
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)

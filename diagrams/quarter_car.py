@@ -36,7 +36,14 @@ from savgs_drake.systems.road_sources import (
 )
 
 from savgs_drake.analysis.monitor import add_actuator_logging
-from savgs_drake.params import ParameterError, load_actuator, load_corner, load_inner_loop
+from savgs_drake.params import (
+    ParameterError,
+    check_variation,
+    load_actuator,
+    load_corner,
+    load_inner_loop,
+    varied_corner,
+)
 
 SCHEMES = ("passive", "qa-savgs")
 ROADS = ("sine", "bump", "random", "force-sine", "force-random", "flat")
@@ -104,12 +111,19 @@ class QuarterCarConfig:
     inner_profile: str = "chapter4"
     hinf_weights: str = ""
     """YAML of the H-infinity weights ('' = systems/models/hinf_quarter_car.yaml)."""
+    damper_scale: float = 1.0
+    """x the simulated corner's damper coefficient (the designs stay the nominal corner's)."""
 
     def validate(self):
         if self.scheme not in SCHEMES:
             raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(SCHEMES)}")
         self.road.validate()
+        check_variation(0.0, self.damper_scale)
         return self
+
+    def corner_params(self):
+        """The simulated corner: the packaged one with the damper scale."""
+        return varied_corner(load_corner(self.corner), damper_scale=self.damper_scale)
 
 
 @dc.dataclass
@@ -167,7 +181,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
     caller computes both (:func:`savgs_drake.studies.designs.prepare_quarter_car`). Returns
     ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
-    params = load_corner(config.corner)
+    params = config.corner_params()
     trim.check_matches(params.name, config.damper_model, params.link.trim_angle_deg)
     builder = DiagramBuilder()
     height, rate, force = _add_sources(builder, config.road)

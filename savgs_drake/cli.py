@@ -215,6 +215,12 @@ def _parser():
                      help="full car on an ISO road (default 100)")
     sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
                      help="full car: ISO road length (default 1000; at least 1 s of road)")
+    for parser in (sim, lin):
+        parser.add_argument("--payload-kg", type=_ranged("--payload-kg", float, 0, 1000), default=0.0,
+                            help="extra sprung mass (full car: at its centre of mass), 0..1000 kg; "
+                                 "the designs stay the nominal car's (default 0)")
+        parser.add_argument("--damper-scale", type=_ranged("--damper-scale", float, 0.5, 2.0),
+                            default=1.0, help="x every damper coefficient, 0.5..2 (default 1)")
     sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
@@ -308,8 +314,10 @@ def _run(args):
     elif args.command == "linearise":
         from savgs_drake.linear.corner import linearise
 
-        if args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear":
-            raise ParameterError("--car, --scheme and --damper-model apply only with --closed-loop")
+        if (args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear"
+                or args.payload_kg != 0.0 or args.damper_scale != 1.0):
+            raise ParameterError("--car, --scheme, --damper-model, --payload-kg and --damper-scale "
+                                 "apply only with --closed-loop")
         lin = linearise(args.corner, args.angle_deg)
         if args.save is not None:
             lin.save(args.save)
@@ -479,7 +487,8 @@ def _closed_loop(args):
     if args.save is not None or args.corner != "rear" or args.angle_deg != 90.0:
         raise ParameterError("--save, --corner and --angle-deg do not apply with --closed-loop "
                              "(the closed loop is linearised at its 90 deg trim)")
-    data = closed_loop(args.car, scheme, damper_model=args.damper_model).as_json()
+    data = closed_loop(args.car, scheme, damper_model=args.damper_model, payload_kg=args.payload_kg,
+                       damper_scale=args.damper_scale).as_json()
     modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.4f}"
                       for m in data["modes"])
     _print(args, data, f"{args.car} car, {scheme}, closed loop: {data['n_states']} states, "
@@ -510,6 +519,9 @@ def _simulate(args):
             raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
         _refuse_flags(args, ("speed_kmh", "length_m", "lateral_acceleration_m_per_s2"),
                       "the quarter car's record is --duration")
+        if args.payload_kg:
+            raise ParameterError(f"--payload-kg = {args.payload_kg!r} applies only to --car full "
+                                 "(the quarter car's spring would be re-set for the load)")
         if road not in ("random", "force-random"):
             _refuse_flags(args, ("seed",), f"--road {road} is not random")
         from savgs_drake.diagrams.quarter_car import RoadConfig
@@ -518,7 +530,8 @@ def _simulate(args):
 
         duration = args.duration or DEFAULT_DURATIONS_S.get(road, 10.0)
         RoadConfig(kind=road, duration_s=duration).check_scored()
-        return run_case(scheme, road, seed=args.seed or 0, duration_s=duration)
+        return run_case(scheme, road, seed=args.seed or 0, duration_s=duration,
+                        damper_scale=args.damper_scale)
     _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                   "roads) or the manoeuvre's own")
     if args.manoeuvre and args.road is not None:
@@ -545,7 +558,8 @@ def _simulate(args):
         road_cfg.speed_kmh = args.speed_kmh
     if args.length_m is not None:
         road_cfg.length_m = args.length_m
-    cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "")
+    cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "",
+                        payload_kg=args.payload_kg, damper_scale=args.damper_scale)
     if args.lateral_acceleration_m_per_s2 is not None:
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
     cfg.validate()

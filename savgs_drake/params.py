@@ -510,6 +510,33 @@ def load_model_yaml(schema, name_or_path, stem):
     return load_typed_yaml(schema, _yaml_path(name_or_path))
 
 
+MAX_PAYLOAD_KG = 1000.0
+DAMPER_SCALE_RANGE = (0.5, 2.0)
+
+
+def check_variation(payload_kg: float, damper_scale: float):
+    """ParameterError unless the payload (kg, added at the sprung centre of mass) and the damper
+    scale (x every damper's coefficient) are within what the models describe."""
+    _check("payload_kg", payload_kg, 0.0, MAX_PAYLOAD_KG)
+    _check("damper_scale", damper_scale, *DAMPER_SCALE_RANGE)
+
+
+def varied_corner(corner: Corner, *, damper_scale: float = 1.0) -> Corner:
+    """``corner`` with its damper scaled by ``damper_scale`` (the linear coefficient and with it
+    the digressive curve's, c0 = c / linear_fraction)."""
+    check_variation(0.0, damper_scale)
+    damper = dc.replace(corner.damper, linear_Ns_per_m=corner.damper.linear_Ns_per_m * damper_scale)
+    return dc.replace(corner, damper=damper).validate()
+
+
+def varied_vehicle(vehicle: "Vehicle", *, payload_kg: float = 0.0) -> "Vehicle":
+    """``vehicle`` with ``payload_kg`` added at its sprung centre of mass (a point mass there: the
+    centre of mass, the weight split and the inertias about it stay). The full-car plant takes a
+    payload this way for its body while its springs keep ``vehicle``'s free lengths."""
+    check_variation(payload_kg, 1.0)
+    return dc.replace(vehicle, sprung_mass_kg=vehicle.sprung_mass_kg + payload_kg).validate()
+
+
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """Load and validate the GT vehicle (``systems/models/vehicle_gt.yaml`` by default)."""
     return load_model_yaml(Vehicle, path, "vehicle_gt")

@@ -71,7 +71,15 @@ from savgs_drake.systems.corner_plant import (
 )
 from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces
 
-from savgs_drake.params import GRAVITY_M_PER_S2, Corner, Vehicle, load_corner, load_vehicle, models_dir
+from savgs_drake.params import (
+    GRAVITY_M_PER_S2,
+    Corner,
+    Vehicle,
+    load_corner,
+    load_vehicle,
+    models_dir,
+    varied_vehicle,
+)
 
 CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
 """Seed 3.1.3 numbering: 1 FL, 2 FR, 3 RL, 4 RR."""
@@ -132,23 +140,26 @@ def render_body_sdf(vehicle: Vehicle) -> str:
 def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corner = None, *,
                         link_drive: str = "torque", damper_model: str = "linear",
                         time_step_s: float = DEFAULT_TIME_STEP_S,
-                        loop_closure: str = DEFAULT_LOOP_CLOSURE):
+                        loop_closure: str = DEFAULT_LOOP_CLOSURE, payload_kg: float = 0.0):
     """Build the full car. Returns ``(diagram, handles)``. Defaults: the GT of Table 3.5 with the
     calibrated front and rear corners; ``loop_closure`` as the corner's
-    (:func:`savgs_drake.systems.corner_plant.render_sdf`)."""
+    (:func:`savgs_drake.systems.corner_plant.render_sdf`). ``payload_kg``: extra mass at the sprung
+    centre of mass that the springs were not set for (their free lengths stay ``vehicle``'s, so
+    the car sits lower; the D'Alembert loads of manoeuvres carry it)."""
     if link_drive not in LINK_DRIVES:
         raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
     if damper_model not in DAMPER_MODELS:
         raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
     vehicle = (vehicle or load_vehicle()).validate()
     params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
+    loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
     layout = corner_layout(vehicle)
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
     parser = Parser(plant)
-    parser.AddModelsFromString(render_body_sdf(vehicle), "sdf")
+    parser.AddModelsFromString(render_body_sdf(loaded), "sdf")
     body = plant.GetBodyByName("body")
     instances, geometry = {}, {}
     for name in CORNERS:
@@ -195,7 +206,7 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     nq, nv = plant.num_positions(), plant.num_velocities()
     handles = FullCarHandles(vehicle, params, plant, layout, instances, geometry, forces,
                              link_drive, damper_model, time_step_s, loop_closure, q_index, v_index)
-    _add_loads(builder, plant, vehicle, v_index, nv, forces)
+    _add_loads(builder, plant, loaded, v_index, nv, forces)
     _add_link_inputs(builder, plant, params, handles)
     _export_outputs(builder, plant, handles, nq, nv)
     diagram = builder.Build()

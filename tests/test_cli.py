@@ -28,7 +28,7 @@ def test_trim_json_keys(capsys):
     data = _json(capsys, ["trim", "--corner", "rear", "--angle-deg", "60", "--json"])
     assert set(data) == {"model", "angle_deg", "link_drive", "damper_model", "loop_closure",
                          "link_torque_Nm", "tyre_force_N", "supported_weight_N", "residual",
-                         "iterations"}
+                         "acceleration_residual", "iterations"}
     assert data["model"] == "rear" and set(data["link_torque_Nm"]) == {"rear"}
     assert data["tyre_force_N"]["rear"] == pytest.approx(data["supported_weight_N"])
 

@@ -73,3 +73,17 @@ def test_the_residual_is_the_force_balance_and_an_unbalanced_trim_is_refused():
     assert light.residual == pytest.approx(1e-4, rel=1e-6)
     with pytest.raises(TrimError, match="relative imbalance 0.0001"):
         _balanced(light)
+
+
+def test_a_geometry_whose_strut_lengthens_in_jounce_is_refused():
+    """R_SD < 0 (the pivot G below the strut eye E, so the strut lengthens as the wheel rises)
+    used to trim "OK"; it is a corner that cannot carry the car (issue 12, item 5)."""
+    import dataclasses as dc
+
+    from savgs_drake.params import ParameterError, load_corner
+
+    rear = load_corner("rear")
+    E = rear.hardpoints_m.E
+    flipped = dc.replace(rear, hardpoints_m=dc.replace(rear.hardpoints_m, G=[E[0], E[1] - 0.3]))
+    with pytest.raises(ParameterError, match=r"installation ratio R_SD = -"):
+        trim(flipped.validate(), 90.0)

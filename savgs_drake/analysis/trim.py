@@ -13,7 +13,7 @@ import numpy as np
 from pydrake.systems.framework import Context, Diagram
 
 from savgs_drake.analysis.kinematics import CornerKinematics, TrimError
-from savgs_drake.params import GRAVITY_M_PER_S2, Corner, load_corner
+from savgs_drake.params import GRAVITY_M_PER_S2, Corner, ParameterError, load_corner
 from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 
@@ -157,6 +157,11 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
     kin = CornerKinematics(handles)
     rigid = kin.h
     q_rigid = kin.configuration(0.0, theta, heave_m=-weight / params.tyre.stiffness_N_per_m)
+    ratio = kin.installation_ratio(q_rigid)
+    if not ratio > 0:
+        raise ParameterError(
+            f"{params.name} corner: installation ratio R_SD = {ratio:.3g} at link angle "
+            f"{angle_deg} deg; the strut must shorten in jounce (R_SD > 0): check hardpoints_m")
     q = np.zeros(plant.num_positions())
     for joint, i in qi.items():
         q[i] = q_rigid[rigid.q_index[joint]]

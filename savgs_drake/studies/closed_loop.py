@@ -9,16 +9,21 @@ from savgs_drake.studies.designs import prepare_full_car, prepare_quarter_car
 
 
 def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
-                trim=None) -> ClosedLoop:
+                trim=None, payload_kg: float = 0.0, damper_scale: float = 1.0) -> ClosedLoop:
     """The closed loop of ``scheme`` on the ``car`` (``quarter`` or ``full``) linearised at its
-    90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None."""
+    90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None;
+    the design is the nominal car's, the plant carries ``payload_kg`` and ``damper_scale``."""
+    variation = {"payload_kg": payload_kg, "damper_scale": damper_scale}
     if car == "quarter":
+        if payload_kg:
+            raise ParameterError(f"payload_kg = {payload_kg!r}: the quarter car takes no payload yet "
+                                 "(its spring would be re-set for the load)")
         config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
-                                  damper_model=damper_model)
+                                  damper_model=damper_model, damper_scale=damper_scale)
         prepare, make = prepare_quarter_car, make_quarter_car_diagram
     elif car == "full":
         config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),
-                               damper_model=damper_model)
+                               damper_model=damper_model, **variation)
         prepare, make = prepare_full_car, make_full_car_diagram
     else:
         raise ParameterError(f"car = {car!r} is not one of ['quarter', 'full']")

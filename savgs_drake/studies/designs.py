@@ -138,7 +138,7 @@ def prepare_quarter_car(config: QuarterCarConfig, *, design=None):
     """What the builder needs for ``config``: ``(trim, design)``, the corner's trim at its trim
     angle and, for QA-SAVGS, the H-infinity design of ``config.hinf_weights`` (unless given)."""
     config.validate()
-    params = load_corner(config.corner)
+    params = config.corner_params()
     tr = trim(params, params.link.trim_angle_deg, link_drive="velocity",
               damper_model=config.damper_model)
     if config.scheme == "qa-savgs" and design is None:
@@ -152,7 +152,7 @@ def prepare_full_car(config, *, front=None, rear=None, design=None):
     ``config.hinf_weights``), unless ``design`` is given."""
     config.validate()
     tr = trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
-                       front=front, rear=rear)
+                       **config.car_params(front, rear))
     if design is None and config.scheme == "q1-savgs":
         design = {axle: quarter_car_design(axle) for axle in ("front", "rear")}
     elif design is None and config.scheme == "f-savgs":

@@ -30,7 +30,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     :func:`savgs_drake.studies.designs.prepare_full_car`)."""
 
     if trim is None:
-        trim = trim_full_car(90.0, damper_model=config.damper_model, front=front, rear=rear)
+        trim = trim_full_car(90.0, damper_model=config.damper_model, **config.car_params(front, rear))
     diagram, handles = make_full_car_diagram(config, trim=trim, design=design, front=front,
                                              rear=rear)
     context = diagram.CreateDefaultContext()

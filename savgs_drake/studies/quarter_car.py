@@ -9,7 +9,7 @@ from savgs_drake.analysis import metrics
 from savgs_drake.analysis.monitor import check_limits, operating_points
 from savgs_drake.analysis.trim import trim as trim_corner
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, make_quarter_car_diagram
-from savgs_drake.params import load_actuator, load_corner, load_inner_loop
+from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
@@ -37,7 +37,7 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
     (computed when None); ``design``: the H-infinity design QA-SAVGS needs
     (:func:`savgs_drake.studies.designs.prepare_quarter_car` computes both)."""
     if trim is None:
-        params = load_corner(config.corner)
+        params = config.corner_params()
         trim = trim_corner(params, params.link.trim_angle_deg, damper_model=config.damper_model)
     diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
     context = diagram.CreateDefaultContext()
