@@ -262,18 +262,15 @@ def _parser():
 
 
 def _not_finite(data, key=""):
-    """The key path of the first NaN or infinity in ``data`` (None if every number is finite)."""
+    """The key path (``a.b[2]``) of the first NaN or infinity in ``data``; None if every number
+    is finite."""
     if isinstance(data, dict):
-        items = data.items()
+        children = ((f"{key}.{k}" if key else str(k), v) for k, v in data.items())
     elif isinstance(data, list | tuple):
-        items = ((f"[{k}]", v) for k, v in enumerate(data))
+        children = ((f"{key}[{i}]", v) for i, v in enumerate(data))
     else:
         return key if isinstance(data, float) and not np.isfinite(data) else None
-    for k, v in items:
-        bad = _not_finite(v, f"{key}.{k}" if key and not str(k).startswith("[") else f"{key}{k}")
-        if bad:
-            return bad
-    return None
+    return next((bad for path, v in children if (bad := _not_finite(v, path))), None)
 
 
 def _print(args, data, text):
@@ -524,14 +521,10 @@ def _simulate(args):
                                  "(the quarter car's spring would be re-set for the load)")
         if road not in ("random", "force-random"):
             _refuse_flags(args, ("seed",), f"--road {road} is not random")
-        from savgs_drake.diagrams.quarter_car import RoadConfig
         from savgs_drake.studies.chapter4 import run_case
-        from savgs_drake.studies.quarter_car import DEFAULT_DURATIONS_S
 
-        duration = args.duration or DEFAULT_DURATIONS_S.get(road, 10.0)
-        RoadConfig(kind=road, duration_s=duration).check_scored()
-        return run_case(scheme, road, seed=args.seed or 0, duration_s=duration,
-                        damper_scale=args.damper_scale)
+        return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration,
+                        damper_scale=args.damper_scale, check_scored=True)
     _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                   "roads) or the manoeuvre's own")
     if args.manoeuvre and args.road is not None:

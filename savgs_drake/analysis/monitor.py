@@ -122,15 +122,12 @@ def check_limits(points: OperatingPoints, limits: ActuatorLimits, actuator: Actu
             k = int(np.argmax(over)) % len(points.time_s)
             violations.append(f"{name} {values.max():.6g} {unit} exceeds {bound:.6g} {unit} "
                               f"(first at t = {points.time_s[k]:.4f} s)")
-    lo, hi = theta.min(), theta.max()
-    if lo < limits.angle_min_deg - ANGLE_TOLERANCE_DEG:
-        k = int(np.argmax(theta < limits.angle_min_deg - ANGLE_TOLERANCE_DEG))
-        violations.append(f"link angle {lo:.6g} deg below {limits.angle_min_deg:.6g} deg "
-                          f"(first at t = {points.time_s[k]:.4f} s)")
-    if hi > limits.angle_max_deg + ANGLE_TOLERANCE_DEG:
-        k = int(np.argmax(theta > limits.angle_max_deg + ANGLE_TOLERANCE_DEG))
-        violations.append(f"link angle {hi:.6g} deg exceeds {limits.angle_max_deg:.6g} deg "
-                          f"(first at t = {points.time_s[k]:.4f} s)")
+    lo, hi = limits.angle_min_deg, limits.angle_max_deg
+    for word, beyond, worst, bound in (("below", theta < lo - ANGLE_TOLERANCE_DEG, theta.min(), lo),
+                                       ("exceeds", theta > hi + ANGLE_TOLERANCE_DEG, theta.max(), hi)):
+        if beyond.any():
+            violations.append(f"link angle {worst:.6g} deg {word} {bound:.6g} deg "
+                              f"(first at t = {points.time_s[int(np.argmax(beyond))]:.4f} s)")
     rms = float(np.sqrt(np.mean(i**2)))
     window_rms = windowed_rms(points.time_s, i, actuator.thermal_window_s)
     if window_rms is not None and window_rms > actuator.current_continuous_A * (1 + TOLERANCE):

@@ -48,11 +48,15 @@ CASES = ("sine", "random", "bump", "force-sine", "force-random")
 
 def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
              hinf_weights: str = "", design=None, trim=None, damper_scale: float = 1.0,
-             **road_kwargs) -> QuarterCarRun:
+             check_scored: bool = False, **road_kwargs) -> QuarterCarRun:
     """One scheme on one of the chapter-4 cases with its default duration; ``design`` and ``trim``
-    are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given."""
+    are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given.
+    ``check_scored``: refuse (ParameterError) a record too short for the case's metrics, before
+    any work (the CLI's check; otherwise those figures are None)."""
     rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
                     **road_kwargs)
+    if check_scored:
+        rc.check_scored()
     config = QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights,
                               damper_scale=damper_scale)
     if trim is None or (design is None and scheme != "passive"):

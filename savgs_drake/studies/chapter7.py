@@ -92,10 +92,10 @@ def _reduction(passive, active):
     return improvement_pct(abs(passive), abs(active))
 
 
-def _at_limits(metrics, margin_deg=0.5):
+def _at_limits(metrics, reference_range_deg, margin_deg=0.5):
     """Whether a link came within ``margin_deg`` of the inner loop's reference range (the reach
     bound: the links can lift or lower the body no further)."""
-    lo, hi = load_inner_loop("full_car").reference_range_deg()
+    lo, hi = reference_range_deg
     return any(a <= lo + margin_deg or b >= hi - margin_deg for a, b in metrics["link_angle_range_deg"])
 
 
@@ -104,6 +104,7 @@ def checks(summary):
     res = []
     T = thesis.CHAPTER7_TARGETS
     tgt = thesis.CHAPTER7_FE_PID_ROAD_A_IMPROVEMENT_PCT
+    reach = load_inner_loop("full_car").reference_range_deg()
     for row in summary["roads"]["A"]:
         v = row["fe-pid-savgs"]["improvement_pct"]["heave"]
         fe = row["fe-savgs"]["improvement_pct"]["heave"]
@@ -119,7 +120,7 @@ def checks(summary):
         for ay, p in by.get("passive", {}).items():
             r = {s: _reduction(p[key], by[s][ay][key]) for s in ("pid-savgs", "fe-pid-savgs")}
             need = T[target]["up_to_5" if float(ay) <= 5.0 else above]
-            sat = [s for s in ("pid-savgs", "fe-pid-savgs") if _at_limits(by[s][ay])]
+            sat = [s for s in ("pid-savgs", "fe-pid-savgs") if _at_limits(by[s][ay], reach)]
             why = f" (links at their limits: {', '.join(sat)})" if sat else ""
             res.append((f"{kind.replace('-', ' ')} a_y {ay} m/s^2: {what} reduced >= {need:g} % "
                         "(FE-PID)", f"FE-PID {r['fe-pid-savgs']:.0f}%, PID {r['pid-savgs']:.0f}%"
@@ -201,8 +202,7 @@ def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, st
                       out / "fig7_5_steady_cornering.png", "steady cornering, R = 100 m")
     _reduction_figure(plt, summary, "step-steer", "roll_angle_peak_deg", out / "fig7_6_step_steer.png",
                       "step steer, 100 km/h: peak roll")
-    ab = {s: [run] for s, run in ((s, runs["manoeuvres"]["accel-brake"][s][0.0])
-                                  for s in longitudinal_schemes)}
+    ab = {s: [runs["manoeuvres"]["accel-brake"][s][0.0]] for s in longitudinal_schemes}
     time_figure(plt, ab, list(ab), ["pitch_angle_rad", "pitch_acceleration_rad_per_s2",
                                    "rear_left_sprung_acceleration_m_per_s2", "rear_left_link_angle_rad"],
                 ["pitch (rad)", "pitch acc. (rad/s^2)", "RL acc. (m/s^2)", "RL link (deg)"],

@@ -10,8 +10,7 @@ from savgs_drake.analysis.monitor import OperatingPoints, check_limits, operatin
 from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.params import load_actuator, load_inner_loop
-from savgs_drake.studies.inner_loop import SimulationDiverged
-from savgs_drake.studies.quarter_car import DIVERGENCE_BOUNDS
+from savgs_drake.studies.quarter_car import raise_if_diverged
 from savgs_drake.systems.full_car_plant import CORNERS
 
 
@@ -38,17 +37,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     Simulator(diagram, context).AdvanceTo(handles.duration_s)
     pts = operating_points(handles.loggers, context)
     sig, t = pts.signals, pts.time_s
-    for name, values in sig.items():
-        if not np.all(np.isfinite(values)):
-            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} is not finite")
-    for c in CORNERS:
-        for name, bound in DIVERGENCE_BOUNDS.items():
-            x = sig[f"{c}_{name}"]
-            worst = float(np.max(np.abs(x - x[0])))
-            if worst > bound:
-                raise SimulationDiverged(
-                    f"{config.scheme} on {config.road.kind}: {c}_{name} moved {worst:.3g} from the "
-                    f"trim, beyond the model's physical range +-{bound:g}")
+    raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig, [f"{c}_" for c in CORNERS])
     dt = float(t[1] - t[0])
     road = config.road
     m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,

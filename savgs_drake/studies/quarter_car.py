@@ -19,6 +19,22 @@ past its radius, 50 g on the body, a strut longer than the car), for the quarter
 a run that crosses one is reported as diverged, never scored."""
 
 
+def raise_if_diverged(label: str, signals: dict, prefixes=("",)):
+    """SimulationDiverged naming the first logged signal that is not finite, or the first of
+    ``DIVERGENCE_BOUNDS`` (per prefix: ``front_left_`` ... on the full car) that moved from its
+    first sample, the trim, beyond its bound."""
+    for name, values in signals.items():
+        if not np.all(np.isfinite(values)):
+            raise SimulationDiverged(f"{label}: {name} is not finite")
+    for prefix in prefixes:
+        for name, bound in DIVERGENCE_BOUNDS.items():
+            x = signals[prefix + name]
+            worst = float(np.max(np.abs(x - x[0])))
+            if worst > bound:
+                raise SimulationDiverged(f"{label}: {prefix}{name} moved {worst:.3g} from the trim, "
+                                         f"beyond the model's physical range +-{bound:g}")
+
+
 DEFAULT_DURATIONS_S = {"sine": 6.0, "bump": 4.0, "random": 30.0, "force-sine": 4.0, "force-random": 10.0}
 """Default record per case; the random road's 30 s is the shortest the chapter-4 targets accept."""
 
@@ -46,12 +62,7 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
     sim.AdvanceTo(config.road.duration_s)
     points = operating_points(handles.loggers, context)
     sig = points.signals
-    for name, values in sig.items():
-        if not np.all(np.isfinite(values)):
-            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} is not finite")
-    for name, bound in DIVERGENCE_BOUNDS.items():
-        if np.max(np.abs(sig[name] - sig[name][0])) > bound:
-            raise SimulationDiverged(f"{config.scheme} on {config.road.kind}: {name} left +-{bound}")
+    raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig)
     t = points.time_s
     m = metrics.ride_metrics(t, sig["sprung_acceleration_m_per_s2"], sig["tyre_deflection_m"],
                              sig["suspension_deflection_m"], sig["link_angle_rad"])
