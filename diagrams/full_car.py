@@ -42,6 +42,7 @@ from pydrake.systems.primitives import (
 )
 from savgs_drake.systems.attitude_pid import AttitudePid
 from savgs_drake.systems.corner_plant import link_lock
+from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.hinf_controller import (
     discrete_controller,
@@ -49,7 +50,7 @@ from savgs_drake.systems.hinf_controller import (
     make_hinf_link_reference,
 )
 from savgs_drake.systems.link_conversion import LinkConversion
-from savgs_drake.systems.link_drives import LinkDrives
+from savgs_drake.systems.link_drives import LinkDrives, LinkFaults
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
 from savgs_drake.systems.road_sources import (
     delayed,
@@ -58,9 +59,11 @@ from savgs_drake.systems.road_sources import (
     road_source,
     smoothed_bump,
 )
+from savgs_drake.systems.sensor_loss import SensorLoss
 from savgs_drake.systems.single_track import SingleTrackModel
 
 from savgs_drake.analysis.monitor import log_rows
+from savgs_drake.faults import Fault
 from savgs_drake.params import AttitudePid as AttitudePidParams
 from savgs_drake.params import (
     ParameterError,
@@ -88,6 +91,30 @@ BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
                 "roll_acceleration_rad_per_s2")
 POSE_SIGNALS = ("heave_m", "pitch_angle_rad", "roll_angle_rad")
 """The logged body pose (absolute; the trim's is in ``Trim.outputs``)."""
+RATE_SIGNALS = ("heave_rate_m_per_s", "pitch_rate_rad_per_s", "roll_rate_rad_per_s")
+F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + list(BODY_SIGNALS)
+PORT_ENTRIES = {
+    **{f"{c}_{s}": [f"{c}_{s}"] for c in CORNERS
+       for s in ("sprung_acceleration_m_per_s2", "suspension_deflection_m")},
+    **{s: [s] for s in BODY_SIGNALS},
+    "body_acceleration": list(BODY_SIGNALS), "body_pose": list(POSE_SIGNALS),
+    "body_rate": list(RATE_SIGNALS),
+    "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
+}
+"""The measurements (car output ports) the controllers read, and the signal of each entry."""
+_FE_PORTS = ["suspension_deflection_rate_m_per_s", "body_rate", "body_acceleration"]
+_PID_PORTS = ["body_pose", "body_rate", "body_acceleration"]
+_CORNER_PORTS = [f"{c}_{s}" for c in CORNERS
+                 for s in ("sprung_acceleration_m_per_s2", "suspension_deflection_m")]
+SCHEME_PORTS = {"passive": [], "q1-savgs": _CORNER_PORTS, "q2-savgs": _CORNER_PORTS,
+                "f-savgs": F_MEASUREMENTS, "fe-savgs": _FE_PORTS, "pid-savgs": _PID_PORTS,
+                "fe-pid-savgs": _FE_PORTS + ["body_pose"]}
+"""The measurement ports each scheme's controllers read (the link encoders are the drives' own)."""
+
+
+def measured_signals(scheme: str) -> list:
+    """The signals ``scheme``'s controllers read (the targets a ``sensor-loss`` fault may name)."""
+    return list(dict.fromkeys(n for port in SCHEME_PORTS[scheme] for n in PORT_ENTRIES[port]))
 
 
 @dc.dataclass
@@ -145,12 +172,22 @@ class FullCarConfig:
     nominal car's)."""
     damper_scale: float = 1.0
     """x every damper coefficient of the simulated car."""
+    faults: tuple = ()
+    """:class:`savgs_drake.faults.Fault` s injected in the run (SAVGS schemes)."""
+    supervise: bool = False
+    """Build the fault supervisor (:mod:`savgs_drake.systems.fault_supervisor`) even without
+    faults; it always is with them."""
+
+    @property
+    def supervised(self) -> bool:
+        return self.scheme != "passive" and bool(self.faults or self.supervise)
 
     def validate(self):
         if self.scheme not in FULL_SCHEMES:
             raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
+        self._validate_faults()
         if self.manoeuvre:
             if self.manoeuvre not in MANOEUVRES:
                 raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
@@ -158,6 +195,23 @@ class FullCarConfig:
                 raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
         return self
+
+    def _validate_faults(self):
+        if not self.faults:
+            return
+        if self.scheme == "passive":
+            raise ParameterError(f"fault = {str(self.faults[0])!r}: faults are injected into the "
+                                 "SAVGS schemes' actuators and sensors, not the passive car")
+        duration = (self.manoeuvre_profile().duration_s if self.manoeuvre
+                    else self.road.duration_s)
+        for f in self.faults:
+            if not isinstance(f, Fault):
+                raise ParameterError(f"fault = {f!r} is not a savgs_drake.faults.Fault "
+                                     "(parse_fault('KIND:TARGET:TIME') makes one)")
+            f.validate(measured_signals(self.scheme))
+            if f.time_s >= duration:
+                raise ParameterError(f"fault = {str(f)!r}: time {f.time_s:g} s is not inside the "
+                                     f"run (0 to {duration:g} s)")
 
     def car_params(self, front=None, rear=None) -> dict:
         """The simulated car as ``make_full_car_plant`` keywords: the payload (at the sprung
@@ -191,6 +245,12 @@ class FullCarDiagramHandles:
     """FE-SAVGS: the source of the four z_lin references (zero; FE-PID-SAVGS: the PID's)."""
     manoeuvre: object = None
     """The :class:`ManoeuvreProfile` driving the car (None on a road)."""
+    sensors: object = None
+    """The measurements as the controllers read them (:class:`Sensors`)."""
+    supervisor: object = None
+    """The :class:`FaultSupervisor` (None unless ``config.supervised``)."""
+    link_references: object = None
+    """The multiplexer of the scheme's four link references."""
 
     @property
     def duration_s(self) -> float:
@@ -252,6 +312,41 @@ def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers
                                         [f"{c}_road_height_m" for c in CORNERS])
 
 
+class Sensors:
+    """The car's measurements as the controllers read them: a port named in ``PORT_ENTRIES``
+    passes through a :class:`SensorLoss` for each ``sensor-loss`` fault on one of its entries.
+    Records the ports read, in order, for the supervisor."""
+
+    def __init__(self, builder, car, faults):
+        self.builder, self.car = builder, car
+        self.losses = [f for f in faults if f.kind == "sensor-loss"]
+        self.read = {}
+
+    def port(self, name):
+        if name not in self.read:
+            port = self.car.GetOutputPort(name)
+            for k, f in enumerate(self.losses):
+                if f.target in PORT_ENTRIES[name]:
+                    loss = self.builder.AddNamedSystem(f"sensor_loss_{k}_{name}", SensorLoss(
+                        port.size(), PORT_ENTRIES[name].index(f.target), f.time_s))
+                    self.builder.Connect(port, loss.get_input_port())
+                    port = loss.get_output_port()
+            self.read[name] = port
+        return self.read[name]
+
+    def signals(self) -> list:
+        """The signal of every entry read, in the order :meth:`connect` multiplexes them."""
+        return [n for name in self.read for n in PORT_ENTRIES[name]]
+
+    def connect(self, input_port):
+        """Every port read, multiplexed into ``input_port``."""
+        mux = self.builder.AddNamedSystem("supervised_measurements", Multiplexer(
+            [p.size() for p in self.read.values()]))
+        for k, p in enumerate(self.read.values()):
+            self.builder.Connect(p, mux.get_input_port(k))
+        self.builder.Connect(mux.get_output_port(), input_port)
+
+
 def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None):
     """Build the scheme of ``config`` and nothing else. ``trim``: the full car's
     :class:`savgs_drake.analysis.trim.Trim` at 90 deg with the config's damper model (and the same
@@ -288,6 +383,7 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
                                   **config.car_params(front, rear))
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
+    handles.sensors = Sensors(builder, car, config.faults)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
     handles.manoeuvre = config.manoeuvre_profile()
@@ -319,6 +415,8 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
         _add_pid_savgs(builder, car, ch, config, handles)
     else:
         _add_fe_savgs(builder, car, ch, config, handles, design.fe, pid_gains=design.pid)
+    if config.scheme != "passive":
+        _add_supervision(builder, car, ch, config, handles)
     for s in CORNER_SIGNALS:
         handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
@@ -333,18 +431,31 @@ def _add_inner_loops(builder, car, ch, config, handles):
     """The four PMSM actuators and inner position loops as one :class:`LinkDrives`; returns the
     inner-loop parameters and the reference multiplexer (one input per corner)."""
     inner = load_inner_loop(config.inner_profile)
+    n = len(CORNERS)
     inertias = [ch.corner_params[c.split("_")[0]].link.inertia_kg_m2 for c in CORNERS]
+    faults = None
+    if config.supervised:
+        def first(kind, c):
+            return min([f.time_s for f in config.faults if (f.kind, f.target) == (kind, c)],
+                       default=math.inf)
+        faults = LinkFaults(tuple(first("link-jam", c) for c in CORNERS),
+                            tuple(first("power-loss", c) for c in CORNERS))
     drives = builder.AddNamedSystem("link_drives", LinkDrives(inner, load_actuator(), inertias,
-                                                              ch.time_step_s))
+                                                              ch.time_step_s, faults))
     for name in ("link_angle_rad", "link_speed_rad_per_s"):
         builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
-    torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(len(CORNERS), 1))
-    builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
+    torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(n, 1))
+    if faults is None:
+        builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
+    else:  # the drive's torque and the jam's or brake's reaction, on the link
+        on_link = builder.AddNamedSystem("link_torque_with_holds", Adder(2, n))
+        builder.Connect(drives.GetOutputPort("link_torque_Nm"), on_link.get_input_port(0))
+        builder.Connect(drives.GetOutputPort("link_hold_torque_Nm"), on_link.get_input_port(1))
+        builder.Connect(on_link.get_output_port(), torque.get_input_port())
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
-    refs = builder.AddNamedSystem("link_angle_references", Multiplexer(len(CORNERS)))
-    builder.Connect(refs.get_output_port(), drives.GetInputPort("link_angle_reference_rad"))
-    handles.drives = drives
+    refs = builder.AddNamedSystem("link_angle_references", Multiplexer(n))
+    handles.drives, handles.link_references = drives, refs
     for name in DRIVE_SIGNALS:
         handles.loggers[name] = log_rows(builder, drives.GetOutputPort(name),
                                          [f"{c}_{name}" for c in CORNERS])
@@ -352,6 +463,31 @@ def _add_inner_loops(builder, car, ch, config, handles):
         builder, car.GetOutputPort("link_speed_rad_per_s"),
         [f"{c}_link_speed_rad_per_s" for c in CORNERS])
     return inner, refs
+
+
+def _add_supervision(builder, car, ch, config, handles):
+    """The scheme's references into the drives: directly, or (``config.supervised``) through the
+    :class:`FaultSupervisor`, fed the link encoders and every measurement the controllers read."""
+    refs, drives = handles.link_references.get_output_port(), handles.drives
+    if not config.supervised:
+        builder.Connect(refs, drives.GetInputPort("link_angle_reference_rad"))
+        return
+    inner = load_inner_loop(config.inner_profile)
+    lo, hi = map(math.radians, inner.reference_range_deg())
+    sup = builder.AddNamedSystem("fault_supervisor", FaultSupervisor(
+        len(CORNERS), len(handles.sensors.signals()), time_step_s=ch.time_step_s,
+        angle_min_rad=lo, angle_max_rad=hi, safe_angle_rad=math.radians(90.0),
+        initial_angles_rad=[math.radians(90.0)] * len(CORNERS)))
+    builder.Connect(refs, sup.GetInputPort("link_angle_reference_rad"))
+    for name in ("link_angle_rad", "link_speed_rad_per_s"):
+        builder.Connect(car.GetOutputPort(name), sup.GetInputPort(name))
+    handles.sensors.connect(sup.GetInputPort("measurements"))
+    builder.Connect(sup.GetOutputPort("supervised_link_angle_reference_rad"),
+                    drives.GetInputPort("link_angle_reference_rad"))
+    builder.Connect(sup.GetOutputPort("drive_enabled"), drives.GetInputPort("drive_enabled"))
+    handles.supervisor = sup
+    handles.loggers["fault_detected"] = log_rows(builder, sup.GetOutputPort("fault_detected"),
+                                                 ["fault_detected"])
 
 
 def _add_q1_savgs(builder, car, ch, config, handles):
@@ -366,12 +502,8 @@ def _add_q1_savgs(builder, car, ch, config, handles):
             angle_max_rad=math.radians(inner.reference_range_deg()[1]),
             washout_hz=design.weights.link_washout_hz))
         for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
-            builder.Connect(car.GetOutputPort(f"{c}_{name}"), ref.GetInputPort(name))
+            builder.Connect(handles.sensors.port(f"{c}_{name}"), ref.GetInputPort(name))
         builder.Connect(ref.GetOutputPort("link_angle_reference_rad"), refs.get_input_port(k))
-
-
-F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + [
-    "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
 
 
 def _add_f_savgs(builder, car, ch, config, handles):
@@ -386,7 +518,7 @@ def _add_f_savgs(builder, car, ch, config, handles):
         washout_hz=design.weights.link_washout_hz, input_names=F_MEASUREMENTS,
         output_names=[f"{c}_link_angle_reference_rad" for c in CORNERS]))
     for name in F_MEASUREMENTS:
-        builder.Connect(car.GetOutputPort(name), ref.GetInputPort(name))
+        builder.Connect(handles.sensors.port(name), ref.GetInputPort(name))
     for k, c in enumerate(CORNERS):
         builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"), refs.get_input_port(k))
 
@@ -425,7 +557,7 @@ def _add_attitude_pid(builder, car, ch, inner, handles, gains):
         trim_pose=[tr.outputs["heave_m"], tr.outputs["pitch_rad"], tr.outputs["roll_rad"]],
         increment_min_rad=lo - trim_rad, increment_max_rad=hi - trim_rad))
     for name in ("body_pose", "body_rate", "body_acceleration"):
-        builder.Connect(car.GetOutputPort(name), pid.GetInputPort(name))
+        builder.Connect(handles.sensors.port(name), pid.GetInputPort(name))
     handles.loggers["link_angle_reference_increment_rad"] = log_rows(
         builder, pid.GetOutputPort("link_angle_reference_increment_rad"),
         [f"{c}_link_angle_reference_increment_rad" for c in CORNERS])
@@ -489,8 +621,8 @@ def _add_fe_savgs(builder, car, ch, config, handles, design, pid_gains=None):
         mirror = 1.0 if c.endswith("left") else -1.0
         offsets.append(mirror * (p.sprung_cm_m[0] - p.hardpoints_m.H[0]))
     rates = builder.AddNamedSystem("suspension_and_body_rates", Multiplexer([n, 3]))
-    builder.Connect(car.GetOutputPort("suspension_deflection_rate_m_per_s"), rates.get_input_port(0))
-    builder.Connect(car.GetOutputPort("body_rate"), rates.get_input_port(1))
+    builder.Connect(handles.sensors.port("suspension_deflection_rate_m_per_s"), rates.get_input_port(0))
+    builder.Connect(handles.sensors.port("body_rate"), rates.get_input_port(1))
     at_wheel = np.hstack([np.eye(n), np.zeros((n, 3))])
     at_wheel[:, n + 2] = -np.array(offsets)
     wheel = builder.AddNamedSystem("suspension_rate_at_wheels", MatrixGain(at_wheel))
@@ -498,7 +630,7 @@ def _add_fe_savgs(builder, car, ch, config, handles, design, pid_gains=None):
     meas = builder.AddNamedSystem("fe_measurements", Multiplexer([n, n, 3]))
     builder.Connect(err.get_output_port(), meas.get_input_port(0))
     builder.Connect(wheel.get_output_port(), meas.get_input_port(1))
-    builder.Connect(car.GetOutputPort("body_acceleration"), meas.get_input_port(2))
+    builder.Connect(handles.sensors.port("body_acceleration"), meas.get_input_port(2))
     K = builder.AddNamedSystem("fe_savgs_hinf", discrete_controller(
         design.hinf.K, time_step_s=ch.time_step_s, input_offsets=np.zeros(2 * n + 3)))
     builder.Connect(meas.get_output_port(), K.get_input_port())
@@ -524,8 +656,8 @@ def _add_q2_savgs(builder, car, ch, config, handles):
             design.hinf[axle].K, time_step_s=ch.time_step_s,
             input_offsets=[0.0, tr.outputs[f"{c}_suspension_deflection_m"]]))
         meas = builder.AddNamedSystem(f"{c}_q2_measurements", Multiplexer(2))
-        builder.Connect(car.GetOutputPort(f"{c}_sprung_acceleration_m_per_s2"), meas.get_input_port(0))
-        builder.Connect(car.GetOutputPort(f"{c}_suspension_deflection_m"), meas.get_input_port(1))
+        builder.Connect(handles.sensors.port(f"{c}_sprung_acceleration_m_per_s2"), meas.get_input_port(0))
+        builder.Connect(handles.sensors.port(f"{c}_suspension_deflection_m"), meas.get_input_port(1))
         builder.Connect(meas.get_output_port(), K.get_input_port())
         to_zlin = builder.AddNamedSystem(f"{c}_equivalent_rate", Gain(-design.alpha_trim[axle], 1))
         builder.Connect(K.get_output_port(), to_zlin.get_input_port())

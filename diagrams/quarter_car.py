@@ -113,17 +113,20 @@ class QuarterCarConfig:
     """YAML of the H-infinity weights ('' = systems/models/hinf_quarter_car.yaml)."""
     damper_scale: float = 1.0
     """x the simulated corner's damper coefficient (the designs stay the nominal corner's)."""
+    payload_kg: float = 0.0
+    """Extra sprung mass on the simulated corner, its spring set for the nominal one."""
 
     def validate(self):
         if self.scheme not in SCHEMES:
             raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(SCHEMES)}")
         self.road.validate()
-        check_variation(0.0, self.damper_scale)
+        check_variation(self.payload_kg, self.damper_scale)
         return self
 
     def corner_params(self):
-        """The simulated corner: the packaged one with the damper scale."""
-        return varied_corner(load_corner(self.corner), damper_scale=self.damper_scale)
+        """The simulated corner: the packaged one with the damper scale and the payload."""
+        return varied_corner(load_corner(self.corner), damper_scale=self.damper_scale,
+                             payload_kg=self.payload_kg)
 
 
 @dc.dataclass

@@ -16,7 +16,10 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   (``roll_angle_steady_deg``, ``roll_angle_peak_deg``, ``pitch_angle_peak_deg``,
   ``pitch_angle_peak_braking_deg``, signed in Drake's axes); ``--save FILE.npz`` on either car
   writes every logged signal under its port name with ``time_s`` (the full car's body pose as
-  ``heave_m``, ``pitch_angle_rad``, ``roll_angle_rad``);
+  ``heave_m``, ``pitch_angle_rad``, ``roll_angle_rad``); ``--fault KIND:TARGET:TIME``
+  (repeatable: ``link-jam:CORNER:T``, ``power-loss:CORNER:T``, ``sensor-loss:SIGNAL:T``) injects a
+  fault into a SAVGS scheme and adds ``faults``, ``fault_detected_s``, ``fault_cause``,
+  ``failed_corners`` and ``lost_measurement``; ``--supervise`` adds them without a fault;
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
@@ -75,6 +78,17 @@ def _ranged(flag, cast, low, high, high_text=None):
         return value
 
     return parse
+
+
+def _fault(text):
+    """An argparse type: ``KIND:TARGET:TIME`` as a :class:`savgs_drake.faults.Fault`."""
+    from savgs_drake.faults import parse_fault
+    from savgs_drake.params import ParameterError
+
+    try:
+        return parse_fault(text)
+    except ParameterError as err:
+        raise argparse.ArgumentTypeError(f"--{err}") from None
 
 
 def _probe_folder(folder: Path) -> str | None:
@@ -217,10 +231,20 @@ def _parser():
                      help="full car: ISO road length (default 1000; at least 1 s of road)")
     for parser in (sim, lin):
         parser.add_argument("--payload-kg", type=_ranged("--payload-kg", float, 0, 1000), default=0.0,
-                            help="extra sprung mass (full car: at its centre of mass), 0..1000 kg; "
-                                 "the designs stay the nominal car's (default 0)")
+                            help="extra sprung mass at the sprung centre of mass, 0..1000 kg, the "
+                                 "springs set for the nominal car, the designs the nominal car's "
+                                 "(default 0)")
         parser.add_argument("--damper-scale", type=_ranged("--damper-scale", float, 0.5, 2.0),
                             default=1.0, help="x every damper coefficient, 0.5..2 (default 1)")
+    sim.add_argument("--fault", type=_fault, action="append", default=None,
+                     help="full car, SAVGS schemes: inject a fault, KIND:TARGET:TIME (repeatable): "
+                          "link-jam:CORNER:T, power-loss:CORNER:T (CORNER front_left | front_right "
+                          "| rear_left | rear_right), sensor-loss:SIGNAL:T (a measurement the "
+                          "scheme reads, e.g. heave_acceleration_m_per_s2); reported with "
+                          "fault_detected_s and the fall-back taken")
+    sim.add_argument("--supervise", action="store_true",
+                     help="full car, SAVGS schemes: build the fault supervisor without a fault "
+                          "(it is always there with --fault)")
     sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
@@ -516,15 +540,18 @@ def _simulate(args):
             raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
         _refuse_flags(args, ("speed_kmh", "length_m", "lateral_acceleration_m_per_s2"),
                       "the quarter car's record is --duration")
-        if args.payload_kg:
-            raise ParameterError(f"--payload-kg = {args.payload_kg!r} applies only to --car full "
-                                 "(the quarter car's spring would be re-set for the load)")
         if road not in ("random", "force-random"):
             _refuse_flags(args, ("seed",), f"--road {road} is not random")
+        if args.fault:
+            raise ParameterError(f"--fault = {str(args.fault[0])!r} does not apply: faults are "
+                                 "injected into the full car (--car full)")
+        if args.supervise:
+            raise ParameterError("--supervise = True applies only to --car full")
         from savgs_drake.studies.chapter4 import run_case
 
         return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration,
-                        damper_scale=args.damper_scale, check_scored=True)
+                        damper_scale=args.damper_scale, payload_kg=args.payload_kg,
+                        check_scored=True)
     _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                   "roads) or the manoeuvre's own")
     if args.manoeuvre and args.road is not None:
@@ -552,7 +579,10 @@ def _simulate(args):
     if args.length_m is not None:
         road_cfg.length_m = args.length_m
     cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "",
-                        payload_kg=args.payload_kg, damper_scale=args.damper_scale)
+                        payload_kg=args.payload_kg, damper_scale=args.damper_scale,
+                        faults=tuple(args.fault or ()), supervise=args.supervise)
+    if args.supervise and scheme == "passive":
+        raise ParameterError("--supervise = True does not apply: the passive car has no actuators")
     if args.lateral_acceleration_m_per_s2 is not None:
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
     cfg.validate()

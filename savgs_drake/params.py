@@ -203,11 +203,16 @@ class Corner:
     tyre: Tyre
     link: SingleLink
     hardpoints_m: Hardpoints
+    payload_kg: float = 0.0
+    """Extra sprung mass at ``sprung_cm_m`` that the spring is *not* set for: the spring's free
+    length comes from ``sprung_mass_kg`` alone, so a payload lowers the corner (a model choice
+    no packaged file carries: 0; :func:`varied_corner` sets it)."""
 
     def validate(self) -> "Corner":
         if self.name not in ("front", "rear"):
             raise ParameterError(f"name = {self.name!r} is not one of ['front', 'rear']")
         _positive("sprung_mass_kg", self.sprung_mass_kg, 5000.0)
+        _check("payload_kg", self.payload_kg, 0.0, MAX_PAYLOAD_KG)
         _positive("unsprung_mass_kg", self.unsprung_mass_kg, 500.0)
         _positive("wishbone_mass_kg", self.wishbone_mass_kg, 50.0)
         _positive("spring_stiffness_N_per_m", self.spring_stiffness_N_per_m, 1e7)
@@ -236,9 +241,15 @@ class Corner:
 
     @property
     def supported_mass_kg(self) -> float:
-        """Everything the tyre carries: sprung, unsprung, both wishbones and the link."""
-        return (self.sprung_mass_kg + self.unsprung_mass_kg + 2 * self.wishbone_mass_kg
-                + self.link.mass_kg)
+        """Everything the tyre carries: sprung (with the payload), unsprung, both wishbones and
+        the link."""
+        return (self.sprung_mass_kg + self.payload_kg + self.unsprung_mass_kg
+                + 2 * self.wishbone_mass_kg + self.link.mass_kg)
+
+    @property
+    def unloaded(self) -> "Corner":
+        """This corner without its payload (what its spring is set for)."""
+        return dc.replace(self, payload_kg=0.0)
 
 
 def _has_default(field: dc.Field) -> bool:
@@ -521,12 +532,13 @@ def check_variation(payload_kg: float, damper_scale: float):
     _check("damper_scale", damper_scale, *DAMPER_SCALE_RANGE)
 
 
-def varied_corner(corner: Corner, *, damper_scale: float = 1.0) -> Corner:
+def varied_corner(corner: Corner, *, damper_scale: float = 1.0, payload_kg: float = 0.0) -> Corner:
     """``corner`` with its damper scaled by ``damper_scale`` (the linear coefficient and with it
-    the digressive curve's, c0 = c / linear_fraction)."""
-    check_variation(0.0, damper_scale)
+    the digressive curve's, c0 = c / linear_fraction) and ``payload_kg`` more sprung mass at its
+    sprung reference point, for which its spring is not re-set (:attr:`Corner.payload_kg`)."""
+    check_variation(payload_kg, damper_scale)
     damper = dc.replace(corner.damper, linear_Ns_per_m=corner.damper.linear_Ns_per_m * damper_scale)
-    return dc.replace(corner, damper=damper).validate()
+    return dc.replace(corner, damper=damper, payload_kg=corner.payload_kg + payload_kg).validate()
 
 
 def varied_vehicle(vehicle: "Vehicle", *, payload_kg: float = 0.0) -> "Vehicle":

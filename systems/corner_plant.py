@@ -159,7 +159,8 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
     # Hub and wheel about the longitudinal axis: a disc of tyre radius about its diameter.
     hub_i = params.unsprung_mass_kg * params.tyre.radius_m**2 / 4
     hub = [(params.unsprung_mass_kg, g.H[1:], (hub_i,) * 3)]
-    chassis = [(MOUNT_MASS_KG if mounted else params.sprung_mass_kg, tuple(params.sprung_cm_m),
+    chassis = [(MOUNT_MASS_KG if mounted else params.sprung_mass_kg + params.payload_kg,
+                tuple(params.sprung_cm_m),
                 (10.0,) * 3)]
     if loop_closure != "ball":
         hub.append((mw / 2, g.D[1:], (0.0,) * 3))
@@ -331,7 +332,9 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     plant.SetUseSampledOutputPorts(False)  # Linearize needs direct-feedthrough outputs
     plant.Finalize()
 
-    free_length, f_sd = spring_free_length(rigid_corner_plant(params), geometry, params)
+    # Set for the corner without its payload: a payload lowers it (Corner.payload_kg).
+    free_length, f_sd = spring_free_length(rigid_corner_plant(params.unloaded), geometry,
+                                           params.unloaded)
     nq, nv = plant.num_positions(), plant.num_velocities()
     q_index = {j: plant.GetJointByName(j).position_start() for j in JOINTS if plant.HasJointNamed(j)}
     v_index = {j: plant.GetJointByName(j).velocity_start() for j in JOINTS if plant.HasJointNamed(j)}

@@ -99,6 +99,10 @@ def corner_layout(vehicle: Vehicle):
 def full_car_corner_params(vehicle: Vehicle, front: Corner, rear: Corner):
     """Front / rear corner parameters with the full car's static loads (Table 3.5): sprung share
     m_s * (57 | 43 %) / 2 and the full car's unsprung masses."""
+    for c in (front, rear):
+        if c.payload_kg:
+            raise ValueError(f"{c.name} corner payload_kg = {c.payload_kg!r}: the full car takes "
+                             "its payload on the body (make_full_car_plant(payload_kg=...))")
     f, r = copy.deepcopy(front), copy.deepcopy(rear)
     f.sprung_mass_kg = vehicle.corner_sprung_mass_front_kg
     r.sprung_mass_kg = vehicle.corner_sprung_mass_rear_kg

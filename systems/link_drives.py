@@ -7,6 +7,7 @@
     - link_angle_reference_rad
     - link_angle_rad
     - link_speed_rad_per_s
+    - drive_enabled (only when built with ``faults``)
     output_ports:
     - link_torque_Nm
     - current_command_A
@@ -18,6 +19,7 @@
     - electrical_power_W
     - mechanical_power_W
     - losses_W
+    - link_hold_torque_Nm (only when built with ``faults``)
 
 Every port holds one entry per corner (``losses_W``: the six ``LOSS_NAMES`` powers of corner 0,
 then corner 1, ...). Per corner this is exactly :class:`LinkPositionController_` followed by
@@ -30,18 +32,52 @@ systems and 14 ports per corner.
 Discrete state (period ``time_step_s``), per corner: [speed-loop integral (N m), previous link
 speed (rad/s), previous link torque (N m)]. :meth:`set_holding_torques` preloads the integrals
 with the trim holding torques. Double and AutoDiffXd.
+
+Faults (issue 12; built with ``faults``, a :class:`LinkFaults`): the actuator of a corner can
+*jam* (its gearbox seizes at time ``jam_s``: the link is held rigidly, whatever the motor does) or
+*lose power* (its DC bus drops to zero at ``power_loss_s``: no current, so no torque). Each drive
+carries a spring-applied holding brake (the SAVGS fail-safe, seed 2.2.4): it engages when the bus
+is lost or when ``drive_enabled`` goes to 0 (the fault supervisor's fall-back), and then the current
+is zero. A held link (jam or brake) is the stiff spring-damper ``-k (theta - theta_held) - b w``
+about the angle at which the hold began (``HOLD_FREQUENCY_HZ`` with the link inertia, critically
+damped); the brake's torque is limited to its capacity (``limits.torque_Nm``: sized to hold what the
+drive can hold), the seized gearbox's is not. ``link_hold_torque_Nm`` is that reaction, to add to
+``link_torque_Nm`` at the link; under a jam it also cancels the motor's torque, which goes into the
+housing. A fault takes effect at the first sample at or after its time. Three more states per
+corner: [held angle (rad), braked (0/1), jammed (0/1)].
 """
+
+import dataclasses as dc
+import math
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs
+from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs, sclip
 from savgs_drake.systems.link_position_controller import InnerLoopLaw
 from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
 
 from savgs_drake.params import Actuator, InnerLoop
 
 STATES_PER_CORNER = 3
+FAULT_STATES_PER_CORNER = 3
+"""[held angle, braked, jammed], after the three loop states, when built with faults."""
+HOLD_FREQUENCY_HZ = 40.0
+"""Natural frequency of a held link (jammed gearbox or brake) with the link inertia: stiff against
+the strut's lever (a 100 N m load moves it 0.01 rad), slow against the 1 ms step (0.25 rad/step)."""
+
+
+@dc.dataclass(frozen=True)
+class LinkFaults:
+    """When each corner's actuator jams or loses its bus power (s; ``inf``: never), in the order of
+    the drives' corners."""
+
+    jam_s: tuple
+    power_loss_s: tuple
+
+    @classmethod
+    def none(cls, n: int):
+        return cls((math.inf,) * n, (math.inf,) * n)
 OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_reference_clamped_rad",
            "q_current_A", "phase_current_A", "voltage_V", "electrical_power_W", "mechanical_power_W")
 """One entry per corner each (``losses_W``, declared after them, has six per corner)."""
@@ -51,20 +87,32 @@ OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_
 def LinkDrives_(T):
     class Impl(LeafSystem_[T]):
         def _construct(self, inner: InnerLoop, actuator: Actuator, link_inertias_kg_m2,
-                       time_step_s: float, converter=None):
+                       time_step_s: float, faults: LinkFaults = None, converter=None):
             LeafSystem_[T].__init__(self, converter)
             inertias = tuple(float(j) for j in link_inertias_kg_m2)
-            self._args = (inner, actuator, inertias, time_step_s)
+            self._args = (inner, actuator, inertias, time_step_s, faults)
             self.laws = [InnerLoopLaw(inner, actuator, j, time_step_s, T) for j in inertias]
             n = self.num_corners = len(inertias)
             for name in ("link_angle_reference_rad", "link_angle_rad", "link_speed_rad_per_s"):
                 self.DeclareVectorInputPort(name, n)
-            self._state = self.DeclareDiscreteState(STATES_PER_CORNER * n)
+            self.faults = faults
+            self._per_corner = STATES_PER_CORNER + (FAULT_STATES_PER_CORNER if faults else 0)
+            if faults is not None:
+                if len(faults.jam_s) != n or len(faults.power_loss_s) != n:
+                    raise ValueError(f"faults = {faults} does not have one time per corner ({n})")
+                self.DeclareVectorInputPort("drive_enabled", n)
+                w = 2 * math.pi * HOLD_FREQUENCY_HZ
+                self._hold_k = [j * w * w for j in inertias]
+                self._hold_b = [2 * j * w for j in inertias]
+                self._brake_Nm = inner.limits.torque_Nm
+            self._state = self.DeclareDiscreteState(self._per_corner * n)
             self._cached = declare_cached(self, "operating points", self._calc)
             self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
             for name in OUTPUTS:
                 self.DeclareVectorOutputPort(name, n, self._output(name))
             self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._output("losses_W"))
+            if faults is not None:
+                self.DeclareVectorOutputPort("link_hold_torque_Nm", n, self._output("link_hold_torque_Nm"))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -73,18 +121,24 @@ def LinkDrives_(T):
             """Preload each corner's integral and previous torque with its trim holding torque."""
             x = context.get_mutable_discrete_state(self._state)
             for k, t in enumerate(torques_Nm):
-                x.SetAtIndex(STATES_PER_CORNER * k, t)
-                x.SetAtIndex(STATES_PER_CORNER * k + 2, t)
+                x.SetAtIndex(self._per_corner * k, t)
+                x.SetAtIndex(self._per_corner * k + 2, t)
 
         def _calc(self, context):
             ref = self.get_input_port(0).Eval(context).tolist()
             theta = self.get_input_port(1).Eval(context).tolist()
             w = self.get_input_port(2).Eval(context).tolist()
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
-            rows = []
+            m = self._per_corner
+            enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
+            rows, hold = [], []
             for k, law in enumerate(self.laws):
-                state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
-                rows.append(law.command(ref[k], theta[k], w[k], state) + (w[k],))
+                state = x[m * k:m * (k + 1)]
+                row = law.command(ref[k], theta[k], w[k], state[:STATES_PER_CORNER]) + (w[k],)
+                if self.faults is not None:
+                    row, t_hold = self._held(k, row, theta[k], w[k], state, enabled[k] > 0.5)
+                    hold.append(t_hold)
+                rows.append(row)
             # Every output's vector, built once per step: the port callbacks only copy.
             ops = [r[0] for r in rows]
             out = {
@@ -99,7 +153,26 @@ def LinkDrives_(T):
             }
             out["torque_reference_Nm"] = out["link_torque_Nm"]
             out["q_current_A"] = out["current_command_A"]
+            if self.faults is not None:
+                out["link_hold_torque_Nm"] = hold
             return rows, {k: np.array(v) for k, v in out.items()}
+
+        def _held(self, k, row, theta, w, state, enabled):
+            """The row of corner ``k`` with its faults and brake applied, and the hold torque."""
+            held_angle, braked, jammed = state[STATES_PER_CORNER:]
+            op = row[0]
+            if braked > 0.5 or not enabled:
+                # No bus or drive disabled: zero current (the drive's drag remains), brake on.
+                op = self.laws[k].model.evaluate(0.0 * w, w)
+                row = (op, op.link_torque_Nm, row[2], row[3], True, w)
+            if braked < 0.5 and jammed < 0.5 and enabled:
+                return row, 0.0 * w
+            # The first sample of a hold has no held angle yet: it holds where the link is.
+            start = held_angle if (braked > 0.5 or jammed > 0.5) else theta
+            spring = -self._hold_k[k] * (theta - start) - self._hold_b[k] * w
+            if jammed > 0.5:
+                return row, spring - op.link_torque_Nm
+            return row, sclip(spring, -self._brake_Nm, self._brake_Nm)
 
         def _output(self, name):
             def calc(context, output):
@@ -108,11 +181,22 @@ def LinkDrives_(T):
 
         def _update(self, context, discrete_state):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
+            m, t = self._per_corner, context.get_time()
+            theta = self.get_input_port(1).Eval(context).tolist() if self.faults else None
+            enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
             new = []
             for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context)[0], strict=True)):
                 op, _, _, e, saturated, w = r
-                state = x[STATES_PER_CORNER * k:STATES_PER_CORNER * (k + 1)]
-                new.extend(law.next_state(state, op, w, e, saturated))
+                state = x[m * k:m * (k + 1)]
+                new.extend(law.next_state(state[:STATES_PER_CORNER], op, w, e, saturated))
+                if self.faults is not None:
+                    held, braked, jammed = state[STATES_PER_CORNER:]
+                    if braked < 0.5 and jammed < 0.5:
+                        held = theta[k]  # tracks the link until a hold begins
+                    braked = 1.0 if (braked > 0.5 or enabled[k] < 0.5
+                                     or t >= self.faults.power_loss_s[k]) else 0.0
+                    jammed = 1.0 if (jammed > 0.5 or t >= self.faults.jam_s[k]) else 0.0
+                    new.extend((held, braked, jammed))
             discrete_state.get_mutable_vector(self._state).SetFromVector(
                 np.array(new, dtype=float if T is float else object))
 

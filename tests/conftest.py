@@ -67,3 +67,12 @@ def rear_qa_design():
     from savgs_drake.studies.designs import quarter_car_design
 
     return quarter_car_design("rear")
+
+
+@pytest.fixture(scope="session")
+def fe_design():
+    """The packaged FE-SAVGS design (FECL from the plant, synthesis, conversion tables), once for
+    the session."""
+    from savgs_drake.studies.designs import fe_savgs_design
+
+    return fe_savgs_design()

@@ -48,6 +48,19 @@ BAD = [  # (argv with {tmp} for the test's folder, what the one line must name)
     (["simulate", "--car", "full", "--manoeuvre", "step-steer", "--length-m", "100"],
      "--length-m = 100.0 does not apply"),
     (["simulate", "--duration", "abc"], "--duration = 'abc' is not a number"),
+    (["simulate", "--car", "full", "--fault", "jam:rear_left:1"], "kind 'jam' is not one of"),
+    (["simulate", "--car", "full", "--fault", "link-jam:rear:1"], "corner 'rear' is not one of"),
+    (["simulate", "--car", "full", "--fault", "link-jam:rear_left:soon"], "time 'soon' is not"),
+    (["simulate", "--car", "full", "--fault", "link-jam:rear_left"], "is not KIND:TARGET:TIME"),
+    (["simulate", "--car", "full", "--fault", "power-loss:rear_left:nan"], "must be a finite"),
+    (["simulate", "--car", "full", "--scheme", "passive", "--fault", "link-jam:rear_left:1"],
+     "not the passive car"),
+    (["simulate", "--car", "full", "--scheme", "fe-savgs", "--fault",
+      "sensor-loss:rear_left_suspension_deflection_m:1"], "is not one this scheme measures"),
+    (["simulate", "--car", "full", "--length-m", "100", "--fault", "link-jam:rear_left:5"],
+     "is not inside the run"),
+    (["simulate", "--car", "quarter", "--fault", "link-jam:rear_left:1"], "--fault ="),
+    (["simulate", "--car", "full", "--scheme", "passive", "--supervise"], "--supervise"),
 ]
 
 

@@ -6,15 +6,15 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 
 from savgs_drake.params import models_dir
 from savgs_drake.studies.closed_loop import closed_loop
-from savgs_drake.studies.designs import fe_savgs_design, prepare_full_car
+from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.synthesis.hinf import GAMMA_TOL
 from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, fecl_closed_loop, load_fe_weights
 
 
 @pytest.fixture(scope="module")
-def design():
-    return fe_savgs_design()
+def design(fe_design):
+    return fe_design
 
 
 def test_synthesis_reaches_its_gamma(design):

@@ -9,7 +9,7 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 
 from savgs_drake.params import ParameterError, load_corner, load_vehicle, varied_corner, varied_vehicle
 from savgs_drake.studies.closed_loop import closed_loop
-from savgs_drake.studies.designs import fe_savgs_design, prepare_full_car
+from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 
 FULL_PAYLOAD_KG = 0.2 * load_vehicle().sprung_mass_kg
@@ -43,16 +43,54 @@ def test_the_trim_follows_the_payload():
 
 
 @pytest.fixture(scope="module")
-def designs():
+def designs(fe_design):
     from savgs_drake.studies.designs import fe_pid_savgs_design
 
-    fe_pid = fe_pid_savgs_design()
-    return {"fe-savgs": fe_savgs_design(), "fe-pid-savgs": fe_pid}
+    return {"fe-savgs": fe_design, "fe-pid-savgs": fe_pid_savgs_design()}
 
 
-@pytest.mark.parametrize("scale", [0.8, 1.2])
-def test_qa_savgs_stays_stable_with_damper_spread(scale, rear_qa_design):
-    assert closed_loop("quarter", "qa-savgs", design=rear_qa_design, damper_scale=scale).stable
+QUARTER_PAYLOAD_KG = 0.2 * load_corner("rear").sprung_mass_kg
+
+
+def test_the_quarter_car_trim_follows_its_payload():
+    from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
+
+    from savgs_drake.studies.designs import prepare_quarter_car
+
+    def trim(payload):
+        cfg = QuarterCarConfig(scheme="passive", road=RoadConfig(kind="flat", duration_s=1.0),
+                               payload_kg=payload)
+        return prepare_quarter_car(cfg)[0]
+
+    nominal, heavy = trim(0.0), trim(QUARTER_PAYLOAD_KG)
+    extra = heavy.outputs["tyre_force_N"] - nominal.outputs["tyre_force_N"]
+    assert extra == pytest.approx(QUARTER_PAYLOAD_KG * 9.81, rel=1e-6)
+    # The spring keeps its nominal free length: the corner sits lower, the strut shorter.
+    assert heavy.outputs["suspension_deflection_m"] < nominal.outputs["suspension_deflection_m"] - 0.005
+    assert heavy.outputs["strut_length_m"] < nominal.outputs["strut_length_m"]
+    assert heavy.residual < 1e-9
+    with pytest.raises(ValueError, match="the full car takes its payload on the body"):
+        from savgs_drake.systems.full_car_plant import make_full_car_plant
+
+        make_full_car_plant(rear=varied_corner(load_corner("rear"), payload_kg=10.0))
+
+
+@pytest.mark.parametrize("payload_share, scale", [(0.0, 0.8), (0.0, 1.2), (1.0, 0.8), (1.0, 1.2)])
+def test_qa_savgs_stays_stable_over_the_box(payload_share, scale, rear_qa_design):
+    cl = closed_loop("quarter", "qa-savgs", design=rear_qa_design,
+                     payload_kg=payload_share * QUARTER_PAYLOAD_KG, damper_scale=scale)
+    assert cl.stable, cl.modes()
+
+
+def test_qa_savgs_with_payload_beats_the_same_passive_corner(rear_qa_design):
+    from savgs_drake.studies.chapter4 import run_case
+
+    runs = {s: run_case(s, "random", seed=2, duration_s=8.0, design=rear_qa_design,
+                        payload_kg=QUARTER_PAYLOAD_KG, damper_scale=0.8).metrics
+            for s in ("passive", "qa-savgs")}
+    a, p = runs["qa-savgs"], runs["passive"]
+    assert not a["limits_violated"]
+    assert a["rci_m_per_s2"] < 0.9 * p["rci_m_per_s2"]
 
 
 @pytest.mark.parametrize("scheme", ["fe-savgs", "fe-pid-savgs"])

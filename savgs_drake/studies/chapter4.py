@@ -48,7 +48,7 @@ CASES = ("sine", "random", "bump", "force-sine", "force-random")
 
 def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
              hinf_weights: str = "", design=None, trim=None, damper_scale: float = 1.0,
-             check_scored: bool = False, **road_kwargs) -> QuarterCarRun:
+             payload_kg: float = 0.0, check_scored: bool = False, **road_kwargs) -> QuarterCarRun:
     """One scheme on one of the chapter-4 cases with its default duration; ``design`` and ``trim``
     are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given.
     ``check_scored``: refuse (ParameterError) a record too short for the case's metrics, before
@@ -58,7 +58,7 @@ def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None 
     if check_scored:
         rc.check_scored()
     config = QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights,
-                              damper_scale=damper_scale)
+                              damper_scale=damper_scale, payload_kg=payload_kg)
     if trim is None or (design is None and scheme != "passive"):
         computed, design = prepare_quarter_car(config, design=design)
         trim = trim or computed

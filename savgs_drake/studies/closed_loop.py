@@ -15,11 +15,8 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
     the design is the nominal car's, the plant carries ``payload_kg`` and ``damper_scale``."""
     variation = {"payload_kg": payload_kg, "damper_scale": damper_scale}
     if car == "quarter":
-        if payload_kg:
-            raise ParameterError(f"payload_kg = {payload_kg!r}: the quarter car takes no payload yet "
-                                 "(its spring would be re-set for the load)")
         config = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0),
-                                  damper_model=damper_model, damper_scale=damper_scale)
+                                  damper_model=damper_model, **variation)
         prepare, make = prepare_quarter_car, make_quarter_car_diagram
     elif car == "full":
         config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"),

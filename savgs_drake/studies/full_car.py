@@ -11,6 +11,7 @@ from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.studies.quarter_car import raise_if_diverged
+from savgs_drake.systems.fault_supervisor import supervisor_report
 from savgs_drake.systems.full_car_plant import CORNERS
 
 
@@ -43,6 +44,9 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
     m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,
          "speed_kmh": road.bump_speed_kmh if road.kind == "bump-left" else road.speed_kmh,
          "duration_s": handles.duration_s}
+    if handles.supervisor is not None:
+        m["faults"] = [str(f) for f in config.faults]
+        m.update(supervisor_report(handles.supervisor, context, CORNERS, handles.sensors.signals()))
     if handles.manoeuvre is not None:
         m.update(manoeuvre_metrics(handles.manoeuvre, t, sig, trim))
     m["rci_m_per_s2"] = [mt.rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in CORNERS]
