@@ -257,6 +257,25 @@ class FullCarDiagramHandles:
         """How long the case runs: the manoeuvre's, else the road's."""
         return self.manoeuvre.duration_s if self.manoeuvre is not None else self.config.road.duration_s
 
+    @property
+    def link_locks(self) -> list:
+        """``(time_s, corner)`` at which a link is locked in the plant, in time order: a jam (the
+        gearbox seizes) or a lost bus (the spring-applied holding brake engages at once)."""
+        return sorted((f.time_s, f.target) for f in self.config.faults
+                      if f.kind in ("link-jam", "power-loss"))
+
+    def advance(self, simulator, t_end_s: float):
+        """``simulator.AdvanceTo(t_end_s)``, locking each faulted link (Drake's ``Joint.Lock``:
+        exact in the SAP solver, velocity set to zero) when its time comes."""
+        plant = self.car_handles.plant
+        for t, corner in self.link_locks:
+            if t >= t_end_s:
+                break
+            simulator.AdvanceTo(t)
+            joint = plant.GetJointByName("single_link_pivot", self.car_handles.instances[corner])
+            joint.Lock(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()))
+        simulator.AdvanceTo(t_end_s)
+
     def start(self, context):
         """Put ``context`` at the trim the diagram was built with."""
         tr = self.trim
@@ -314,24 +333,25 @@ def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers
 
 class Sensors:
     """The car's measurements as the controllers read them: a port named in ``PORT_ENTRIES``
-    passes through a :class:`SensorLoss` for each ``sensor-loss`` fault on one of its entries.
-    Records the ports read, in order, for the supervisor."""
+    passes through a :class:`SensorLoss` for each ``sensor-loss`` fault on one of its entries
+    (the controllers read its held value, the supervisor its report). Records the ports read, in
+    order, for the supervisor."""
 
-    def __init__(self, builder, car, faults):
-        self.builder, self.car = builder, car
+    def __init__(self, builder, car, faults, time_step_s):
+        self.builder, self.car, self.h = builder, car, time_step_s
         self.losses = [f for f in faults if f.kind == "sensor-loss"]
-        self.read = {}
+        self.read, self.reported = {}, {}
 
     def port(self, name):
         if name not in self.read:
-            port = self.car.GetOutputPort(name)
+            held = reported = self.car.GetOutputPort(name)
             for k, f in enumerate(self.losses):
                 if f.target in PORT_ENTRIES[name]:
                     loss = self.builder.AddNamedSystem(f"sensor_loss_{k}_{name}", SensorLoss(
-                        port.size(), PORT_ENTRIES[name].index(f.target), f.time_s))
-                    self.builder.Connect(port, loss.get_input_port())
-                    port = loss.get_output_port()
-            self.read[name] = port
+                        held.size(), PORT_ENTRIES[name].index(f.target), f.time_s, self.h))
+                    self.builder.Connect(held, loss.get_input_port())
+                    held, reported = loss.GetOutputPort("held"), loss.GetOutputPort("reported")
+            self.read[name], self.reported[name] = held, reported
         return self.read[name]
 
     def signals(self) -> list:
@@ -339,10 +359,11 @@ class Sensors:
         return [n for name in self.read for n in PORT_ENTRIES[name]]
 
     def connect(self, input_port):
-        """Every port read, multiplexed into ``input_port``."""
+        """Every port read, as the sensors report it, multiplexed into ``input_port``."""
+        ports = list(self.reported.values())
         mux = self.builder.AddNamedSystem("supervised_measurements", Multiplexer(
-            [p.size() for p in self.read.values()]))
-        for k, p in enumerate(self.read.values()):
+            [p.size() for p in ports]))
+        for k, p in enumerate(ports):
             self.builder.Connect(p, mux.get_input_port(k))
         self.builder.Connect(mux.get_output_port(), input_port)
 
@@ -383,7 +404,7 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
                                   **config.car_params(front, rear))
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
-    handles.sensors = Sensors(builder, car, config.faults)
+    handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
     handles.manoeuvre = config.manoeuvre_profile()
@@ -435,23 +456,15 @@ def _add_inner_loops(builder, car, ch, config, handles):
     inertias = [ch.corner_params[c.split("_")[0]].link.inertia_kg_m2 for c in CORNERS]
     faults = None
     if config.supervised:
-        def first(kind, c):
-            return min([f.time_s for f in config.faults if (f.kind, f.target) == (kind, c)],
-                       default=math.inf)
-        faults = LinkFaults(tuple(first("link-jam", c) for c in CORNERS),
-                            tuple(first("power-loss", c) for c in CORNERS))
+        faults = LinkFaults(tuple(min([f.time_s for f in config.faults
+                                       if (f.kind, f.target) == ("power-loss", c)], default=math.inf)
+                                  for c in CORNERS))
     drives = builder.AddNamedSystem("link_drives", LinkDrives(inner, load_actuator(), inertias,
                                                               ch.time_step_s, faults))
     for name in ("link_angle_rad", "link_speed_rad_per_s"):
         builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
     torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(n, 1))
-    if faults is None:
-        builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
-    else:  # the drive's torque and the jam's or brake's reaction, on the link
-        on_link = builder.AddNamedSystem("link_torque_with_holds", Adder(2, n))
-        builder.Connect(drives.GetOutputPort("link_torque_Nm"), on_link.get_input_port(0))
-        builder.Connect(drives.GetOutputPort("link_hold_torque_Nm"), on_link.get_input_port(1))
-        builder.Connect(on_link.get_output_port(), torque.get_input_port())
+    builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
     refs = builder.AddNamedSystem("link_angle_references", Multiplexer(n))

@@ -29,6 +29,9 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   max_abs_eigenvalue and the five least-damped modes;
 * ``actuator --corner {front,rear} [--profile full_car|chapter4] [--seed N]``: inner-loop
   bandwidth and a standard aggressive run on the loaded corner (limits, energy balance);
+* ``sweep --scheme S [S ...] --road {A..H} (--seeds N ... | --seed-count N) [--speed-kmh V ...]
+  [--length-m L] [--out FILE.json]``: many full-car cases, one row each (scalar figures); a failed
+  case's row carries its error, the others finish, and the exit status is then 1;
 * ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
   left and right heights);
 * ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
@@ -260,7 +263,31 @@ def _parser():
                      help="processes of the local dask cluster (default: one per core; 1 = serial)")
     rep.add_argument("--scheduler", default=None,
                      help="address of an existing dask scheduler (tcp://host:8786) instead")
+    rep.add_argument("--no-robustness", action="store_true",
+                     help="chapters 5-7: skip the payload / damper robustness table")
     rep.add_argument("--json", action="store_true")
+    sw = sub.add_parser("sweep", help="many full-car cases (schemes x speeds x seeds) on one ISO "
+                        "road class: one row per case; a failed case is reported beside the others "
+                        "(exit 1 once all have run)")
+    sw.add_argument("--scheme", nargs="+", default=["f-savgs"],
+                    choices=["passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
+                             "fe-pid-savgs"], help="one or more schemes (default f-savgs)")
+    sw.add_argument("--road", default="A", choices=list("ABCDEFGH"), help="ISO 8608 class (default A)")
+    sw.add_argument("--seeds", type=_seed, nargs="+", default=None, help="road seeds (default 0)")
+    sw.add_argument("--seed-count", type=_ranged("--seed-count", int, 1, 100000), default=None,
+                    help="seeds 0 .. N-1 instead of --seeds")
+    sw.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), nargs="+",
+                    default=[100.0], help="one or more speeds (default 100)")
+    sw.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=200.0,
+                    help="road length per case (default 200)")
+    sw.add_argument("--payload-kg", type=_ranged("--payload-kg", float, 0, 1000), default=0.0)
+    sw.add_argument("--damper-scale", type=_ranged("--damper-scale", float, 0.5, 2.0), default=1.0)
+    sw.add_argument("--workers", type=_ranged("--workers", int, 1, 256), default=None,
+                    help="processes of the local dask cluster (default: one per core; 1 = serial)")
+    sw.add_argument("--scheduler", default=None, help="address of an existing dask scheduler")
+    sw.add_argument("--out", type=_output_file("--out", (".json",)), default=None,
+                    help="write the rows to this .json file (once every case has run)")
+    sw.add_argument("--json", action="store_true")
     road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
     road.add_argument("--length-m", type=_ranged("--length-m", float, 1.0, 1e5), default=1000.0)
@@ -360,6 +387,8 @@ def _run(args):
             save_signals(args.save, run.time_s, run.signals)
         m = run.metrics
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
+    elif args.command == "sweep":
+        _sweep(args)
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
         progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
@@ -411,6 +440,9 @@ def _reproduce(chapter, out, args, progress, par):
     """``write_chapterN`` of the chapter into the folder ``out``."""
     seeds = tuple(args.seeds)
     if chapter == "chapter4":
+        if args.no_robustness:
+            raise ParameterError("--no-robustness = True does not apply: chapter 4 has no "
+                                 "robustness table")
         from savgs_drake.studies.chapter4 import write_chapter4
 
         return write_chapter4(out, seeds=seeds, progress=progress, **par)
@@ -418,7 +450,8 @@ def _reproduce(chapter, out, args, progress, par):
 
     write = {"chapter5": chapter5.write_chapter5, "chapter6": chapter6.write_chapter6,
              "chapter7": chapter7.write_chapter7}[chapter]
-    return write(out, seeds=seeds, length_m=args.length_m, progress=progress, **par)
+    return write(out, seeds=seeds, length_m=args.length_m, progress=progress,
+                 robustness=not args.no_robustness, **par)
 
 
 def _calibrate_damper(args):
@@ -524,6 +557,36 @@ def _refuse_flags(args, flags, why):
         if value is not None:
             flag = "--" + name.replace("_", "-")
             raise ParameterError(f"{flag} = {value!r} does not apply: {why}")
+
+
+def _sweep(args):
+    from savgs_drake.studies.parallel import default_workers
+    from savgs_drake.studies.sweep import sweep, sweep_configs
+
+    if args.seeds is not None and args.seed_count is not None:
+        raise ParameterError(f"--seed-count = {args.seed_count!r} with --seeds: give one of the two")
+    seeds = list(range(args.seed_count)) if args.seed_count else (args.seeds or [0])
+    configs = sweep_configs(args.scheme, args.road, seeds, args.speed_kmh, args.length_m,
+                            payload_kg=args.payload_kg, damper_scale=args.damper_scale)
+    rows = sweep(configs, workers=args.workers or default_workers(), scheduler=args.scheduler,
+                 progress_bar=sys.stderr.isatty())
+    failed = [r for r in rows if not r["ok"]]
+    if args.out is not None:
+        from savgs_drake.reporting.atomic import atomic_write_text
+
+        atomic_write_text(args.out, json.dumps({"rows": rows, "failed": len(failed)}, indent=2,
+                                               allow_nan=False) + "\n")
+    text = "\n".join(
+        f"{r['scheme']} {r['road']} seed {r['seed']} {r['speed_kmh']:g} km/h: " + (
+            f"heave {r['rms_heave_acceleration_m_per_s2']:.4f}, pitch "
+            f"{r['rms_pitch_acceleration_rad_per_s2']:.4f}, roll "
+            f"{r['rms_roll_acceleration_rad_per_s2']:.4f}"
+            + (", LIMITS BROKEN" if r["limits_violated"] else "") if r["ok"] else f"FAILED: {r['error']}")
+        for r in rows)
+    _print(args, rows, text)
+    if failed:
+        raise RuntimeError(f"{len(failed)} of {len(rows)} cases failed (their rows say why); "
+                           "every case ran to the end")
 
 
 def _simulate(args):

@@ -19,7 +19,6 @@
     - electrical_power_W
     - mechanical_power_W
     - losses_W
-    - link_hold_torque_Nm (only when built with ``faults``)
 
 Every port holds one entry per corner (``losses_W``: the six ``LOSS_NAMES`` powers of corner 0,
 then corner 1, ...). Per corner this is exactly :class:`LinkPositionController_` followed by
@@ -33,51 +32,37 @@ Discrete state (period ``time_step_s``), per corner: [speed-loop integral (N m),
 speed (rad/s), previous link torque (N m)]. :meth:`set_holding_torques` preloads the integrals
 with the trim holding torques. Double and AutoDiffXd.
 
-Faults (issue 12; built with ``faults``, a :class:`LinkFaults`): the actuator of a corner can
-*jam* (its gearbox seizes at time ``jam_s``: the link is held rigidly, whatever the motor does) or
-*lose power* (its DC bus drops to zero at ``power_loss_s``: no current, so no torque). Each drive
-carries a spring-applied holding brake (the SAVGS fail-safe, seed 2.2.4): it engages when the bus
-is lost or when ``drive_enabled`` goes to 0 (the fault supervisor's fall-back), and then the current
-is zero. A held link (jam or brake) is the stiff spring-damper ``-k (theta - theta_held) - b w``
-about the angle at which the hold began (``HOLD_FREQUENCY_HZ`` with the link inertia, critically
-damped); the brake's torque is limited to its capacity (``limits.torque_Nm``: sized to hold what the
-drive can hold), the seized gearbox's is not. ``link_hold_torque_Nm`` is that reaction, to add to
-``link_torque_Nm`` at the link; under a jam it also cancels the motor's torque, which goes into the
-housing. A fault takes effect at the first sample at or after its time. Three more states per
-corner: [held angle (rad), braked (0/1), jammed (0/1)].
+Faults (issue 12; built with ``faults``, a :class:`LinkFaults`): a corner's drive *loses its bus
+power* at ``power_loss_s`` (no current from the sample after it, so no torque and no electrical
+power), and ``drive_enabled`` at 0 (the fault supervisor's fall-back) switches its
+current off too; both latch. The link itself is then held by the corner's spring-applied holding
+brake, and a *jam* seizes it: those are the plant's joint locks, applied at the fault's time by
+:meth:`savgs_drake.diagrams.full_car.FullCarDiagramHandles.advance`. One more state per corner:
+[off (0/1)].
 """
 
 import dataclasses as dc
-import math
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs, sclip
+from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs
 from savgs_drake.systems.link_position_controller import InnerLoopLaw
 from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
 
 from savgs_drake.params import Actuator, InnerLoop
 
 STATES_PER_CORNER = 3
-FAULT_STATES_PER_CORNER = 3
-"""[held angle, braked, jammed], after the three loop states, when built with faults."""
-HOLD_FREQUENCY_HZ = 40.0
-"""Natural frequency of a held link (jammed gearbox or brake) with the link inertia: stiff against
-the strut's lever (a 100 N m load moves it 0.01 rad), slow against the 1 ms step (0.25 rad/step)."""
+FAULT_STATES_PER_CORNER = 1
+"""[off], after the three loop states, when built with faults."""
 
 
 @dc.dataclass(frozen=True)
 class LinkFaults:
-    """When each corner's actuator jams or loses its bus power (s; ``inf``: never), in the order of
-    the drives' corners."""
+    """When each corner's drive loses its bus power (s; ``inf``: never), in the drives' corner
+    order."""
 
-    jam_s: tuple
     power_loss_s: tuple
-
-    @classmethod
-    def none(cls, n: int):
-        return cls((math.inf,) * n, (math.inf,) * n)
 OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_reference_clamped_rad",
            "q_current_A", "phase_current_A", "voltage_V", "electrical_power_W", "mechanical_power_W")
 """One entry per corner each (``losses_W``, declared after them, has six per corner)."""
@@ -98,21 +83,15 @@ def LinkDrives_(T):
             self.faults = faults
             self._per_corner = STATES_PER_CORNER + (FAULT_STATES_PER_CORNER if faults else 0)
             if faults is not None:
-                if len(faults.jam_s) != n or len(faults.power_loss_s) != n:
+                if len(faults.power_loss_s) != n:
                     raise ValueError(f"faults = {faults} does not have one time per corner ({n})")
                 self.DeclareVectorInputPort("drive_enabled", n)
-                w = 2 * math.pi * HOLD_FREQUENCY_HZ
-                self._hold_k = [j * w * w for j in inertias]
-                self._hold_b = [2 * j * w for j in inertias]
-                self._brake_Nm = inner.limits.torque_Nm
             self._state = self.DeclareDiscreteState(self._per_corner * n)
             self._cached = declare_cached(self, "operating points", self._calc)
             self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
             for name in OUTPUTS:
                 self.DeclareVectorOutputPort(name, n, self._output(name))
             self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._output("losses_W"))
-            if faults is not None:
-                self.DeclareVectorOutputPort("link_hold_torque_Nm", n, self._output("link_hold_torque_Nm"))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -131,13 +110,14 @@ def LinkDrives_(T):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             m = self._per_corner
             enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
-            rows, hold = [], []
+            rows = []
             for k, law in enumerate(self.laws):
                 state = x[m * k:m * (k + 1)]
                 row = law.command(ref[k], theta[k], w[k], state[:STATES_PER_CORNER]) + (w[k],)
-                if self.faults is not None:
-                    row, t_hold = self._held(k, row, theta[k], w[k], state, enabled[k] > 0.5)
-                    hold.append(t_hold)
+                if self.faults is not None and (state[STATES_PER_CORNER] > 0.5 or enabled[k] < 0.5):
+                    # No bus, or switched off: zero current (the drive's drag remains).
+                    op = law.model.evaluate(0.0 * w[k], w[k])
+                    row = (op, op.link_torque_Nm, row[2], row[3], True, w[k])
                 rows.append(row)
             # Every output's vector, built once per step: the port callbacks only copy.
             ops = [r[0] for r in rows]
@@ -153,26 +133,7 @@ def LinkDrives_(T):
             }
             out["torque_reference_Nm"] = out["link_torque_Nm"]
             out["q_current_A"] = out["current_command_A"]
-            if self.faults is not None:
-                out["link_hold_torque_Nm"] = hold
             return rows, {k: np.array(v) for k, v in out.items()}
-
-        def _held(self, k, row, theta, w, state, enabled):
-            """The row of corner ``k`` with its faults and brake applied, and the hold torque."""
-            held_angle, braked, jammed = state[STATES_PER_CORNER:]
-            op = row[0]
-            if braked > 0.5 or not enabled:
-                # No bus or drive disabled: zero current (the drive's drag remains), brake on.
-                op = self.laws[k].model.evaluate(0.0 * w, w)
-                row = (op, op.link_torque_Nm, row[2], row[3], True, w)
-            if braked < 0.5 and jammed < 0.5 and enabled:
-                return row, 0.0 * w
-            # The first sample of a hold has no held angle yet: it holds where the link is.
-            start = held_angle if (braked > 0.5 or jammed > 0.5) else theta
-            spring = -self._hold_k[k] * (theta - start) - self._hold_b[k] * w
-            if jammed > 0.5:
-                return row, spring - op.link_torque_Nm
-            return row, sclip(spring, -self._brake_Nm, self._brake_Nm)
 
         def _output(self, name):
             def calc(context, output):
@@ -182,7 +143,6 @@ def LinkDrives_(T):
         def _update(self, context, discrete_state):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             m, t = self._per_corner, context.get_time()
-            theta = self.get_input_port(1).Eval(context).tolist() if self.faults else None
             enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
             new = []
             for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context)[0], strict=True)):
@@ -190,13 +150,9 @@ def LinkDrives_(T):
                 state = x[m * k:m * (k + 1)]
                 new.extend(law.next_state(state[:STATES_PER_CORNER], op, w, e, saturated))
                 if self.faults is not None:
-                    held, braked, jammed = state[STATES_PER_CORNER:]
-                    if braked < 0.5 and jammed < 0.5:
-                        held = theta[k]  # tracks the link until a hold begins
-                    braked = 1.0 if (braked > 0.5 or enabled[k] < 0.5
-                                     or t >= self.faults.power_loss_s[k]) else 0.0
-                    jammed = 1.0 if (jammed > 0.5 or t >= self.faults.jam_s[k]) else 0.0
-                    new.extend((held, braked, jammed))
+                    off = (state[STATES_PER_CORNER] > 0.5 or enabled[k] < 0.5
+                           or t >= self.faults.power_loss_s[k])
+                    new.append(1.0 if off else 0.0)
             discrete_state.get_mutable_vector(self._state).SetFromVector(
                 np.array(new, dtype=float if T is float else object))
 

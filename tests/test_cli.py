@@ -151,6 +151,22 @@ def test_reproduce_chapter5_short(tmp_path):
     report = (tmp_path / "report.md").read_text()
     assert "0.78463" in report  # thesis Table 5.2 beside ours
     assert any("no actuator limit broken" in c["check"] for c in data["checks"])
+    # The robustness table: both SAVGS schemes at every payload / damper point, each scored on
+    # the passive car with the same variation, with its closed-loop poles.
+    from savgs_drake.studies.robustness import BOX
+
+    rob = data["robustness"]
+    assert [(r["scheme"], r["damper_scale"]) for r in rob] == [
+        (s, d) for _, d in BOX for s in ("q1-savgs", "f-savgs")]
+    for r in rob:
+        assert r["improvement_pct"]["heave"] == pytest.approx(
+            100 * (1 - r["rms"]["heave_acceleration_m_per_s2"]
+                   / r["passive_rms"]["heave_acceleration_m_per_s2"]))
+        assert r["poles"]["max_abs_eigenvalue"] > 0.99
+    assert "## Robustness: payload and damper spread" in report
+    assert sum(line.startswith("| f-savgs | ") for line in report.splitlines()) >= len(BOX)
+    assert any(c["check"].startswith("f-savgs: linearised closed loop stable over the box")
+               for c in data["checks"])
 
 
 def test_simulate_save_writes_every_logged_signal_under_its_port_name(tmp_path, capsys):
@@ -200,7 +216,7 @@ def test_reproduce_chapter6_short(tmp_path):
     from savgs_drake.studies.chapter6 import write_chapter6
 
     data = write_chapter6(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5)
+                          bump_duration_s=1.5, robustness=False)  # chapter 5's test covers it
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
             "fig6_11_tyre_psd_road_C.png", "fig6_12_road_C_time.png", "fig6_13_bump_left.png",
@@ -218,7 +234,7 @@ def test_reproduce_chapter7_short(tmp_path):
 
     data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
                           steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5,
-                          longitudinal_schemes=("passive", "pid-savgs"))
+                          longitudinal_schemes=("passive", "pid-savgs"), robustness=False)
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig7_2_body_psd_road_A.png", "fig7_5_steady_cornering.png",
             "fig7_6_step_steer.png", "fig7_8_accel_brake.png", "fig7_9b_envelope_accel_brake.png"} <= names

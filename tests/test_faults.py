@@ -32,14 +32,20 @@ H = 1e-3
 RAD = math.radians
 
 
-def test_a_lost_sensor_reads_nan_from_its_time_and_only_that_entry():
-    loss = SensorLoss(3, 1, 0.5)
+def test_a_lost_sensor_reports_nan_and_holds_its_last_sample_for_the_controllers():
+    loss = SensorLoss(3, 1, 0.5, H)
     ctx = loss.CreateDefaultContext()
+    sim = Simulator(loss, ctx)
     loss.get_input_port().FixValue(ctx, [1.0, 2.0, 3.0])
-    np.testing.assert_array_equal(loss.get_output_port().Eval(ctx), [1.0, 2.0, 3.0])
-    ctx.SetTime(0.5)
-    y = loss.get_output_port().Eval(ctx)
+    sim.AdvanceTo(0.4)
+    np.testing.assert_array_equal(loss.GetOutputPort("reported").Eval(ctx), [1.0, 2.0, 3.0])
+    loss.get_input_port().FixValue(ctx, [1.5, 7.0, 3.5])
+    sim.AdvanceTo(0.5 - H / 2)  # the last sample before the loss sees 7.0
+    loss.get_input_port().FixValue(ctx, [1.0, 9.0, 3.0])
+    sim.AdvanceTo(0.8)
+    y = loss.GetOutputPort("reported").Eval(ctx)
     assert y[0] == 1.0 and math.isnan(y[1]) and y[2] == 3.0
+    np.testing.assert_array_equal(loss.GetOutputPort("held").Eval(ctx), [1.0, 7.0, 3.0])
     assert loss.ToAutoDiffXd() is not None
 
 
@@ -152,10 +158,9 @@ def test_a_failed_link_is_held_the_others_go_back_to_90_deg(fe_case, fault):
     assert m["fault_cause"] == "link" and m["failed_corners"] == [corner]
     assert T_FAULT < m["fault_detected_s"] < T_FAULT + 0.15
     assert not m["limits_violated"], m["violations"]
-    # Jammed, or caught by its brake when its bus went: it moves only by the hold's compliance
-    # under the strut's load (HOLD_FREQUENCY_HZ: 0.01 rad per 100 N m).
-    held = np.degrees(s[f"{corner}_link_angle_rad"][t >= T_FAULT + 2 * H])
-    assert np.ptp(held) < 1.0
+    # Jammed, or caught by its brake when its bus went: the plant's joint is locked from T.
+    held = s[f"{corner}_link_angle_rad"][t >= T_FAULT + H]
+    assert np.ptp(held) < 1e-9 and np.all(s[f"{corner}_link_speed_rad_per_s"][t >= T_FAULT + H] == 0.0)
     after = t >= m["fault_detected_s"] + 0.3
     for c in CORNERS:
         if c == corner:
@@ -198,3 +203,17 @@ def test_a_fault_must_fit_the_scheme_and_the_run(fe_case):
              "is not a savgs_drake.faults.Fault")):
         with pytest.raises(ParameterError, match=match):
             cfg.validate()
+
+
+def test_a_lost_measurement_never_reaches_a_controller(fe_case):
+    """PID-SAVGS integrates its pose errors: a NaN input would poison its states (and FE-PID's
+    conversion tables); the controllers read the held sample, the supervisor the report."""
+    from savgs_drake.params import load_attitude_pid
+
+    road, trim, _ = fe_case
+    cfg = FullCarConfig(scheme="pid-savgs", road=road,
+                        faults=(parse_fault(f"sensor-loss:roll_angle_rad:{T_FAULT}"),))
+    run = simulate_full_car(cfg, trim=trim, design=load_attitude_pid())
+    m = run.metrics
+    assert m["lost_measurement"] == "roll_angle_rad" and not m["limits_violated"]
+    assert all(np.all(np.isfinite(v)) for v in run.signals.values())

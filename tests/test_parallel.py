@@ -5,7 +5,7 @@ import pytest
 
 from savgs_drake.studies.chapter4 import _case as quarter_case
 from savgs_drake.studies.full_car import road_case as full_case
-from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.parallel import CaseFailure, map_cases
 
 
 def _fingerprint(run):
@@ -44,8 +44,55 @@ def _fails(x):
     return x
 
 
-def test_a_failed_case_raises_its_own_error():
+def test_a_failed_case_raises_its_own_error_or_is_reported_beside_the_others():
     with pytest.raises(ValueError, match="case 2 is bad"):
-        map_cases(_fails, [(1,), (2,), (3,)], workers=2, progress=False)
+        map_cases(_fails, [(1,), (2,), (3,)], workers=1, progress=False)
+    for workers in (1, 2):
+        out = map_cases(_fails, [(1,), (2,), (3,)], workers=workers, progress=False,
+                        on_error="return")
+        assert out == [1, CaseFailure(1, "ValueError", "case 2 is bad"), 3]
     with pytest.raises(ValueError, match="workers = 0"):
         map_cases(_fails, [(1,)], workers=0)
+
+
+def test_a_sweep_reports_the_failed_case_and_keeps_the_others(tmp_path, capsys):
+    """Road H at 300 km/h diverges (the model's physical bounds): its row says so, road A's row is
+    scored, and the CLI exits 1 after writing every row."""
+    import json
+
+    from savgs_drake.cli import main
+    from savgs_drake.studies.sweep import sweep, sweep_configs
+
+    configs = (sweep_configs(["passive"], "A", [0, 1], [100.0], 30.0)
+               + sweep_configs(["passive"], "H", [0], [300.0], 100.0))
+    rows = sweep(configs, workers=1)
+    assert [r["ok"] for r in rows] == [True, True, False]
+    assert "SimulationDiverged" in rows[2]["error"] and "tyre_deflection" in rows[2]["error"]
+    assert rows[0]["rms_heave_acceleration_m_per_s2"] != rows[1]["rms_heave_acceleration_m_per_s2"]
+    out = tmp_path / "sweep.json"
+    code = main(["sweep", "--scheme", "passive", "--road", "A", "--seed-count", "2", "--length-m", "30",
+                 "--workers", "1", "--out", str(out), "--json"])
+    assert code == 0
+    saved = json.loads(out.read_text())
+    assert saved["failed"] == 0 and [r["seed"] for r in saved["rows"]] == [0, 1]
+    assert saved["rows"][0]["rms_heave_acceleration_m_per_s2"] == rows[0]["rms_heave_acceleration_m_per_s2"]
+    capsys.readouterr()
+    code = main(["sweep", "--scheme", "passive", "--road", "H", "--speed-kmh", "300", "--length-m",
+                 "100", "--workers", "1", "--out", str(out)])
+    assert code == 1 and json.loads(out.read_text())["failed"] == 1
+    assert "1 of 1 cases failed" in capsys.readouterr().err
+
+
+def _pid(x):
+    import os
+
+    return x, os.getpid()
+
+
+def test_recycled_workers_are_fresh_processes_and_keep_the_order():
+    out = map_cases(_pid, [(k,) for k in range(5)], workers=1, progress=False, recycle_after=2)
+    assert [x for x, _ in out] == list(range(5))
+    pids = [p for _, p in out]
+    assert pids[0] == pids[1] != pids[2] == pids[3] != pids[4]
+    with pytest.raises(ValueError, match="recycle_after = 0"):
+        map_cases(_pid, [(1,)], recycle_after=0)

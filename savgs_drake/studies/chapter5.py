@@ -22,6 +22,7 @@ from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import full_car_design, quarter_car_design
 from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.robustness import robustness_section
 from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "q1-savgs", "f-savgs")
@@ -155,7 +156,7 @@ def _plt():
 
 
 def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0,
-                   workers=1, scheduler=None, progress_bar=False):
+                   workers=1, scheduler=None, progress_bar=False, robustness=True):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -184,10 +185,18 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     envelope_figure(plt, runs["C"]["f-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
                     out / "fig5_14_envelope_road_C.png")
     res = checks(summary)
+    rob, rob_lines = None, []
+    if robustness:
+        rob, rob_checks, rob_lines = robustness_section(
+            SCHEMES, designs, seeds=seeds, length_m=length_m, workers=workers, scheduler=scheduler,
+            progress=progress, progress_bar=progress_bar)
+        res += rob_checks
     refs = passive_references(runs)
     design = designs["f-savgs"]
-    atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m, refs))
+    atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m, refs)
+                      + "\n".join(["", *rob_lines]))
     data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
+            "robustness": rob,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data

@@ -21,9 +21,10 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_write_text
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
-from savgs_drake.studies.designs import fe_savgs_design, full_car_design
+from savgs_drake.studies.designs import fe_savgs_design, full_car_design, q2_savgs_design
 from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.robustness import robustness_section
 from savgs_drake.systems.full_car_plant import CORNERS
 
 SCHEMES = ("passive", "f-savgs", "fe-savgs")
@@ -125,7 +126,7 @@ def _plt():
 
 
 def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bump_duration_s=4.0,
-                   workers=1, scheduler=None, progress_bar=False):
+                   workers=1, scheduler=None, progress_bar=False, robustness=True):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -154,11 +155,19 @@ def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bu
     envelope_figure(plt, runs["C"]["fe-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
                     out / "fig6_14_envelope_road_C.png", f"FE-SAVGS, road C seed {seeds[0]}")
     res = checks(summary)
+    rob, rob_lines = None, []
+    if robustness:
+        rob, rob_checks, rob_lines = robustness_section(
+            ("q2-savgs", "fe-savgs"), {**designs, "q2-savgs": q2_savgs_design()}, seeds=seeds,
+            length_m=length_m, workers=workers, scheduler=scheduler, progress=progress,
+            progress_bar=progress_bar)
+        res += rob_checks
     data = {"designs": {"f-savgs": designs["f-savgs"].as_json(),
                         "fe-savgs": designs["fe-savgs"].hinf.as_json()},
-            "summary": summary,
+            "summary": summary, "robustness": rob,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
-    atomic_write_text(out / "report.md", _report(summary, res, designs, seeds, length_m))
+    atomic_write_text(out / "report.md", _report(summary, res, designs, seeds, length_m)
+                      + "\n".join(["", *rob_lines]))
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 

@@ -21,6 +21,7 @@ from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figu
 from savgs_drake.studies.designs import fe_pid_savgs_design, fe_savgs_design
 from savgs_drake.studies.full_car import manoeuvre_case, road_case
 from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.robustness import robustness_section
 
 SCHEMES = ("passive", "pid-savgs", "fe-savgs", "fe-pid-savgs")
 ATTITUDE_SCHEMES = ("passive", "pid-savgs", "fe-pid-savgs")
@@ -177,7 +178,7 @@ def _reduction_figure(plt, summary, kind, key, path, title):
 
 def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, steady_ay=STEADY_AY,
                    step_ay=STEP_AY, longitudinal_schemes=SCHEMES, bump_duration_s=4.0, workers=1,
-                   scheduler=None, progress_bar=False):
+                   scheduler=None, progress_bar=False, robustness=True):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -214,9 +215,16 @@ def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, st
     envelope_figure(plt, ab[last][0], lim, act, out / "fig7_9b_envelope_accel_brake.png",
                     f"{last}, acceleration and braking")
     res = checks(summary)
-    data = {"summary": summary,
+    rob, rob_lines = None, []
+    if robustness:
+        rob, rob_checks, rob_lines = robustness_section(
+            ("pid-savgs", "fe-pid-savgs"), designs, seeds=seeds, length_m=length_m, workers=workers,
+            scheduler=scheduler, progress=progress, progress_bar=progress_bar)
+        res += rob_checks
+    data = {"summary": summary, "robustness": rob,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
-    atomic_write_text(out / "report.md", _report(summary, res, seeds, length_m))
+    atomic_write_text(out / "report.md", _report(summary, res, seeds, length_m)
+                      + "\n".join(["", *rob_lines]))
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 

@@ -35,7 +35,7 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
                                              rear=rear)
     context = diagram.CreateDefaultContext()
     handles.start(context)
-    Simulator(diagram, context).AdvanceTo(handles.duration_s)
+    handles.advance(Simulator(diagram, context), handles.duration_s)
     pts = operating_points(handles.loggers, context)
     sig, t = pts.signals, pts.time_s
     raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig, [f"{c}_" for c in CORNERS])

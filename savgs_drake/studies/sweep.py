@@ -1,0 +1,69 @@
+"""``savgs-drake sweep``: many full-car cases (schemes x seeds x speeds) on one ISO road class.
+
+The designs are computed once per scheme, in this process, and passed to the cases; the cases run
+on dask worker processes (:mod:`savgs_drake.studies.parallel`), restarted after every
+``RECYCLE_AFTER_CASES`` cases each (pydrake keeps every diagram a process builds). Each case
+returns its scalar figures only, never its signals, so a long sweep's memory does not grow with
+the number of cases (``benchmarks/bench_long_runs.py`` measures it). A case that fails (a
+diverged run, a broken trim) is reported in its row with its error; the others still run to the
+end.
+"""
+
+import itertools
+
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+from savgs_drake.studies.designs import prepare_full_car
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.parallel import CaseFailure, map_cases
+
+FIGURES = ("rms_heave_acceleration_m_per_s2", "rms_pitch_acceleration_rad_per_s2",
+           "rms_roll_acceleration_rad_per_s2", "mci_rad_per_s2", "rci_m_per_s2", "rhi_m",
+           "power_mean_W", "power_peak_W", "limits_violated", "violations")
+"""What a sweep keeps of each run."""
+RECYCLE_AFTER_CASES = 20
+"""Cases per worker process before it is restarted (about 10 MB each stays in a process)."""
+
+
+def sweep_configs(schemes, road, seeds, speeds_kmh, length_m, *, payload_kg=0.0,
+                  damper_scale=1.0) -> list:
+    """Every case's validated :class:`FullCarConfig`, schemes outermost, then speeds, then seeds;
+    ParameterError (before any run) for one that cannot be scored."""
+    out = []
+    for scheme, speed, seed in itertools.product(schemes, speeds_kmh, seeds):
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
+            kind=road, seed=seed, speed_kmh=speed, length_m=length_m),
+            payload_kg=payload_kg, damper_scale=damper_scale).validate()
+        cfg.road.check_scored()
+        out.append(cfg)
+    return out
+
+
+def sweep_case(config: FullCarConfig, design=None) -> dict:
+    """One case's scalar figures (a top-level function, for dask workers)."""
+    trim, design = prepare_full_car(config, design=design)
+    m = simulate_full_car(config, trim=trim, design=design).metrics
+    return {k: m[k] for k in FIGURES}
+
+
+def sweep(configs, *, workers=1, scheduler=None, progress_bar=False) -> list:
+    """Run ``configs`` (:func:`sweep_configs`); one row per case: ``scheme``, ``road``, ``seed``,
+    ``speed_kmh``, ``ok`` and the ``FIGURES``, or ``ok`` False and ``error``."""
+    designs = {}
+    for cfg in configs:
+        if cfg.scheme not in designs:
+            designs[cfg.scheme] = prepare_full_car(FullCarConfig(
+                scheme=cfg.scheme, road=FullCarRoadConfig(kind="flat")))[1]
+    results = map_cases(sweep_case, [(c, designs[c.scheme]) for c in configs], workers=workers,
+                        scheduler=scheduler, progress=progress_bar, desc="sweep", on_error="return",
+                        recycle_after=None if scheduler else RECYCLE_AFTER_CASES)
+    rows = []
+    for cfg, res in zip(configs, results, strict=True):
+        row = {"scheme": cfg.scheme, "road": cfg.road.kind, "seed": cfg.road.seed,
+               "speed_kmh": cfg.road.speed_kmh, "length_m": cfg.road.length_m,
+               "payload_kg": cfg.payload_kg, "damper_scale": cfg.damper_scale}
+        if isinstance(res, CaseFailure):
+            row.update(ok=False, error=f"{res.error_type}: {res.message}")
+        else:
+            row.update(ok=True, **res)
+        rows.append(row)
+    return rows
