@@ -1,11 +1,15 @@
-"""Benchmark: long and many (issue 12). A sweep of ``--cases`` short full-car cases in one process,
-its resident memory read after every case (growth per case: the slope of a least-squares line
-through cases ``--warmup``..N, so the first cases' one-off caches do not count), and one long
-run of ``--long-length-m`` (10 km by default) with its wall time, peak memory and logged bytes.
+"""Benchmark: long and many (issue 12), three parts (``--parts``):
 
-Run: ``python benchmarks/bench_long_runs.py [--scheme fe-savgs] [--cases 100]
-[--case-length-m 30] [--long-length-m 10000]``; prints JSON. ``--long-length-m 0`` skips the
-long run.
+* ``many``: ``--cases`` short full-car cases in this process, its resident memory read after every
+  case; growth per case is the slope of a least-squares line through cases ``--warmup``..N (the
+  first cases' one-off caches do not count). pydrake keeps every diagram built, so this grows;
+* ``recycled``: the same cases as a sweep runs them (:func:`savgs_drake.studies.parallel.map_cases`
+  with ``recycle_after``): this process's memory before and after, and each worker's memory after
+  each case, which the restarts bound;
+* ``long``: one run of ``--long-length-m`` (10 km by default): wall time, peak memory, logged bytes.
+
+Run: ``python benchmarks/bench_long_runs.py [--parts many,recycled,long] [--scheme fe-savgs]
+[--cases 100] [--case-length-m 30] [--long-length-m 10000]``; prints JSON.
 """
 
 import argparse
@@ -19,7 +23,8 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
-from savgs_drake.studies.sweep import sweep_case, sweep_configs
+from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.sweep import RECYCLE_AFTER_CASES, sweep_case, sweep_configs
 
 
 def rss_mb() -> float:
@@ -48,6 +53,25 @@ def many(scheme, cases, length_m, warmup) -> dict:
             "rss_growth_kb_per_case": None if slope is None else 1e3 * slope}
 
 
+def _case_and_memory(config, design):
+    sweep_case(config, design)
+    return rss_mb()
+
+
+def recycled(scheme, cases, length_m, recycle_after) -> dict:
+    configs = sweep_configs([scheme], "A", list(range(cases)), [100.0], length_m)
+    design = prepare_full_car(FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat")))[1]
+    before, t0 = rss_mb(), time.perf_counter()
+    worker = map_cases(_case_and_memory, [(c, design) for c in configs], workers=1, progress=False,
+                       recycle_after=recycle_after)
+    return {"cases": cases, "recycle_after": recycle_after, "wall_s": time.perf_counter() - t0,
+            "main_rss_mb_before": before, "main_rss_mb_after": rss_mb(),
+            "worker_rss_mb_max": max(worker), "worker_rss_mb_min": min(worker),
+            "worker_rss_mb_after_case": {str(i + 1): round(worker[i], 1)
+                                         for i in sorted({0, recycle_after - 1, recycle_after,
+                                                          cases - 1}) if i < cases}}
+
+
 def long(scheme, length_m) -> dict:
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
     trim, design = prepare_full_car(cfg)
@@ -71,10 +95,15 @@ def main(argv=None):
     parser.add_argument("--case-length-m", type=float, default=30.0)
     parser.add_argument("--warmup", type=int, default=10)
     parser.add_argument("--long-length-m", type=float, default=10000.0)
+    parser.add_argument("--parts", default="many,recycled,long")
     args = parser.parse_args(argv)
-    out = {"scheme": args.scheme,
-           "many": many(args.scheme, args.cases, args.case_length_m, min(args.warmup, args.cases))}
-    if args.long_length_m > 0:
+    parts = args.parts.split(",")
+    out = {"scheme": args.scheme}
+    if "many" in parts:
+        out["many"] = many(args.scheme, args.cases, args.case_length_m, min(args.warmup, args.cases))
+    if "recycled" in parts:
+        out["recycled"] = recycled(args.scheme, args.cases, args.case_length_m, RECYCLE_AFTER_CASES)
+    if "long" in parts:
         out["long"] = long(args.scheme, args.long_length_m)
     print(json.dumps(out, indent=2))
 

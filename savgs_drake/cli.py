@@ -32,6 +32,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``sweep --scheme S [S ...] --road {A..H} (--seeds N ... | --seed-count N) [--speed-kmh V ...]
   [--length-m L] [--out FILE.json]``: many full-car cases, one row each (scalar figures); a failed
   case's row carries its error, the others finish, and the exit status is then 1;
+* ``diagram --car {quarter,full} --scheme S --out FILE.{dot,svg} [--max-depth 1]``: the scheme's
+  block diagram (Drake's ``GetGraphvizString``; ``.svg`` through Graphviz's ``dot``);
 * ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
   left and right heights);
 * ``calibrate --corner {front,rear}``: re-solve the calibrated hardpoints (prints YAML values);
@@ -266,6 +268,17 @@ def _parser():
     rep.add_argument("--no-robustness", action="store_true",
                      help="chapters 5-7: skip the payload / damper robustness table")
     rep.add_argument("--json", action="store_true")
+    dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
+                        "as .dot, or drawn to .svg by Graphviz's dot")
+    dg.add_argument("--car", choices=["quarter", "full"], default="full")
+    dg.add_argument("--scheme", default=None, help="quarter: passive | qa-savgs (default); full: "
+                    "passive | q1-savgs | q2-savgs | f-savgs | fe-savgs | pid-savgs | fe-pid-savgs "
+                    "(default)")
+    dg.add_argument("--max-depth", type=_ranged("--max-depth", int, 0, 10), default=1,
+                    help="levels of nested diagrams drawn (default 1: the scheme's blocks, the "
+                         "car as one)")
+    dg.add_argument("--out", type=_output_file("--out", (".dot", ".svg")), required=True,
+                    help="FILE.dot or FILE.svg (.svg needs Graphviz's dot)")
     sw = sub.add_parser("sweep", help="many full-car cases (schemes x speeds x seeds) on one ISO "
                         "road class: one row per case; a failed case is reported beside the others "
                         "(exit 1 once all have run)")
@@ -389,6 +402,8 @@ def _run(args):
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
     elif args.command == "sweep":
         _sweep(args)
+    elif args.command == "diagram":
+        _diagram(args)
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
         progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
@@ -557,6 +572,34 @@ def _refuse_flags(args, flags, why):
         if value is not None:
             flag = "--" + name.replace("_", "-")
             raise ParameterError(f"{flag} = {value!r} does not apply: {why}")
+
+
+def _diagram(args):
+    from savgs_drake.diagrams.full_car import FULL_SCHEMES, FullCarConfig, FullCarRoadConfig
+    from savgs_drake.diagrams.quarter_car import SCHEMES, QuarterCarConfig, RoadConfig
+    from savgs_drake.reporting.diagram_picture import check_can_draw, write_diagram_picture
+
+    scheme = args.scheme or ("fe-pid-savgs" if args.car == "full" else "qa-savgs")
+    allowed = FULL_SCHEMES if args.car == "full" else SCHEMES
+    if scheme not in allowed:
+        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(allowed)} for --car {args.car}")
+    check_can_draw(args.out)
+    if args.car == "full":
+        from savgs_drake.diagrams.full_car import make_full_car_diagram
+        from savgs_drake.studies.designs import prepare_full_car
+
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"))
+        prepare, make = prepare_full_car, make_full_car_diagram
+    else:
+        from savgs_drake.diagrams.quarter_car import make_quarter_car_diagram
+        from savgs_drake.studies.designs import prepare_quarter_car
+
+        cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0))
+        prepare, make = prepare_quarter_car, make_quarter_car_diagram
+    trim, design = prepare(cfg)
+    diagram, _ = make(cfg, trim=trim, design=design)
+    write_diagram_picture(diagram, args.out, max_depth=args.max_depth)
+    print(f"{args.car} car, {scheme}: {args.out}")
 
 
 def _sweep(args):

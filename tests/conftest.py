@@ -76,3 +76,27 @@ def fe_design():
     from savgs_drake.studies.designs import fe_savgs_design
 
     return fe_savgs_design()
+
+
+@pytest.fixture(scope="session")
+def f_design():
+    """The packaged F-SAVGS design (FCL from the plant, verified synthesis), once for the session."""
+    from savgs_drake.studies.designs import full_car_design
+
+    return full_car_design()
+
+
+@pytest.fixture(scope="session")
+def q1_designs():
+    """Q1-SAVGS's two axle designs (each its corner's passive run + synthesis), once."""
+    from savgs_drake.studies.designs import quarter_car_design
+
+    return {axle: quarter_car_design(axle) for axle in ("front", "rear")}
+
+
+@pytest.fixture(scope="session")
+def fe_pid_design():
+    """The packaged FE-PID-SAVGS design (its FE design and the attitude PID gains), once."""
+    from savgs_drake.studies.designs import fe_pid_savgs_design
+
+    return fe_pid_savgs_design()

@@ -140,11 +140,12 @@ def test_simulate_full_car_json_lists_per_corner(capsys):
             "rms_roll_acceleration_rad_per_s2", "mci_rad_per_s2", "limits_violated"} <= set(data)
 
 
-def test_reproduce_chapter5_short(tmp_path):
+def test_reproduce_chapter5_short(tmp_path, q1_designs, f_design):
     from savgs_drake.studies.chapter5 import write_chapter5
 
     data = write_chapter5(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5)
+                          bump_duration_s=1.5, designs={"passive": None, "q1-savgs": q1_designs,
+                                                        "f-savgs": f_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png",
             "fig5_9_pitch_roll_psd_road_C.png", "fig5_14_envelope_road_C.png"} <= names
@@ -162,10 +163,13 @@ def test_reproduce_chapter5_short(tmp_path):
         assert r["improvement_pct"]["heave"] == pytest.approx(
             100 * (1 - r["rms"]["heave_acceleration_m_per_s2"]
                    / r["passive_rms"]["heave_acceleration_m_per_s2"]))
-        assert r["poles"]["max_abs_eigenvalue"] > 0.99
+        assert r["poles"]["max_abs_eigenvalue"] > 0.99 and "stable" in r["poles_at_rest"]
     assert "## Robustness: payload and damper spread" in report
+    page = (tmp_path / "report.html").read_text()  # one file: the figures inline, nothing fetched
+    assert page.count("data:image/png;base64,") >= 7 and 'src="http' not in page
+    assert "<h2>Robustness: payload and damper spread</h2>" in page
     assert sum(line.startswith("| f-savgs | ") for line in report.splitlines()) >= len(BOX)
-    assert any(c["check"].startswith("f-savgs: linearised closed loop stable over the box")
+    assert any(c["check"].startswith("f-savgs: linearised closed loop (road-equivalent damper) stable")
                for c in data["checks"])
 
 
@@ -212,11 +216,12 @@ def test_calibrate_damper_check_only_json(capsys):
     assert check["road"] == "C" and check["speed_kmh"] == 100.0
 
 
-def test_reproduce_chapter6_short(tmp_path):
+def test_reproduce_chapter6_short(tmp_path, f_design, fe_design):
     from savgs_drake.studies.chapter6 import write_chapter6
 
     data = write_chapter6(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5, robustness=False)  # chapter 5's test covers it
+                          bump_duration_s=1.5, robustness=False,  # chapter 5's test covers it
+                          designs={"passive": None, "f-savgs": f_design, "fe-savgs": fe_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
             "fig6_11_tyre_psd_road_C.png", "fig6_12_road_C_time.png", "fig6_13_bump_left.png",
@@ -229,12 +234,15 @@ def test_reproduce_chapter6_short(tmp_path):
     assert set(row["improvement_pct"]) == {"heave", "pitch", "roll"}
 
 
-def test_reproduce_chapter7_short(tmp_path):
+def test_reproduce_chapter7_short(tmp_path, fe_design, fe_pid_design):
+    from savgs_drake.params import load_attitude_pid
     from savgs_drake.studies.chapter7 import write_chapter7
 
     data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
                           steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5,
-                          longitudinal_schemes=("passive", "pid-savgs"), robustness=False)
+                          longitudinal_schemes=("passive", "pid-savgs"), robustness=False,
+                          designs={"passive": None, "pid-savgs": load_attitude_pid(),
+                                   "fe-savgs": fe_design, "fe-pid-savgs": fe_pid_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig7_2_body_psd_road_A.png", "fig7_5_steady_cornering.png",
             "fig7_6_step_steer.png", "fig7_8_accel_brake.png", "fig7_9b_envelope_accel_brake.png"} <= names

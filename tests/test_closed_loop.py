@@ -42,15 +42,13 @@ def _nearest(poles, targets):
     return [float(np.min(np.abs(poles - t)) / abs(t)) for t in targets]
 
 
-def test_f_savgs_closed_loop_is_stable_and_its_wheel_hop_band_is_the_synthesis_models():
+def test_f_savgs_closed_loop_is_stable_and_its_wheel_hop_band_is_the_synthesis_models(f_design):
     """F-SAVGS on the full car with the synthesis model's linear damper: the sampled nonlinear
     loop (plant, four inner loops and actuators, H-infinity controller, integrators) is stable at
     its trim, and every closed-loop pole of the synthesis LFT F_l(P, K) in the wheel-hop band
     (10-12 Hz, where the inner loops track) has a Drake pole within 3 %. Below 3 Hz they part: the
     implemented integrators leak (the 0.5 Hz washout), the synthesis model's do not."""
-    from savgs_drake.studies.designs import full_car_design
-
-    design = full_car_design()
+    design = f_design
     cl = closed_loop("full", "f-savgs", damper_model="linear", design=design)
     assert cl.stable and cl.max_abs_eigenvalue > 0.99
     drake = np.log(cl.eigenvalues[np.abs(cl.eigenvalues) > 1e-12].astype(complex)) / cl.time_step_s

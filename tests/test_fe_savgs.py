@@ -102,23 +102,21 @@ def test_the_design_keeps_the_quasi_static_attitude_of_the_passive_car(design):
         assert np.all((0.5 < ratio) & (ratio < 2.0)), (name, ratio)
 
 
-def test_the_fe_pid_design_does_not_yield_to_a_manoeuvre_moment(design):
+def test_the_fe_pid_design_does_not_yield_to_a_manoeuvre_moment(design, fe_pid_design):
     """FE-PID-SAVGS's own FE design (W_trk x 150000, ``hinf_fe_pid_savgs.yaml``): in the 0.5-4 s
     a step steer or a braking takes to build its roll or pitch, the chapter-6 design rolls more
     than 1.5 x the passive car per N m (measured 2.1 x at 0.5 s), which the attitude PID cannot
     undo through the z_lin references; this one stays within 1.2 x (measured 1.01 x roll, 0.86 x
     pitch)."""
-    from savgs_drake.studies.designs import fe_pid_savgs_design
-
     t = [0.5, 1.0, 2.0, 4.0]
-    ours = _attitude_compliance_ratio(fe_pid_savgs_design().fe, t)
+    ours = _attitude_compliance_ratio(fe_pid_design.fe, t)
     chapter6 = _attitude_compliance_ratio(design, t)
     assert chapter6["roll"][0] > 1.5, chapter6
     for name, ratio in ours.items():
         assert np.all((0.5 < ratio) & (ratio < 1.2)), (name, ratio)
 
 
-def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():
+def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim(q1_designs):
     """Q2-SAVGS designs each axle on its QECL (hand-derived) and applies it through alpha^-1;
     Q1-SAVGS on the Drake linearisation. At the trim alpha^-1 is the design's own scaling and the
     corner models agree (modes within 0.3 %), so the two closed loops linearised there share the
@@ -130,7 +128,7 @@ def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim():
     q2 = q2_savgs_design()
     assert all(h.closed_loop.verifies(h.gamma) for h in q2.hinf.values())
     slow = {}
-    for scheme, design in (("q1-savgs", None), ("q2-savgs", q2)):
+    for scheme, design in (("q1-savgs", q1_designs), ("q2-savgs", q2)):
         cl = closed_loop("full", scheme, design=design)
         s = np.log(cl.eigenvalues.astype(complex)) / cl.time_step_s
         slow[scheme] = np.sort(s[(s.real > 0) & (np.abs(s.imag) < 1e-9)].real)

@@ -117,10 +117,8 @@ def test_bad_weights_are_rejected(packaged_yaml):
         load_weights(f)
 
 
-def test_full_car_design_reaches_its_gamma_and_beats_open_loop():
-    from savgs_drake.studies.designs import full_car_design
-
-    d = full_car_design()
+def test_full_car_design_reaches_its_gamma_and_beats_open_loop(f_design):
+    d = f_design
     norm = closed_loop_hinf_norm(d)
     assert norm == d.closed_loop.norm and d.closed_loop.ab13dd_agrees
     assert d.gamma_opt / (1 + GAMMA_TOL) <= norm < d.gamma

@@ -43,10 +43,8 @@ def test_the_trim_follows_the_payload():
 
 
 @pytest.fixture(scope="module")
-def designs(fe_design):
-    from savgs_drake.studies.designs import fe_pid_savgs_design
-
-    return {"fe-savgs": fe_design, "fe-pid-savgs": fe_pid_savgs_design()}
+def designs(fe_design, fe_pid_design):
+    return {"fe-savgs": fe_design, "fe-pid-savgs": fe_pid_design}
 
 
 QUARTER_PAYLOAD_KG = 0.2 * load_corner("rear").sprung_mass_kg

@@ -21,6 +21,7 @@ from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.reporting.html import write_report_html
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import (
     design_damper_Ns_per_m,
@@ -399,6 +400,7 @@ def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, 
                    f"{chosen['rci_pct']:.1f}% ({gap:.1f} points below)", gap <= 2.0))
     report = _report_md(summary, checks, design, seeds, frontier, chosen, equivalents)
     atomic_write_text(out / "report.md", report)
+    write_report_html(out, "Chapter 4 reproduced")
     data = {"design": design.as_json(), "summary": summary, "frontier": frontier, "chosen": chosen,
             "damper_equivalents": equivalents,
             "checks": [{"check": c, "measured": m, "pass": ok} for c, m, ok in checks]}

@@ -18,6 +18,7 @@ from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_write_text
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.html import write_report_html
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import full_car_design, quarter_car_design
 from savgs_drake.studies.full_car import road_case
@@ -156,12 +157,12 @@ def _plt():
 
 
 def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print, bump_duration_s=4.0,
-                   workers=1, scheduler=None, progress_bar=False, robustness=True):
+                   workers=1, scheduler=None, progress_bar=False, robustness=True, designs=None):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("designs: Q1-SAVGS (both axles) and F-SAVGS")
-    designs = chapter5_designs()
+    designs = designs or chapter5_designs()
     runs = run_chapter5(seeds, length_m, progress, bump_duration_s, workers=workers,
                         scheduler=scheduler, progress_bar=progress_bar, designs=designs)
     summary = summarise(runs)
@@ -195,6 +196,7 @@ def write_chapter5(out_dir, *, seeds=(0, 1, 2), length_m=1000.0, progress=print,
     design = designs["f-savgs"]
     atomic_write_text(out / "report.md", _report(summary, res, design, seeds, length_m, refs)
                       + "\n".join(["", *rob_lines]))
+    write_report_html(out, "Chapter 5 reproduced")
     data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
             "robustness": rob,
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}

@@ -21,6 +21,7 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_write_text
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.html import write_report_html
 from savgs_drake.studies.designs import fe_savgs_design, full_car_design, q2_savgs_design
 from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import map_cases
@@ -126,12 +127,12 @@ def _plt():
 
 
 def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bump_duration_s=4.0,
-                   workers=1, scheduler=None, progress_bar=False, robustness=True):
+                   workers=1, scheduler=None, progress_bar=False, robustness=True, designs=None):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("designs: F-SAVGS (FCL) and FE-SAVGS (FECL)")
-    designs = chapter6_designs()
+    designs = designs or chapter6_designs()
     runs = run_chapter6(seeds, length_m, progress, bump_duration_s, workers=workers,
                         scheduler=scheduler, progress_bar=progress_bar, designs=designs)
     summary = summarise(runs)
@@ -168,6 +169,7 @@ def write_chapter6(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, bu
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
     atomic_write_text(out / "report.md", _report(summary, res, designs, seeds, length_m)
                       + "\n".join(["", *rob_lines]))
+    write_report_html(out, "Chapter 6 reproduced")
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 

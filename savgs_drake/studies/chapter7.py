@@ -18,6 +18,7 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.params import load_actuator, load_attitude_pid, load_inner_loop
 from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.html import write_report_html
 from savgs_drake.studies.designs import fe_pid_savgs_design, fe_savgs_design
 from savgs_drake.studies.full_car import manoeuvre_case, road_case
 from savgs_drake.studies.parallel import map_cases
@@ -178,12 +179,12 @@ def _reduction_figure(plt, summary, kind, key, path, title):
 
 def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, steady_ay=STEADY_AY,
                    step_ay=STEP_AY, longitudinal_schemes=SCHEMES, bump_duration_s=4.0, workers=1,
-                   scheduler=None, progress_bar=False, robustness=True):
+                   scheduler=None, progress_bar=False, robustness=True, designs=None):
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("designs: FE-SAVGS (FECL) and the attitude PID")
-    designs = chapter7_designs()
+    designs = designs or chapter7_designs()
     runs = run_chapter7(seeds, length_m, progress, steady_ay=steady_ay, step_ay=step_ay,
                         longitudinal_schemes=longitudinal_schemes,
                         bump_duration_s=bump_duration_s, workers=workers, scheduler=scheduler,
@@ -225,6 +226,7 @@ def write_chapter7(out_dir, *, seeds=(0, 1), length_m=1000.0, progress=print, st
             "checks": [{"check": c, "measured": m, "pass": bool(ok)} for c, m, ok in res]}
     atomic_write_text(out / "report.md", _report(summary, res, seeds, length_m)
                       + "\n".join(["", *rob_lines]))
+    write_report_html(out, "Chapter 7 reproduced")
     atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
     return data
 

@@ -6,10 +6,14 @@ scaled by ``damper scale``. At each point of ``BOX`` (the nominal car and the fo
 payload 0..+20 %, dampers 0.8..1.2):
 
 * the scheme's closed loop, linearised at the varied car's own trim
-  (:func:`savgs_drake.studies.closed_loop.closed_loop`): stable or not, the slowest mode's time
+  (:func:`savgs_drake.studies.closed_loop.closed_loop`) with the road-equivalent damper (the
+  calibrated c the designs use, times the scale): stable or not, the slowest mode's time
   constant (tau = -h / ln|z| of the largest |z| that is not a held integrator; negative: a
   growth time) and the least damping ratio of the oscillatory modes above 0.5 Hz. Those are the
-  robust analysis: how far the closed-loop poles move over the box, next to where they start;
+  robust analysis: how far the closed-loop poles move over the box, next to where they start.
+  Beside it, whether the loop is stable with the digressive damper linearised at rest, its
+  steepest slope (c0 = c / 0.41, 2.4 x c): the stiffest damper the car ever has, briefly, at each
+  reversal of a strut's speed;
 * the scheme and the passive car with the same variation on one ISO road: rms heave, pitch and
   roll accelerations, the scheme's improvement on that passive car, and the actuator limits.
 
@@ -59,8 +63,9 @@ def variation_case(scheme, payload_kg, damper_scale, road, seed, length_m, desig
            "rms": {k: m[f"rms_{k}"] for k in BODY}, "limits_violated": m["limits_violated"],
            "violations": m["violations"], "link_angle_range_deg": m["link_angle_range_deg"]}
     if scheme != "passive":
-        out["poles"] = pole_summary(closed_loop("full", scheme, design=design, payload_kg=payload_kg,
-                                                damper_scale=damper_scale))
+        for key, damper in (("poles", "linear"), ("poles_at_rest", "nonlinear")):
+            out[key] = pole_summary(closed_loop("full", scheme, damper_model=damper, design=design,
+                                                payload_kg=payload_kg, damper_scale=damper_scale))
     return out
 
 
@@ -106,9 +111,11 @@ def robustness_checks(rows) -> list:
         unstable = [r for r in mine if not r["poles"]["stable"]]
         nominal = next(r for r in mine if r["payload_kg"] == 0.0 and r["damper_scale"] == 1.0)
         top = max(r["poles"]["max_abs_eigenvalue"] for r in mine)
-        out.append((f"{s}: linearised closed loop stable over the box",
+        at_rest = [r for r in mine if not r["poles_at_rest"]["stable"]]
+        out.append((f"{s}: linearised closed loop (road-equivalent damper) stable over the box",
                     f"unstable at {len(unstable)} of {len(mine)} points; max |z| {top:.7f} "
-                    f"(nominal {nominal['poles']['max_abs_eigenvalue']:.7f})", not unstable))
+                    f"(nominal {nominal['poles']['max_abs_eigenvalue']:.7f}); with the damper at "
+                    f"rest unstable at {len(at_rest)} of {len(mine)}", not unstable))
     return out
 
 
@@ -124,18 +131,22 @@ def robustness_markdown(rows, *, road, seed, length_m) -> list:
              f"Designs on the nominal car; the simulated car carries the payload at its sprung centre "
              f"of mass (springs set for the nominal car) and scaled dampers. Road {road}, seed {seed}, "
              f"{length_m:g} m at 100 km/h; improvement on the passive car with the same variation. "
-             "Poles: the closed loop linearised at the varied car's trim; slowest time constant "
-             "tau = -h / ln|z| (s; 'grows' = an unstable mode's growth time), least damping ratio "
-             f"of the modes above {OSCILLATORY_HZ:g} Hz.", "",
+             "Poles: the closed loop linearised at the varied car's trim with the road-equivalent "
+             "damper (the designs' c, scaled); slowest time constant tau = -h / ln|z| (s; 'grows' = "
+             "an unstable mode's growth time), least damping ratio of the modes above "
+             f"{OSCILLATORY_HZ:g} Hz; last column: stable with the digressive damper linearised at "
+             "rest (its steepest slope, 2.4 x c).", "",
              "| scheme | payload (kg) | damper x | heave / pitch / roll improvement | limits "
-             "| stable | max abs z | slowest tau (s) | least zeta |", "|---|---|---|---|---|---|---|---|---|"]
+             "| stable | max abs z | slowest tau (s) | least zeta | stable at rest |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         imp = " / ".join(f"{r['improvement_pct'][k]:+.1f}%" for k in ("heave", "pitch", "roll"))
         p = r["poles"]
         zeta = "-" if p["least_damping_ratio"] is None else f"{p['least_damping_ratio']:.3f}"
         lines.append(f"| {r['scheme']} | {r['payload_kg']:.0f} | {r['damper_scale']:g} | {imp} | "
                      f"{'BROKEN' if r['limits_violated'] else 'ok'} | {'yes' if p['stable'] else 'NO'} | "
-                     f"{p['max_abs_eigenvalue']:.7f} | {_tau(p['slowest_time_constant_s'])} | {zeta} |")
+                     f"{p['max_abs_eigenvalue']:.7f} | {_tau(p['slowest_time_constant_s'])} | {zeta} | "
+                     f"{'yes' if r['poles_at_rest']['stable'] else 'NO'} |")
     lines += ["", "Reading the poles (how far they move from the nominal car over the box):", ""]
     for s in dict.fromkeys(r["scheme"] for r in rows):
         mine = [r["poles"] for r in rows if r["scheme"] == s]
@@ -146,7 +157,9 @@ def robustness_markdown(rows, *, road, seed, length_m) -> list:
                      f"over the box max |z| {min(p['max_abs_eigenvalue'] for p in mine):.7f} .. "
                      f"{max(p['max_abs_eigenvalue'] for p in mine):.7f}, least zeta "
                      + (f"{min(zetas):.3f} .. {max(zetas):.3f}" if zetas else "-")
-                     + f"; stable at {sum(p['stable'] for p in mine)} of {len(mine)} points.")
+                     + f"; stable at {sum(p['stable'] for p in mine)} of {len(mine)} points "
+                     f"({sum(r['poles_at_rest']['stable'] for r in rows if r['scheme'] == s)} "
+                     "with the damper at rest).")
     return lines + [""]
 
 

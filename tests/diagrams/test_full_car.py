@@ -9,12 +9,12 @@ from savgs_drake.studies.full_car import simulate_full_car
 
 
 @pytest.fixture(scope="module")
-def road_a():
+def road_a(q1_designs, f_design):
     road = FullCarRoadConfig(kind="A", length_m=120.0, seed=4)
-    runs = {}
+    runs, designs = {}, {"q1-savgs": q1_designs, "f-savgs": f_design}
     for s in ("passive", "q1-savgs", "f-savgs"):
         config = FullCarConfig(scheme=s, road=road)
-        trim, design = prepare_full_car(config)
+        trim, design = prepare_full_car(config, design=designs.get(s))
         runs[s] = simulate_full_car(config, trim=trim, design=design).metrics
     return runs
 

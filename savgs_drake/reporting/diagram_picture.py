@@ -1,0 +1,37 @@
+"""Block-diagram pictures of a scheme (``savgs-drake diagram``): Drake's ``GetGraphvizString``,
+written as ``.dot``, or drawn to ``.svg`` by Graphviz's ``dot`` (not installed by default:
+Debian's ``graphviz`` package)."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+from savgs_drake.params import ParameterError
+from savgs_drake.reporting.atomic import atomic_write_text
+
+SUFFIXES = (".dot", ".svg")
+
+
+def check_can_draw(path: Path):
+    """ParameterError (before any work) when ``path`` is ``.svg`` and ``dot`` is missing."""
+    if Path(path).suffix == ".svg" and shutil.which("dot") is None:
+        raise ParameterError(f"--out = '{path}' needs Graphviz's dot, which is not installed "
+                             "(apt-get install graphviz), or write the .dot file instead "
+                             f"(--out {Path(path).with_suffix('.dot')})")
+
+
+def write_diagram_picture(diagram, path: Path, *, max_depth: int | None = None) -> Path:
+    """``diagram``'s Graphviz description (``max_depth`` levels of nested diagrams; all when
+    None) as ``path``: ``.dot`` as it is, ``.svg`` through ``dot -Tsvg``."""
+    path = Path(path)
+    check_can_draw(path)
+    dot = diagram.GetGraphvizString() if max_depth is None else diagram.GetGraphvizString(
+        max_depth=max_depth)
+    if path.suffix == ".dot":
+        atomic_write_text(path, dot)
+        return path
+    svg = subprocess.run(["dot", "-Tsvg"], input=dot, capture_output=True, text=True, check=False)
+    if svg.returncode != 0:
+        raise RuntimeError(f"dot -Tsvg failed: {svg.stderr.strip().splitlines()[-1:]}")
+    atomic_write_text(path, svg.stdout)
+    return path
