@@ -40,6 +40,7 @@ from pydrake.systems.primitives import (
     MatrixGain,
     Multiplexer,
 )
+from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.systems.attitude_pid import AttitudePid
 from savgs_drake.systems.corner_plant import link_lock
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
@@ -368,15 +369,17 @@ class Sensors:
         self.builder.Connect(mux.get_output_port(), input_port)
 
 
-def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None):
+def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None,
+                          meshcat=None):
     """Build the scheme of ``config`` and nothing else. ``trim``: the full car's
     :class:`savgs_drake.analysis.trim.Trim` at 90 deg with the config's damper model (and the same
     ``front``, ``rear`` corner parameters, when given instead of the packaged ones); ``design``:
     for ``q1-savgs`` the two axles' quarter-car designs ``{"front": ..., "rear": ...}``
     (:func:`savgs_drake.studies.designs.quarter_car_design`), for ``f-savgs`` the full-car design
     (:func:`savgs_drake.studies.designs.full_car_design`). The caller computes both
-    (:func:`savgs_drake.studies.designs.prepare_full_car`). Returns ``(diagram, handles)``; call
-    ``handles.start(context)`` before simulating."""
+    (:func:`savgs_drake.studies.designs.prepare_full_car`). ``meshcat``: a
+    ``pydrake.geometry.Meshcat`` to draw the car on (a ``MeshcatVisualizer``, off by default).
+    Returns ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
     trim.check_matches("full_car", config.damper_model, 90.0)
     if config.scheme == "q1-savgs" and not (isinstance(design, dict)
@@ -443,6 +446,8 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
                                                     BODY_SIGNALS)
     handles.loggers["body_pose"] = log_rows(builder, car.GetOutputPort("body_pose"), POSE_SIGNALS)
+    if meshcat is not None:
+        add_visualizer(builder, car.GetOutputPort("geometry_query"), meshcat)
     diagram = builder.Build()
     diagram.set_name(f"full_car_{config.scheme}")
     return diagram, handles

@@ -21,6 +21,7 @@ import math
 
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
+from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 from savgs_drake.systems.corner_plant import link_lock, make_corner_plant
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
@@ -177,12 +178,13 @@ def _add_sources(builder, road: RoadConfig):
             force.GetOutputPort("external_force_N"))
 
 
-def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
+def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None, meshcat=None):
     """Build the scheme of ``config`` and nothing else. ``trim``: the corner's
     :class:`savgs_drake.analysis.trim.Trim` at the trim angle with the config's damper model; ``design``: the
     H-infinity design (:func:`savgs_drake.studies.designs.quarter_car_design`), required for QA-SAVGS. The
-    caller computes both (:func:`savgs_drake.studies.designs.prepare_quarter_car`). Returns
-    ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
+    caller computes both (:func:`savgs_drake.studies.designs.prepare_quarter_car`). ``meshcat``: a
+    ``pydrake.geometry.Meshcat`` to draw the corner on (a ``MeshcatVisualizer``, off by default).
+    Returns ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
     params = config.corner_params()
     trim.check_matches(params.name, config.damper_model, params.link.trim_angle_deg)
@@ -225,6 +227,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None):
             handles.loggers[name] = LogVectorOutput(corner.GetOutputPort(name), builder)
     handles.loggers["road_height_m"] = LogVectorOutput(height, builder)
     handles.loggers["external_force_N"] = LogVectorOutput(force, builder)
+    if meshcat is not None:
+        add_visualizer(builder, corner.GetOutputPort("geometry_query"), meshcat)
     diagram = builder.Build()
     diagram.set_name(f"quarter_car_{config.scheme}")
     return diagram, handles

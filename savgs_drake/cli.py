@@ -32,6 +32,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``sweep --scheme S [S ...] --road {A..H} (--seeds N ... | --seed-count N) [--speed-kmh V ...]
   [--length-m L] [--out FILE.json]``: many full-car cases, one row each (scalar figures); a failed
   case's row carries its error, the others finish, and the exit status is then 1;
+* ``animate --car {quarter,full} --scheme S (--road R | --manoeuvre M) [--duration S] [--live]
+  --out FILE.html``: the case recorded in Meshcat, one HTML file that replays it offline;
 * ``diagram --car {quarter,full} --scheme S --out FILE.{dot,svg} [--max-depth 1]``: the scheme's
   block diagram (Drake's ``GetGraphvizString``; ``.svg`` through Graphviz's ``dot``);
 * ``road --class {A..H} --length-m L --seed N --save FILE.csv``: an ISO 8608 profile (distance,
@@ -268,6 +270,23 @@ def _parser():
     rep.add_argument("--no-robustness", action="store_true",
                      help="chapters 5-7: skip the payload / damper robustness table")
     rep.add_argument("--json", action="store_true")
+    an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
+                        "write one HTML file that replays it offline in a browser")
+    an.add_argument("--car", choices=["quarter", "full"], default="full")
+    an.add_argument("--scheme", default=None, help="as simulate (default: qa-savgs | f-savgs)")
+    an.add_argument("--road", default=None, help="as simulate (full default A, quarter random)")
+    an.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
+                                            "brake-in-turn"], default=None,
+                    help="full car: a manoeuvre on the flat road instead of --road")
+    an.add_argument("--seed", type=_seed, default=None, help="random roads: the seed (default 0)")
+    an.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
+                    help="full car, ISO roads: road length (default 200)")
+    an.add_argument("--duration", type=_duration, default=None,
+                    help="seconds to run and record (default: the whole case)")
+    an.add_argument("--live", action="store_true",
+                    help="also serve it on Meshcat's port while it runs, at real time")
+    an.add_argument("--out", type=_output_file("--out", (".html",)), required=True,
+                    help="the HTML file to write")
     dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
                         "as .dot, or drawn to .svg by Graphviz's dot")
     dg.add_argument("--car", choices=["quarter", "full"], default="full")
@@ -277,6 +296,7 @@ def _parser():
     dg.add_argument("--max-depth", type=_ranged("--max-depth", int, 0, 10), default=1,
                     help="levels of nested diagrams drawn (default 1: the scheme's blocks, the "
                          "car as one)")
+    dg.add_argument("--loggers", action="store_true", help="also draw the signal loggers")
     dg.add_argument("--out", type=_output_file("--out", (".dot", ".svg")), required=True,
                     help="FILE.dot or FILE.svg (.svg needs Graphviz's dot)")
     sw = sub.add_parser("sweep", help="many full-car cases (schemes x speeds x seeds) on one ISO "
@@ -404,6 +424,8 @@ def _run(args):
         _sweep(args)
     elif args.command == "diagram":
         _diagram(args)
+    elif args.command == "animate":
+        _animate(args)
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
         progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
@@ -574,6 +596,54 @@ def _refuse_flags(args, flags, why):
             raise ParameterError(f"{flag} = {value!r} does not apply: {why}")
 
 
+def _animate(args):
+    from savgs_drake.studies.animation import animate
+
+    if args.car == "quarter":
+        from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES, QuarterCarConfig, RoadConfig
+        from savgs_drake.studies.designs import prepare_quarter_car
+
+        if args.manoeuvre:
+            raise ParameterError(f"--manoeuvre = {args.manoeuvre!r} applies only to --car full")
+        _refuse_flags(args, ("length_m",), "the quarter car's record is --duration")
+        scheme, road = args.scheme or "qa-savgs", args.road or "random"
+        if scheme not in SCHEMES:
+            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
+        if road not in ROADS:
+            raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
+        rc = RoadConfig(kind=road, seed=args.seed or 0)
+        if args.duration is not None:
+            rc.duration_s = args.duration
+        cfg = QuarterCarConfig(scheme=scheme, road=rc)
+        trim, design = prepare_quarter_car(cfg)
+    else:
+        from savgs_drake.diagrams.full_car import (
+            FULL_ROADS,
+            FULL_SCHEMES,
+            FullCarConfig,
+            FullCarRoadConfig,
+        )
+        from savgs_drake.studies.designs import prepare_full_car
+
+        if args.manoeuvre and args.road is not None:
+            raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
+                                 "manoeuvres run on the flat road (give one of the two)")
+        scheme = args.scheme or "f-savgs"
+        road = "flat" if args.manoeuvre else (args.road or "A")
+        if scheme not in FULL_SCHEMES:
+            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
+        if road not in FULL_ROADS:
+            raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
+        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
+            kind=road, seed=args.seed or 0, length_m=args.length_m or 200.0),
+            manoeuvre=args.manoeuvre or "")
+        cfg.validate()
+        trim, design = prepare_full_car(cfg)
+    out = animate(cfg, args.out, trim=trim, design=design, duration_s=args.duration, live=args.live)
+    print(f"{args.car} car, {scheme}: {out['frames']} frames over {out['duration_s']:g} s "
+          f"written to {out['out']}" + (f" (live at {out['live_url']})" if args.live else ""))
+
+
 def _diagram(args):
     from savgs_drake.diagrams.full_car import FULL_SCHEMES, FullCarConfig, FullCarRoadConfig
     from savgs_drake.diagrams.quarter_car import SCHEMES, QuarterCarConfig, RoadConfig
@@ -598,7 +668,7 @@ def _diagram(args):
         prepare, make = prepare_quarter_car, make_quarter_car_diagram
     trim, design = prepare(cfg)
     diagram, _ = make(cfg, trim=trim, design=design)
-    write_diagram_picture(diagram, args.out, max_depth=args.max_depth)
+    write_diagram_picture(diagram, args.out, max_depth=args.max_depth, loggers=args.loggers)
     print(f"{args.car} car, {scheme}: {args.out}")
 
 

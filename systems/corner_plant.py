@@ -22,6 +22,7 @@
     - strut_force_N
     - damper_force_N
     - state
+    - geometry_query (the SceneGraph's QueryObject: the visual geometry, for viewers)
 
 The topology is the SDF template ``models/savgs_corner.sdf`` (sprung mass on a vertical slider,
 lower and upper wishbones, hub closing the loop with a ball constraint at D, single link at G); the
@@ -125,6 +126,58 @@ MOUNT_MASS_KG = 0.1
 """Mass of the corner's chassis link when it is a mount welded to the full car's body."""
 
 
+VISUAL_COLOURS = {"chassis": "0.55 0.6 0.7 0.35", "wishbone": "0.3 0.3 0.32 1", "hub": "0.6 0.6 0.6 1",
+                  "tyre": "0.08 0.08 0.08 1", "link": "0.85 0.2 0.1 1", "damper": "0.95 0.75 0.1 1",
+                  "rod": "0.8 0.8 0.85 1"}
+"""Diffuse RGBA of the corner's visual geometry (for viewers; no physics)."""
+TYRE_WIDTH_M = 0.22
+
+
+def _visual(name: str, shape: str, y: float, z: float, roll: float, colour: str) -> str:
+    return (f'<visual name="{name}"><pose>0 {y!r} {z!r} {roll!r} 0 0</pose><geometry>{shape}</geometry>'
+            f'<material><diffuse>{VISUAL_COLOURS[colour]}</diffuse></material></visual>')
+
+
+def _rod(name: str, p, q, radius: float, colour: str) -> str:
+    """A cylinder from ``p`` to ``q`` (frame S points, the y-z plane)."""
+    d = np.asarray(q, float) - np.asarray(p, float)
+    length = float(np.linalg.norm(d))
+    roll = math.atan2(-d[1], d[2])  # the cylinder's z axis onto d, a rotation about x
+    mid = (np.asarray(p, float) + np.asarray(q, float)) / 2
+    shape = f"<cylinder><radius>{radius!r}</radius><length>{length!r}</length></cylinder>"
+    return _visual(name, shape, float(mid[1]), float(mid[2]), roll, colour)
+
+
+def corner_visuals(params: Corner, g: CornerGeometry, *, mounted: bool) -> dict:
+    """The SDF ``<visual>`` elements of each body, sized from the hardpoints (viewers only): the
+    quarter car's chassis block, the wishbones, the upright and the tyre on the hub, the link and
+    the strut as a damper body on the lower wishbone and a rod on the link (both aimed along the
+    strut at the trim angle, so they telescope)."""
+    trim = math.radians(params.link.trim_angle_deg)
+    f_trim = g.link_tip(trim)
+    # The strut's direction at the trim, seen from the link's frame (rotated back by the trim).
+    d = g.E - f_trim
+    c, s_ = math.cos(-trim), math.sin(-trim)
+    d_link = np.array([0.0, c * d[1] - s_ * d[2], s_ * d[1] + c * d[2]])
+    half = 0.5 * float(np.linalg.norm(d))
+    r = params.tyre.radius_m
+    tyre = f"<cylinder><radius>{r!r}</radius><length>{TYRE_WIDTH_M!r}</length></cylinder>"
+    cm = params.sprung_cm_m
+    block = "<box><size>0.45 0.35 0.12</size></box>"
+    return {
+        "chassis_visual": "" if mounted else _visual("body_block", block, float(cm[0]), float(cm[1]),
+                                                     0.0, "chassis"),
+        "lower_wishbone_visual": _rod("arm", g.A, g.B, 0.015, "wishbone")
+                                 + _rod("damper_body", g.E, g.E + (f_trim - g.E) * 0.55, 0.03, "damper"),
+        "upper_wishbone_visual": _rod("arm", g.C, g.D, 0.012, "wishbone"),
+        "hub_visual": _rod("upright", g.B, g.D, 0.02, "hub")
+                      + _visual("tyre", tyre, float(g.H[1]), float(g.H[2]), math.pi / 2, "tyre"),
+        "link_visual": _rod("link", g.G, g.F0, 0.014, "link")
+                       + _rod("strut_rod", g.F0, g.F0 + d_link / np.linalg.norm(d_link) * half * 1.1,
+                              0.011, "rod"),
+    }
+
+
 def _lumped(masses):
     """Mass, CM (y, z) and planar-offset inertia terms of point masses and bodies in frame S:
     ``masses`` = [(m, (y, z), (ixx, iyy, izz) about its own CM)]. Returns (m, y, z, ixx, iyy, izz,
@@ -185,6 +238,7 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
         p = getattr(g, name)
         values[f"{name}_y"], values[f"{name}_z"] = p[1], p[2]
     values = {k: v if isinstance(v, str) else repr(float(v)) for k, v in values.items()}
+    values.update(corner_visuals(params, g, mounted=mounted))
     fragment = ""
     if loop_closure == "ball":
         fragment = Template((models_dir() / "savgs_corner_upper_wishbone.sdf.in").read_text())
@@ -323,7 +377,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     params.validate()
     geometry = CornerGeometry.from_params(params)
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(
+    plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
     (instance,) = Parser(plant).AddModelsFromString(
@@ -385,6 +439,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         (angle.get_output_port(), "link_angle_rad"),
         (speed.get_output_port(), "link_speed_rad_per_s"),
         (plant.get_state_output_port(), "state"),
+        (scene_graph.get_query_output_port(), "geometry_query"),
     ] + [(forces.GetOutputPort(n), n) for n in FORCE_OUTPUTS]:
         builder.ExportOutput(port, name)
     handles = CornerHandles(

@@ -20,6 +20,7 @@
       <corner>_strut_force_N, <corner>_strut_rate_m_per_s, <corner>_damper_force_N  (x4)
     - heave_m, pitch_rad, roll_rad (and _rate, _acceleration)
     - state
+    - geometry_query (the SceneGraph's QueryObject: the bodies' visual geometry, for viewers)
 
 Corners in the thesis's numbering (seed 3.1.3): 1 front_left, 2 front_right, 3 rear_left,
 4 rear_right. Each corner is the calibrated corner SDF (``savgs_corner.sdf``) with its chassis link
@@ -135,10 +136,18 @@ class FullCarHandles:
 
 
 def render_body_sdf(vehicle: Vehicle) -> str:
+    """The body SDF. Its visual block (viewers only) spans the wheelbase plus 0.8 m overhangs and
+    the wider track plus 0.1 m, 0.5 m tall, centred between the axles 0.1 m above the centre of
+    mass."""
     template = Template((models_dir() / "gt_body.sdf").read_text())
-    return template.substitute(mass=repr(vehicle.sprung_mass_kg), ixx=repr(vehicle.Ixx_kg_m2),
-                               iyy=repr(vehicle.Iyy_kg_m2), izz=repr(vehicle.Izz_kg_m2),
-                               cm_height=repr(vehicle.cm_height_m))
+    a = vehicle.wheelbase_m * (1.0 - vehicle.front_weight_fraction)  # CM to the front axle
+    b = vehicle.wheelbase_m - a
+    width = max(vehicle.track_front_m, vehicle.track_rear_m) + 0.1
+    return template.substitute(
+        mass=repr(vehicle.sprung_mass_kg), ixx=repr(vehicle.Ixx_kg_m2), iyy=repr(vehicle.Iyy_kg_m2),
+        izz=repr(vehicle.Izz_kg_m2), cm_height=repr(vehicle.cm_height_m),
+        shell_x=repr((a - b) / 2), shell_z=repr(0.1), shell_length=repr(vehicle.wheelbase_m + 1.6),
+        shell_width=repr(width), shell_height=repr(0.5))
 
 
 def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corner = None, *,
@@ -159,7 +168,7 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
     layout = corner_layout(vehicle)
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(
+    plant, scene_graph = AddMultibodyPlant(
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
     parser = Parser(plant)
@@ -213,6 +222,7 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     _add_loads(builder, plant, loaded, v_index, nv, forces)
     _add_link_inputs(builder, plant, params, handles)
     _export_outputs(builder, plant, handles, nq, nv)
+    builder.ExportOutput(scene_graph.get_query_output_port(), "geometry_query")
     diagram = builder.Build()
     diagram.set_name("savgs_full_car")
     return diagram, handles

@@ -16,8 +16,13 @@ def test_the_dot_file_names_every_block_of_the_scheme(tmp_path, capsys):
     for block in ("name=full_car_pid-savgs", "name=attitude_pid", "name=link_drives",
                   "name=savgs_full_car"):
         assert block in dot
-    # max-depth 1: the car is one block; its plant is drawn only one level down.
-    assert "name=plant" not in dot
+    # max-depth 1: the car is one block; its plant is drawn only one level down. The loggers are
+    # left out unless asked for, with the edges into them.
+    assert "name=plant" not in dot and "VectorLogSink" not in dot
+    assert main(["diagram", "--car", "full", "--scheme", "pid-savgs", "--loggers", "--out",
+                 str(out)]) == 0
+    with_logs = out.read_text()
+    assert with_logs.count("VectorLogSink") > 10 and with_logs.count("->") > dot.count("->")
     assert main(["diagram", "--car", "quarter", "--scheme", "passive", "--max-depth", "2",
                  "--out", str(out)]) == 0
     assert "name=plant" in out.read_text()
@@ -57,3 +62,102 @@ def test_the_report_page_is_the_markdown_with_its_figures_inline(tmp_path):
     assert 'src="data:image/png;base64,' in page and "<script" not in page
     with pytest.raises(ValueError, match="missing.png"):
         markdown_to_html("![x](missing.png)\n", base=tmp_path)
+
+
+def _commands(page: str) -> list:
+    """The meshcat commands a static page replays (msgpack, base64 in ``fetch("data:...")``)."""
+    import base64
+    import re
+
+    import msgpack
+
+    blobs = re.findall(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]+)"\)', page)
+    return [msgpack.unpackb(base64.b64decode(b), raw=False, strict_map_key=False) for b in blobs]
+
+
+def _offline(page: str) -> bool:
+    """Nothing the page loads comes from the network: no external script, style sheet or image.
+    (The inlined meshcat bundle names a WebXR CDN it uses only in VR mode.)"""
+    import re
+
+    return re.search(r'<(script|link|img|iframe)\b[^>]*\b(src|href)="(https?:)?//', page) is None
+
+
+def _tracks(page: str) -> dict:
+    anim = next(c for c in _commands(page) if c["type"] == "set_animation")
+    return {a["path"]: a["clip"]["tracks"] for a in anim["animations"]}
+
+
+def test_the_full_car_animation_is_one_offline_page_with_every_frame(tmp_path, capsys):
+    out = tmp_path / "car.html"
+    assert main(["animate", "--car", "full", "--scheme", "passive", "--road", "C", "--length-m", "30",
+                 "--duration", "0.5", "--out", str(out)]) == 0
+    page = out.read_text()
+    assert _offline(page)
+    tracks = _tracks(page)
+    assert {"/road", "/drake/visualizer/gt_body/body",
+            "/drake/visualizer/rear_left/single_link"} <= set(tracks)
+    frames = int(0.5 * 30) + 1
+    assert all(len(t["keys"]) == frames for tr in tracks.values() for t in tr)
+    # The body moves on road C, and the road slides back under the wheels at 100 km/h.
+    body = next(t for t in tracks["/drake/visualizer/gt_body/body"] if t["name"] == ".position")
+    heights = [k["value"][2] for k in body["keys"]]
+    assert max(heights) - min(heights) > 1e-4
+    road = next(t for t in tracks["/road"] if t["name"] == ".position")["keys"]
+    assert road[-1]["value"][0] == pytest.approx(-0.5 * 100 / 3.6, rel=1e-3)
+
+
+def test_the_quarter_car_animation_moves_its_road_patch(tmp_path, capsys):
+    out = tmp_path / "corner.html"
+    assert main(["animate", "--car", "quarter", "--scheme", "passive", "--road", "bump",
+                 "--duration", "1.5", "--out", str(out)]) == 0
+    page = out.read_text()
+    assert _offline(page)
+    patch = next(t for t in _tracks(page)["/road/patch"] if t["name"] == ".position")["keys"]
+    top = max(k["value"][2] for k in patch) + 0.01  # the patch is 2 cm thick, centred 1 cm down
+    assert 0.045 < top <= 0.0501  # the 5 cm bump passes under the tyre
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="no headless browser: apt-get install chromium "
+                                             "(.ci/run installs it)")
+def test_the_animation_renders_in_a_headless_browser_offline(tmp_path, capsys):
+    """Chromium (software WebGL, every host name unresolvable) loads the page: the scene is drawn
+    (not a blank canvas) and the console shows no script error."""
+    import subprocess
+
+    import matplotlib.image
+
+    out = tmp_path / "car.html"
+    assert main(["animate", "--car", "full", "--scheme", "passive", "--road", "A", "--length-m", "30",
+                 "--duration", "0.5", "--out", str(out)]) == 0
+    shot = tmp_path / "shot.png"
+    proc = subprocess.run(
+        [CHROMIUM, "--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+         "--enable-unsafe-swiftshader", "--host-resolver-rules=MAP * ~NOTFOUND",
+         "--window-size=800,600", "--virtual-time-budget=8000", "--enable-logging=stderr", "--v=0",
+         f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}", out.as_uri()],
+        capture_output=True, text=True, timeout=120, check=False)
+    assert shot.is_file(), proc.stderr[-2000:]
+    console = [line for line in proc.stderr.splitlines() if "CONSOLE" in line]
+    assert not [line for line in console if "Uncaught" in line or "Error" in line], console
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    assert pixels.std() > 0.02  # a drawn scene, not one flat colour
+
+
+def test_the_library_never_selects_a_matplotlib_backend():
+    """So a notebook's figures show inline: importing the studies and the figure helpers leaves
+    matplotlib's backend unresolved (only the CLI selects Agg)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import matplotlib; import savgs_drake.studies.chapter4, savgs_drake.studies.chapter5, "
+            "savgs_drake.studies.chapter6, savgs_drake.studies.chapter7, savgs_drake.reporting.figures, "
+            "savgs_drake.analysis.monitor, savgs_drake.studies.animation; "
+            "print(matplotlib.rcParams._get_backend_or_none())")
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.strip() == "None"

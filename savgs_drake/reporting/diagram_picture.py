@@ -2,6 +2,7 @@
 written as ``.dot``, or drawn to ``.svg`` by Graphviz's ``dot`` (not installed by default:
 Debian's ``graphviz`` package)."""
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -20,13 +21,28 @@ def check_can_draw(path: Path):
                              f"(--out {Path(path).with_suffix('.dot')})")
 
 
-def write_diagram_picture(diagram, path: Path, *, max_depth: int | None = None) -> Path:
+def without_loggers(dot: str) -> str:
+    """``dot`` without its ``VectorLogSink`` nodes and the edges into them (the logs every scheme
+    carries would otherwise crowd the picture)."""
+    node = re.compile(r"^(s\d+) \[shape=none, border=0, label=<\n(?:(?!^>\];).*\n)*?"
+                      r"<B>VectorLogSink</B>\n(?:.*\n)*?>\];\n", re.M)
+    sinks = set(node.findall(dot))
+    dot = node.sub("", dot)
+    return "".join(line for line in dot.splitlines(keepends=True)
+                   if not any(re.search(rf"-> {s}(:|\s|$)", line) for s in sinks))
+
+
+def write_diagram_picture(diagram, path: Path, *, max_depth: int | None = None,
+                          loggers: bool = False) -> Path:
     """``diagram``'s Graphviz description (``max_depth`` levels of nested diagrams; all when
-    None) as ``path``: ``.dot`` as it is, ``.svg`` through ``dot -Tsvg``."""
+    None; the loggers only with ``loggers``) as ``path``: ``.dot`` as it is, ``.svg`` through
+    ``dot -Tsvg``."""
     path = Path(path)
     check_can_draw(path)
     dot = diagram.GetGraphvizString() if max_depth is None else diagram.GetGraphvizString(
         max_depth=max_depth)
+    if not loggers:
+        dot = without_loggers(dot)
     if path.suffix == ".dot":
         atomic_write_text(path, dot)
         return path

@@ -1,0 +1,103 @@
+"""``savgs-drake animate``: a case replayed in Meshcat and saved as one HTML file that plays offline.
+
+The scheme's diagram is built with a ``MeshcatVisualizer`` on the car's ``geometry_query`` port
+(the bodies' visual geometry from the SDF: body, wishbones, upright, tyre, link, strut), the run
+is recorded at ``FPS`` frames per second, and the road is drawn as the profile under the left and
+right wheels, moved backwards in the recording at the car's speed (the quarter car: a road
+patch under its tyre, moved up and down). ``Meshcat.StaticHtml`` then gives a page with
+meshcat's script inline. Nothing here runs unless asked: a normal ``simulate`` has no
+visualizer (the geometry is registered but never evaluated).
+"""
+
+import numpy as np
+from pydrake.geometry import Box, Meshcat, Rgba
+from pydrake.math import RigidTransform
+from pydrake.systems.analysis import Simulator
+
+from savgs_drake.reporting.atomic import atomic_write_text
+
+FPS = 30.0
+CAMERA_FULL = ([-3.0, -3.6, 1.6], [0.2, 0.0, 0.35])
+"""Camera and target (m, world): a three-quarter view of the car from behind on its right."""
+CAMERA_QUARTER = ([-2.2, 0.5, 0.6], [0.0, 0.35, 0.35])
+"""Looking forward along the corner's x: its mechanism moves in the y-z plane."""
+ROAD_RGBA = Rgba(0.25, 0.25, 0.25, 1.0)
+ROAD_POINT_SPACING_M = 0.05
+
+
+def _road_lines(meshcat, handles):
+    """The full car's road: the profile under the left and right front wheels as two lines in
+    ``/road``, laid out along x from the front axle; returns the distance driven at time t."""
+    from savgs_drake.diagrams.full_car import road_profiles
+    from savgs_drake.systems.full_car_plant import CORNERS, corner_layout
+
+    config, vehicle = handles.config, handles.car_handles.vehicle
+    layout = corner_layout(vehicle)
+    if handles.manoeuvre is not None:
+        t = np.asarray(handles.manoeuvre.time_s)
+        v = np.asarray(handles.manoeuvre.speed_m_per_s)
+        z = np.zeros((len(CORNERS), len(t)))
+    else:
+        t, z, _ = road_profiles(config.road, vehicle.wheelbase_m)
+        speed = config.road.bump_speed_kmh if config.road.kind == "bump-left" else config.road.speed_kmh
+        v = np.full(len(t), speed / 3.6)
+    # Distance driven: the trapezoid integral of the speed.
+    s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    keep = np.unique(np.searchsorted(s, np.arange(0.0, s[-1] + 1e-9, ROAD_POINT_SPACING_M)))
+    keep = keep[keep < len(s)]
+    x_front = layout["front_left"][0]
+    for k, c in enumerate(CORNERS[:2]):
+        y = layout[c][1]
+        pts = np.vstack([x_front + s[keep], np.full(len(keep), y), z[k, keep]])
+        meshcat.SetLine(f"/road/{c.split('_')[1]}_track", pts, 3.0, ROAD_RGBA)
+    return lambda time: float(np.interp(time, t, s))
+
+
+def _record_road(meshcat, distance, duration_s):
+    anim = meshcat.get_mutable_recording()
+    for k in range(int(duration_s * FPS) + 1):
+        anim.SetTransform(k, "/road", RigidTransform([-distance(k / FPS), 0.0, 0.0]))
+
+
+def animate(config, out_html, *, trim, design=None, duration_s=None, live=False, meshcat=None):
+    """Run ``config`` (a ``FullCarConfig`` or ``QuarterCarConfig``) for its case's duration (or
+    ``duration_s``, if shorter) with the visualizer recording, and write ``out_html``. ``live``:
+    also show it while it runs, at real time, on ``meshcat``'s port. Returns what was written."""
+    from savgs_drake.diagrams.full_car import FullCarConfig, make_full_car_diagram
+    from savgs_drake.diagrams.quarter_car import make_quarter_car_diagram
+
+    meshcat = meshcat or Meshcat()
+    full = isinstance(config, FullCarConfig)
+    make = make_full_car_diagram if full else make_quarter_car_diagram
+    diagram, handles = make(config, trim=trim, design=design, meshcat=meshcat)
+    end = handles.duration_s if full else config.road.duration_s
+    if duration_s is not None:
+        end = min(end, duration_s)
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    sim = Simulator(diagram, context)
+    if live:
+        sim.set_target_realtime_rate(1.0)
+    meshcat.SetCameraPose(*(CAMERA_FULL if full else CAMERA_QUARTER))
+    meshcat.StartRecording(FPS, set_visualizations_while_recording=live)
+    if full:
+        distance = _road_lines(meshcat, handles)
+        handles.advance(sim, end)
+    else:
+        meshcat.SetObject("/road/patch", Box(0.5, 0.4, 0.02), ROAD_RGBA)
+        sim.AdvanceTo(end)
+    meshcat.StopRecording()
+    if full:
+        _record_road(meshcat, distance, end)
+    else:
+        log = handles.loggers["road_height_m"].FindLog(context)
+        t, z = log.sample_times(), log.data()[0]
+        anim = meshcat.get_mutable_recording()
+        for k in range(int(end * FPS) + 1):
+            height = float(np.interp(k / FPS, t, z)) - 0.01  # the patch's top at the road height
+            anim.SetTransform(k, "/road/patch", RigidTransform([0.0, 0.0, height]))
+    meshcat.PublishRecording()
+    html = meshcat.StaticHtml()
+    atomic_write_text(out_html, html)
+    return {"out": str(out_html), "frames": int(end * FPS) + 1, "duration_s": end,
+            "bytes": len(html.encode()), "live_url": meshcat.web_url() if live else None}
