@@ -144,7 +144,7 @@ def test_reproduce_chapter5_short(tmp_path, q1_designs, f_design):
     from savgs_drake.studies.chapter5 import write_chapter5
 
     data = write_chapter5(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5, designs={"passive": None, "q1-savgs": q1_designs,
+                          bump_duration_s=1.5, workers=2, designs={"passive": None, "q1-savgs": q1_designs,
                                                         "f-savgs": f_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png",
@@ -220,7 +220,7 @@ def test_reproduce_chapter6_short(tmp_path, f_design, fe_design):
     from savgs_drake.studies.chapter6 import write_chapter6
 
     data = write_chapter6(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5, robustness=False,  # chapter 5's test covers it
+                          bump_duration_s=1.5, robustness=False, workers=2,  # chapter 5's test covers it
                           designs={"passive": None, "f-savgs": f_design, "fe-savgs": fe_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
@@ -239,7 +239,7 @@ def test_reproduce_chapter7_short(tmp_path, fe_design, fe_pid_design):
     from savgs_drake.studies.chapter7 import write_chapter7
 
     data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5,
+                          steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5, workers=2,
                           longitudinal_schemes=("passive", "pid-savgs"), robustness=False,
                           designs={"passive": None, "pid-savgs": load_attitude_pid(),
                                    "fe-savgs": fe_design, "fe-pid-savgs": fe_pid_design})
