@@ -100,3 +100,20 @@ def fe_pid_design():
     from savgs_drake.studies.designs import fe_pid_savgs_design
 
     return fe_pid_savgs_design()
+
+
+@pytest.fixture(scope="session")
+def q2_design():
+    """Q2-SAVGS's design (each axle's QECL synthesis and conversion tables), once."""
+    from savgs_drake.studies.designs import q2_savgs_design
+
+    return q2_savgs_design()
+
+
+@pytest.fixture(scope="session")
+def full_car_designs(q1_designs, q2_design, f_design, fe_design, fe_pid_design):
+    """Every full-car scheme's design, by scheme."""
+    from savgs_drake.params import load_attitude_pid
+
+    return {"passive": None, "q1-savgs": q1_designs, "q2-savgs": q2_design, "f-savgs": f_design,
+            "fe-savgs": fe_design, "pid-savgs": load_attitude_pid(), "fe-pid-savgs": fe_pid_design}

@@ -116,16 +116,14 @@ def test_the_fe_pid_design_does_not_yield_to_a_manoeuvre_moment(design, fe_pid_d
         assert np.all((0.5 < ratio) & (ratio < 1.2)), (name, ratio)
 
 
-def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim(q1_designs):
+def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim(q1_designs, q2_design):
     """Q2-SAVGS designs each axle on its QECL (hand-derived) and applies it through alpha^-1;
     Q1-SAVGS on the Drake linearisation. At the trim alpha^-1 is the design's own scaling and the
     corner models agree (modes within 0.3 %), so the two closed loops linearised there share the
     full car's slow drift: four unstable real poles (0.1-0.9 /s), within 5 % (measured 2.1 %) (the
     links' drift to their limits measured on roads; not fixed here). A short road keeps every
     limit. (Away from the trim the two differ: alpha(theta) falls towards the hump's ends.)"""
-    from savgs_drake.studies.designs import q2_savgs_design
-
-    q2 = q2_savgs_design()
+    q2 = q2_design
     assert all(h.closed_loop.verifies(h.gamma) for h in q2.hinf.values())
     slow = {}
     for scheme, design in (("q1-savgs", q1_designs), ("q2-savgs", q2)):

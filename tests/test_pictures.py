@@ -161,3 +161,38 @@ def test_the_library_never_selects_a_matplotlib_backend():
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     assert out.stdout.strip() == "None"
+
+
+FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
+
+
+@pytest.mark.parametrize("scheme", FULL_SCHEMES)
+def test_every_full_car_scheme_animates_and_draws(scheme, full_car_designs, tmp_path):
+    from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
+
+    from savgs_drake.reporting.diagram_picture import write_diagram_picture
+    from savgs_drake.studies.animation import animate
+    from savgs_drake.studies.designs import prepare_full_car
+
+    config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=30.0))
+    trim, design = prepare_full_car(config, design=full_car_designs[scheme])
+    out = animate(config, tmp_path / "a.html", trim=trim, design=design, duration_s=0.2)
+    page = (tmp_path / "a.html").read_text()
+    assert out["frames"] == 7 and _offline(page)
+    assert "/drake/visualizer/front_right/single_link" in _tracks(page)
+    diagram, _ = make_full_car_diagram(config, trim=trim, design=design)
+    dot = write_diagram_picture(diagram, tmp_path / "d.dot").read_text()
+    assert f"name=full_car_{scheme}" in dot
+
+
+def test_the_quarter_car_schemes_animate_and_the_live_view_serves(rear_qa_design, tmp_path):
+    from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
+
+    from savgs_drake.studies.animation import animate
+    from savgs_drake.studies.designs import prepare_quarter_car
+
+    config = QuarterCarConfig(scheme="qa-savgs", road=RoadConfig(kind="bump", duration_s=1.0))
+    trim, design = prepare_quarter_car(config, design=rear_qa_design)
+    out = animate(config, tmp_path / "q.html", trim=trim, design=design, duration_s=0.3, live=True)
+    assert out["live_url"].startswith("http://") and out["frames"] == 10
+    assert "/drake/visualizer/savgs_corner_rear/single_link" in _tracks((tmp_path / "q.html").read_text())
