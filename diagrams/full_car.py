@@ -51,7 +51,7 @@ from savgs_drake.systems.hinf_controller import (
     make_hinf_link_reference,
 )
 from savgs_drake.systems.link_conversion import LinkConversion
-from savgs_drake.systems.link_drives import LinkDrives, LinkFaults
+from savgs_drake.systems.link_drives import LinkDrives
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
 from savgs_drake.systems.road_sources import (
     delayed,
@@ -459,13 +459,12 @@ def _add_inner_loops(builder, car, ch, config, handles):
     inner = load_inner_loop(config.inner_profile)
     n = len(CORNERS)
     inertias = [ch.corner_params[c.split("_")[0]].link.inertia_kg_m2 for c in CORNERS]
-    faults = None
+    power_loss_s = None
     if config.supervised:
-        faults = LinkFaults(tuple(min([f.time_s for f in config.faults
-                                       if (f.kind, f.target) == ("power-loss", c)], default=math.inf)
-                                  for c in CORNERS))
+        power_loss_s = [min([f.time_s for f in config.faults if (f.kind, f.target) == ("power-loss", c)],
+                            default=math.inf) for c in CORNERS]
     drives = builder.AddNamedSystem("link_drives", LinkDrives(inner, load_actuator(), inertias,
-                                                              ch.time_step_s, faults))
+                                                              ch.time_step_s, power_loss_s))
     for name in ("link_angle_rad", "link_speed_rad_per_s"):
         builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
     torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(n, 1))

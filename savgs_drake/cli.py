@@ -567,14 +567,9 @@ def _equivalent_model(args):
 
 
 def _closed_loop(args):
-    from savgs_drake.diagrams.full_car import FULL_SCHEMES
-    from savgs_drake.diagrams.quarter_car import SCHEMES
     from savgs_drake.studies.closed_loop import closed_loop
 
-    schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
-    scheme = args.scheme or ("qa-savgs" if args.car == "quarter" else "f-savgs")
-    if scheme not in schemes:
-        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(schemes)} for --car {args.car}")
+    scheme = _checked_scheme(args)
     if args.save is not None or args.corner != "rear" or args.angle_deg != 90.0:
         raise ParameterError("--save, --corner and --angle-deg do not apply with --closed-loop "
                              "(the closed loop is linearised at its 90 deg trim)")
@@ -596,44 +591,58 @@ def _refuse_flags(args, flags, why):
             raise ParameterError(f"{flag} = {value!r} does not apply: {why}")
 
 
+def _checked_scheme(args, full_default="f-savgs"):
+    """``--scheme``, or the car's default (quarter: qa-savgs; full: ``full_default``), checked
+    against ``--car``."""
+    from savgs_drake.diagrams.full_car import FULL_SCHEMES
+    from savgs_drake.diagrams.quarter_car import SCHEMES
+
+    schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
+    scheme = args.scheme or ("qa-savgs" if args.car == "quarter" else full_default)
+    if scheme not in schemes:
+        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(schemes)} for --car {args.car}")
+    return scheme
+
+
+def _scheme_and_road(args):
+    """``simulate``'s and ``animate``'s scheme and road (the car's defaults: the random road, road
+    A; a manoeuvre drives the full car on the flat road), each checked against ``--car``."""
+    from savgs_drake.diagrams.full_car import FULL_ROADS
+    from savgs_drake.diagrams.quarter_car import ROADS
+
+    if args.car == "quarter":
+        if args.manoeuvre:
+            raise ParameterError(f"--manoeuvre = {args.manoeuvre!r} applies only to --car full")
+        road, roads = args.road or "random", ROADS
+    else:
+        if args.manoeuvre and args.road is not None:
+            raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
+                                 "manoeuvres run on the flat road (give one of the two)")
+        road, roads = "flat" if args.manoeuvre else (args.road or "A"), FULL_ROADS
+    scheme = _checked_scheme(args)
+    if road not in roads:
+        raise ParameterError(f"--road = {road!r} is not one of {list(roads)} for --car {args.car}")
+    return scheme, road
+
+
 def _animate(args):
     from savgs_drake.studies.animation import animate
 
+    scheme, road = _scheme_and_road(args)
     if args.car == "quarter":
-        from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES, QuarterCarConfig, RoadConfig
+        from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
         from savgs_drake.studies.designs import prepare_quarter_car
 
-        if args.manoeuvre:
-            raise ParameterError(f"--manoeuvre = {args.manoeuvre!r} applies only to --car full")
         _refuse_flags(args, ("length_m",), "the quarter car's record is --duration")
-        scheme, road = args.scheme or "qa-savgs", args.road or "random"
-        if scheme not in SCHEMES:
-            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
-        if road not in ROADS:
-            raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
         rc = RoadConfig(kind=road, seed=args.seed or 0)
         if args.duration is not None:
             rc.duration_s = args.duration
         cfg = QuarterCarConfig(scheme=scheme, road=rc)
         trim, design = prepare_quarter_car(cfg)
     else:
-        from savgs_drake.diagrams.full_car import (
-            FULL_ROADS,
-            FULL_SCHEMES,
-            FullCarConfig,
-            FullCarRoadConfig,
-        )
+        from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
         from savgs_drake.studies.designs import prepare_full_car
 
-        if args.manoeuvre and args.road is not None:
-            raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
-                                 "manoeuvres run on the flat road (give one of the two)")
-        scheme = args.scheme or "f-savgs"
-        road = "flat" if args.manoeuvre else (args.road or "A")
-        if scheme not in FULL_SCHEMES:
-            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
-        if road not in FULL_ROADS:
-            raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
             kind=road, seed=args.seed or 0, length_m=args.length_m or 200.0),
             manoeuvre=args.manoeuvre or "")
@@ -645,14 +654,11 @@ def _animate(args):
 
 
 def _diagram(args):
-    from savgs_drake.diagrams.full_car import FULL_SCHEMES, FullCarConfig, FullCarRoadConfig
-    from savgs_drake.diagrams.quarter_car import SCHEMES, QuarterCarConfig, RoadConfig
+    from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+    from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
     from savgs_drake.reporting.diagram_picture import check_can_draw, write_diagram_picture
 
-    scheme = args.scheme or ("fe-pid-savgs" if args.car == "full" else "qa-savgs")
-    allowed = FULL_SCHEMES if args.car == "full" else SCHEMES
-    if scheme not in allowed:
-        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(allowed)} for --car {args.car}")
+    scheme = _checked_scheme(args, full_default="fe-pid-savgs")
     check_can_draw(args.out)
     if args.car == "full":
         from savgs_drake.diagrams.full_car import make_full_car_diagram
@@ -703,17 +709,11 @@ def _sweep(args):
 
 
 def _simulate(args):
-    from savgs_drake.diagrams.full_car import FULL_ROADS, FULL_SCHEMES
-    from savgs_drake.diagrams.quarter_car import ROADS, SCHEMES
-
+    if args.car == "full":
+        _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
+                      "roads) or the manoeuvre's own")
+    scheme, road = _scheme_and_road(args)
     if args.car == "quarter":
-        if args.manoeuvre:
-            raise ParameterError(f"--manoeuvre = {args.manoeuvre!r} applies only to --car full")
-        scheme, road = args.scheme or "qa-savgs", args.road or "random"
-        if scheme not in SCHEMES:
-            raise ParameterError(f"--scheme = {scheme!r} is not one of {list(SCHEMES)} for --car quarter")
-        if road not in ROADS:
-            raise ParameterError(f"--road = {road!r} is not one of {list(ROADS)} for --car quarter")
         _refuse_flags(args, ("speed_kmh", "length_m", "lateral_acceleration_m_per_s2"),
                       "the quarter car's record is --duration")
         if road not in ("random", "force-random"):
@@ -728,16 +728,6 @@ def _simulate(args):
         return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration,
                         damper_scale=args.damper_scale, payload_kg=args.payload_kg,
                         check_scored=True)
-    _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
-                  "roads) or the manoeuvre's own")
-    if args.manoeuvre and args.road is not None:
-        raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
-                             "manoeuvres run on the flat road (give one of the two)")
-    scheme, road = args.scheme or "f-savgs", "flat" if args.manoeuvre else (args.road or "A")
-    if scheme not in FULL_SCHEMES:
-        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(FULL_SCHEMES)} for --car full")
-    if road not in FULL_ROADS:
-        raise ParameterError(f"--road = {road!r} is not one of {list(FULL_ROADS)} for --car full")
     if road not in tuple("ABCDEFGH"):
         _refuse_flags(args, ("seed", "speed_kmh", "length_m"),
                       f"{args.manoeuvre or road} is not an ISO road" + (

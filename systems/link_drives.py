@@ -7,7 +7,7 @@
     - link_angle_reference_rad
     - link_angle_rad
     - link_speed_rad_per_s
-    - drive_enabled (only when built with ``faults``)
+    - drive_enabled (only when built with ``power_loss_s``)
     output_ports:
     - link_torque_Nm
     - current_command_A
@@ -32,16 +32,14 @@ Discrete state (period ``time_step_s``), per corner: [speed-loop integral (N m),
 speed (rad/s), previous link torque (N m)]. :meth:`set_holding_torques` preloads the integrals
 with the trim holding torques. Double and AutoDiffXd.
 
-Faults (issue 12; built with ``faults``, a :class:`LinkFaults`): a corner's drive *loses its bus
-power* at ``power_loss_s`` (no current from the sample after it, so no torque and no electrical
+Faults (issue 12; built with ``power_loss_s``, one time per corner, ``inf`` for never): a corner's
+drive *loses its bus power* at its time (no current from the sample after it, so no torque and no electrical
 power), and ``drive_enabled`` at 0 (the fault supervisor's fall-back) switches its
 current off too; both latch. The link itself is then held by the corner's spring-applied holding
 brake, and a *jam* seizes it: those are the plant's joint locks, applied at the fault's time by
 :meth:`savgs_drake.diagrams.full_car.FullCarDiagramHandles.advance`. One more state per corner:
 [off (0/1)].
 """
-
-import dataclasses as dc
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
@@ -54,15 +52,7 @@ from savgs_drake.params import Actuator, InnerLoop
 
 STATES_PER_CORNER = 3
 FAULT_STATES_PER_CORNER = 1
-"""[off], after the three loop states, when built with faults."""
-
-
-@dc.dataclass(frozen=True)
-class LinkFaults:
-    """When each corner's drive loses its bus power (s; ``inf``: never), in the drives' corner
-    order."""
-
-    power_loss_s: tuple
+"""[off], after the three loop states, when built with ``power_loss_s``."""
 OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_reference_clamped_rad",
            "q_current_A", "phase_current_A", "voltage_V", "electrical_power_W", "mechanical_power_W")
 """One entry per corner each (``losses_W``, declared after them, has six per corner)."""
@@ -72,19 +62,21 @@ OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_
 def LinkDrives_(T):
     class Impl(LeafSystem_[T]):
         def _construct(self, inner: InnerLoop, actuator: Actuator, link_inertias_kg_m2,
-                       time_step_s: float, faults: LinkFaults = None, converter=None):
+                       time_step_s: float, power_loss_s=None, converter=None):
             LeafSystem_[T].__init__(self, converter)
             inertias = tuple(float(j) for j in link_inertias_kg_m2)
-            self._args = (inner, actuator, inertias, time_step_s, faults)
+            self._args = (inner, actuator, inertias, time_step_s, power_loss_s)
             self.laws = [InnerLoopLaw(inner, actuator, j, time_step_s, T) for j in inertias]
             n = self.num_corners = len(inertias)
             for name in ("link_angle_reference_rad", "link_angle_rad", "link_speed_rad_per_s"):
                 self.DeclareVectorInputPort(name, n)
-            self.faults = faults
-            self._per_corner = STATES_PER_CORNER + (FAULT_STATES_PER_CORNER if faults else 0)
-            if faults is not None:
-                if len(faults.power_loss_s) != n:
-                    raise ValueError(f"faults = {faults} does not have one time per corner ({n})")
+            self.power_loss_s = None if power_loss_s is None else tuple(map(float, power_loss_s))
+            faulty = self.power_loss_s is not None
+            self._per_corner = STATES_PER_CORNER + (FAULT_STATES_PER_CORNER if faulty else 0)
+            if faulty:
+                if len(self.power_loss_s) != n:
+                    raise ValueError(f"power_loss_s = {power_loss_s} does not have one time per "
+                                     f"corner ({n})")
                 self.DeclareVectorInputPort("drive_enabled", n)
             self._state = self.DeclareDiscreteState(self._per_corner * n)
             self._cached = declare_cached(self, "operating points", self._calc)
@@ -109,12 +101,12 @@ def LinkDrives_(T):
             w = self.get_input_port(2).Eval(context).tolist()
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             m = self._per_corner
-            enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
+            enabled = self._enabled(context)
             rows = []
             for k, law in enumerate(self.laws):
                 state = x[m * k:m * (k + 1)]
                 row = law.command(ref[k], theta[k], w[k], state[:STATES_PER_CORNER]) + (w[k],)
-                if self.faults is not None and (state[STATES_PER_CORNER] > 0.5 or enabled[k] < 0.5):
+                if enabled is not None and self._off(state, enabled[k]):
                     # No bus, or switched off: zero current (the drive's drag remains).
                     op = law.model.evaluate(0.0 * w[k], w[k])
                     row = (op, op.link_torque_Nm, row[2], row[3], True, w[k])
@@ -135,6 +127,15 @@ def LinkDrives_(T):
             out["q_current_A"] = out["current_command_A"]
             return rows, {k: np.array(v) for k, v in out.items()}
 
+        def _enabled(self, context):
+            """The ``drive_enabled`` input (None when built without faults)."""
+            return None if self.power_loss_s is None else self.get_input_port(3).Eval(context).tolist()
+
+        @staticmethod
+        def _off(state, enabled):
+            """The corner's current is off: its bus was lost (latched) or its drive disabled."""
+            return state[STATES_PER_CORNER] > 0.5 or enabled < 0.5
+
         def _output(self, name):
             def calc(context, output):
                 output.SetFromVector(self._cached.Eval(context)[1][name])
@@ -143,15 +144,14 @@ def LinkDrives_(T):
         def _update(self, context, discrete_state):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             m, t = self._per_corner, context.get_time()
-            enabled = self.get_input_port(3).Eval(context).tolist() if self.faults else None
+            enabled = self._enabled(context)
             new = []
             for k, (law, r) in enumerate(zip(self.laws, self._cached.Eval(context)[0], strict=True)):
                 op, _, _, e, saturated, w = r
                 state = x[m * k:m * (k + 1)]
                 new.extend(law.next_state(state[:STATES_PER_CORNER], op, w, e, saturated))
-                if self.faults is not None:
-                    off = (state[STATES_PER_CORNER] > 0.5 or enabled[k] < 0.5
-                           or t >= self.faults.power_loss_s[k])
+                if enabled is not None:
+                    off = self._off(state, enabled[k]) or t >= self.power_loss_s[k]
                     new.append(1.0 if off else 0.0)
             discrete_state.get_mutable_vector(self._state).SetFromVector(
                 np.array(new, dtype=float if T is float else object))

@@ -47,10 +47,15 @@ class ClosedLoop:
         return int(np.sum(np.abs(self.eigenvalues - 1.0) < INTEGRATOR_TOLERANCE))
 
     @property
+    def moving_eigenvalues(self):
+        """The eigenvalues without the :attr:`marginal_integrators` (the modes that move)."""
+        z = self.eigenvalues
+        return z[np.abs(z - 1.0) >= INTEGRATOR_TOLERANCE]
+
+    @property
     def stable(self) -> bool:
         """Every mode decays (|z| < 1), apart from the :attr:`marginal_integrators`."""
-        z = self.eigenvalues
-        return bool(np.all(np.abs(z[np.abs(z - 1.0) >= INTEGRATOR_TOLERANCE]) < 1.0))
+        return bool(np.all(np.abs(self.moving_eigenvalues) < 1.0))
 
     def modes(self, n: int | None = N_MODES_REPORTED):
         """The ``n`` least-damped modes (all when None), least damped first."""

@@ -53,10 +53,11 @@ def _road_lines(meshcat, handles):
     return lambda time: float(np.interp(time, t, s))
 
 
-def _record_road(meshcat, distance, duration_s):
+def _record_path(meshcat, path, position, duration_s):
+    """Move ``path`` to ``position(t)`` (world xyz, m) in every frame of the recording."""
     anim = meshcat.get_mutable_recording()
     for k in range(int(duration_s * FPS) + 1):
-        anim.SetTransform(k, "/road", RigidTransform([-distance(k / FPS), 0.0, 0.0]))
+        anim.SetTransform(k, path, RigidTransform(position(k / FPS)))
 
 
 def animate(config, out_html, *, trim, design=None, duration_s=None, live=False, meshcat=None):
@@ -88,14 +89,13 @@ def animate(config, out_html, *, trim, design=None, duration_s=None, live=False,
         sim.AdvanceTo(end)
     meshcat.StopRecording()
     if full:
-        _record_road(meshcat, distance, end)
+        _record_path(meshcat, "/road", lambda t: [-distance(t), 0.0, 0.0], end)
     else:
         log = handles.loggers["road_height_m"].FindLog(context)
-        t, z = log.sample_times(), log.data()[0]
-        anim = meshcat.get_mutable_recording()
-        for k in range(int(end * FPS) + 1):
-            height = float(np.interp(k / FPS, t, z)) - 0.01  # the patch's top at the road height
-            anim.SetTransform(k, "/road/patch", RigidTransform([0.0, 0.0, height]))
+        t_log, z = log.sample_times(), log.data()[0]
+        # The patch is 2 cm thick: its top at the road height.
+        _record_path(meshcat, "/road/patch",
+                     lambda t: [0.0, 0.0, float(np.interp(t, t_log, z)) - 0.01], end)
     meshcat.PublishRecording()
     html = meshcat.StaticHtml()
     atomic_write_text(out_html, html)

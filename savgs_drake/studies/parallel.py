@@ -37,23 +37,6 @@ class CaseFailure:
         return f"case {self.index}: {self.error_type}: {self.message}"
 
 
-class _Outcome:
-    """A finished future's status, result or exception, held in this process."""
-
-    def __init__(self, future):
-        self.status = future.status
-        self._exception = future.exception() if self.status == "error" else None
-        self._result = future.result() if self.status != "error" else None
-
-    def exception(self):
-        return self._exception
-
-    def result(self):
-        if self._exception is not None:
-            raise self._exception
-        return self._result
-
-
 def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
@@ -80,19 +63,35 @@ def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = 
     if recycle_after is not None and (recycle_after < 1 or scheduler is not None):
         raise ParameterError(f"recycle_after = {recycle_after!r}: a number of cases >= 1, and only "
                              "for this call's own workers (no scheduler)")
+    out, errors = [], []
+
+    def keep(result=None, error=None):
+        """The next case's result, or its error (kept, and a CaseFailure in its place)."""
+        if error is None:
+            out.append(result)
+        else:
+            errors.append(error)
+            out.append(CaseFailure(len(out), type(error).__name__, str(error)))
+
     if scheduler is None and workers == 1 and recycle_after is None:
-        out, first_error = [], None
         with _bar(len(cases), desc, progress) as bar:
-            for k, case in enumerate(cases):
+            for case in cases:
                 try:
-                    out.append(fn(*case))
+                    keep(fn(*case))
                 except Exception as err:  # noqa: BLE001 - every case's failure is reported
-                    first_error = first_error or err
-                    out.append(CaseFailure(k, type(err).__name__, str(err)))
+                    keep(error=err)
                 bar.update()
-        if first_error is not None and on_error == "raise":
-            raise first_error
-        return out
+    else:
+        _run_on_cluster(fn, cases, workers, scheduler, recycle_after, keep,
+                        _bar(len(cases), desc, progress))
+    if errors and on_error == "raise":
+        raise errors[0]
+    return out
+
+
+def _run_on_cluster(fn, cases, workers, scheduler, recycle_after, keep, bar):
+    """The cases on a ``LocalCluster`` of ``workers`` (or ``scheduler``), in batches of
+    ``recycle_after`` per worker with a restart between them; each outcome, in order, to ``keep``."""
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
@@ -102,21 +101,19 @@ def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = 
     client = Client(cluster if cluster is not None else scheduler)
     batch = max(1, len(cases) if recycle_after is None else recycle_after * workers)
     try:
-        futures = []
-        with _bar(len(cases), desc, progress) as bar:
+        with bar:
             for start in range(0, len(cases), batch):
                 if start:
                     client.restart()  # fresh worker processes: the diagrams built are gone
                 done = [client.submit(fn, *case, pure=False) for case in cases[start:start + batch]]
                 for _ in as_completed(done):
                     bar.update()
-                # Keep the outcomes, not the futures: a restart forgets the workers' results.
-                futures += [_Outcome(f) for f in done]
-        errors = [f for f in futures if f.status == "error"]
-        if errors and on_error == "raise":
-            errors[0].result()  # raises the first failed case's error
-        return [CaseFailure(k, type(f.exception()).__name__, str(f.exception()))
-                if f.status == "error" else f.result() for k, f in enumerate(futures)]
+                # Fetched before the next restart, which forgets the workers' results.
+                for f in done:
+                    if f.status == "error":
+                        keep(error=f.exception())
+                    else:
+                        keep(f.result())
     finally:
         client.close()
         if cluster is not None:

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.params import load_vehicle
 from savgs_drake.studies.closed_loop import closed_loop
@@ -41,11 +42,7 @@ OSCILLATORY_HZ = 0.5
 def pole_summary(cl) -> dict:
     """``stable``, the slowest mode's time constant (s; negative: growth) and the least damping
     ratio of the modes above ``OSCILLATORY_HZ`` of a :class:`ClosedLoop`."""
-    from savgs_drake.linear.closed_loop import INTEGRATOR_TOLERANCE
-
-    z = cl.eigenvalues
-    moving = z[np.abs(z - 1.0) >= INTEGRATOR_TOLERANCE]
-    r = float(np.max(np.abs(moving)))
+    r = float(np.max(np.abs(cl.moving_eigenvalues)))
     tau = -cl.time_step_s / math.log(r) if r != 1.0 else math.inf
     osc = [m["damping_ratio"] for m in cl.modes(None) if m["frequency_hz"] > OSCILLATORY_HZ]
     return {"stable": cl.stable, "max_abs_eigenvalue": r, "slowest_time_constant_s": tau,
@@ -88,7 +85,7 @@ def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0, worke
             continue
         p = passive[(r["payload_kg"], r["damper_scale"])]
         r["passive_rms"] = p["rms"]
-        r["improvement_pct"] = {k.split("_")[0]: 100.0 * (1.0 - r["rms"][k] / p["rms"][k]) for k in BODY}
+        r["improvement_pct"] = {k.split("_")[0]: improvement_pct(p["rms"][k], r["rms"][k]) for k in BODY}
         r["payload_share"] = r["payload_kg"] / sprung
         rows.append(r)
     return rows
@@ -109,7 +106,7 @@ def robustness_checks(rows) -> list:
                     f"limits broken at {len(broken)} of {len(mine)} points",
                     worst["improvement_pct"]["heave"] > 0.0 and not broken))
         unstable = [r for r in mine if not r["poles"]["stable"]]
-        nominal = next(r for r in mine if r["payload_kg"] == 0.0 and r["damper_scale"] == 1.0)
+        nominal = mine[0]  # BOX starts with the nominal car
         top = max(r["poles"]["max_abs_eigenvalue"] for r in mine)
         at_rest = [r for r in mine if not r["poles_at_rest"]["stable"]]
         out.append((f"{s}: linearised closed loop (road-equivalent damper) stable over the box",
