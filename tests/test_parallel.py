@@ -6,6 +6,7 @@ import pytest
 from savgs_drake.studies.chapter4 import _case as quarter_case
 from savgs_drake.studies.full_car import road_case as full_case
 from savgs_drake.studies.parallel import CaseFailure, map_cases
+from tests.process_probe import argument_and_pid
 
 
 def _fingerprint(run):
@@ -83,16 +84,11 @@ def test_a_sweep_reports_the_failed_case_and_keeps_the_others(tmp_path, capsys):
     assert "1 of 1 cases failed" in capsys.readouterr().err
 
 
-def _pid(x):
-    import os
-
-    return x, os.getpid()
-
-
 def test_recycled_workers_are_fresh_processes_and_keep_the_order():
-    out = map_cases(_pid, [(k,) for k in range(5)], workers=1, progress=False, recycle_after=2)
+    out = map_cases(argument_and_pid, [(k,) for k in range(5)], workers=1, progress=False,
+                    recycle_after=2)
     assert [x for x, _ in out] == list(range(5))
     pids = [p for _, p in out]
     assert pids[0] == pids[1] != pids[2] == pids[3] != pids[4]
     with pytest.raises(ValueError, match="recycle_after = 0"):
-        map_cases(_pid, [(1,)], recycle_after=0)
+        map_cases(argument_and_pid, [(1,)], recycle_after=0)

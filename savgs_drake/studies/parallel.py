@@ -13,9 +13,13 @@ and keeps the others.
 Memory: pydrake 1.51 never frees a Python ``LeafSystem`` (even one with a single input port; measured
 in ``benchmarks/bench_long_runs.py``), so every diagram built stays in its process, about 10 MB
 per full car. ``recycle_after = N`` runs the cases on worker processes (also for ``workers = 1``)
-and restarts them after every N cases each, so a long sweep's memory stays bounded.
+that each exit after N cases and are replaced by fresh ones, so a long sweep's memory stays bounded.
+That path runs each batch of ``N * workers`` cases on a fresh pool of spawned processes
+(the standard library's ``ProcessPoolExecutor``): dask's ``Client.restart`` gave up on a worker that
+took long to come back on a loaded machine (a 120 s timeout, then a closed nanny and a hung call).
 """
 
+import contextlib
 import dataclasses as dc
 import os
 
@@ -52,8 +56,8 @@ def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = 
               recycle_after: int | None = None):
     """``[fn(*case) for case in cases]`` on a dask cluster (module docstring). ``on_error``:
     ``raise`` (the first failed case's error, once every case has run) or ``return`` (a
-    :class:`CaseFailure` in the failed case's place). ``recycle_after``: restart this call's
-    worker processes after that many cases per worker (not with an external ``scheduler``)."""
+    :class:`CaseFailure` in the failed case's place). ``recycle_after``: fresh worker
+    processes after every ``recycle_after * workers`` cases (not with an external ``scheduler``)."""
     cases = [tuple(c) for c in cases]
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
@@ -81,17 +85,57 @@ def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = 
                 except Exception as err:  # noqa: BLE001 - every case's failure is reported
                     keep(error=err)
                 bar.update()
+    elif recycle_after is not None:
+        _run_on_recycled_processes(fn, cases, workers, recycle_after, keep,
+                                   _bar(len(cases), desc, progress))
     else:
-        _run_on_cluster(fn, cases, workers, scheduler, recycle_after, keep,
-                        _bar(len(cases), desc, progress))
+        _run_on_cluster(fn, cases, workers, scheduler, keep, _bar(len(cases), desc, progress))
     if errors and on_error == "raise":
         raise errors[0]
     return out
 
 
-def _run_on_cluster(fn, cases, workers, scheduler, recycle_after, keep, bar):
-    """The cases on a ``LocalCluster`` of ``workers`` (or ``scheduler``), in batches of
-    ``recycle_after`` per worker with a restart between them; each outcome, in order, to ``keep``."""
+@contextlib.contextmanager
+def _environment(values):
+    """``os.environ`` with ``values`` while the block runs (the workers spawned then inherit it)."""
+    saved = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _run_on_recycled_processes(fn, cases, workers, recycle_after, keep, bar):
+    """The cases in batches of ``recycle_after * workers``, each batch on a fresh pool of
+    ``workers`` spawned processes that is shut down after it; each outcome, in order, to ``keep``.
+    (Python 3.11's ``max_tasks_per_child`` hangs: its replacement process never comes.)"""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    batch = recycle_after * workers
+    with _environment(WORKER_ENV), bar:
+        for start in range(0, len(cases), batch):
+            with ProcessPoolExecutor(max_workers=workers,
+                                     mp_context=multiprocessing.get_context("spawn")) as pool:
+                done = [pool.submit(fn, *case) for case in cases[start:start + batch]]
+                for _ in as_completed(done):
+                    bar.update()
+            for f in done:
+                error = f.exception()
+                if error is None:
+                    keep(f.result())
+                else:
+                    keep(error=error)
+
+
+def _run_on_cluster(fn, cases, workers, scheduler, keep, bar):
+    """The cases on a ``LocalCluster`` of ``workers`` (or ``scheduler``); each outcome, in order,
+    to ``keep``."""
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
@@ -99,21 +143,16 @@ def _run_on_cluster(fn, cases, workers, scheduler, recycle_after, keep, bar):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None, env=WORKER_ENV)
     client = Client(cluster if cluster is not None else scheduler)
-    batch = max(1, len(cases) if recycle_after is None else recycle_after * workers)
     try:
         with bar:
-            for start in range(0, len(cases), batch):
-                if start:
-                    client.restart()  # fresh worker processes: the diagrams built are gone
-                done = [client.submit(fn, *case, pure=False) for case in cases[start:start + batch]]
-                for _ in as_completed(done):
-                    bar.update()
-                # Fetched before the next restart, which forgets the workers' results.
-                for f in done:
-                    if f.status == "error":
-                        keep(error=f.exception())
-                    else:
-                        keep(f.result())
+            done = [client.submit(fn, *case, pure=False) for case in cases]
+            for _ in as_completed(done):
+                bar.update()
+            for f in done:
+                if f.status == "error":
+                    keep(error=f.exception())
+                else:
+                    keep(f.result())
     finally:
         client.close()
         if cluster is not None:
