@@ -1,10 +1,36 @@
 """Shared fixtures: corners and their linearisations are built once per test session; edited copies
-of the packaged model files for tests of the loaders."""
+of the packaged model files for tests of the loaders. The designs are computed once per test run,
+also over pytest-xdist's processes (the ``once_per_run`` fixture)."""
+
+import fcntl
+import pickle
 
 import matplotlib
 import pytest
 
 matplotlib.use("Agg")
+
+
+@pytest.fixture(scope="session")
+def once_per_run(tmp_path_factory, worker_id):
+    """``once_per_run(name, compute)``: ``compute()``, computed by the first pytest-xdist process
+    that asks and unpickled by the others (a file lock in the run's shared temporary folder), so
+    two processes never both spend a minute on the same design."""
+    if worker_id == "master":  # not under xdist: the session fixture is the run's only copy
+        return lambda name, compute: compute()
+    root = tmp_path_factory.getbasetemp().parent
+
+    def get(name, compute):
+        with open(root / f"{name}.lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            path = root / f"{name}.pickle"
+            if path.exists():
+                return pickle.loads(path.read_bytes())
+            value = compute()
+            path.write_bytes(pickle.dumps(value))
+            return value
+
+    return get
 
 
 @pytest.fixture(scope="session", params=["front", "rear"])
@@ -61,53 +87,61 @@ def packaged_yaml(tmp_path):
 
 
 @pytest.fixture(scope="session")
-def rear_qa_design():
-    """The chapter-4 QA-SAVGS design of the rear corner (its own 60 s passive run + synthesis),
-    computed once for the session, as a study computes it once for its cases."""
-    from savgs_drake.studies.designs import quarter_car_design
+def chapter4_setup(once_per_run):
+    """The chapter-4 setup of the rear corner (its road-equivalent damper from a 60 s passive run,
+    the linearisation and the QA-SAVGS design), once."""
+    from savgs_drake.studies.chapter4 import chapter4_setup as setup
 
-    return quarter_car_design("rear")
+    return once_per_run("chapter4_setup", setup)
 
 
 @pytest.fixture(scope="session")
-def fe_design():
+def rear_qa_design(chapter4_setup):
+    """The chapter-4 QA-SAVGS design of the rear corner (``quarter_car_design("rear")``: its own
+    60 s passive run + synthesis), as a study computes it once for its cases."""
+    return chapter4_setup.design
+
+
+@pytest.fixture(scope="session")
+def fe_design(once_per_run):
     """The packaged FE-SAVGS design (FECL from the plant, synthesis, conversion tables), once for
     the session."""
     from savgs_drake.studies.designs import fe_savgs_design
 
-    return fe_savgs_design()
+    return once_per_run("fe_design", fe_savgs_design)
 
 
 @pytest.fixture(scope="session")
-def f_design():
+def f_design(once_per_run):
     """The packaged F-SAVGS design (FCL from the plant, verified synthesis), once for the session."""
     from savgs_drake.studies.designs import full_car_design
 
-    return full_car_design()
+    return once_per_run("f_design", full_car_design)
 
 
 @pytest.fixture(scope="session")
-def q1_designs():
+def q1_designs(once_per_run, rear_qa_design):
     """Q1-SAVGS's two axle designs (each its corner's passive run + synthesis), once."""
     from savgs_drake.studies.designs import quarter_car_design
 
-    return {axle: quarter_car_design(axle) for axle in ("front", "rear")}
+    return {"front": once_per_run("front_qa_design", lambda: quarter_car_design("front")),
+            "rear": rear_qa_design}
 
 
 @pytest.fixture(scope="session")
-def fe_pid_design():
+def fe_pid_design(once_per_run):
     """The packaged FE-PID-SAVGS design (its FE design and the attitude PID gains), once."""
     from savgs_drake.studies.designs import fe_pid_savgs_design
 
-    return fe_pid_savgs_design()
+    return once_per_run("fe_pid_design", fe_pid_savgs_design)
 
 
 @pytest.fixture(scope="session")
-def q2_design():
+def q2_design(once_per_run):
     """Q2-SAVGS's design (each axle's QECL synthesis and conversion tables), once."""
     from savgs_drake.studies.designs import q2_savgs_design
 
-    return q2_savgs_design()
+    return once_per_run("q2_design", q2_savgs_design)
 
 
 @pytest.fixture(scope="session")

@@ -100,11 +100,12 @@ def test_simulate_rejects_bad_duration():
     assert "--duration = 0.0 is outside the allowed range [0.5, 600]" in proc.stderr
 
 
-def test_reproduce_writes_report_metrics_and_figures(tmp_path):
+def test_reproduce_writes_report_metrics_and_figures(tmp_path, chapter4_setup):
     from savgs_drake.studies.chapter4 import write_chapter4
 
     short = {"sine": 2.0, "random": 2.0, "bump": 1.5, "force-sine": 1.5, "force-random": 2.0}
-    data = write_chapter4(tmp_path, seeds=(0,), progress=lambda m: None, durations=short)
+    data = write_chapter4(tmp_path, seeds=(0,), progress=lambda m: None, durations=short,
+                          setup=chapter4_setup)
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig4_6_singular_values.png", "fig4_7_controller_bode.png",
             "fig4_8_sine.png", "fig4_10_random.png", "fig4_11_random_psd.png", "fig4_12_bump.png",
@@ -144,7 +145,7 @@ def test_reproduce_chapter5_short(tmp_path, q1_designs, f_design):
     from savgs_drake.studies.chapter5 import write_chapter5
 
     data = write_chapter5(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5, workers=2, designs={"passive": None, "q1-savgs": q1_designs,
+                          bump_duration_s=1.5, workers=1, designs={"passive": None, "q1-savgs": q1_designs,
                                                         "f-savgs": f_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png",
@@ -220,7 +221,7 @@ def test_reproduce_chapter6_short(tmp_path, f_design, fe_design):
     from savgs_drake.studies.chapter6 import write_chapter6
 
     data = write_chapter6(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          bump_duration_s=1.5, robustness=False, workers=2,  # chapter 5's test covers it
+                          bump_duration_s=1.5, robustness=False, workers=1,  # chapter 5's test covers it
                           designs={"passive": None, "f-savgs": f_design, "fe-savgs": fe_design})
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "metrics.json", "fig6_10_body_psd_road_A.png",
@@ -239,7 +240,7 @@ def test_reproduce_chapter7_short(tmp_path, fe_design, fe_pid_design):
     from savgs_drake.studies.chapter7 import write_chapter7
 
     data = write_chapter7(tmp_path, seeds=(0,), length_m=30.0, progress=lambda m: None,
-                          steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5, workers=2,
+                          steady_ay=(3.0,), step_ay=(3.0,), bump_duration_s=1.5, workers=1,
                           longitudinal_schemes=("passive", "pid-savgs"), robustness=False,
                           designs={"passive": None, "pid-savgs": load_attitude_pid(),
                                    "fe-savgs": fe_design, "fe-pid-savgs": fe_pid_design})
@@ -252,6 +253,9 @@ def test_reproduce_chapter7_short(tmp_path, fe_design, fe_pid_design):
     assert set(moves) == {"steady-cornering", "step-steer", "accel-brake", "brake-in-turn"}
     sc = moves["steady-cornering"]
     assert sc["passive"]["3.0"]["roll_angle_steady_deg"] > 0.5  # a left turn rolls left side up
-    assert abs(sc["pid-savgs"]["3.0"]["roll_angle_steady_deg"]) < 0.1 * sc["passive"]["3.0"][
-        "roll_angle_steady_deg"]
+    # PID-SAVGS neutralises the moderate steady corner, within the limits (the links 0-160 deg).
+    pid = sc["pid-savgs"]["3.0"]
+    assert abs(pid["roll_angle_steady_deg"]) < 0.1 * sc["passive"]["3.0"]["roll_angle_steady_deg"]
+    assert not pid["limits_violated"]
+    assert all(0.0 <= lo and hi <= 160.0 for lo, hi in pid["link_angle_range_deg"])
     assert "pitch_angle_peak_braking_deg" in moves["accel-brake"]["passive"]["0.0"]

@@ -1,5 +1,5 @@
-"""Manoeuvres on the full car: the passive car's steady roll against statics, the attitude PID on
-the car, FE-PID-SAVGS's closed loop, and the CLI."""
+"""Manoeuvres on the full car: the passive car's steady roll against statics, the PID schemes'
+closed loops, and the CLI (PID-SAVGS in a steady corner is checked by the chapter-7 test)."""
 
 import json
 
@@ -38,14 +38,6 @@ def test_passive_steady_roll_is_the_static_roll_of_its_stiffness_and_load_transf
     assert m["roll_angle_steady_deg"] == pytest.approx(expected, rel=0.03)  # left turn: left up
     assert all(lo == pytest.approx(90.0, abs=0.1) and hi == pytest.approx(90.0, abs=0.1)
                for lo, hi in m["link_angle_range_deg"])  # the passive links stay held (0.1 deg)
-
-
-def test_pid_savgs_neutralises_a_moderate_steady_corner_within_the_limits():
-    passive = _run("passive", "steady-cornering", 3.0)["roll_angle_steady_deg"]
-    m = _run("pid-savgs", "steady-cornering", 3.0)
-    assert abs(m["roll_angle_steady_deg"]) < 0.1 * abs(passive)
-    assert not m["limits_violated"], m["violations"]
-    assert all(0.0 <= lo and hi <= 160.0 for lo, hi in m["link_angle_range_deg"])
 
 
 @pytest.mark.parametrize("scheme", ["pid-savgs", "fe-pid-savgs"])

@@ -6,6 +6,7 @@ import pytest
 from savgs_drake.studies.chapter4 import _case as quarter_case
 from savgs_drake.studies.full_car import road_case as full_case
 from savgs_drake.studies.parallel import CaseFailure, map_cases
+from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
 from tests.process_probe import argument_and_pid
 
 
@@ -19,9 +20,20 @@ def _same(serial, parallel):
         assert s.metrics == p.metrics
 
 
-def test_quarter_car_cases_on_two_workers_match_serial_bit_for_bit():
-    """QA-SAVGS: synthesis (BLAS, one thread per worker vs this process's threads) and runs."""
-    cases = [("qa-savgs", "random", 1, 1.0), ("passive", "random", 1, 1.0), ("qa-savgs", "bump", 0, 1.0)]
+def _synthesis(lin, weights):
+    design = design_quarter_car(lin, weights)
+    return design.gamma, {k: getattr(design.K, k).tobytes() for k in "ABCD"}
+
+
+def test_quarter_car_synthesis_and_cases_on_two_workers_match_serial_bit_for_bit(linear_corners,
+                                                                                 rear_qa_design):
+    """The QA-SAVGS synthesis (BLAS on one thread per worker against this process's threads) and
+    the quarter-car runs with a design shipped to the workers."""
+    synthesis = [(linear_corners["rear"], load_weights(None))] * 2
+    assert map_cases(_synthesis, synthesis, workers=1, progress=False) == map_cases(
+        _synthesis, synthesis, workers=2, progress=False)
+    cases = [("qa-savgs", "random", 1, 1.0, rear_qa_design), ("passive", "random", 1, 1.0),
+             ("qa-savgs", "bump", 0, 1.0, rear_qa_design)]
     serial = map_cases(quarter_case, cases, workers=1, progress=False)
     parallel = map_cases(quarter_case, cases, workers=2, progress=False)
     _same(serial, parallel)

@@ -343,13 +343,14 @@ def _save(fig, path):
 
 
 def write_chapter4(out_dir, *, seeds=(0, 1, 2), progress=print, durations=None, workers=1,
-                   scheduler=None, progress_bar=False):
-    """Run chapter 4 and write report.md, metrics.json and figures into ``out_dir``."""
+                   scheduler=None, progress_bar=False, setup: Chapter4Setup | None = None):
+    """Run chapter 4 and write report.md, metrics.json and figures into ``out_dir`` (``setup``:
+    the rear corner's :func:`chapter4_setup`, computed here when None)."""
     plt = _plt()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("design: road-equivalent damper, linearisation, H-infinity synthesis")
-    setup = chapter4_setup("rear")
+    setup = setup or chapter4_setup("rear")
     design = setup.design
     runs = run_chapter4(seeds, progress, durations, workers=workers, scheduler=scheduler,
                         progress_bar=progress_bar, setup=setup)

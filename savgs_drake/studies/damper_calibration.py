@@ -25,6 +25,7 @@ linear FCL (damper c) driven by the same four road profiles, in third-octave ban
 
 import copy
 import dataclasses as dc
+import functools
 
 import control
 import numpy as np
@@ -251,8 +252,19 @@ CHAPTER4_DESIGN_ROAD_S = 60.0
 def quarter_car_road_equivalent(corner: str | Corner = "rear", *, seed=CHAPTER4_DESIGN_ROAD_SEED,
                                 duration_s=CHAPTER4_DESIGN_ROAD_S) -> float:
     """Equivalent damper coefficient (N s/m) of the nonlinear passive quarter car on the chapter-4
-    random road (approach 1, seed 3.3.3), from its logged damper force and strut rate."""
+    random road (approach 1, seed 3.3.3), from its logged damper force and strut rate. A packaged
+    corner (named by a string) is measured once per process: every design of that corner asks."""
+    if isinstance(corner, str):
+        return _packaged_corner_road_equivalent(corner, seed, duration_s)
+    return _road_equivalent(corner, seed, duration_s)
 
+
+def _road_equivalent(corner, seed, duration_s) -> float:
     run = simulate_quarter_car(QuarterCarConfig(
         "passive", RoadConfig("random", seed, duration_s), corner=corner, damper_model="nonlinear"))
     return equivalent_coefficient(run.signals["strut_rate_m_per_s"], run.signals["damper_force_N"])
+
+
+@functools.cache
+def _packaged_corner_road_equivalent(corner: str, seed, duration_s) -> float:
+    return _road_equivalent(corner, seed, duration_s)
