@@ -5,6 +5,7 @@ also over pytest-xdist's processes (the ``once_per_run`` fixture)."""
 import fcntl
 import pickle
 
+import cloudpickle
 import matplotlib
 import pytest
 
@@ -27,7 +28,7 @@ def once_per_run(tmp_path_factory, worker_id):
             if path.exists():
                 return pickle.loads(path.read_bytes())
             value = compute()
-            path.write_bytes(pickle.dumps(value))
+            path.write_bytes(cloudpickle.dumps(value))  # control.StateSpace holds lambdas
             return value
 
     return get
