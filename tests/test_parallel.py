@@ -1,5 +1,6 @@
 """Studies on dask: the same numbers as serial, bit for bit, whatever the worker count."""
 
+import control
 import numpy as np
 import pytest
 
@@ -7,7 +8,7 @@ from savgs_drake.studies.chapter4 import _case as quarter_case
 from savgs_drake.studies.full_car import road_case as full_case
 from savgs_drake.studies.parallel import CaseFailure, map_cases
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
-from tests.process_probe import argument_and_pid
+from tests.process_probe import argument_and_pid, fails_on_2
 
 
 def _fingerprint(run):
@@ -51,21 +52,15 @@ def test_full_car_cases_on_two_workers_match_serial_bit_for_bit():
                               serial[1].signals["front_left_road_height_m"])
 
 
-def _fails(x):
-    if x == 2:
-        raise ValueError("case 2 is bad")
-    return x
-
-
 def test_a_failed_case_raises_its_own_error_or_is_reported_beside_the_others():
     with pytest.raises(ValueError, match="case 2 is bad"):
-        map_cases(_fails, [(1,), (2,), (3,)], workers=1, progress=False)
+        map_cases(fails_on_2, [(1,), (2,), (3,)], workers=1, progress=False)
     for workers in (1, 2):
-        out = map_cases(_fails, [(1,), (2,), (3,)], workers=workers, progress=False,
+        out = map_cases(fails_on_2, [(1,), (2,), (3,)], workers=workers, progress=False,
                         on_error="return")
         assert out == [1, CaseFailure(1, "ValueError", "case 2 is bad"), 3]
     with pytest.raises(ValueError, match="workers = 0"):
-        map_cases(_fails, [(1,)], workers=0)
+        map_cases(fails_on_2, [(1,)], workers=0)
 
 
 def test_a_sweep_reports_the_failed_case_and_keeps_the_others(tmp_path, capsys):
@@ -102,5 +97,9 @@ def test_recycled_workers_are_fresh_processes_and_keep_the_order():
     assert [x for x, _ in out] == list(range(5))
     pids = [p for _, p in out]
     assert pids[0] == pids[1] != pids[2] == pids[3] != pids[4]
+    # A design's state space goes to the worker and back (its lambdas need cloudpickle).
+    (back, _), = map_cases(argument_and_pid, [(control.ss(-1.0, 2.0, 3.0, 0.0),)], workers=1,
+                           progress=False, recycle_after=1)
+    assert back.B[0, 0] == 2.0 and float(back.dcgain()) == pytest.approx(6.0)
     with pytest.raises(ValueError, match="recycle_after = 0"):
         map_cases(argument_and_pid, [(1,)], recycle_after=0)

@@ -117,20 +117,33 @@ def _run_on_recycled_processes(fn, cases, workers, recycle_after, keep, bar):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    import cloudpickle
+
     batch = recycle_after * workers
     with _environment(WORKER_ENV), bar:
         for start in range(0, len(cases), batch):
             with ProcessPoolExecutor(max_workers=workers,
                                      mp_context=multiprocessing.get_context("spawn")) as pool:
-                done = [pool.submit(fn, *case) for case in cases[start:start + batch]]
+                done = [pool.submit(_call_pickled, cloudpickle.dumps((fn, case)))
+                        for case in cases[start:start + batch]]
                 for _ in as_completed(done):
                     bar.update()
             for f in done:
                 error = f.exception()
                 if error is None:
-                    keep(f.result())
+                    keep(cloudpickle.loads(f.result()))
                 else:
                     keep(error=error)
+
+
+def _call_pickled(payload: bytes) -> bytes:
+    """``fn(*case)`` of a cloudpickled ``(fn, case)``, its result cloudpickled: the designs hold
+    python-control state spaces, whose lambdas the pool's plain pickle refuses (dask's cloudpickle
+    takes them)."""
+    import cloudpickle
+
+    fn, case = cloudpickle.loads(payload)
+    return cloudpickle.dumps(fn(*case))
 
 
 def _run_on_cluster(fn, cases, workers, scheduler, keep, bar):
