@@ -1,4 +1,5 @@
-"""Run independent study cases on ``dask.distributed``, with a progress bar.
+"""Run independent study cases on ``dask.distributed`` (recycled workers: process pools), with a
+progress bar.
 
 Every case is a deterministic function of its arguments (random roads take explicit seeds), so the
 results do not depend on where or in which order they run: :func:`map_cases` returns them in the
@@ -13,10 +14,10 @@ and keeps the others.
 Memory: pydrake 1.51 never frees a Python ``LeafSystem`` (even one with a single input port; measured
 in ``benchmarks/bench_long_runs.py``), so every diagram built stays in its process, about 10 MB
 per full car. ``recycle_after = N`` runs the cases on worker processes (also for ``workers = 1``)
-that each exit after N cases and are replaced by fresh ones, so a long sweep's memory stays bounded.
-That path runs each batch of ``N * workers`` cases on a fresh pool of spawned processes
-(the standard library's ``ProcessPoolExecutor``): dask's ``Client.restart`` gave up on a worker that
-took long to come back on a loaded machine (a 120 s timeout, then a closed nanny and a hung call).
+that are replaced by fresh ones after every ``N * workers`` cases, so a long sweep's memory stays
+bounded: each such batch runs on a fresh pool of spawned processes (the standard library's
+``ProcessPoolExecutor``). dask's ``Client.restart`` gave up on a worker that took long to come back
+on a loaded machine (a 120 s timeout, then a closed nanny and a hung call).
 """
 
 import contextlib
