@@ -2,6 +2,10 @@
 of the packaged model files for tests of the loaders. The designs are computed once per test run,
 also over pytest-xdist's processes (the ``once_per_run`` fixture)."""
 
+# savgs_drake first, before anything loads numpy: its __init__ sets one BLAS thread, as in the
+# studies' workers, so a serial run here and one on a worker agree bit for bit.
+import savgs_drake  # noqa: F401, I001
+
 import fcntl
 import pickle
 
