@@ -253,9 +253,10 @@ def quarter_car_road_equivalent(corner: str | Corner = "rear", *, seed=CHAPTER4_
                                 duration_s=CHAPTER4_DESIGN_ROAD_S) -> float:
     """Equivalent damper coefficient (N s/m) of the nonlinear passive quarter car on the chapter-4
     random road (approach 1, seed 3.3.3), from its logged damper force and strut rate. A packaged
-    corner (named by a string) is measured once per process: every design of that corner asks."""
-    if isinstance(corner, str):
-        return _packaged_corner_road_equivalent(corner, seed, duration_s)
+    corner (``"front"`` or ``"rear"``) is measured once per process: every design of that corner
+    asks. A YAML path or a :class:`Corner` is measured at each call (its file may change)."""
+    if isinstance(corner, str) and corner in ("front", "rear"):
+        return _packaged_road_equivalent(corner, seed, duration_s)
     return _road_equivalent(corner, seed, duration_s)
 
 
@@ -265,6 +266,4 @@ def _road_equivalent(corner, seed, duration_s) -> float:
     return equivalent_coefficient(run.signals["strut_rate_m_per_s"], run.signals["damper_force_N"])
 
 
-@functools.cache
-def _packaged_corner_road_equivalent(corner: str, seed, duration_s) -> float:
-    return _road_equivalent(corner, seed, duration_s)
+_packaged_road_equivalent = functools.cache(_road_equivalent)
