@@ -1,30 +1,27 @@
-"""Full-car schemes: passive, Q1-SAVGS (seed 4.4.2 method 1) and F-SAVGS (seed 5.2-5.3).
+"""The full car's builder: plant, road, drives, fault supervision and logs, around any scheme.
 
 .. pydrake_system::
 
     name: FullCar
-    input_ports: (none: the road is inside)
+    input_ports:
+    - (road="exported" only) road_height_m (4: FL, FR, RL, RR)
+    - (road="exported" only) road_height_rate_m_per_s (4)
     output_ports: (logged) per corner sprung acceleration, tyre and suspension deflection, link
                   angle; heave, pitch and roll accelerations; for SAVGS schemes each actuator's
                   torque, speed and electrical power
 
-``passive``: every link held at 90 deg by the ideal velocity drive (:func:`link_lock`).
-``q1-savgs``: each corner driven through its PMSM actuator and inner position loop, whose reference
-is the integrated output of that axle's quarter-car H-infinity controller (the chapter-4 design
-repeated on our front and rear corner linearisations), fed by that corner's sprung acceleration and
-suspension deflection. ``f-savgs``: one full-car H-infinity controller (our FCL, seed 5.3.2
-weights) from the four suspension deflections and the heave, pitch and roll accelerations to the
-four link rates, integrated into the four references. ``q2-savgs`` and ``fe-savgs``: the designs on
-the hand-derived QECL / FECL, applied through the alpha/beta conversion (seed 6.3). ``pid-savgs``:
-the attitude PID (seed 7.1.2) on the body pose, rates and accelerations, its increments added to 90
-deg as the four link references. ``fe-pid-savgs`` (seed Fig 7.1): the same PID's references through
-beta into the FE-SAVGS controller's z_lin references. Roads: ISO 8608 classes A..H (independent
-left and right tracks, the rear wheels see the front profile delayed by wheelbase / V),
-``bump-left``, the smoothed bump under the left wheels only, or ``flat``; one 4-wheel
-``TrajectorySource``. A manoeuvre (``FullCarConfig.manoeuvre``, on the flat road) drives the car's
-longitudinal and lateral acceleration inputs (:mod:`savgs_drake.systems.manoeuvre_sources`). The
-four inner loops and actuators are one ``LinkDrives``; the logs are a few row loggers on the car's
-multiplexed signals. The builder only builds: the trim and the design come from the caller
+The scheme is looked up by name in the registry (:mod:`savgs_drake.diagrams.schemes`, one module
+per scheme): passive, Q1-, Q2-, F-, FE-, PID- and FE-PID-SAVGS ship with the package. The builder
+adds the car (:func:`make_full_car_plant`: link velocity drives for a scheme that holds its links,
+torque inputs for one that drives them), the road, and for an actuated scheme the four PMSM
+actuators and inner position loops (one :class:`LinkDrives`) and, with faults, the
+:class:`FaultSupervisor` between the scheme's references and the drives; the scheme adds its
+controllers. Roads: ISO 8608 classes A..H (independent left and right tracks, the rear wheels see
+the front profile delayed by wheelbase / V), ``bump-left``, the smoothed bump under the left wheels
+only, or ``flat``, as one 4-wheel ``TrajectorySource``; or the caller's own System (``road=``), or
+the road ports exported. A manoeuvre (``FullCarConfig.manoeuvre``, on the flat road) drives the
+car's longitudinal and lateral acceleration inputs (:mod:`savgs_drake.systems.manoeuvre_sources`).
+The builder only builds: the parameters, the trim and the design come from the caller
 (:func:`savgs_drake.studies.designs.prepare_full_car`). """
 
 import dataclasses as dc
@@ -32,25 +29,12 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import (
-    Adder,
-    ConstantVectorSource,
-    Demultiplexer,
-    Gain,
-    MatrixGain,
-    Multiplexer,
-)
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, PassThrough
+from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
-from savgs_drake.systems.attitude_pid import AttitudePid
-from savgs_drake.systems.corner_plant import link_lock
+from savgs_drake.diagrams.rig import Prepared, Rig, road_output_ports
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.hinf_controller import (
-    discrete_controller,
-    link_angle_integrator,
-    make_hinf_link_reference,
-)
-from savgs_drake.systems.link_conversion import LinkConversion
 from savgs_drake.systems.link_drives import LinkDrives
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
 from savgs_drake.systems.road_sources import (
@@ -65,9 +49,12 @@ from savgs_drake.systems.single_track import SingleTrackModel
 
 from savgs_drake.analysis.monitor import log_rows
 from savgs_drake.faults import Fault
-from savgs_drake.params import AttitudePid as AttitudePidParams
 from savgs_drake.params import (
+    Actuator,
+    Corner,
+    InnerLoop,
     ParameterError,
+    Vehicle,
     check_variation,
     load_actuator,
     load_corner,
@@ -77,8 +64,6 @@ from savgs_drake.params import (
     varied_corner,
 )
 
-FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
-                "fe-pid-savgs")
 ISO_CLASSES = tuple("ABCDEFGH")
 FULL_ROADS = ISO_CLASSES + ("bump-left", "flat")
 """ISO 8608 classes, the left bump, or ``flat`` (the trim held; closed-loop linearisation)."""
@@ -93,7 +78,6 @@ BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
 POSE_SIGNALS = ("heave_m", "pitch_angle_rad", "roll_angle_rad")
 """The logged body pose (absolute; the trim's is in ``Trim.outputs``)."""
 RATE_SIGNALS = ("heave_rate_m_per_s", "pitch_rate_rad_per_s", "roll_rate_rad_per_s")
-F_MEASUREMENTS = [f"{c}_suspension_deflection_m" for c in CORNERS] + list(BODY_SIGNALS)
 PORT_ENTRIES = {
     **{f"{c}_{s}": [f"{c}_{s}"] for c in CORNERS
        for s in ("sprung_acceleration_m_per_s2", "suspension_deflection_m")},
@@ -103,19 +87,15 @@ PORT_ENTRIES = {
     "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
 }
 """The measurements (car output ports) the controllers read, and the signal of each entry."""
-_FE_PORTS = ["suspension_deflection_rate_m_per_s", "body_rate", "body_acceleration"]
-_PID_PORTS = ["body_pose", "body_rate", "body_acceleration"]
-_CORNER_PORTS = [f"{c}_{s}" for c in CORNERS
-                 for s in ("sprung_acceleration_m_per_s2", "suspension_deflection_m")]
-SCHEME_PORTS = {"passive": [], "q1-savgs": _CORNER_PORTS, "q2-savgs": _CORNER_PORTS,
-                "f-savgs": F_MEASUREMENTS, "fe-savgs": _FE_PORTS, "pid-savgs": _PID_PORTS,
-                "fe-pid-savgs": _FE_PORTS + ["body_pose"]}
-"""The measurement ports each scheme's controllers read (the link encoders are the drives' own)."""
+def full_schemes() -> list:
+    """The registered schemes that fit the full car."""
+    return schemes.names("full")
 
 
 def measured_signals(scheme: str) -> list:
     """The signals ``scheme``'s controllers read (the targets a ``sensor-loss`` fault may name)."""
-    return list(dict.fromkeys(n for port in SCHEME_PORTS[scheme] for n in PORT_ENTRIES[port]))
+    ports = schemes.get(scheme, "full").measurements
+    return list(dict.fromkeys(n for port in ports for n in PORT_ENTRIES[port]))
 
 
 @dc.dataclass
@@ -181,11 +161,10 @@ class FullCarConfig:
 
     @property
     def supervised(self) -> bool:
-        return self.scheme != "passive" and bool(self.faults or self.supervise)
+        return schemes.get(self.scheme, "full").actuated and bool(self.faults or self.supervise)
 
     def validate(self):
-        if self.scheme not in FULL_SCHEMES:
-            raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(FULL_SCHEMES)}")
+        schemes.get(self.scheme, "full")
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
         self._validate_faults()
@@ -200,9 +179,9 @@ class FullCarConfig:
     def _validate_faults(self):
         if not self.faults:
             return
-        if self.scheme == "passive":
+        if not schemes.get(self.scheme, "full").actuated:
             raise ParameterError(f"fault = {str(self.faults[0])!r}: faults are injected into the "
-                                 "SAVGS schemes' actuators and sensors, not the passive car")
+                                 f"actuators and sensors of a SAVGS scheme, not {self.scheme!r}")
         duration = (self.manoeuvre_profile().duration_s if self.manoeuvre
                     else self.road.duration_s)
         for f in self.faults:
@@ -232,6 +211,37 @@ class FullCarConfig:
 
 
 @dc.dataclass
+class FullCarParams:
+    """The loaded parameters a full-car diagram is built from (the builder reads no file):
+    :meth:`load` gives the simulated car of a config (the packaged corners, or ``front``/``rear``,
+    with the config's damper scale; its payload), the actuator, the inner loop of the config's
+    profile and the manoeuvre's profile (None on a road)."""
+
+    front: Corner
+    rear: Corner
+    vehicle: Vehicle
+    actuator: Actuator
+    inner: InnerLoop
+    payload_kg: float = 0.0
+    manoeuvre: object = None
+    """The :class:`ManoeuvreProfile` of the config's manoeuvre (None for a road case)."""
+
+    @classmethod
+    def load(cls, config: "FullCarConfig", *, front: Corner | None = None,
+             rear: Corner | None = None) -> "FullCarParams":
+        config.validate()
+        car = config.car_params(front, rear)
+        return cls(front=car["front"], rear=car["rear"], vehicle=load_vehicle(),
+                   actuator=load_actuator(), inner=load_inner_loop(config.inner_profile),
+                   payload_kg=car["payload_kg"], manoeuvre=config.manoeuvre_profile())
+
+    def plant_kwargs(self) -> dict:
+        """The car as :func:`make_full_car_plant` (and :func:`trim_full_car`) keywords."""
+        return {"vehicle": self.vehicle, "front": self.front, "rear": self.rear,
+                "payload_kg": self.payload_kg}
+
+
+@dc.dataclass
 class FullCarDiagramHandles:
     config: FullCarConfig
     car: object
@@ -242,8 +252,8 @@ class FullCarDiagramHandles:
     drives: object = None
     """The :class:`LinkDrives` of the SAVGS schemes (None when passive)."""
     design: object = None
-    z_lin_reference: object = None
-    """FE-SAVGS: the source of the four z_lin references (zero; FE-PID-SAVGS: the PID's)."""
+    parts: dict = dc.field(default_factory=dict)
+    """Named Systems the scheme kept (e.g. FE-SAVGS's ``z_lin_reference``)."""
     manoeuvre: object = None
     """The :class:`ManoeuvreProfile` driving the car (None on a road)."""
     sensors: object = None
@@ -251,7 +261,7 @@ class FullCarDiagramHandles:
     supervisor: object = None
     """The :class:`FaultSupervisor` (None unless ``config.supervised``)."""
     link_references: object = None
-    """The multiplexer of the scheme's four link references."""
+    """The output port of the scheme's four link references (actuated schemes)."""
 
     @property
     def duration_s(self) -> float:
@@ -320,18 +330,6 @@ def road_profiles(road: FullCarRoadConfig, wheelbase_m: float):
     return t, np.array(z), None
 
 
-def _add_road(builder, car, road: FullCarRoadConfig, wheelbase_m: float, loggers: dict):
-    src = builder.AddNamedSystem("road", road_source(*road_profiles(road, wheelbase_m)))
-    n = len(CORNERS)
-    for port in ("road_height_m", "road_height_rate_m_per_s"):
-        split = builder.AddNamedSystem(f"{port}_by_corner", Demultiplexer(n, 1))
-        builder.Connect(src.GetOutputPort(port), split.get_input_port())
-        for k, c in enumerate(CORNERS):
-            builder.Connect(split.get_output_port(k), car.GetInputPort(f"{c}_{port}"))
-    loggers["road_height_m"] = log_rows(builder, src.GetOutputPort("road_height_m"),
-                                        [f"{c}_road_height_m" for c in CORNERS])
-
-
 class Sensors:
     """The car's measurements as the controllers read them: a port named in ``PORT_ENTRIES``
     passes through a :class:`SensorLoss` for each ``sensor-loss`` fault on one of its entries
@@ -369,48 +367,57 @@ class Sensors:
         self.builder.Connect(mux.get_output_port(), input_port)
 
 
-def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=None, rear=None,
-                          meshcat=None):
-    """Build the scheme of ``config`` and nothing else. ``trim``: the full car's
-    :class:`savgs_drake.analysis.trim.Trim` at 90 deg with the config's damper model (and the same
-    ``front``, ``rear`` corner parameters, when given instead of the packaged ones); ``design``:
-    for ``q1-savgs`` the two axles' quarter-car designs ``{"front": ..., "rear": ...}``
-    (:func:`savgs_drake.studies.designs.quarter_car_design`), for ``f-savgs`` the full-car design
-    (:func:`savgs_drake.studies.designs.full_car_design`). The caller computes both
-    (:func:`savgs_drake.studies.designs.prepare_full_car`). ``meshcat``: a
+def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, loggers: dict, road):
+    """The road into the car's eight road inputs: the config's (``road`` None), the System
+    ``road`` (its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs, else its first two,
+    one row per corner), or (``road="exported"``) the diagram's own input ports."""
+    n = len(CORNERS)
+    if road is None:
+        road = road_source(*road_profiles(road_config, wheelbase_m))
+    if isinstance(road, str):
+        if road != "exported":
+            raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported'")
+        ports = []
+        for name in ("road_height_m", "road_height_rate_m_per_s"):
+            through = builder.AddNamedSystem(f"{name}_input", PassThrough(n))
+            builder.ExportInput(through.get_input_port(), name)
+            ports.append(through.get_output_port())
+    else:
+        ports = road_output_ports(builder.AddNamedSystem("road", road), n)
+    for name, port in zip(("road_height_m", "road_height_rate_m_per_s"), ports, strict=True):
+        split = builder.AddNamedSystem(f"{name}_by_corner", Demultiplexer(n, 1))
+        builder.Connect(port, split.get_input_port())
+        for k, c in enumerate(CORNERS):
+            builder.Connect(split.get_output_port(k), car.GetInputPort(f"{c}_{name}"))
+    loggers["road_height_m"] = log_rows(builder, ports[0], [f"{c}_road_height_m" for c in CORNERS])
+
+
+def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None):
+    """Build ``config``'s scheme on the full car and nothing else, from ``prepared``
+    (:class:`Prepared`: the :class:`FullCarParams`, the car's trim at 90 deg with the config's
+    damper model, and the scheme's design; :func:`savgs_drake.studies.designs.prepare_full_car`
+    makes it). ``road``: None (the config's road), any Drake System with the four wheels' road
+    heights and rates as its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs (or its
+    first two), or ``"exported"`` (those two become the diagram's input ports). ``meshcat``: a
     ``pydrake.geometry.Meshcat`` to draw the car on (a ``MeshcatVisualizer``, off by default).
     Returns ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
+    scheme = schemes.get(config.scheme, "full")
+    params, trim, design = prepared.params, prepared.trim, prepared.design
+    if not isinstance(params, FullCarParams):
+        raise TypeError(f"prepared.params = {type(params).__name__}: a FullCarParams "
+                        "(FullCarParams.load(config)) is needed")
     trim.check_matches("full_car", config.damper_model, 90.0)
-    if config.scheme == "q1-savgs" and not (isinstance(design, dict)
-                                           and set(design) == {"front", "rear"}):
-        raise ValueError("scheme = 'q1-savgs' needs design = {'front': ..., 'rear': ...} "
-                         "(savgs_drake.studies.designs.quarter_car_design per axle)")
-    if config.scheme == "f-savgs" and design is None:
-        raise ValueError("scheme = 'f-savgs' needs design = a full-car design "
-                         "(savgs_drake.studies.designs.full_car_design)")
-    if config.scheme == "q2-savgs" and not hasattr(design, "alpha_trim"):
-        raise ValueError("scheme = 'q2-savgs' needs design = a Q2-SAVGS design "
-                         "(savgs_drake.studies.designs.q2_savgs_design)")
-    if config.scheme == "fe-savgs" and not (hasattr(design, "hinf") and hasattr(design, "tables")):
-        raise ValueError("scheme = 'fe-savgs' needs design = an FE-SAVGS design with its conversion "
-                         "tables (savgs_drake.studies.designs.fe_savgs_design)")
-    if config.scheme == "pid-savgs" and not isinstance(design, AttitudePidParams):
-        raise ValueError("scheme = 'pid-savgs' needs design = attitude PID gains "
-                         "(savgs_drake.params.load_attitude_pid)")
-    if config.scheme == "fe-pid-savgs" and not (hasattr(design, "fe") and hasattr(design, "pid")):
-        raise ValueError("scheme = 'fe-pid-savgs' needs design = an FE-PID-SAVGS design "
-                         "(savgs_drake.studies.designs.fe_pid_savgs_design)")
+    scheme.check_design(design)
     builder = DiagramBuilder()
-    drive = "velocity" if config.scheme == "passive" else "torque"
-    car, ch = make_full_car_plant(link_drive=drive, damper_model=config.damper_model,
-                                  **config.car_params(front, rear))
+    car, ch = make_full_car_plant(link_drive="torque" if scheme.actuated else "velocity",
+                                  damper_model=config.damper_model, **params.plant_kwargs())
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
     handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
-    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers)
+    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers, road)
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
-    handles.manoeuvre = config.manoeuvre_profile()
+    handles.manoeuvre = params.manoeuvre
     if handles.manoeuvre is None:
         loads += ["longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"]
     else:
@@ -420,27 +427,20 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     for name in loads:
         zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))
         builder.Connect(zero.get_output_port(), car.GetInputPort(name))
-    if config.scheme == "passive":
-        lock = builder.AddSystem(link_lock([ch.corner_params[c.split("_")[0]].link for c in CORNERS]))
-        builder.Connect(car.GetOutputPort("link_angle_rad"), lock.get_input_port())
-        rates = builder.AddNamedSystem("link_lock_by_corner", Demultiplexer(len(CORNERS), 1))
-        builder.Connect(lock.get_output_port(), rates.get_input_port())
-        for k, c in enumerate(CORNERS):
-            builder.Connect(rates.get_output_port(k), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
-    elif config.scheme == "q1-savgs":
-        _add_q1_savgs(builder, car, ch, config, handles)
-    elif config.scheme == "q2-savgs":
-        _add_q2_savgs(builder, car, ch, config, handles)
-    elif config.scheme == "f-savgs":
-        _add_f_savgs(builder, car, ch, config, handles)
-    elif config.scheme == "fe-savgs":
-        _add_fe_savgs(builder, car, ch, config, handles, design)
-    elif config.scheme == "pid-savgs":
-        _add_pid_savgs(builder, car, ch, config, handles)
-    else:
-        _add_fe_savgs(builder, car, ch, config, handles, design.fe, pid_gains=design.pid)
-    if config.scheme != "passive":
-        _add_supervision(builder, car, ch, config, handles)
+    if scheme.actuated:
+        _add_drives(builder, car, ch, config, params, handles)
+    lo, hi = map(math.radians, params.inner.reference_range_deg())
+    rig = Rig("full", builder, car, CORNERS, {c: ch.corner_params[c.split("_")[0]] for c in CORNERS},
+              trim, ch.time_step_s, (lo, hi), handles.loggers, handles.parts, handles.sensors.port,
+              link_rate_inputs=None if scheme.actuated else lambda port: _connect_link_rates(
+                  builder, car, port))
+    references = scheme.add(rig, design)
+    if scheme.actuated:
+        if references is None:
+            raise ValueError(f"scheme {scheme.name!r} is actuated but its add() returned no link "
+                             "references")
+        handles.link_references = references
+        _add_supervision(builder, car, ch, config, params, handles)
     for s in CORNER_SIGNALS:
         handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
@@ -453,17 +453,23 @@ def make_full_car_diagram(config: FullCarConfig, *, trim, design=None, front=Non
     return diagram, handles
 
 
-def _add_inner_loops(builder, car, ch, config, handles):
-    """The four PMSM actuators and inner position loops as one :class:`LinkDrives`; returns the
-    inner-loop parameters and the reference multiplexer (one input per corner)."""
-    inner = load_inner_loop(config.inner_profile)
+def _connect_link_rates(builder, car, port):
+    rates = builder.AddNamedSystem("link_lock_by_corner", Demultiplexer(len(CORNERS), 1))
+    builder.Connect(port, rates.get_input_port())
+    for k, c in enumerate(CORNERS):
+        builder.Connect(rates.get_output_port(k), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
+
+
+def _add_drives(builder, car, ch, config, params, handles):
+    """The four PMSM actuators and inner position loops as one :class:`LinkDrives`, their torques
+    into the car and their signals logged."""
     n = len(CORNERS)
     inertias = [ch.corner_params[c.split("_")[0]].link.inertia_kg_m2 for c in CORNERS]
     power_loss_s = None
     if config.supervised:
         power_loss_s = [min([f.time_s for f in config.faults if (f.kind, f.target) == ("power-loss", c)],
                             default=math.inf) for c in CORNERS]
-    drives = builder.AddNamedSystem("link_drives", LinkDrives(inner, load_actuator(), inertias,
+    drives = builder.AddNamedSystem("link_drives", LinkDrives(params.inner, params.actuator, inertias,
                                                               ch.time_step_s, power_loss_s))
     for name in ("link_angle_rad", "link_speed_rad_per_s"):
         builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
@@ -471,26 +477,23 @@ def _add_inner_loops(builder, car, ch, config, handles):
     builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
-    refs = builder.AddNamedSystem("link_angle_references", Multiplexer(n))
-    handles.drives, handles.link_references = drives, refs
+    handles.drives = drives
     for name in DRIVE_SIGNALS:
         handles.loggers[name] = log_rows(builder, drives.GetOutputPort(name),
                                          [f"{c}_{name}" for c in CORNERS])
     handles.loggers["link_speed_rad_per_s"] = log_rows(
         builder, car.GetOutputPort("link_speed_rad_per_s"),
         [f"{c}_link_speed_rad_per_s" for c in CORNERS])
-    return inner, refs
 
 
-def _add_supervision(builder, car, ch, config, handles):
+def _add_supervision(builder, car, ch, config, params, handles):
     """The scheme's references into the drives: directly, or (``config.supervised``) through the
     :class:`FaultSupervisor`, fed the link encoders and every measurement the controllers read."""
-    refs, drives = handles.link_references.get_output_port(), handles.drives
+    refs, drives = handles.link_references, handles.drives
     if not config.supervised:
         builder.Connect(refs, drives.GetInputPort("link_angle_reference_rad"))
         return
-    inner = load_inner_loop(config.inner_profile)
-    lo, hi = map(math.radians, inner.reference_range_deg())
+    lo, hi = map(math.radians, params.inner.reference_range_deg())
     sup = builder.AddNamedSystem("fault_supervisor", FaultSupervisor(
         len(CORNERS), len(handles.sensors.signals()), time_step_s=ch.time_step_s,
         angle_min_rad=lo, angle_max_rad=hi, safe_angle_rad=math.radians(90.0),
@@ -505,178 +508,3 @@ def _add_supervision(builder, car, ch, config, handles):
     handles.supervisor = sup
     handles.loggers["fault_detected"] = log_rows(builder, sup.GetOutputPort("fault_detected"),
                                                  ["fault_detected"])
-
-
-def _add_q1_savgs(builder, car, ch, config, handles):
-    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    tr = handles.trim
-    for k, c in enumerate(CORNERS):
-        design = handles.design[c.split("_")[0]]
-        susp0 = tr.outputs[f"{c}_suspension_deflection_m"]
-        ref = builder.AddNamedSystem(f"{c}_hinf", make_hinf_link_reference(
-            design.K, time_step_s=ch.time_step_s, trim_outputs=[0.0, susp0],
-            trim_angle_rad=math.radians(90.0), angle_min_rad=math.radians(inner.reference_range_deg()[0]),
-            angle_max_rad=math.radians(inner.reference_range_deg()[1]),
-            washout_hz=design.weights.link_washout_hz))
-        for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
-            builder.Connect(handles.sensors.port(f"{c}_{name}"), ref.GetInputPort(name))
-        builder.Connect(ref.GetOutputPort("link_angle_reference_rad"), refs.get_input_port(k))
-
-
-def _add_f_savgs(builder, car, ch, config, handles):
-    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    tr = handles.trim
-    trim = [tr.outputs[n] if "suspension" in n else 0.0 for n in F_MEASUREMENTS]
-    design = handles.design
-    ref = builder.AddNamedSystem("f_savgs_hinf", make_hinf_link_reference(
-        design.K, time_step_s=ch.time_step_s, trim_outputs=trim, trim_angle_rad=math.radians(90.0),
-        angle_min_rad=math.radians(inner.reference_range_deg()[0]),
-        angle_max_rad=math.radians(inner.reference_range_deg()[1]),
-        washout_hz=design.weights.link_washout_hz, input_names=F_MEASUREMENTS,
-        output_names=[f"{c}_link_angle_reference_rad" for c in CORNERS]))
-    for name in F_MEASUREMENTS:
-        builder.Connect(handles.sensors.port(name), ref.GetInputPort(name))
-    for k, c in enumerate(CORNERS):
-        builder.Connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"), refs.get_input_port(k))
-
-
-FE_MEASUREMENTS = ("tracking_error_m", "suspension_deflection_rate_m_per_s", "body_acceleration")
-
-
-def _add_conversion_and_references(builder, car, ch, tables, refs, lo, hi, *, washout_hz):
-    """The alpha/beta :class:`LinkConversion` of the four links (fed their angles) and, from its
-    link rates, the integrated and saturated references into ``refs``; returns the conversion,
-    whose ``z_lin_rate_m_per_s`` input the scheme's controller drives."""
-    n = len(CORNERS)
-    conv = builder.AddNamedSystem("link_conversion", LinkConversion(
-        [tables[c.split("_")[0]] for c in CORNERS], lo, hi))
-    builder.Connect(car.GetOutputPort("link_angle_rad"), conv.GetInputPort("link_angle_rad"))
-    integ = builder.AddNamedSystem("link_angle_integrator", link_angle_integrator(
-        n, time_step_s=ch.time_step_s, trim_angle_rad=math.radians(90.0), angle_min_rad=lo,
-        angle_max_rad=hi, washout_hz=washout_hz))
-    builder.Connect(conv.GetOutputPort("link_rate_rad_per_s"),
-                    integ.GetInputPort("link_rate_reference_rad_per_s"))
-    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(n, 1))
-    builder.Connect(integ.GetOutputPort("link_angle_reference_rad"), split.get_input_port())
-    for k in range(n):
-        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
-    return conv
-
-
-def _add_attitude_pid(builder, car, ch, inner, handles, gains):
-    """The attitude PID on the car's body pose, rates and accelerations; returns its System, whose
-    ``link_angle_reference_increment_rad`` are increments from 90 deg, held so that 90 deg plus
-    them stays in the inner loop's reference range."""
-    tr, trim_rad = handles.trim, math.radians(90.0)
-    lo, hi = map(math.radians, inner.reference_range_deg())
-    pid = builder.AddNamedSystem("attitude_pid", AttitudePid(
-        gains, time_step_s=ch.time_step_s,
-        trim_pose=[tr.outputs["heave_m"], tr.outputs["pitch_rad"], tr.outputs["roll_rad"]],
-        increment_min_rad=lo - trim_rad, increment_max_rad=hi - trim_rad))
-    for name in ("body_pose", "body_rate", "body_acceleration"):
-        builder.Connect(handles.sensors.port(name), pid.GetInputPort(name))
-    handles.loggers["link_angle_reference_increment_rad"] = log_rows(
-        builder, pid.GetOutputPort("link_angle_reference_increment_rad"),
-        [f"{c}_link_angle_reference_increment_rad" for c in CORNERS])
-    return pid
-
-
-def _pid_link_references(builder, pid):
-    """90 deg + the PID's increments (one vector)."""
-    n = len(CORNERS)
-    mid = builder.AddNamedSystem("trim_link_angles", ConstantVectorSource(np.full(n, math.radians(90.0))))
-    total = builder.AddNamedSystem("pid_link_angle_references", Adder(2, n))
-    builder.Connect(mid.get_output_port(), total.get_input_port(0))
-    builder.Connect(pid.GetOutputPort("link_angle_reference_increment_rad"), total.get_input_port(1))
-    return total.get_output_port()
-
-
-def _add_pid_savgs(builder, car, ch, config, handles):
-    """PID-SAVGS (seed [10], 7.2): the attitude PID's references drive the inner loops directly."""
-    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    pid = _add_attitude_pid(builder, car, ch, inner, handles, handles.design)
-    split = builder.AddNamedSystem("link_angle_references_by_corner", Demultiplexer(len(CORNERS), 1))
-    builder.Connect(_pid_link_references(builder, pid), split.get_input_port())
-    for k in range(len(CORNERS)):
-        builder.Connect(split.get_output_port(k), refs.get_input_port(k))
-
-
-def _add_fe_savgs(builder, car, ch, config, handles, design, pid_gains=None):
-    """FE-SAVGS (seed 6.3, Fig 6.8): the FECL controller from [z_lin tracking errors, suspension
-    extension rates, heave/pitch/roll accelerations] to z_lin rate commands, alpha^-1 at each link
-    (:class:`LinkConversion`), integrated and saturated into the link references. The z_lin
-    references are a zero source (``handles.z_lin_reference``), or with ``pid_gains`` the
-    attitude PID's link references through beta (FE-PID-SAVGS, seed Fig 7.1)."""
-    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    n = len(CORNERS)
-    lo, hi = map(math.radians, inner.reference_range_deg())
-    conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
-                                          washout_hz=0.0)
-    if pid_gains is None:
-        ref = builder.AddNamedSystem("z_lin_reference", ConstantVectorSource(np.zeros(n)))
-        handles.z_lin_reference = ref
-        ref_port = ref.get_output_port()
-    else:
-        pid = _add_attitude_pid(builder, car, ch, inner, handles, pid_gains)
-        beta = builder.AddNamedSystem("z_lin_reference", LinkConversion(
-            [design.tables[c.split("_")[0]] for c in CORNERS], lo, hi))
-        builder.Connect(_pid_link_references(builder, pid), beta.GetInputPort("link_angle_rad"))
-        still = builder.AddNamedSystem("z_lin_reference_rate_unused", ConstantVectorSource(np.zeros(n)))
-        builder.Connect(still.get_output_port(), beta.GetInputPort("z_lin_rate_m_per_s"))
-        handles.z_lin_reference = beta
-        ref_port = beta.GetOutputPort("z_lin_m")
-    both = builder.AddNamedSystem("z_lin_and_reference", Multiplexer([n, n]))
-    builder.Connect(ref_port, both.get_input_port(0))
-    builder.Connect(conv.GetOutputPort("z_lin_m"), both.get_input_port(1))
-    err = builder.AddNamedSystem("tracking_error", MatrixGain(np.hstack([np.eye(n), -np.eye(n)])))
-    builder.Connect(both.get_output_port(), err.get_input_port())
-    # The FECL's dl_s' is between the body point above each wheel and the wheel; the plant's
-    # sensor sits at the corner's sprung reference point S, laterally offset: remove S's roll part.
-    offsets = []
-    for c in CORNERS:
-        p = ch.corner_params[c.split("_")[0]]
-        mirror = 1.0 if c.endswith("left") else -1.0
-        offsets.append(mirror * (p.sprung_cm_m[0] - p.hardpoints_m.H[0]))
-    rates = builder.AddNamedSystem("suspension_and_body_rates", Multiplexer([n, 3]))
-    builder.Connect(handles.sensors.port("suspension_deflection_rate_m_per_s"), rates.get_input_port(0))
-    builder.Connect(handles.sensors.port("body_rate"), rates.get_input_port(1))
-    at_wheel = np.hstack([np.eye(n), np.zeros((n, 3))])
-    at_wheel[:, n + 2] = -np.array(offsets)
-    wheel = builder.AddNamedSystem("suspension_rate_at_wheels", MatrixGain(at_wheel))
-    builder.Connect(rates.get_output_port(), wheel.get_input_port())
-    meas = builder.AddNamedSystem("fe_measurements", Multiplexer([n, n, 3]))
-    builder.Connect(err.get_output_port(), meas.get_input_port(0))
-    builder.Connect(wheel.get_output_port(), meas.get_input_port(1))
-    builder.Connect(handles.sensors.port("body_acceleration"), meas.get_input_port(2))
-    K = builder.AddNamedSystem("fe_savgs_hinf", discrete_controller(
-        design.hinf.K, time_step_s=ch.time_step_s, input_offsets=np.zeros(2 * n + 3)))
-    builder.Connect(meas.get_output_port(), K.get_input_port())
-    builder.Connect(K.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))
-    handles.loggers["z_lin_m"] = log_rows(builder, conv.GetOutputPort("z_lin_m"),
-                                          [f"{c}_z_lin_m" for c in CORNERS])
-
-
-def _add_q2_savgs(builder, car, ch, config, handles):
-    """Q2-SAVGS (seed Table 3.7): per corner, its axle's QECL design from [sprung acceleration,
-    suspension deflection] to the equivalent link rate v (z_lin rate = -alpha_trim v), through
-    alpha^-1 at the present angle (:class:`LinkConversion`), integrated (with the design's
-    washout) and saturated into the link reference."""
-    inner, refs = _add_inner_loops(builder, car, ch, config, handles)
-    design, n, tr = handles.design, len(CORNERS), handles.trim
-    lo, hi = map(math.radians, inner.reference_range_deg())
-    conv = _add_conversion_and_references(builder, car, ch, design.tables, refs, lo, hi,
-                                          washout_hz=design.hinf["rear"].weights.link_washout_hz)
-    zlin_rates = builder.AddNamedSystem("z_lin_rate_commands", Multiplexer(n))
-    for k, c in enumerate(CORNERS):
-        axle = c.split("_")[0]
-        K = builder.AddNamedSystem(f"{c}_q2_hinf", discrete_controller(
-            design.hinf[axle].K, time_step_s=ch.time_step_s,
-            input_offsets=[0.0, tr.outputs[f"{c}_suspension_deflection_m"]]))
-        meas = builder.AddNamedSystem(f"{c}_q2_measurements", Multiplexer(2))
-        builder.Connect(handles.sensors.port(f"{c}_sprung_acceleration_m_per_s2"), meas.get_input_port(0))
-        builder.Connect(handles.sensors.port(f"{c}_suspension_deflection_m"), meas.get_input_port(1))
-        builder.Connect(meas.get_output_port(), K.get_input_port())
-        to_zlin = builder.AddNamedSystem(f"{c}_equivalent_rate", Gain(-design.alpha_trim[axle], 1))
-        builder.Connect(K.get_output_port(), to_zlin.get_input_port())
-        builder.Connect(to_zlin.get_output_port(), zlin_rates.get_input_port(k))
-    builder.Connect(zlin_rates.get_output_port(), conv.GetInputPort("z_lin_rate_m_per_s"))

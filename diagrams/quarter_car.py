@@ -1,30 +1,33 @@
-"""Quarter-car schemes of chapter 4: passive and QA-SAVGS (seed Fig 4.1), any road or load source.
+"""The quarter car's builder (seed Fig 4.1): one corner, its road or load source, its logs, around
+any scheme that fits it.
 
 .. pydrake_system::
 
     name: QuarterCar
-    input_ports: (none: the road or force source is inside)
+    input_ports:
+    - (road="exported" only) road_height_m
+    - (road="exported" only) road_height_rate_m_per_s
+    - (road="exported" only) external_force_N
     output_ports:
     - (logged: sprung acceleration, tyre and suspension deflection, link angle, road height,
-       external force, and for QA-SAVGS every actuator signal)
+       external force, and for an actuated scheme every actuator signal)
 
-``passive``: the corner with its link held at the trim angle by the ideal velocity drive (a 2000 N
-m s/rad implicit servo holding the trim torque, commanded back to the trim angle at 5 Hz,
-:func:`link_lock`): the conventional suspension with the link as a rigid bracket. ``qa-savgs``: the
-same corner driven by the PMSM actuator and the inner position loop, whose reference is the
-integrated, saturated output of the H-infinity controller (sprung acceleration and suspension
-deflection fed back). Both share the plant, the damper model, the road and the logging; only the
-link drive differs. """
+The scheme is looked up by name in the registry (:mod:`savgs_drake.diagrams.schemes`): ``passive``
+holds the link at its trim angle with the plant's ideal velocity drive; an actuated scheme such as
+``qa-savgs`` gets the corner with its PMSM actuator and inner position loop
+(:func:`make_actuated_corner`) and returns the inner loop's link-angle reference. Every scheme
+shares the plant, the damper model, the road and the logging; only the link drive differs. """
 
 import dataclasses as dc
 import math
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, PassThrough
+from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
+from savgs_drake.diagrams.rig import Prepared, Rig, road_output_ports
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
-from savgs_drake.systems.corner_plant import link_lock, make_corner_plant
-from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.road_sources import (
     force_source,
     knots,
@@ -38,6 +41,9 @@ from savgs_drake.systems.road_sources import (
 
 from savgs_drake.analysis.monitor import add_actuator_logging
 from savgs_drake.params import (
+    Actuator,
+    Corner,
+    InnerLoop,
     ParameterError,
     check_variation,
     load_actuator,
@@ -46,7 +52,6 @@ from savgs_drake.params import (
     varied_corner,
 )
 
-SCHEMES = ("passive", "qa-savgs")
 ROADS = ("sine", "bump", "random", "force-sine", "force-random", "flat")
 """``flat``: no road and no force (the trim held; closed-loop linearisation)."""
 PLANT_SIGNALS = ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "suspension_deflection_m",
@@ -118,8 +123,7 @@ class QuarterCarConfig:
     """Extra sprung mass on the simulated corner, its spring set for the nominal one."""
 
     def validate(self):
-        if self.scheme not in SCHEMES:
-            raise ParameterError(f"scheme = {self.scheme!r} is not one of {list(SCHEMES)}")
+        schemes.get(self.scheme, "quarter")
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
         return self
@@ -130,6 +134,27 @@ class QuarterCarConfig:
                              payload_kg=self.payload_kg)
 
 
+def quarter_schemes() -> list:
+    """The registered schemes that fit the quarter car."""
+    return schemes.names("quarter")
+
+
+@dc.dataclass
+class QuarterCarParams:
+    """The loaded parameters a quarter-car diagram is built from (the builder reads no file):
+    :meth:`load` gives the config's corner (damper scale and payload applied), the actuator and the
+    inner loop of its profile."""
+
+    corner: Corner
+    actuator: Actuator
+    inner: InnerLoop
+
+    @classmethod
+    def load(cls, config: "QuarterCarConfig") -> "QuarterCarParams":
+        config.validate()
+        return cls(config.corner_params(), load_actuator(), load_inner_loop(config.inner_profile))
+
+
 @dc.dataclass
 class QuarterCarHandles:
     config: QuarterCarConfig
@@ -138,8 +163,11 @@ class QuarterCarHandles:
     trim: object
     """The :class:`savgs_drake.analysis.trim.Trim` the diagram starts from."""
     actuated: object = None
+    """The actuated corner's handles (an actuated scheme; None when the links are held)."""
     design: object = None
     holding: object = None
+    parts: dict = dc.field(default_factory=dict)
+    """Named Systems the scheme kept."""
 
     def start(self, context):
         """Put ``context`` at the trim the diagram was built with (both schemes)."""
@@ -178,46 +206,79 @@ def _add_sources(builder, road: RoadConfig):
             force.GetOutputPort("external_force_N"))
 
 
-def make_quarter_car_diagram(config: QuarterCarConfig, *, trim, design=None, meshcat=None):
-    """Build the scheme of ``config`` and nothing else. ``trim``: the corner's
-    :class:`savgs_drake.analysis.trim.Trim` at the trim angle with the config's damper model; ``design``: the
-    H-infinity design (:func:`savgs_drake.studies.designs.quarter_car_design`), required for QA-SAVGS. The
-    caller computes both (:func:`savgs_drake.studies.designs.prepare_quarter_car`). ``meshcat``: a
-    ``pydrake.geometry.Meshcat`` to draw the corner on (a ``MeshcatVisualizer``, off by default).
-    Returns ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
-    config.validate()
-    params = config.corner_params()
-    trim.check_matches(params.name, config.damper_model, params.link.trim_angle_deg)
-    builder = DiagramBuilder()
-    height, rate, force = _add_sources(builder, config.road)
-    if config.scheme == "passive":
-        corner, ch = make_corner_plant(params, link_drive="velocity",
-                                       damper_model=config.damper_model)
-        builder.AddSystem(corner)
-        lock = builder.AddSystem(link_lock([params.link]))
-        builder.Connect(corner.GetOutputPort("link_angle_rad"), lock.get_input_port())
-        builder.Connect(lock.get_output_port(), corner.GetInputPort("link_rate_rad_per_s"))
-        handles = QuarterCarHandles(config, {}, ch, trim, holding=ch.holding_torque_source)
+def _add_road(builder, config: RoadConfig, road):
+    """The config's sources (``road`` None), the System ``road`` (height and rate as for
+    :func:`road_output_ports`; its ``external_force_N`` output if it has one, else no force), or
+    (``"exported"``) the three as the diagram's input ports."""
+    if road is None:
+        return _add_sources(builder, config)
+    if isinstance(road, str):
+        if road != "exported":
+            raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported'")
+        ports = []
+        for name in ("road_height_m", "road_height_rate_m_per_s", "external_force_N"):
+            through = builder.AddNamedSystem(f"{name}_input", PassThrough(1))
+            builder.ExportInput(through.get_input_port(), name)
+            ports.append(through.get_output_port())
+        return tuple(ports)
+    src = builder.AddNamedSystem("road", road)
+    height, rate = road_output_ports(src, 1)
+    if src.HasOutputPort("external_force_N"):
+        force = src.GetOutputPort("external_force_N")
     else:
-        if design is None:
-            raise ValueError(f"scheme = {config.scheme!r} needs design = an H-infinity design "
-                             "(savgs_drake.studies.designs.quarter_car_design)")
-        inner = load_inner_loop(config.inner_profile)
-        corner, ah = make_actuated_corner(params, load_actuator(), inner,
+        t = knots(config.duration_s)
+        force = builder.AddNamedSystem("force", force_source(t[[0, -1]], [0.0, 0.0])).GetOutputPort(
+            "external_force_N")
+    return height, rate, force
+
+
+def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, road=None, meshcat=None):
+    """Build ``config``'s scheme on the quarter car and nothing else, from ``prepared``
+    (:class:`Prepared`: the :class:`QuarterCarParams`, the corner's trim at its trim angle with the
+    config's damper model, the scheme's design;
+    :func:`savgs_drake.studies.designs.prepare_quarter_car` makes it). ``road``: None (the config's
+    road and force), any Drake System with ``road_height_m`` and ``road_height_rate_m_per_s``
+    outputs (or a height and its rate as its first two outputs, e.g. ``Sine``) and optionally
+    ``external_force_N``, or ``"exported"`` (the three become the diagram's input ports).
+    ``meshcat``: a ``pydrake.geometry.Meshcat`` to draw the corner on. Returns ``(diagram,
+    handles)``; call ``handles.start(context)`` before simulating."""
+    config.validate()
+    scheme = schemes.get(config.scheme, "quarter")
+    params, trim, design = prepared.params, prepared.trim, prepared.design
+    if not isinstance(params, QuarterCarParams):
+        raise TypeError(f"prepared.params = {type(params).__name__}: a QuarterCarParams "
+                        "(QuarterCarParams.load(config)) is needed")
+    corner_params = params.corner
+    trim.check_matches(corner_params.name, config.damper_model, corner_params.link.trim_angle_deg)
+    scheme.check_design(design)
+    builder = DiagramBuilder()
+    height, rate, force = _add_road(builder, config.road, road)
+    if scheme.actuated:
+        corner, ah = make_actuated_corner(corner_params, params.actuator, params.inner,
                                           damper_model=config.damper_model)
         builder.AddSystem(corner)
-        ref = builder.AddSystem(make_hinf_link_reference(
-            design.K, time_step_s=ah.corner.time_step_s,
-            trim_outputs=[0.0, trim.outputs["suspension_deflection_m"]],
-            trim_angle_rad=math.radians(params.link.trim_angle_deg),
-            angle_min_rad=math.radians(inner.reference_range_deg()[0]),
-            angle_max_rad=math.radians(inner.reference_range_deg()[1]),
-            washout_hz=design.weights.link_washout_hz))
-        for name in ("sprung_acceleration_m_per_s2", "suspension_deflection_m"):
-            builder.Connect(corner.GetOutputPort(name), ref.GetInputPort(name))
-        builder.Connect(ref.GetOutputPort("link_angle_reference_rad"),
-                        corner.GetInputPort("link_angle_reference_rad"))
         handles = QuarterCarHandles(config, {}, ah.corner, trim, actuated=ah, design=design)
+        rates = None
+    else:
+        corner, ch = make_corner_plant(corner_params, link_drive="velocity",
+                                       damper_model=config.damper_model)
+        builder.AddSystem(corner)
+        handles = QuarterCarHandles(config, {}, ch, trim, holding=ch.holding_torque_source,
+                                    design=design)
+
+        def rates(port):
+            builder.Connect(port, corner.GetInputPort("link_rate_rad_per_s"))
+    lo, hi = map(math.radians, params.inner.reference_range_deg())
+    rig = Rig("quarter", builder, corner, ("corner",), {"corner": corner_params}, trim,
+              handles.corner.time_step_s, (lo, hi), handles.loggers, handles.parts,
+              corner.GetOutputPort, link_rate_inputs=rates,
+              trim_angle_deg=corner_params.link.trim_angle_deg)
+    references = scheme.add(rig, design)
+    if scheme.actuated:
+        if references is None:
+            raise ValueError(f"scheme {scheme.name!r} is actuated but its add() returned no link "
+                             "reference")
+        builder.Connect(references, corner.GetInputPort("link_angle_reference_rad"))
         handles.loggers.update(add_actuator_logging(builder, corner))
     builder.Connect(height, corner.GetInputPort("road_height_m"))
     builder.Connect(rate, corner.GetInputPort("road_height_rate_m_per_s"))

@@ -140,6 +140,12 @@ class Damper:
     """Knee v_k of the digressive curve (ours, calibrated on ISO class C at 100 km/h)."""
     high_speed_slope_ratio: float
     """r: blow-off slope / c0 above the knee (ours: Fig 3.6 has no numbers)."""
+    road_equivalent_Ns_per_m: float
+    """The curve's equivalent linear coefficient -E[F v] / E[v^2] on the chapter-4 random road
+    (approach 1, seed 3.3.3; our 60 s record of seed 1000), measured on this corner's nonlinear
+    passive quarter car: the damper of the chapter-4 synthesis plants (QA-, Q1-, Q2-SAVGS). A
+    calibration result, as the knee is: ``savgs-drake calibrate-damper --road-equivalent --write``
+    measures and writes it; a test checks the packaged values are current."""
 
     @property
     def c0_Ns_per_m(self) -> float:
@@ -152,6 +158,9 @@ class Damper:
         _positive(f"{prefix}.knee_speed_m_per_s", self.knee_speed_m_per_s, 10.0)
         _check(f"{prefix}.high_speed_slope_ratio", self.high_speed_slope_ratio, 0.0,
                self.linear_fraction, high_open=True)
+        # Between the blow-off slope (fast strokes) and c0 (the slope at rest).
+        _check(f"{prefix}.road_equivalent_Ns_per_m", self.road_equivalent_Ns_per_m,
+               self.high_speed_slope_ratio * self.c0_Ns_per_m, self.c0_Ns_per_m)
 
 
 @dc.dataclass
@@ -537,7 +546,9 @@ def varied_corner(corner: Corner, *, damper_scale: float = 1.0, payload_kg: floa
     the digressive curve's, c0 = c / linear_fraction) and ``payload_kg`` more sprung mass at its
     sprung reference point, for which its spring is not re-set (:attr:`Corner.payload_kg`)."""
     check_variation(payload_kg, damper_scale)
-    damper = dc.replace(corner.damper, linear_Ns_per_m=corner.damper.linear_Ns_per_m * damper_scale)
+    # The whole curve scales, so its road equivalent on the same strut rates scales with it.
+    damper = dc.replace(corner.damper, linear_Ns_per_m=corner.damper.linear_Ns_per_m * damper_scale,
+                        road_equivalent_Ns_per_m=corner.damper.road_equivalent_Ns_per_m * damper_scale)
     return dc.replace(corner, damper=damper, payload_kg=corner.payload_kg + payload_kg).validate()
 
 

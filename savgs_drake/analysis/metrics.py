@@ -86,6 +86,38 @@ def ride_metrics(t, acc, tyre, susp, link_angle_rad):
     }
 
 
+def full_car_ride_metrics(t, signals, corners) -> dict:
+    """The full car's ride figures (seed 5.4): per corner (lists in ``corners`` order) the RCI (rms
+    sprung acceleration), tyre-deflection peak and rms (RHI) from the trim, suspension travel range,
+    mean PSD of the sprung acceleration over 1.5-2.5 Hz (None on a record under 1 s) and link angle
+    range (deg); the rms heave, pitch and roll accelerations and the MCI (seed eq. 5.2-5.3: rms of
+    the root-sum-square of pitch and roll accelerations)."""
+    sig, dt = signals, float(t[1] - t[0])
+    m = {"rci_m_per_s2": [rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in corners]}
+    m["tyre_deflection_peak_m"] = [
+        float(np.max(np.abs(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])))
+        for c in corners]
+    m["rhi_m"] = [rms(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])
+                  for c in corners]
+    m["suspension_travel_range_m"] = [float(np.ptp(sig[f"{c}_suspension_deflection_m"]))
+                                      for c in corners]
+    for key in ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                "roll_acceleration_rad_per_s2"):
+        m[f"rms_{key}"] = rms(sig[key])
+    m["mci_rad_per_s2"] = rms(np.hypot(sig["pitch_acceleration_rad_per_s2"],
+                                       sig["roll_acceleration_rad_per_s2"]))
+    psd_2hz = []
+    for c in corners:
+        f, pxx = psd(sig[f"{c}_sprung_acceleration_m_per_s2"], dt, 4.0)
+        band = (f >= 1.5) & (f <= 2.5)
+        psd_2hz.append(float(np.mean(pxx[band])) if band.any() else None)
+    m["acc_psd_2hz_m2_per_s4_per_hz"] = psd_2hz
+    m["link_angle_range_deg"] = [[float(np.degrees(sig[f"{c}_link_angle_rad"].min())),
+                                  float(np.degrees(sig[f"{c}_link_angle_rad"].max()))]
+                                 for c in corners]
+    return m
+
+
 def improvement_pct(passive, active):
     """Reduction of ``active`` relative to ``passive`` in percent (positive = better)."""
     return 100.0 * (1.0 - active / passive)

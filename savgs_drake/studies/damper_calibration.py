@@ -25,7 +25,8 @@ linear FCL (damper c) driven by the same four road profiles, in third-octave ban
 
 import copy
 import dataclasses as dc
-import functools
+import re
+from pathlib import Path
 
 import control
 import numpy as np
@@ -33,10 +34,13 @@ from scipy import optimize, signal
 
 from savgs_drake.analysis.metrics import rms
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
+from savgs_drake.analysis.trim import trim
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, QuarterCarParams, RoadConfig
+from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.linear import lti
 from savgs_drake.linear.full_car import linearise_full_car
-from savgs_drake.params import Corner, load_corner
+from savgs_drake.params import Corner, ParameterError, load_actuator, load_corner, load_inner_loop
+from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.studies.quarter_car import simulate_quarter_car
 from savgs_drake.systems.full_car_plant import CORNERS
@@ -94,15 +98,6 @@ def with_knees(knees: dict, front: Corner = None, rear: Corner = None):
     return out
 
 
-def with_damper_coefficient(params: Corner, c_Ns_per_m: float) -> Corner:
-    """A copy of ``params`` whose linear damper has coefficient ``c_Ns_per_m`` (e.g. the equivalent
-    on a given road), for linear models; the nonlinear curve keeps its c0 and knee only in name, so
-    use the copy with ``damper_model="linear"``."""
-    p = copy.deepcopy(params)
-    p.damper.linear_Ns_per_m = float(c_Ns_per_m)
-    return p.validate()
-
-
 @dc.dataclass
 class DamperCheck:
     """A nonlinear passive full-car run scored against the linear model (see module docstring)."""
@@ -147,7 +142,8 @@ def _passive_run(corners, road_class, speed_kmh, length_m, seed):
 
     config = FullCarConfig("passive", FullCarRoadConfig(road_class, seed, speed_kmh, length_m),
                            damper_model="nonlinear")
-    return simulate_full_car(config, front=corners["front"], rear=corners["rear"])
+    return simulate_full_car(config, prepare_full_car(config, front=corners["front"],
+                                                      rear=corners["rear"]))
 
 
 def third_octave_errors_db(t, nonlinear, linear, band_hz=PSD_BAND_HZ, nperseg_s=4.0):
@@ -247,23 +243,32 @@ CHAPTER4_DESIGN_ROAD_SEED = 1000
 """Seed of the approach-1 record on which the chapter-4 design damper is measured (ours; not one of
 the evaluation seeds, and long enough that the equivalent is a property of the road class)."""
 CHAPTER4_DESIGN_ROAD_S = 60.0
+ROAD_EQUIVALENT_KEY = "road_equivalent_Ns_per_m"
 
 
-def quarter_car_road_equivalent(corner: str | Corner = "rear", *, seed=CHAPTER4_DESIGN_ROAD_SEED,
-                                duration_s=CHAPTER4_DESIGN_ROAD_S) -> float:
-    """Equivalent damper coefficient (N s/m) of the nonlinear passive quarter car on the chapter-4
-    random road (approach 1, seed 3.3.3), from its logged damper force and strut rate. A packaged
-    corner (``"front"`` or ``"rear"``) is measured once per process: every design of that corner
-    asks. A YAML path or a :class:`Corner` is measured at each call (its file may change)."""
-    if isinstance(corner, str) and corner in ("front", "rear"):
-        return _packaged_road_equivalent(corner, seed, duration_s)
-    return _road_equivalent(corner, seed, duration_s)
-
-
-def _road_equivalent(corner, seed, duration_s) -> float:
-    run = simulate_quarter_car(QuarterCarConfig(
-        "passive", RoadConfig("random", seed, duration_s), corner=corner, damper_model="nonlinear"))
+def quarter_car_road_equivalent(corner: str | Path | Corner = "rear", *,
+                                seed=CHAPTER4_DESIGN_ROAD_SEED, duration_s=CHAPTER4_DESIGN_ROAD_S) -> float:
+    """Measure the equivalent damper coefficient (N s/m) of the nonlinear passive quarter car on
+    the chapter-4 random road (approach 1, seed 3.3.3), from its logged damper force and strut
+    rate: the value stored as ``damper.road_equivalent_Ns_per_m`` in a corner's YAML, which the
+    chapter-4 designs use (``savgs-drake calibrate-damper --road-equivalent`` runs this)."""
+    config = QuarterCarConfig("passive", RoadConfig("random", seed, duration_s), damper_model="nonlinear")
+    params = corner if isinstance(corner, Corner) else load_corner(corner)
+    prepared = Prepared(QuarterCarParams(params, load_actuator(), load_inner_loop(config.inner_profile)),
+                        trim(params, params.link.trim_angle_deg, link_drive="velocity",
+                             damper_model="nonlinear"))
+    run = simulate_quarter_car(config, prepared)
     return equivalent_coefficient(run.signals["strut_rate_m_per_s"], run.signals["damper_force_N"])
 
 
-_packaged_road_equivalent = functools.cache(_road_equivalent)
+def write_road_equivalent(path: str | Path, value_Ns_per_m: float):
+    """Set ``damper.road_equivalent_Ns_per_m`` in the corner YAML ``path`` to ``value_Ns_per_m``
+    (its full precision), keeping every other line and comment; atomically."""
+    from savgs_drake.reporting.atomic import atomic_write_text
+
+    path = Path(path)
+    text = path.read_text()
+    pattern = re.compile(rf"^(\s+{ROAD_EQUIVALENT_KEY}:\s*)([^\s#]+)", re.MULTILINE)
+    if len(pattern.findall(text)) != 1:
+        raise ParameterError(f"{path}: expected one line '{ROAD_EQUIVALENT_KEY}: ...' under damper")
+    atomic_write_text(path, pattern.sub(lambda m: f"{m.group(1)}{float(value_Ns_per_m)!r}", text))

@@ -7,9 +7,9 @@ from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.monitor import OperatingPoints, check_limits, operating_points
-from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
-from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.diagrams.rig import Prepared
+from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.quarter_car import raise_if_diverged
 from savgs_drake.systems.fault_supervisor import supervisor_report
 from savgs_drake.systems.full_car_plant import CORNERS
@@ -23,23 +23,19 @@ class FullCarRun:
     metrics: dict
 
 
-def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) -> FullCarRun:
-    """Simulate a full-car scheme from the trim and compute the chapter-5 metrics (``front``,
-    ``rear``: corner parameters instead of the packaged ones; ``trim``: the car's, computed when
-    None; ``design``: what the SAVGS schemes need, see
-    :func:`savgs_drake.studies.designs.prepare_full_car`)."""
-
-    if trim is None:
-        trim = trim_full_car(90.0, damper_model=config.damper_model, **config.car_params(front, rear))
-    diagram, handles = make_full_car_diagram(config, trim=trim, design=design, front=front,
-                                             rear=rear)
+def simulate_full_car(config, prepared: Prepared, *, road=None) -> FullCarRun:
+    """Simulate a full-car scheme from the trim and compute the chapter-5 metrics. ``prepared``:
+    the parameters, the car's trim and the scheme's design
+    (:func:`savgs_drake.studies.designs.prepare_full_car` makes it); ``road``: another road System
+    (:func:`make_full_car_diagram`)."""
+    diagram, handles = make_full_car_diagram(config, prepared, road=road)
+    trim = prepared.trim
     context = diagram.CreateDefaultContext()
     handles.start(context)
     handles.advance(Simulator(diagram, context), handles.duration_s)
     pts = operating_points(handles.loggers, context)
     sig, t = pts.signals, pts.time_s
     raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig, [f"{c}_" for c in CORNERS])
-    dt = float(t[1] - t[0])
     road = config.road
     m = {"scheme": config.scheme, "road": road.kind, "seed": road.seed,
          "speed_kmh": road.bump_speed_kmh if road.kind == "bump-left" else road.speed_kmh,
@@ -49,34 +45,12 @@ def simulate_full_car(config, *, front=None, rear=None, trim=None, design=None) 
         m.update(supervisor_report(handles.supervisor, context, CORNERS, handles.sensors.signals()))
     if handles.manoeuvre is not None:
         m.update(manoeuvre_metrics(handles.manoeuvre, t, sig, trim))
-    m["rci_m_per_s2"] = [mt.rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in CORNERS]
-    m["tyre_deflection_peak_m"] = [
-        float(np.max(np.abs(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])))
-        for c in CORNERS]
-    m["rhi_m"] = [mt.rms(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])
-                  for c in CORNERS]
-    m["suspension_travel_range_m"] = [float(np.ptp(sig[f"{c}_suspension_deflection_m"]))
-                                      for c in CORNERS]
-    for key in ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
-                "roll_acceleration_rad_per_s2"):
-        m[f"rms_{key}"] = mt.rms(sig[key])
-    # MCI, seed eq. 5.2-5.3: rms of the root-sum-square of pitch and roll accelerations.
-    m["mci_rad_per_s2"] = mt.rms(np.hypot(sig["pitch_acceleration_rad_per_s2"],
-                                          sig["roll_acceleration_rad_per_s2"]))
-    psd_2hz = []
-    for c in CORNERS:
-        f, pxx = mt.psd(sig[f"{c}_sprung_acceleration_m_per_s2"], dt, 4.0)
-        band = (f >= 1.5) & (f <= 2.5)
-        psd_2hz.append(float(np.mean(pxx[band])) if band.any() else None)  # None: record < 1 s
-    m["acc_psd_2hz_m2_per_s4_per_hz"] = psd_2hz
-    m["link_angle_range_deg"] = [[float(np.degrees(sig[f"{c}_link_angle_rad"].min())),
-                                  float(np.degrees(sig[f"{c}_link_angle_rad"].max()))]
-                                 for c in CORNERS]
-    if config.scheme == "passive":
+    m.update(mt.full_car_ride_metrics(t, sig, CORNERS))
+    if handles.drives is None:
         m.update(power_mean_W=[0.0] * 4, power_peak_W=[0.0] * 4, limits_violated=False,
                  violations=[])
     else:
-        actuator, inner = load_actuator(), load_inner_loop(config.inner_profile)
+        actuator, inner = prepared.params.actuator, prepared.params.inner
         violations, means, peaks = [], [], []
         for c in CORNERS:
             sub = OperatingPoints(t, {k.removeprefix(f"{c}_"): v for k, v in sig.items()
@@ -134,7 +108,7 @@ def manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None
     arguments, for dask workers: chapter 7)."""
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre=manoeuvre,
                         lateral_acceleration_m_per_s2=lateral_acceleration_m_per_s2 or 5.0)
-    return simulate_full_car(cfg, design=design)
+    return simulate_full_car(cfg, prepare_full_car(cfg, design=design))
 
 
 def road_case(road, seed, scheme, length_m, bump_duration_s, design=None) -> FullCarRun:
@@ -147,4 +121,4 @@ def road_case(road, seed, scheme, length_m, bump_duration_s, design=None) -> Ful
     else:
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed,
                                                                    length_m=length_m))
-    return simulate_full_car(cfg, design=design)
+    return simulate_full_car(cfg, prepare_full_car(cfg, design=design))

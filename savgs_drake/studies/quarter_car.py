@@ -7,9 +7,8 @@ from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis import metrics
 from savgs_drake.analysis.monitor import check_limits, operating_points
-from savgs_drake.analysis.trim import trim as trim_corner
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, make_quarter_car_diagram
-from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
@@ -48,14 +47,11 @@ class QuarterCarRun:
     design: object = None
 
 
-def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) -> QuarterCarRun:
-    """Simulate ``config`` from the trim and compute every metric. ``trim``: the corner's
-    (computed when None); ``design``: the H-infinity design QA-SAVGS needs
-    (:func:`savgs_drake.studies.designs.prepare_quarter_car` computes both)."""
-    if trim is None:
-        params = config.corner_params()
-        trim = trim_corner(params, params.link.trim_angle_deg, damper_model=config.damper_model)
-    diagram, handles = make_quarter_car_diagram(config, trim=trim, design=design)
+def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=None) -> QuarterCarRun:
+    """Simulate ``config`` from the trim and compute every metric. ``prepared``: the parameters,
+    the corner's trim and the scheme's design (:func:`savgs_drake.studies.designs.prepare_quarter_car`
+    makes it); ``road``: another road System (:func:`make_quarter_car_diagram`)."""
+    diagram, handles = make_quarter_car_diagram(config, prepared, road=road)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)
@@ -66,7 +62,7 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
     t = points.time_s
     m = metrics.ride_metrics(t, sig["sprung_acceleration_m_per_s2"], sig["tyre_deflection_m"],
                              sig["suspension_deflection_m"], sig["link_angle_rad"])
-    m.update(_actuator_metrics(points, config, handles))
+    m.update(_actuator_metrics(points, prepared.params, handles))
     road = config.road
     scored = road.duration_s >= road.min_duration_s  # else the figures below are None
     if road.kind == "sine" and not scored:
@@ -87,14 +83,13 @@ def simulate_quarter_car(config: QuarterCarConfig, *, trim=None, design=None) ->
     return QuarterCarRun(config, t, sig, m, handles.design)
 
 
-def _actuator_metrics(points, config, handles):
+def _actuator_metrics(points, params, handles):
     if handles.actuated is None:
         # Passive: the link is a rigid bracket; no actuator, no power, nothing to violate.
         return {"power_mean_W": 0.0, "power_peak_W": 0.0, "max_abs_torque_Nm": 0.0,
                 "max_abs_link_speed_rad_per_s": 0.0, "limits_violated": False, "violations": [],
                 "energy_balance_error": None}
-    actuator = load_actuator()
-    inner = load_inner_loop(config.inner_profile)
+    actuator, inner = params.actuator, params.inner
     lim = check_limits(points, inner.limits, actuator)
     p = points["electrical_power_W"]
     return {"power_mean_W": float(np.mean(p)), "power_peak_W": lim.max_power_W,

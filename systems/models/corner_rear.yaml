@@ -12,6 +12,7 @@ damper:                          # Table 3.5 c_s and Fig 3.6 c0 (reference only)
   linear_fraction: 0.41          # Table 3.4
   knee_speed_m_per_s: 0.0726   # calibrated: savgs-drake calibrate-damper (ISO 8608 C, 100 km/h, 1 km, seed 0)
   high_speed_slope_ratio: 0.15   # ours
+  road_equivalent_Ns_per_m: 8461.01838915553   # measured: savgs-drake calibrate-damper --road-equivalent (chapter-4 random road, seed 1000, 60 s)
 tyre:
   stiffness_N_per_m: 275000.0    # Table 3.5
   damping_Ns_per_m: 300.0        # Table 3.5

@@ -1,0 +1,117 @@
+"""What a car's builder hands a scheme: the :class:`Rig`.
+
+A scheme's ``add(rig, design)`` (:mod:`savgs_drake.diagrams.schemes`) adds its controllers to
+``rig.builder``, reads the car's measurements through ``rig.measurement(name)`` (the same port a
+sensor fault intercepts), logs what it wants kept with ``rig.log``, keeps named parts for its
+caller in ``rig.parts``, and returns its link-angle references (an output port of one row per
+corner of ``rig.corners``, rad); a scheme whose links are held (not ``actuated``) connects
+``rig.drive_link_rates`` instead and returns None. Everything else (plant, road, drives, fault
+supervision, the common logs) is the builder's.
+"""
+
+import dataclasses as dc
+import math
+import typing
+from collections.abc import Callable
+
+from pydrake.systems.primitives import LogVectorOutput
+
+from savgs_drake.analysis.monitor import log_rows
+
+
+@dc.dataclass
+class Rig:
+    car_kind: str
+    """``"quarter"`` or ``"full"``."""
+    builder: object
+    car: object
+    """The car's plant (a Drake Diagram; the quarter car's includes its drive)."""
+    corners: tuple
+    """The corners, in the order of every link vector (quarter car: one)."""
+    corner_params: dict
+    """Corner name -> :class:`savgs_drake.params.Corner` of the simulated car."""
+    trim: object
+    """The car's :class:`savgs_drake.analysis.trim.Trim` (``trim.outputs[...]``: the trim's
+    measurements)."""
+    time_step_s: float
+    reference_range_rad: tuple
+    """(low, high) of the link-angle references the inner loop accepts (rad)."""
+    loggers: dict
+    parts: dict
+    """Named Systems a scheme keeps for its caller (e.g. FE-SAVGS's ``z_lin_reference``)."""
+    measure: Callable
+    """name -> the output port the controllers read."""
+    link_rate_inputs: Callable | None = None
+    """Not actuated: port -> connect it to the link-rate inputs (one row per corner)."""
+    trim_angle_deg: float = 90.0
+
+    @property
+    def trim_angle_rad(self) -> float:
+        return math.radians(self.trim_angle_deg)
+
+    @property
+    def n(self) -> int:
+        return len(self.corners)
+
+    def measurement(self, name: str):
+        """The car output port ``name`` as the controllers read it."""
+        return self.measure(name)
+
+    def axle(self, corner: str) -> str:
+        return corner.split("_")[0]
+
+    def add(self, name: str, system):
+        """``builder.AddNamedSystem(name, system)``."""
+        return self.builder.AddNamedSystem(name, system)
+
+    def connect(self, output_port, input_port):
+        self.builder.Connect(output_port, input_port)
+
+    def log(self, name: str, port, rows=None):
+        """Log ``port`` every step under ``name`` (or as the row signals ``rows``)."""
+        self.loggers[name] = (LogVectorOutput(port, self.builder) if rows is None
+                              else log_rows(self.builder, port, rows))
+
+    def per_corner(self, stem: str) -> list:
+        """``[f"{corner}_{stem}" ...]`` (the quarter car's signals carry no corner prefix)."""
+        return [stem] if self.car_kind == "quarter" else [f"{c}_{stem}" for c in self.corners]
+
+    def drive_link_rates(self, port):
+        """Connect ``port`` (one link rate per corner, rad/s) to the car's link-rate inputs."""
+        if self.link_rate_inputs is None:
+            raise ValueError("this rig's links are driven by actuators: return the link-angle "
+                             "references instead")
+        self.link_rate_inputs(port)
+
+
+class Prepared(typing.NamedTuple):
+    """Everything a car's builder takes besides the config: the loaded parameters
+    (:class:`savgs_drake.diagrams.full_car.FullCarParams` or
+    :class:`savgs_drake.diagrams.quarter_car.QuarterCarParams`), the trim and the scheme's design,
+    with the design's cache key and where it came from (``"given"`` when the caller brought it).
+    ``prepared._replace(design=mine)`` runs a scheme with another design."""
+
+    params: object
+    trim: object
+    design: object = None
+    design_key: str = ""
+    design_source: str = "given"
+
+
+def road_output_ports(system, size: int) -> list:
+    """A road System's height and height-rate output ports: those named ``road_height_m`` and
+    ``road_height_rate_m_per_s``, else its first two outputs (a ``pydrake`` ``Sine``'s value and
+    first derivative); each must have ``size`` rows (one per wheel)."""
+    names = [system.get_output_port(k).get_name() for k in range(system.num_output_ports())]
+    if {"road_height_m", "road_height_rate_m_per_s"} <= set(names):
+        ports = [system.GetOutputPort("road_height_m"), system.GetOutputPort("road_height_rate_m_per_s")]
+    elif system.num_output_ports() >= 2:
+        ports = [system.get_output_port(0), system.get_output_port(1)]
+    else:
+        raise ValueError(f"road System {system.get_name()!r} has outputs {names}: it needs "
+                         "road_height_m and road_height_rate_m_per_s (or a height and a rate first)")
+    for p in ports:
+        if p.size() != size:
+            raise ValueError(f"road System {system.get_name()!r} output {p.get_name()!r} has "
+                             f"{p.size()} rows; the car has {size} wheel(s)")
+    return ports

@@ -1,0 +1,143 @@
+"""Schemes registered by name: a scheme is one module, and adding one edits nothing else.
+
+A scheme (:class:`Scheme`) declares its ``name``, the ``cars`` it fits, whether it drives the links
+(``actuated``: the PMSM actuators and inner position loops; otherwise the links are held at the
+trim as rigid brackets), the car output ports its controllers read (``measurements``), its design
+recipe (``design``: a pure function of the loaded parameters, see :class:`DesignRequest`) and how it
+joins a car's builder (``add``). The builders (:mod:`savgs_drake.diagrams.quarter_car`,
+:mod:`savgs_drake.diagrams.full_car`) build the plant, the road, the drives and the logging, then
+call ``scheme.add(rig, design)`` with a *rig* (:class:`savgs_drake.diagrams.rig.Rig`): the builder,
+the car, the trim, the measurements as the controllers read them, the reference range, a logger. An
+actuated scheme returns the output port of its link-angle references (one per corner, rad); the
+others connect the link-rate inputs themselves (``rig.drive_link_rates``) and return None.
+
+Where the registry finds schemes:
+
+* every module of this package whose name does not start with ``_`` defines ``SCHEME``;
+* every entry point of the group ``savgs_drake.schemes`` (a third party's package, or the README's
+  "Writing your own scheme") names a :class:`Scheme`;
+* :func:`register` adds one at run time (a notebook, a test).
+
+``design_for(name, request)`` gives a scheme's design through the content-keyed disk cache
+(:mod:`savgs_drake.synthesis.cache`): computed once, reused while no input changes.
+"""
+
+import dataclasses as dc
+import importlib
+import importlib.metadata
+import pkgutil
+from collections.abc import Callable
+from pathlib import Path
+
+from savgs_drake.params import ParameterError
+
+CARS = ("quarter", "full")
+ENTRY_POINT_GROUP = "savgs_drake.schemes"
+
+
+@dc.dataclass(frozen=True)
+class DesignRequest:
+    """What a design depends on besides the packaged model files: the car, the corner (quarter
+    car: ``front``, ``rear`` or a corner YAML path) and an optional weights file ('' = the scheme's
+    packaged one)."""
+
+    car: str = "full"
+    corner: str = "rear"
+    weights: str = ""
+
+    def options(self) -> dict:
+        return {"car": self.car, "corner": str(self.corner), "weights": str(self.weights)}
+
+
+@dc.dataclass(frozen=True)
+class Scheme:
+    """One control scheme (module docstring)."""
+
+    name: str
+    cars: tuple
+    summary: str
+    """One line for ``--help`` and the README's table."""
+    add: Callable
+    """``add(rig, design) -> OutputPort | None``: wire the controllers into ``rig.builder``."""
+    design: Callable | None = None
+    """``design(request: DesignRequest) -> design`` (a picklable object), or None: no design."""
+    actuated: bool = True
+    measurements: tuple = ()
+    """Full car: the car output ports the controllers read (a ``sensor-loss`` fault may name any
+    of their entries); the quarter car's controllers read its ports directly."""
+    design_type: type | tuple | None = None
+    """What ``add`` accepts as a design (checked before building; None: anything)."""
+    thesis: str = ""
+    """Where the scheme is in the thesis (seed section), for the help text."""
+
+    def fits(self, car: str) -> bool:
+        return car in self.cars
+
+    def check_design(self, design):
+        """ValueError unless ``design`` is what this scheme's ``add`` takes."""
+        if self.design is None:
+            return
+        if design is None or (self.design_type is not None and not isinstance(design, self.design_type)):
+            want = self.design_type.__name__ if isinstance(self.design_type, type) else "its design"
+            raise ValueError(f"scheme = {self.name!r} needs design = {want} (its recipe: "
+                             f"savgs_drake.diagrams.schemes.design_for({self.name!r}, ...)); got "
+                             f"{type(design).__name__}")
+
+
+_REGISTRY: dict[str, Scheme] = {}
+_LOADED = False
+
+
+def register(scheme: Scheme, *, replace: bool = False) -> Scheme:
+    """Add ``scheme`` to the registry (ValueError if its name is taken, unless ``replace``)."""
+    if not isinstance(scheme, Scheme):
+        raise TypeError(f"scheme = {scheme!r} is not a savgs_drake.diagrams.schemes.Scheme")
+    bad = [c for c in scheme.cars if c not in CARS]
+    if bad or not scheme.cars:
+        raise ValueError(f"scheme {scheme.name!r}: cars = {scheme.cars!r}; allowed: {list(CARS)}")
+    if scheme.name in _REGISTRY and not replace and _REGISTRY[scheme.name] is not scheme:
+        raise ValueError(f"scheme name {scheme.name!r} is already registered")
+    _REGISTRY[scheme.name] = scheme
+    return scheme
+
+
+def _load():
+    global _LOADED
+    if _LOADED:
+        return
+    _LOADED = True
+    for info in pkgutil.iter_modules([str(Path(__file__).parent)]):
+        if not info.name.startswith("_"):
+            register(importlib.import_module(f"{__name__}.{info.name}").SCHEME)
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        obj = ep.load()
+        register(getattr(obj, "SCHEME", obj))
+
+
+def names(car: str | None = None) -> list:
+    """The registered schemes' names (that fit ``car``, when given), shipped ones first."""
+    _load()
+    return [n for n, s in _REGISTRY.items() if car is None or s.fits(car)]
+
+
+def get(name: str, car: str | None = None) -> Scheme:
+    """The scheme ``name`` (ParameterError naming what is allowed, also if it does not fit ``car``)."""
+    _load()
+    allowed = names(car)
+    if name not in allowed:
+        where = f" for car = {car!r}" if car else ""
+        raise ParameterError(f"scheme = {name!r} is not one of {allowed}{where}")
+    return _REGISTRY[name]
+
+
+def design_for(name: str, request: DesignRequest | None = None, *, use_cache: bool = True):
+    """The design of scheme ``name`` for ``request`` as a
+    :class:`savgs_drake.synthesis.cache.CachedDesign` (``.design``, ``.key``, ``.source``); a
+    scheme without a design gives ``.design`` None."""
+    from savgs_drake.synthesis.cache import CachedDesign, cached
+
+    request = request or DesignRequest()
+    scheme = get(name, request.car)
+    if scheme.design is None:
+        return CachedDesign(None, "", "none", 0.0)
+    return cached(name, request.options(), lambda: scheme.design(request), use_cache=use_cache)

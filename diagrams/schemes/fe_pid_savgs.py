@@ -1,0 +1,33 @@
+"""``fe-pid-savgs`` (seed 7.1, Fig 7.1): FE-SAVGS for the ride, the attitude PID for the pose.
+
+The PID's link-angle references pass through beta (the alpha/beta conversion) into FE-SAVGS's
+z_lin references (``rig.parts["z_lin_reference"]``); FE-SAVGS's own design uses the heavier
+tracking weight of ``hinf_fe_pid_savgs.yaml`` so that it does not yield to the moments the PID
+corrects.
+"""
+
+import numpy as np
+from pydrake.systems.primitives import ConstantVectorSource
+
+from savgs_drake.diagrams.schemes import Scheme
+from savgs_drake.diagrams.schemes._parts import FE_MEASUREMENTS, PID_MEASUREMENTS, add_attitude_pid, add_fe_loop
+from savgs_drake.synthesis.recipes import FePidSavgsDesign, fe_pid_savgs_design
+from savgs_drake.systems.link_conversion import LinkConversion
+
+
+def add(rig, design):
+    lo, hi = rig.reference_range_rad
+    pid_references = add_attitude_pid(rig, design.pid)
+    beta = rig.parts["z_lin_reference"] = rig.add("z_lin_reference", LinkConversion(
+        [design.fe.tables[rig.axle(c)] for c in rig.corners], lo, hi))
+    rig.connect(pid_references, beta.GetInputPort("link_angle_rad"))
+    still = rig.add("z_lin_reference_rate_unused", ConstantVectorSource(np.zeros(rig.n)))
+    rig.connect(still.get_output_port(), beta.GetInputPort("z_lin_rate_m_per_s"))
+    return add_fe_loop(rig, design.fe, beta.GetOutputPort("z_lin_m"))
+
+
+SCHEME = Scheme(name="fe-pid-savgs", cars=("full",), add=add,
+                design=lambda request: fe_pid_savgs_design(request.weights or None),
+                design_type=FePidSavgsDesign,
+                measurements=tuple(dict.fromkeys(FE_MEASUREMENTS + PID_MEASUREMENTS)),
+                summary="FE-SAVGS for the ride with the attitude PID's references through beta")

@@ -1,0 +1,25 @@
+"""``fe-savgs`` (seed 6.2-6.3, Fig 6.8): H-infinity on the hand-derived FECL.
+
+The controller drives the four equivalent actuators' z_lin rates from the z_lin tracking errors
+(references zero: ``rig.parts["z_lin_reference"]``), the suspension extension rates at the wheels
+and the heave, pitch and roll accelerations; the alpha/beta conversion of each link turns them into
+link rates, integrated and saturated into the references.
+"""
+
+import numpy as np
+from pydrake.systems.primitives import ConstantVectorSource
+
+from savgs_drake.diagrams.schemes import Scheme
+from savgs_drake.diagrams.schemes._parts import FE_MEASUREMENTS, add_fe_loop
+from savgs_drake.synthesis.recipes import FeSavgsDesign, fe_savgs_design
+
+
+def add(rig, design):
+    ref = rig.parts["z_lin_reference"] = rig.add("z_lin_reference", ConstantVectorSource(np.zeros(rig.n)))
+    return add_fe_loop(rig, design, ref.get_output_port())
+
+
+SCHEME = Scheme(name="fe-savgs", cars=("full",), add=add,
+                design=lambda request: fe_savgs_design(request.weights or None),
+                design_type=FeSavgsDesign, measurements=FE_MEASUREMENTS,
+                summary="H-infinity on the hand-derived FECL through the alpha/beta link conversion")

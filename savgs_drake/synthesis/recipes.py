@@ -1,0 +1,171 @@
+"""The design recipes of the shipped schemes: pure functions of the YAML files (corners, vehicle,
+weights) that never run a simulation.
+
+* QA-SAVGS (seed 4.3): the H-infinity design on our linearisation of a corner at 90 deg whose
+  linear damper is the *road equivalent* of its digressive one (:func:`design_corner`): the
+  coefficient -E[F v] / E[v^2] of the nonlinear passive quarter car on the chapter-4 random road,
+  a calibration result stored in the corner's YAML (``damper.road_equivalent_Ns_per_m``, written by
+  ``savgs-drake calibrate-damper --road-equivalent --write``; a test re-measures it);
+* Q1-SAVGS: that design for each axle; Q2-SAVGS (seed Table 3.7): the same weights on each axle's
+  hand-derived QECL;
+* F-SAVGS (seed 5.3): the design on our FCL; FE-SAVGS (seed 6.2): on the FECL, with each axle's
+  alpha/beta conversion table; FE-PID-SAVGS (seed 7.1): its own FE design and the attitude PID's
+  gains; PID-SAVGS: the gains alone.
+
+Every design returned is a typed dataclass that pickles (with cloudpickle: python-control state
+spaces hold lambdas), so the scheme registry can cache it on disk
+(:mod:`savgs_drake.synthesis.cache`).
+"""
+
+import dataclasses as dc
+from pathlib import Path
+
+import numpy as np
+
+from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.linear.corner import LinearCorner, linearise
+from savgs_drake.linear.fecl import Fecl, fecl, fecl_parameters
+from savgs_drake.linear.full_car import linearise_full_car
+from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
+from savgs_drake.linear.qecl import qecl
+from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
+from savgs_drake.synthesis.hinf import HinfDesign, design_quarter_car, load_weights
+from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
+from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
+from savgs_drake.systems.corner_plant import make_corner_plant
+from savgs_drake.systems.full_car_plant import full_car_corner_params
+from savgs_drake.systems.link_conversion import ConversionTable
+
+AXLES = ("front", "rear")
+
+
+def with_damper_coefficient(params: Corner, c_Ns_per_m: float) -> Corner:
+    """A copy of ``params`` whose linear damper has coefficient ``c_Ns_per_m`` (e.g. the equivalent
+    on a given road), for linear models; the nonlinear curve keeps its c0 and knee only in name, so
+    use the copy with ``damper_model="linear"``."""
+    return dc.replace(params, damper=dc.replace(params.damper, linear_Ns_per_m=float(c_Ns_per_m))
+                      ).validate()
+
+
+def design_damper_Ns_per_m(corner: str | Path | Corner = "rear") -> float:
+    """The damper coefficient of the chapter-4 synthesis plant: the corner's stored road
+    equivalent (``damper.road_equivalent_Ns_per_m``)."""
+    params = corner if isinstance(corner, Corner) else load_corner(corner)
+    return params.damper.road_equivalent_Ns_per_m
+
+
+def design_corner(corner: str | Path | Corner = "rear", damper_Ns_per_m: float | None = None) -> Corner:
+    """The corner parameters linearised for the chapter-4 design: its linear damper is the road
+    equivalent (``damper_Ns_per_m``, the stored one when None)."""
+    params = corner if isinstance(corner, Corner) else load_corner(corner)
+    c = params.damper.road_equivalent_Ns_per_m if damper_Ns_per_m is None else damper_Ns_per_m
+    return with_damper_coefficient(params, c)
+
+
+def design_linearisation(corner: str | Path | Corner = "rear", damper_Ns_per_m: float | None = None):
+    """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg (the
+    design, the weight sweep and the H2 bound share it)."""
+    return linearise(design_corner(corner, damper_Ns_per_m), 90.0)
+
+
+def quarter_car_design(corner: str | Path | Corner = "rear", weights: str | Path | None = None, *,
+                       linearisation=None) -> HinfDesign:
+    """QA-SAVGS: the H-infinity design on ``linearisation`` (default :func:`design_linearisation`
+    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
+    lin = design_linearisation(corner) if linearisation is None else linearisation
+    return design_quarter_car(lin, load_weights(weights or None))
+
+
+@dc.dataclass
+class AxleDesigns:
+    """Q1-SAVGS: one quarter-car design per axle, each applied at both of its corners."""
+
+    front: HinfDesign
+    rear: HinfDesign
+
+    def of(self, corner: str) -> HinfDesign:
+        """The design of ``corner`` (``front_left`` ... or an axle name)."""
+        return getattr(self, corner.split("_")[0])
+
+
+def q1_savgs_design() -> AxleDesigns:
+    """Q1-SAVGS (seed 4.4.2, method 1): the chapter-4 design on each axle's corner."""
+    return AxleDesigns(*(quarter_car_design(axle) for axle in AXLES))
+
+
+def full_car_design(weights: str | Path | None = None, *, fcl=None):
+    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None) at 90 deg with
+    the weights file ``weights`` (None: ``hinf_full_car.yaml``)."""
+    fcl = linearise_full_car(90.0, road_input="height") if fcl is None else fcl
+    return design_full_car(fcl, load_full_car_weights(weights or None))
+
+
+@dc.dataclass
+class FeSavgsDesign:
+    """FE-SAVGS: the H-infinity design on the FECL and each axle's alpha/beta conversion table."""
+
+    hinf: FeDesign
+    tables: dict
+    """axle -> :class:`savgs_drake.systems.link_conversion.ConversionTable`."""
+    fecl: Fecl
+
+
+def fe_savgs_design(weights: str | Path | None = None, *, table_step_deg: float = 2.0) -> FeSavgsDesign:
+    """FE-SAVGS on the FECL of our plant at 90 deg, with the weights file ``weights`` (None: the
+    set used, ``hinf_fe_savgs.yaml``; the seed 6.2.2 set is ``hinf_fe_savgs_thesis.yaml``), and
+    the full car's corners' conversion tables from the Drake kinematics."""
+    model = fecl(fecl_parameters(90.0))
+    v = load_vehicle()
+    params = full_car_corner_params(v, load_corner("front"), load_corner("rear"))
+    tables = {a: ConversionTable.from_equivalent(equivalent_properties(
+        make_corner_plant(params[a])[1], 90.0, table_step_deg=table_step_deg)) for a in params}
+    return FeSavgsDesign(design_fe_savgs(model, load_fe_weights(weights or None)), tables, model)
+
+
+@dc.dataclass
+class Q2SavgsDesign:
+    """Q2-SAVGS (seed Table 3.7): per axle, the chapter-4 design on that corner's QECL (its input
+    the equivalent link rate at the trim, v = -z_lin rate / alpha_trim, so the chapter-4 weights
+    keep their meaning), the alpha/beta table and alpha at the trim."""
+
+    hinf: dict
+    tables: dict
+    alpha_trim: dict
+
+
+def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
+    """Q2-SAVGS on the QECL of each axle's corner, its damper the chapter-4 road equivalent."""
+    hinf, tables, alpha = {}, {}, {}
+    for axle in AXLES:
+        params = design_corner(axle)
+        eq = equivalent_properties(make_corner_plant(params)[1], 90.0, table_step_deg=2.0)
+        A, B, C, D = qecl(params.sprung_mass_kg, params.unsprung_mass_kg, eq.k_eq_N_per_m,
+                          eq.c_eq_Ns_per_m, params.tyre.stiffness_N_per_m,
+                          params.tyre.damping_Ns_per_m)
+        a = eq.alpha_m_per_rad
+        scale = np.diag([1.0, 1.0, -a])  # z_lin rate = -alpha v
+        lin = LinearCorner(corner=f"{axle}, QECL", angle_deg=90.0, A=A, B=B @ scale, C=C,
+                           D=D @ scale, inputs=["road_height_rate_m_per_s", "external_force_N",
+                                                "link_rate_rad_per_s"],
+                           outputs=list(QECL_OUTPUTS), discrete=None)
+        hinf[axle] = design_quarter_car(lin, load_weights(weights or None))
+        tables[axle] = ConversionTable.from_equivalent(eq)
+        alpha[axle] = a
+    return Q2SavgsDesign(hinf, tables, alpha)
+
+
+@dc.dataclass
+class FePidSavgsDesign:
+    """FE-PID-SAVGS (seed 7.1): the FE-SAVGS design and the attitude PID's gains."""
+
+    fe: FeSavgsDesign
+    pid: AttitudePid
+
+
+def fe_pid_savgs_design(weights: str | Path | None = None, pid: str | Path | None = None, *,
+                        fe: FeSavgsDesign | None = None) -> FePidSavgsDesign:
+    """FE-SAVGS of ``weights`` (None: ``hinf_fe_pid_savgs.yaml``, the chapter-6 set with the
+    heavier tracking weight whose header gives the measured trade; or ``fe``, already computed)
+    with the PID gains of ``pid`` (None: ``attitude_pid.yaml``)."""
+    return FePidSavgsDesign(fe or fe_savgs_design(weights or models_dir() / "hinf_fe_pid_savgs.yaml"),
+                            load_attitude_pid(pid))
