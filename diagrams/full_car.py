@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, PassThrough
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer, PassThrough
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import Prepared, Rig, road_output_ports

@@ -153,6 +153,26 @@ def _output_folder(flag):
     return parse
 
 
+def _schemes(car=None) -> list:
+    from savgs_drake.diagrams import schemes
+
+    return schemes.names(car)
+
+
+def _scheme_help(default_quarter="qa-savgs", default_full="f-savgs") -> str:
+    """Every registered scheme by car, with the defaults (generated from the registry)."""
+    def listed(car, default):
+        return " | ".join(f"{n} (default)" if n == default else n for n in _schemes(car))
+
+    return f"quarter: {listed('quarter', default_quarter)}; full: {listed('full', default_full)}"
+
+
+def _add_no_cache(parser):
+    parser.add_argument("--no-cache", action="store_true",
+                        help="compute the design again instead of reading the design cache "
+                             "(keyed by the content of the model files and the code)")
+
+
 _angle = _ranged("--angle-deg", float, 0, 180)
 _seed = _ranged("--seed", int, 0, 2**32 - 1, "[0, 2^32)")
 _duration = _ranged("--duration", float, 0.5, 600)
@@ -195,9 +215,7 @@ def _parser():
                           "trim, flat road): n_states, stable, max_abs_eigenvalue, five least-"
                           "damped modes")
     lin.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    lin.add_argument("--scheme", help="with --closed-loop; quarter: passive | qa-savgs (default); "
-                                      "full: passive | q1-savgs | q2-savgs | f-savgs (default) | "
-                                      "fe-savgs")
+    lin.add_argument("--scheme", help="with --closed-loop; " + _scheme_help())
     lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
                      help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
                           "linearised at rest; linear: the synthesis model's)")
@@ -212,11 +230,7 @@ def _parser():
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    sim.add_argument("--scheme", choices=["passive", "qa-savgs", "q1-savgs", "q2-savgs", "f-savgs",
-                                          "fe-savgs", "pid-savgs", "fe-pid-savgs"],
-                     default=None, help="quarter: passive | qa-savgs (default); full: passive | "
-                                        "q1-savgs | q2-savgs | f-savgs (default) | fe-savgs | "
-                                        "pid-savgs | fe-pid-savgs")
+    sim.add_argument("--scheme", choices=_schemes(), default=None, help=_scheme_help())
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
@@ -255,6 +269,8 @@ def _parser():
     sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
+    for parser in (sim, lin):
+        _add_no_cache(parser)
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
     rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7"])
     rep.add_argument("--out", type=_output_folder("--out"), default=None,
@@ -273,7 +289,7 @@ def _parser():
     an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
                         "write one HTML file that replays it offline in a browser")
     an.add_argument("--car", choices=["quarter", "full"], default="full")
-    an.add_argument("--scheme", default=None, help="as simulate (default: qa-savgs | f-savgs)")
+    an.add_argument("--scheme", default=None, help=_scheme_help())
     an.add_argument("--road", default=None, help="as simulate (full default A, quarter random)")
     an.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
                                             "brake-in-turn"], default=None,
@@ -287,24 +303,23 @@ def _parser():
                     help="also serve it on Meshcat's port while it runs, at real time")
     an.add_argument("--out", type=_output_file("--out", (".html",)), required=True,
                     help="the HTML file to write")
+    _add_no_cache(an)
     dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
                         "as .dot, or drawn to .svg by Graphviz's dot")
     dg.add_argument("--car", choices=["quarter", "full"], default="full")
-    dg.add_argument("--scheme", default=None, help="quarter: passive | qa-savgs (default); full: "
-                    "passive | q1-savgs | q2-savgs | f-savgs | fe-savgs | pid-savgs | fe-pid-savgs "
-                    "(default)")
+    dg.add_argument("--scheme", default=None, help=_scheme_help(default_full="fe-pid-savgs"))
     dg.add_argument("--max-depth", type=_ranged("--max-depth", int, 0, 10), default=1,
                     help="levels of nested diagrams drawn (default 1: the scheme's blocks, the "
                          "car as one)")
     dg.add_argument("--loggers", action="store_true", help="also draw the signal loggers")
     dg.add_argument("--out", type=_output_file("--out", (".dot", ".svg")), required=True,
                     help="FILE.dot or FILE.svg (.svg needs Graphviz's dot)")
+    _add_no_cache(dg)
     sw = sub.add_parser("sweep", help="many full-car cases (schemes x speeds x seeds) on one ISO "
                         "road class: one row per case; a failed case is reported beside the others "
                         "(exit 1 once all have run)")
-    sw.add_argument("--scheme", nargs="+", default=["f-savgs"],
-                    choices=["passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
-                             "fe-pid-savgs"], help="one or more schemes (default f-savgs)")
+    sw.add_argument("--scheme", nargs="+", default=["f-savgs"], choices=_schemes("full"),
+                    help="one or more schemes (default f-savgs): " + " | ".join(_schemes("full")))
     sw.add_argument("--road", default="A", choices=list("ABCDEFGH"), help="ISO 8608 class (default A)")
     sw.add_argument("--seeds", type=_seed, nargs="+", default=None, help="road seeds (default 0)")
     sw.add_argument("--seed-count", type=_ranged("--seed-count", int, 1, 100000), default=None,
@@ -413,12 +428,12 @@ def _run(args):
         data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
         _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
     elif args.command == "simulate":
-        run = _simulate(args)
+        run, prepared = _simulate(args)
         if args.save is not None:
             from savgs_drake.reporting.atomic import save_signals
 
             save_signals(args.save, run.time_s, run.signals)
-        m = run.metrics
+        m = {**run.metrics, "design_key": prepared.design_key, "design_source": prepared.design_source}
         _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
     elif args.command == "sweep":
         _sweep(args)
@@ -428,16 +443,17 @@ def _run(args):
         _animate(args)
     elif args.command == "reproduce":
         args.out = args.out or Path("out") / args.chapter
-        progress = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
-        from savgs_drake.studies.parallel import default_workers
+        from savgs_drake.studies.parallel import Runner, default_workers
 
-        par = {"workers": args.workers or default_workers(), "scheduler": args.scheduler,
-               "progress_bar": sys.stderr.isatty()}
+        runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
+                        progress_bar=sys.stderr.isatty(),
+                        log=lambda msg: print(msg, file=sys.stderr, flush=True))
         from savgs_drake.reporting.atomic import atomic_folder
 
         with atomic_folder(args.out) as tmp:
-            data = _reproduce(args.chapter, tmp, args, progress, par)
+            data = _reproduce(args.chapter, tmp, args, runner)
         text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
+                         + ("" if c["pass"] else f" (missed: {c['reason'] or 'no recorded reason'})")
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
     elif args.command == "road":
@@ -473,22 +489,32 @@ def _run(args):
         print(render_sdf(load_corner(args.corner)))
 
 
-def _reproduce(chapter, out, args, progress, par):
-    """``write_chapterN`` of the chapter into the folder ``out``."""
+def _reproduce(chapter, out, args, runner):
+    """The chapter's study (``study_chapterN``, run by ``runner``) and its report written into
+    the folder ``out`` (``write_chapterN``); returns what metrics.json holds."""
     seeds = tuple(args.seeds)
     if chapter == "chapter4":
         if args.no_robustness:
             raise ParameterError("--no-robustness = True does not apply: chapter 4 has no "
                                  "robustness table")
-        from savgs_drake.studies.chapter4 import write_chapter4
+        from savgs_drake.reporting.chapter4 import write_chapter4
+        from savgs_drake.studies.chapter4 import study_chapter4
 
-        return write_chapter4(out, seeds=seeds, progress=progress, **par)
+        result = study_chapter4(seeds=seeds, runner=runner)
+        runner.log("figures and report")
+        return write_chapter4(out, result)
+    from savgs_drake.reporting import chapter5 as report5
+    from savgs_drake.reporting import chapter6 as report6
+    from savgs_drake.reporting import chapter7 as report7
     from savgs_drake.studies import chapter5, chapter6, chapter7
 
-    write = {"chapter5": chapter5.write_chapter5, "chapter6": chapter6.write_chapter6,
-             "chapter7": chapter7.write_chapter7}[chapter]
-    return write(out, seeds=seeds, length_m=args.length_m, progress=progress,
-                 robustness=not args.no_robustness, **par)
+    study, write = {"chapter5": (chapter5.study_chapter5, report5.write_chapter5),
+                    "chapter6": (chapter6.study_chapter6, report6.write_chapter6),
+                    "chapter7": (chapter7.study_chapter7, report7.write_chapter7)}[chapter]
+    result = study(seeds=seeds, length_m=args.length_m, runner=runner,
+                   robustness=not args.no_robustness)
+    runner.log("figures and report")
+    return write(out, result)
 
 
 def _calibrate_damper(args):
@@ -527,26 +553,49 @@ def _add_design_parser(sub):
     d.add_argument("--save", type=_output_file("--save", (".npz",)),
                    help="write the generalised plant P_A..P_D, the controller "
                    "K_A..K_D, n_measurements and n_controls to this .npz file")
+    d.add_argument("--scheme", default=None,
+                   help="our plant, retuned weights: the design of this scheme (default qa-savgs "
+                        "for the quarter car, f-savgs for the full car; fe-savgs too)")
+    _add_no_cache(d)
     d.add_argument("--json", action="store_true")
 
 
 def _design(args):
     """Bad input (a plant the car does not allow; the output file is checked by the parser) is
-    one line on stderr and exit status 2, before any work."""
-    from savgs_drake.synthesis.design import PLANTS, synthesise
+    one line on stderr and exit status 2, before any work. Our plant with the retuned weights is
+    the scheme's own design (``--scheme``, default qa-savgs / f-savgs), the one ``simulate``
+    uses, through the design cache (the same ``design_key``)."""
+    from savgs_drake.synthesis.design import PLANTS, WEIGHT_FILES, DesignRun, synthesise
 
     if args.plant not in PLANTS[args.car]:
         raise ParameterError(f"--plant = {args.plant!r} is not allowed with --car {args.car}; "
                              f"allowed: {', '.join(PLANTS[args.car])}")
-    run = synthesise(args.car, args.plant, args.weights)
+    if (args.plant, args.weights) == ("ours", "retuned") or args.scheme:
+        from savgs_drake.studies.designs import scheme_design
+
+        scheme = _checked_scheme(args)
+        if (args.plant, args.weights) != ("ours", "retuned"):
+            raise ParameterError(f"--scheme = {scheme!r} designs on our plant with its own weights "
+                                 "(--plant ours --weights retuned)")
+        got = scheme_design(scheme, args.car, use_cache=not args.no_cache)
+        hinf = getattr(got.design, "hinf", got.design)
+        if not hasattr(hinf, "P"):
+            raise ParameterError(f"--scheme = {scheme!r}: its design is not one H-infinity "
+                                 "synthesis (give qa-savgs, f-savgs or fe-savgs)")
+        run = DesignRun(args.car, args.plant, args.weights, WEIGHT_FILES[args.car, args.weights],
+                        hinf, float(round(got.seconds, 3)), got.key, got.source, scheme)
+    else:
+        run = synthesise(args.car, args.plant, args.weights)
     if args.save is not None:
         run.save(args.save)
     data = run.as_json()
+    which = (f"scheme {run.scheme}'s design {run.design_key} ({run.design_source})" if run.scheme
+             else "not a scheme's design (computed, not cached)")
     _print(args, data, f"{args.car} car, plant {args.plant}, weights {run.weights_file}: gamma_opt "
                        f"{data['gamma_opt']:.5g}, gamma {data['gamma']:.5g}, closed-loop norm "
                        f"{data['closed_loop_norm']:.5g} "
                        f"({'verified' if data['verified'] else 'NOT verified'}), controller order "
-                       f"{data['order']}, {data['synthesis_time_s']:.2f} s"
+                       f"{data['order']}, {data['synthesis_time_s']:.2f} s; {which}"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
 
 
@@ -574,7 +623,7 @@ def _closed_loop(args):
         raise ParameterError("--save, --corner and --angle-deg do not apply with --closed-loop "
                              "(the closed loop is linearised at its 90 deg trim)")
     data = closed_loop(args.car, scheme, damper_model=args.damper_model, payload_kg=args.payload_kg,
-                       damper_scale=args.damper_scale).as_json()
+                       damper_scale=args.damper_scale, use_cache=not args.no_cache).as_json()
     modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.4f}"
                       for m in data["modes"])
     _print(args, data, f"{args.car} car, {scheme}, closed loop: {data['n_states']} states, "
@@ -593,14 +642,13 @@ def _refuse_flags(args, flags, why):
 
 def _checked_scheme(args, full_default="f-savgs"):
     """``--scheme``, or the car's default (quarter: qa-savgs; full: ``full_default``), checked
-    against ``--car``."""
-    from savgs_drake.diagrams.full_car import FULL_SCHEMES
-    from savgs_drake.diagrams.quarter_car import SCHEMES
+    against ``--car`` in the registry."""
+    from savgs_drake.diagrams import schemes
 
-    schemes = SCHEMES if args.car == "quarter" else FULL_SCHEMES
     scheme = args.scheme or ("qa-savgs" if args.car == "quarter" else full_default)
-    if scheme not in schemes:
-        raise ParameterError(f"--scheme = {scheme!r} is not one of {list(schemes)} for --car {args.car}")
+    allowed = schemes.names(args.car)
+    if scheme not in allowed:
+        raise ParameterError(f"--scheme = {scheme!r} is not one of {allowed} for --car {args.car}")
     return scheme
 
 
@@ -638,7 +686,7 @@ def _animate(args):
         if args.duration is not None:
             rc.duration_s = args.duration
         cfg = QuarterCarConfig(scheme=scheme, road=rc)
-        trim, design = prepare_quarter_car(cfg)
+        prepared = prepare_quarter_car(cfg, use_cache=not args.no_cache)
     else:
         from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
         from savgs_drake.studies.designs import prepare_full_car
@@ -647,8 +695,8 @@ def _animate(args):
             kind=road, seed=args.seed or 0, length_m=args.length_m or 200.0),
             manoeuvre=args.manoeuvre or "")
         cfg.validate()
-        trim, design = prepare_full_car(cfg)
-    out = animate(cfg, args.out, trim=trim, design=design, duration_s=args.duration, live=args.live)
+        prepared = prepare_full_car(cfg, use_cache=not args.no_cache)
+    out = animate(cfg, args.out, prepared, duration_s=args.duration, live=args.live)
     print(f"{args.car} car, {scheme}: {out['frames']} frames over {out['duration_s']:g} s "
           f"written to {out['out']}" + (f" (live at {out['live_url']})" if args.live else ""))
 
@@ -672,8 +720,7 @@ def _diagram(args):
 
         cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="flat", duration_s=1.0))
         prepare, make = prepare_quarter_car, make_quarter_car_diagram
-    trim, design = prepare(cfg)
-    diagram, _ = make(cfg, trim=trim, design=design)
+    diagram, _ = make(cfg, prepare(cfg, use_cache=not args.no_cache))
     write_diagram_picture(diagram, args.out, max_depth=args.max_depth, loggers=args.loggers)
     print(f"{args.car} car, {scheme}: {args.out}")
 
@@ -723,11 +770,14 @@ def _simulate(args):
                                  "injected into the full car (--car full)")
         if args.supervise:
             raise ParameterError("--supervise = True applies only to --car full")
-        from savgs_drake.studies.chapter4 import run_case
+        from savgs_drake.studies.designs import prepare_quarter_car
+        from savgs_drake.studies.quarter_car import case_config, simulate_quarter_car
 
-        return run_case(scheme, road, seed=args.seed or 0, duration_s=args.duration,
-                        damper_scale=args.damper_scale, payload_kg=args.payload_kg,
-                        check_scored=True)
+        cfg = case_config(scheme, road, seed=args.seed or 0, duration_s=args.duration,
+                          damper_scale=args.damper_scale, payload_kg=args.payload_kg,
+                          check_scored=True)
+        prepared = prepare_quarter_car(cfg, use_cache=not args.no_cache)
+        return simulate_quarter_car(cfg, prepared), prepared
     if road not in tuple("ABCDEFGH"):
         _refuse_flags(args, ("seed", "speed_kmh", "length_m"),
                       f"{args.manoeuvre or road} is not an ISO road" + (
@@ -747,14 +797,16 @@ def _simulate(args):
     cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "",
                         payload_kg=args.payload_kg, damper_scale=args.damper_scale,
                         faults=tuple(args.fault or ()), supervise=args.supervise)
-    if args.supervise and scheme == "passive":
-        raise ParameterError("--supervise = True does not apply: the passive car has no actuators")
+    from savgs_drake.diagrams import schemes
+
+    if args.supervise and not schemes.get(scheme, "full").actuated:
+        raise ParameterError(f"--supervise = True does not apply: {scheme} drives no actuators")
     if args.lateral_acceleration_m_per_s2 is not None:
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
     cfg.validate()
     cfg.road.check_scored()
-    trim, design = prepare_full_car(cfg)
-    return simulate_full_car(cfg, trim=trim, design=design)
+    prepared = prepare_full_car(cfg, use_cache=not args.no_cache)
+    return simulate_full_car(cfg, prepared), prepared
 
 
 def main(argv=None):

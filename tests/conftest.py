@@ -7,13 +7,24 @@ also over pytest-xdist's processes (the ``once_per_run`` fixture)."""
 import savgs_drake  # noqa: F401, I001
 
 import fcntl
+import os
 import pickle
+import tempfile
+import uuid
 
 import cloudpickle
 import matplotlib
 import pytest
 
 matplotlib.use("Agg")
+
+
+def pytest_configure(config):
+    """One empty design cache per test run (shared by its pytest-xdist processes, whose design
+    fixtures then compute each design once), unless SAVGS_DRAKE_CACHE names one."""
+    if not os.environ.get("SAVGS_DRAKE_CACHE"):
+        run = os.environ.get("PYTEST_XDIST_TESTRUNUID") or uuid.uuid4().hex
+        os.environ["SAVGS_DRAKE_CACHE"] = os.path.join(tempfile.gettempdir(), f"savgs-drake-tests-{run}")
 
 
 @pytest.fixture(scope="session")
@@ -102,57 +113,50 @@ def chapter4_setup(once_per_run):
 
 @pytest.fixture(scope="session")
 def rear_qa_design(chapter4_setup):
-    """The chapter-4 QA-SAVGS design of the rear corner (``quarter_car_design("rear")``: its own
-    60 s passive run + synthesis), as a study computes it once for its cases."""
+    """The chapter-4 QA-SAVGS design of the rear corner (the registry's, through the run's design
+    cache), as a study computes it once for its cases."""
     return chapter4_setup.design
 
 
-@pytest.fixture(scope="session")
-def fe_design(once_per_run):
-    """The packaged FE-SAVGS design (FECL from the plant, synthesis, conversion tables), once for
-    the session."""
-    from savgs_drake.studies.designs import fe_savgs_design
+def _design(scheme, car="full", **request):
+    from savgs_drake.studies.designs import scheme_design
 
-    return once_per_run("fe_design", fe_savgs_design)
+    return scheme_design(scheme, car, **request).design
 
 
 @pytest.fixture(scope="session")
-def f_design(once_per_run):
-    """The packaged F-SAVGS design (FCL from the plant, verified synthesis), once for the session."""
-    from savgs_drake.studies.designs import full_car_design
-
-    return once_per_run("f_design", full_car_design)
+def fe_design():
+    """The packaged FE-SAVGS design (FECL from the plant, synthesis, conversion tables)."""
+    return _design("fe-savgs")
 
 
 @pytest.fixture(scope="session")
-def q1_designs(once_per_run, rear_qa_design):
-    """Q1-SAVGS's two axle designs (each its corner's passive run + synthesis), once."""
-    from savgs_drake.studies.designs import quarter_car_design
-
-    return {"front": once_per_run("front_qa_design", lambda: quarter_car_design("front")),
-            "rear": rear_qa_design}
+def f_design():
+    """The packaged F-SAVGS design (FCL from the plant, verified synthesis)."""
+    return _design("f-savgs")
 
 
 @pytest.fixture(scope="session")
-def fe_pid_design(once_per_run):
-    """The packaged FE-PID-SAVGS design (its FE design and the attitude PID gains), once."""
-    from savgs_drake.studies.designs import fe_pid_savgs_design
-
-    return once_per_run("fe_pid_design", fe_pid_savgs_design)
+def q1_designs():
+    """Q1-SAVGS's two axle designs."""
+    return _design("q1-savgs")
 
 
 @pytest.fixture(scope="session")
-def q2_design(once_per_run):
-    """Q2-SAVGS's design (each axle's QECL synthesis and conversion tables), once."""
-    from savgs_drake.studies.designs import q2_savgs_design
+def fe_pid_design():
+    """The packaged FE-PID-SAVGS design (its FE design and the attitude PID gains)."""
+    return _design("fe-pid-savgs")
 
-    return once_per_run("q2_design", q2_savgs_design)
+
+@pytest.fixture(scope="session")
+def q2_design():
+    """Q2-SAVGS's design (each axle's QECL synthesis and conversion tables)."""
+    return _design("q2-savgs")
 
 
 @pytest.fixture(scope="session")
 def full_car_designs(q1_designs, q2_design, f_design, fe_design, fe_pid_design):
-    """Every full-car scheme's design, by scheme."""
-    from savgs_drake.params import load_attitude_pid
+    """Every shipped full-car scheme's design, by scheme."""
+    from savgs_drake.diagrams import schemes
 
-    return {"passive": None, "q1-savgs": q1_designs, "q2-savgs": q2_design, "f-savgs": f_design,
-            "fe-savgs": fe_design, "pid-savgs": load_attitude_pid(), "fe-pid-savgs": fe_pid_design}
+    return {name: _design(name) for name in schemes.names("full")}

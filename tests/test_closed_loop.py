@@ -18,8 +18,7 @@ from savgs_drake.studies.designs import prepare_quarter_car
 def test_jacobian_of_the_discrete_update_is_drakes_linearize_where_that_applies():
     """On a one-group diagram (the passive corner) Drake's Linearize applies: the same A."""
     config = QuarterCarConfig(scheme="passive", road=RoadConfig(kind="flat", duration_s=1.0))
-    trim, _ = prepare_quarter_car(config)
-    diagram, handles = make_quarter_car_diagram(config, trim=trim)
+    diagram, handles = make_quarter_car_diagram(config, prepare_quarter_car(config))
     context = diagram.CreateDefaultContext()
     handles.start(context)
     ours = linearise_diagram(diagram, context)
@@ -31,8 +30,7 @@ def test_jacobian_of_the_discrete_update_is_drakes_linearize_where_that_applies(
 
 def test_a_state_off_the_trim_is_refused():
     config = QuarterCarConfig(scheme="passive", road=RoadConfig(kind="flat", duration_s=1.0))
-    trim, _ = prepare_quarter_car(config)
-    diagram, handles = make_quarter_car_diagram(config, trim=trim)
+    diagram, handles = make_quarter_car_diagram(config, prepare_quarter_car(config))
     context = diagram.CreateDefaultContext()  # not started: the design pose, not the trim
     with pytest.raises(ValueError, match="not an equilibrium"):
         linearise_diagram(diagram, context)

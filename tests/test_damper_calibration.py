@@ -24,6 +24,7 @@ from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.analysis.trim import trim
 from savgs_drake.params import load_corner
 from savgs_drake.studies import damper_calibration as dcal
+from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 
 
@@ -98,7 +99,8 @@ def test_random_road_profiles_start_at_zero():
 
 
 def test_full_car_road_starts_flat_and_rear_follows_front():
-    run = simulate_full_car(FullCarConfig("passive", FullCarRoadConfig("C", 2, 100.0, 15.0)))
+    cfg = FullCarConfig("passive", FullCarRoadConfig("C", 2, 100.0, 15.0))
+    run = simulate_full_car(cfg, prepare_full_car(cfg))
     t, s = run.time_s, run.signals
     delay = 2.6 / (100 / 3.6)
     for side in ("left", "right"):
@@ -114,7 +116,8 @@ def test_full_car_road_starts_flat_and_rear_follows_front():
 
 
 def test_passive_heave_psd_on_road_a_peaks_at_the_body_modes():
-    run = simulate_full_car(FullCarConfig("passive", FullCarRoadConfig("A", 0, 100.0, 300.0)))
+    cfg = FullCarConfig("passive", FullCarRoadConfig("A", 0, 100.0, 300.0))
+    run = simulate_full_car(cfg, prepare_full_car(cfg))
     acc = run.signals["heave_acceleration_m_per_s2"]
     f, pxx = signal.welch(acc, fs=1e3, nperseg=4000)
     keep = (f >= 0.3) & (f <= 20.0)

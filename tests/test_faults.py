@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from savgs_drake.diagrams.full_car import (
-    FULL_SCHEMES,
-    SCHEME_PORTS,
+    PORT_ENTRIES,
     FullCarConfig,
     FullCarRoadConfig,
+    full_schemes,
     make_full_car_diagram,
     measured_signals,
 )
@@ -117,21 +117,25 @@ def test_fault_specs_parse_and_refuse():
     assert set(measured_signals("fe-savgs")) >= {"heave_acceleration_m_per_s2",
                                                  "rear_left_suspension_deflection_rate_m_per_s"}
     assert "rear_left_suspension_deflection_m" in measured_signals("f-savgs")
-    assert set(SCHEME_PORTS) == set(FULL_SCHEMES)
+    from savgs_drake.diagrams import schemes
+
+    for name in full_schemes():  # every actuated scheme reads named ports of the car
+        scheme = schemes.get(name, "full")
+        assert set(scheme.measurements) <= set(PORT_ENTRIES), name
+        assert bool(scheme.measurements) == scheme.actuated, name
 
 
 @pytest.fixture(scope="module")
 def fe_case(fe_design):
     road = FullCarRoadConfig(kind="A", length_m=60.0, seed=1)
-    trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=road))
-    return road, trim, fe_design
+    return road, prepare_full_car(FullCarConfig(scheme="passive", road=road)), fe_design
 
 
 def _run(case, *faults, supervise=False):
-    road, trim, design = case
+    road, base, design = case
     cfg = FullCarConfig(scheme="fe-savgs", road=road, faults=tuple(map(parse_fault, faults)),
                         supervise=supervise)
-    return simulate_full_car(cfg, trim=trim, design=design)
+    return simulate_full_car(cfg, base._replace(design=design))
 
 
 def test_the_supervisor_is_transparent_to_a_healthy_run(fe_case):
@@ -143,7 +147,7 @@ def test_the_supervisor_is_transparent_to_a_healthy_run(fe_case):
     # The diagram reads, and watches, exactly the measurements the scheme declares.
     _, handles = make_full_car_diagram(FullCarConfig(scheme="fe-savgs", road=fe_case[0],
                                                      supervise=True),
-                                       trim=fe_case[1], design=fe_case[2])
+                                       fe_case[1]._replace(design=fe_case[2]))
     assert handles.sensors.signals() == measured_signals("fe-savgs")
 
 
@@ -210,10 +214,10 @@ def test_a_lost_measurement_never_reaches_a_controller(fe_case):
     conversion tables); the controllers read the held sample, the supervisor the report."""
     from savgs_drake.params import load_attitude_pid
 
-    road, trim, _ = fe_case
+    road, base, _ = fe_case
     cfg = FullCarConfig(scheme="pid-savgs", road=road,
                         faults=(parse_fault(f"sensor-loss:roll_angle_rad:{T_FAULT}"),))
-    run = simulate_full_car(cfg, trim=trim, design=load_attitude_pid())
+    run = simulate_full_car(cfg, base._replace(design=load_attitude_pid()))
     m = run.metrics
     assert m["lost_measurement"] == "roll_angle_rad" and not m["limits_violated"]
     assert all(np.all(np.isfinite(v)) for v in run.signals.values())

@@ -37,8 +37,7 @@ def test_closed_loop_on_the_drake_car_is_stable_at_its_trim(design, damper_model
 
 def test_a_short_road_keeps_every_limit(design):
     config = FullCarConfig(scheme="fe-savgs", road=FullCarRoadConfig(kind="A", length_m=60.0))
-    trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=config.road))
-    m = simulate_full_car(config, trim=trim, design=design).metrics
+    m = simulate_full_car(config, prepare_full_car(config, design=design)).metrics
     assert not m["limits_violated"], m["violations"]
     assert all(0.0 <= lo and hi <= 160.0 for lo, hi in m["link_angle_range_deg"])
 
@@ -134,5 +133,4 @@ def test_q2_savgs_is_q1_savgs_through_the_equivalent_model_at_the_trim(q1_design
     np.testing.assert_allclose(slow["q2-savgs"], slow["q1-savgs"], rtol=0.05)
     road = FullCarRoadConfig(kind="A", length_m=40.0, seed=2)
     config = FullCarConfig(scheme="q2-savgs", road=road)
-    trim, _ = prepare_full_car(FullCarConfig(scheme="passive", road=road))
-    assert not simulate_full_car(config, trim=trim, design=q2).metrics["limits_violated"]
+    assert not simulate_full_car(config, prepare_full_car(config, design=q2)).metrics["limits_violated"]

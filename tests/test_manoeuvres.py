@@ -18,8 +18,7 @@ from savgs_drake.studies.full_car import simulate_full_car
 def _run(scheme, manoeuvre, ay):
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre=manoeuvre,
                         lateral_acceleration_m_per_s2=ay)
-    trim, design = prepare_full_car(cfg)
-    return simulate_full_car(cfg, trim=trim, design=design).metrics
+    return simulate_full_car(cfg, prepare_full_car(cfg)).metrics
 
 
 def test_passive_steady_roll_is_the_static_roll_of_its_stiffness_and_load_transfer():

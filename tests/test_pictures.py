@@ -53,15 +53,34 @@ def test_the_report_page_is_the_markdown_with_its_figures_inline(tmp_path):
     fig = plt.figure()
     fig.savefig(tmp_path / "fig.png")
     plt.close(fig)
-    md = ("# Title\n\nText with **bold**, `code` and 2 < 3.\n\n- one\n  - nested\n- two\n\n"
-          "| a | b |\n|---|---|\n| 1 | x |\n\n![a figure](fig.png)\n")
+    # Standard Markdown (Python-Markdown): a nested list is indented by four spaces.
+    md = ("# Title\n\nText with **bold**, `code` and 2 < 3.\n\n- one\n    - nested\n- two\n\n"
+          "| a | b |\n|---|---|\n| 1 | x |\n\n![a figure](fig.png)\n\n<script>alert(1)</script>\n")
     page = markdown_to_html(md, base=tmp_path)
-    assert "<h1>Title</h1>" in page and "<b>bold</b>" in page and "2 &lt; 3" in page
-    assert "<ul><li>one<ul><li>nested</li></ul></li><li>two</li></ul>" in page
+    flat = page.replace("\n", "")
+    assert "<h1>Title</h1>" in page and "<strong>bold</strong>" in page and "2 &lt; 3" in page
+    assert "<ul><li>one<ul><li>nested</li></ul></li><li>two</li></ul>" in flat
     assert "<th>a</th>" in page and "<td>x</td>" in page
-    assert 'src="data:image/png;base64,' in page and "<script" not in page
+    assert 'src="data:image/png;base64,' in page and "<script" not in page  # raw HTML is text
     with pytest.raises(ValueError, match="missing.png"):
         markdown_to_html("![x](missing.png)\n", base=tmp_path)
+    with pytest.raises(ValueError, match="http"):
+        markdown_to_html("![x](https://example.com/x.png)\n", base=tmp_path)
+
+
+def test_the_report_page_keeps_escaped_pipes_in_one_cell_and_inlines_images_in_text(tmp_path):
+    import re
+
+    from savgs_drake.reporting.html import markdown_to_html
+
+    (tmp_path / "f.svg").write_text('<svg xmlns="http://www.w3.org/2000/svg"/>')
+    md = ("| case | value |\n|---|---|\n| a \\| b | 1 |\n\n"
+          "The bound lies beyond the claim. ![frontier](f.svg) Read on.\n")
+    page = markdown_to_html(md, base=tmp_path)
+    assert re.findall(r"<td>(.*?)</td>", page) == ["a | b", "1"]
+    para = re.search(r"<p>The bound.*?</p>", page, re.S).group(0)
+    assert re.search(r'<img alt="frontier" src="data:image/svg\+xml;base64,[A-Za-z0-9+/=]+"', para)
+    assert "<a " not in page and "f.svg" not in page
 
 
 def _commands(page: str) -> list:
@@ -107,10 +126,12 @@ def test_the_full_car_animation_is_one_offline_page_with_every_frame(tmp_path, c
     assert road[-1]["value"][0] == pytest.approx(-0.5 * 100 / 3.6, rel=1e-3)
 
 
-def test_the_quarter_car_animation_moves_its_road_patch(tmp_path, capsys):
+def test_the_quarter_car_animation_moves_its_road_patch(tmp_path, capsys, caplog):
     out = tmp_path / "corner.html"
     assert main(["animate", "--car", "quarter", "--scheme", "passive", "--road", "bump",
                  "--duration", "1.5", "--out", str(out)]) == 0
+    # Not live: no Meshcat port announced (drake's logger goes to stderr, or to pytest's caplog).
+    assert "Meshcat listening" not in capsys.readouterr().err + caplog.text
     page = out.read_text()
     assert _offline(page)
     patch = next(t for t in _tracks(page)["/road/patch"] if t["name"] == ".position")["keys"]
@@ -164,6 +185,7 @@ def test_the_library_never_selects_a_matplotlib_backend():
 
 
 FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
+"""The shipped full-car schemes (the registry may hold more: a user's)."""
 
 
 @pytest.mark.parametrize("scheme", FULL_SCHEMES)
@@ -175,12 +197,12 @@ def test_every_full_car_scheme_animates_and_draws(scheme, full_car_designs, tmp_
     from savgs_drake.studies.designs import prepare_full_car
 
     config = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=30.0))
-    trim, design = prepare_full_car(config, design=full_car_designs[scheme])
-    out = animate(config, tmp_path / "a.html", trim=trim, design=design, duration_s=0.2)
+    prepared = prepare_full_car(config, design=full_car_designs[scheme])
+    out = animate(config, tmp_path / "a.html", prepared, duration_s=0.2)
     page = (tmp_path / "a.html").read_text()
     assert out["frames"] == 7 and _offline(page)
     assert "/drake/visualizer/front_right/single_link" in _tracks(page)
-    diagram, _ = make_full_car_diagram(config, trim=trim, design=design)
+    diagram, _ = make_full_car_diagram(config, prepared)
     dot = write_diagram_picture(diagram, tmp_path / "d.dot").read_text()
     assert f"name=full_car_{scheme}" in dot
 
@@ -192,7 +214,7 @@ def test_the_quarter_car_schemes_animate_and_the_live_view_serves(rear_qa_design
     from savgs_drake.studies.designs import prepare_quarter_car
 
     config = QuarterCarConfig(scheme="qa-savgs", road=RoadConfig(kind="bump", duration_s=1.0))
-    trim, design = prepare_quarter_car(config, design=rear_qa_design)
-    out = animate(config, tmp_path / "q.html", trim=trim, design=design, duration_s=0.3, live=True)
+    prepared = prepare_quarter_car(config, design=rear_qa_design)
+    out = animate(config, tmp_path / "q.html", prepared, duration_s=0.3, live=True)
     assert out["live_url"].startswith("http://") and out["frames"] == 10
     assert "/drake/visualizer/savgs_corner_rear/single_link" in _tracks((tmp_path / "q.html").read_text())

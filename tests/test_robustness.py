@@ -31,8 +31,8 @@ def test_the_variation_moves_what_it_says_and_nothing_else():
 
 def test_the_trim_follows_the_payload():
     road = FullCarRoadConfig(kind="flat")
-    nominal, _ = prepare_full_car(FullCarConfig(scheme="passive", road=road))
-    heavy, _ = prepare_full_car(FullCarConfig(scheme="passive", road=road, payload_kg=FULL_PAYLOAD_KG))
+    nominal = prepare_full_car(FullCarConfig(scheme="passive", road=road)).trim
+    heavy = prepare_full_car(FullCarConfig(scheme="passive", road=road, payload_kg=FULL_PAYLOAD_KG)).trim
     extra = sum(heavy.tyre_force_N.values()) - sum(nominal.tyre_force_N.values())
     assert extra == pytest.approx(FULL_PAYLOAD_KG * 9.81, rel=1e-3)
     # The springs keep the nominal car's free lengths: the body sits lower, the struts shorter.
@@ -58,7 +58,7 @@ def test_the_quarter_car_trim_follows_its_payload():
     def trim(payload):
         cfg = QuarterCarConfig(scheme="passive", road=RoadConfig(kind="flat", duration_s=1.0),
                                payload_kg=payload)
-        return prepare_quarter_car(cfg)[0]
+        return prepare_quarter_car(cfg).trim
 
     nominal, heavy = trim(0.0), trim(QUARTER_PAYLOAD_KG)
     extra = heavy.outputs["tyre_force_N"] - nominal.outputs["tyre_force_N"]
@@ -105,8 +105,7 @@ def test_fe_savgs_with_payload_and_soft_dampers_beats_the_same_passive_car(desig
     runs = {}
     for scheme in ("passive", "fe-savgs"):
         cfg = FullCarConfig(scheme=scheme, road=road, **variation)
-        trim, design = prepare_full_car(cfg, design=designs.get(scheme))
-        runs[scheme] = simulate_full_car(cfg, trim=trim, design=design).metrics
+        runs[scheme] = simulate_full_car(cfg, prepare_full_car(cfg, design=designs.get(scheme))).metrics
     a, p = runs["fe-savgs"], runs["passive"]
     assert not a["limits_violated"], a["violations"]
     assert a["rms_heave_acceleration_m_per_s2"] < 0.8 * p["rms_heave_acceleration_m_per_s2"]

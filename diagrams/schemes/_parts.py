@@ -2,7 +2,6 @@
 
 import numpy as np
 from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain, Multiplexer
-
 from savgs_drake.systems.attitude_pid import AttitudePid
 from savgs_drake.systems.hinf_controller import discrete_controller, link_angle_integrator
 from savgs_drake.systems.link_conversion import LinkConversion
@@ -21,7 +20,8 @@ def add_conversion_and_references(rig, tables, *, washout_hz):
     integ = rig.add("link_angle_integrator", link_angle_integrator(
         rig.n, time_step_s=rig.time_step_s, trim_angle_rad=rig.trim_angle_rad, angle_min_rad=lo,
         angle_max_rad=hi, washout_hz=washout_hz))
-    rig.connect(conv.GetOutputPort("link_rate_rad_per_s"), integ.GetInputPort("link_rate_reference_rad_per_s"))
+    rig.connect(conv.GetOutputPort("link_rate_rad_per_s"),
+                integ.GetInputPort("link_rate_reference_rad_per_s"))
     return conv, integ.GetOutputPort("link_angle_reference_rad")
 
 

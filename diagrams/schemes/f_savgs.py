@@ -7,11 +7,11 @@ weights.
 """
 
 from pydrake.systems.primitives import Multiplexer
-
 from savgs_drake.diagrams.schemes import Scheme
+from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+
 from savgs_drake.synthesis.hinf_full_car import FullCarDesign
 from savgs_drake.synthesis.recipes import full_car_design
-from savgs_drake.systems.hinf_controller import make_hinf_link_reference
 
 CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
 BODY = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2")

@@ -8,11 +8,16 @@ corrects.
 
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
-
 from savgs_drake.diagrams.schemes import Scheme
-from savgs_drake.diagrams.schemes._parts import FE_MEASUREMENTS, PID_MEASUREMENTS, add_attitude_pid, add_fe_loop
-from savgs_drake.synthesis.recipes import FePidSavgsDesign, fe_pid_savgs_design
+from savgs_drake.diagrams.schemes._parts import (
+    FE_MEASUREMENTS,
+    PID_MEASUREMENTS,
+    add_attitude_pid,
+    add_fe_loop,
+)
 from savgs_drake.systems.link_conversion import LinkConversion
+
+from savgs_drake.synthesis.recipes import FePidSavgsDesign, fe_pid_savgs_design
 
 
 def add(rig, design):

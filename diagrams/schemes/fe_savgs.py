@@ -8,9 +8,9 @@ link rates, integrated and saturated into the references.
 
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource
-
 from savgs_drake.diagrams.schemes import Scheme
 from savgs_drake.diagrams.schemes._parts import FE_MEASUREMENTS, add_fe_loop
+
 from savgs_drake.synthesis.recipes import FeSavgsDesign, fe_savgs_design
 
 

@@ -7,6 +7,7 @@ increments, added to 90 deg, are the four inner loops' references. Its "design" 
 
 from savgs_drake.diagrams.schemes import Scheme
 from savgs_drake.diagrams.schemes._parts import PID_MEASUREMENTS, add_attitude_pid
+
 from savgs_drake.params import AttitudePid, load_attitude_pid
 
 

@@ -6,10 +6,10 @@ fed by that corner's sprung acceleration and suspension deflection.
 """
 
 from pydrake.systems.primitives import Multiplexer
-
 from savgs_drake.diagrams.schemes import Scheme
-from savgs_drake.synthesis.recipes import AxleDesigns, q1_savgs_design
 from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+
+from savgs_drake.synthesis.recipes import AxleDesigns, q1_savgs_design
 
 SIGNALS = ("sprung_acceleration_m_per_s2", "suspension_deflection_m")
 CORNER_PORTS = tuple(f"{c}_{s}" for c in ("front_left", "front_right", "rear_left", "rear_right")

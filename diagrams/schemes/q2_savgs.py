@@ -7,12 +7,12 @@ reference.
 """
 
 from pydrake.systems.primitives import Gain, Multiplexer
-
 from savgs_drake.diagrams.schemes import Scheme
 from savgs_drake.diagrams.schemes._parts import add_conversion_and_references
 from savgs_drake.diagrams.schemes.q1_savgs import CORNER_PORTS
-from savgs_drake.synthesis.recipes import Q2SavgsDesign, q2_savgs_design
 from savgs_drake.systems.hinf_controller import discrete_controller
+
+from savgs_drake.synthesis.recipes import Q2SavgsDesign, q2_savgs_design
 
 
 def add(rig, design):

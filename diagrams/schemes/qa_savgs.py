@@ -8,9 +8,10 @@ corner at 90 deg with its road-equivalent damper.
 """
 
 from savgs_drake.diagrams.schemes import Scheme
+from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+
 from savgs_drake.synthesis.hinf import HinfDesign
 from savgs_drake.synthesis.recipes import quarter_car_design
-from savgs_drake.systems.hinf_controller import make_hinf_link_reference
 
 MEASUREMENTS = ("sprung_acceleration_m_per_s2", "suspension_deflection_m")
 

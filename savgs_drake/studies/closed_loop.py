@@ -9,7 +9,8 @@ from savgs_drake.studies.designs import prepare_full_car, prepare_quarter_car
 
 
 def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
-                trim=None, payload_kg: float = 0.0, damper_scale: float = 1.0) -> ClosedLoop:
+                trim=None, payload_kg: float = 0.0, damper_scale: float = 1.0,
+                use_cache: bool = True) -> ClosedLoop:
     """The closed loop of ``scheme`` on the ``car`` (``quarter`` or ``full``) linearised at its
     90 deg trim on a flat road. ``trim``, ``design``: computed (as for a simulation) when None;
     the design is the nominal car's, the plant carries ``payload_kg`` and ``damper_scale``."""
@@ -24,10 +25,10 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
         prepare, make = prepare_full_car, make_full_car_diagram
     else:
         raise ParameterError(f"car = {car!r} is not one of ['quarter', 'full']")
-    if trim is None or (design is None and scheme != "passive"):
-        computed, design = prepare(config, design=design)
-        trim = trim or computed
-    diagram, handles = make(config, trim=trim, design=design)
+    prepared = prepare(config, design=design, use_cache=use_cache)
+    if trim is not None:
+        prepared = prepared._replace(trim=trim)
+    diagram, handles = make(config, prepared)
     step = (handles.corner if car == "quarter" else handles.car_handles).time_step_s
     context = diagram.CreateDefaultContext()
     handles.start(context)

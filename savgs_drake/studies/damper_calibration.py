@@ -33,8 +33,8 @@ import numpy as np
 from scipy import optimize, signal
 
 from savgs_drake.analysis.metrics import rms
-from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.analysis.trim import trim
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, QuarterCarParams, RoadConfig
 from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.linear import lti

@@ -7,7 +7,7 @@ from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis import metrics
 from savgs_drake.analysis.monitor import check_limits, operating_points
-from savgs_drake.diagrams.quarter_car import QuarterCarConfig, make_quarter_car_diagram
+from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
 
@@ -36,6 +36,19 @@ def raise_if_diverged(label: str, signals: dict, prefixes=("",)):
 
 DEFAULT_DURATIONS_S = {"sine": 6.0, "bump": 4.0, "random": 30.0, "force-sine": 4.0, "force-random": 10.0}
 """Default record per case; the random road's 30 s is the shortest the chapter-4 targets accept."""
+
+
+def case_config(scheme: str, road: str, *, seed: int = 0, duration_s: float | None = None,
+                hinf_weights: str = "", damper_scale: float = 1.0, payload_kg: float = 0.0,
+                check_scored: bool = False, **road_kwargs) -> QuarterCarConfig:
+    """The config of one chapter-4 case (``road``'s default duration unless ``duration_s``);
+    ``check_scored``: refuse (ParameterError) a record too short for the case's metrics."""
+    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
+                    **road_kwargs)
+    if check_scored:
+        rc.check_scored()
+    return QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights,
+                            damper_scale=damper_scale, payload_kg=payload_kg).validate()
 
 
 @dc.dataclass

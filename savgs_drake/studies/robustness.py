@@ -31,12 +31,15 @@ from savgs_drake.params import load_vehicle
 from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
-from savgs_drake.studies.parallel import map_cases
+from savgs_drake.studies.parallel import Runner
+from savgs_drake.studies.results import Check, short_record
 
 BOX = ((0.0, 1.0), (0.0, 0.8), (0.0, 1.2), (0.2, 0.8), (0.2, 1.2))
 """(payload share of the sprung mass, damper scale): the nominal car, then the box's corners."""
 BODY = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2")
 OSCILLATORY_HZ = 0.5
+ROBUSTNESS_LENGTH_M = 300.0
+"""The road of the chapters' robustness table: the chapter's length, at most this."""
 
 
 def pole_summary(cl) -> dict:
@@ -54,30 +57,31 @@ def variation_case(scheme, payload_kg, damper_scale, road, seed, length_m, desig
     for dask workers): the road figures and, for SAVGS schemes, the closed loop's poles."""
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed, length_m=length_m),
                         payload_kg=payload_kg, damper_scale=damper_scale)
-    trim, design = prepare_full_car(cfg, design=design)
-    m = simulate_full_car(cfg, trim=trim, design=design).metrics
+    prepared = prepare_full_car(cfg, design=design)
+    m = simulate_full_car(cfg, prepared).metrics
+    design = prepared.design
     out = {"scheme": scheme, "payload_kg": payload_kg, "damper_scale": damper_scale,
            "rms": {k: m[f"rms_{k}"] for k in BODY}, "limits_violated": m["limits_violated"],
            "violations": m["violations"], "link_angle_range_deg": m["link_angle_range_deg"]}
-    if scheme != "passive":
+    if design is not None:
         for key, damper in (("poles", "linear"), ("poles_at_rest", "nonlinear")):
             out[key] = pole_summary(closed_loop("full", scheme, damper_model=damper, design=design,
                                                 payload_kg=payload_kg, damper_scale=damper_scale))
     return out
 
 
-def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0, workers=1,
-                    scheduler=None, progress_bar=False) -> list:
+def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0,
+                    runner: Runner | None = None) -> list:
     """Every SAVGS scheme of ``schemes`` (with ``designs[scheme]``) and the passive car at every
-    ``BOX`` point on road ``road``: one row per scheme and point, with ``improvement_pct``
-    (heave, pitch, roll) on the passive car with the same variation."""
+    ``BOX`` point on road ``road``, run by ``runner`` (serial when None): one row per scheme and
+    point, with ``improvement_pct`` (heave, pitch, roll) on the passive car with the same
+    variation."""
     sprung = load_vehicle().sprung_mass_kg
     points = [(share * sprung, scale) for share, scale in BOX]
     savgs = [s for s in schemes if s != "passive"]
     cases = [(s, p, d, road, seed, length_m, designs.get(s)) for p, d in points
              for s in ("passive", *savgs)]
-    results = map_cases(variation_case, cases, workers=workers, scheduler=scheduler,
-                        progress=progress_bar, desc="robustness")
+    results = (runner or Runner()).map(variation_case, cases, desc="robustness")
     passive = {(r["payload_kg"], r["damper_scale"]): r for r in results if r["scheme"] == "passive"}
     rows = []
     for r in results:
@@ -91,87 +95,44 @@ def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0, worke
     return rows
 
 
-def robustness_checks(rows) -> list:
-    """Per scheme, over the box: (check, measured, met) for 'better than the same passive car in
-    heave and within the limits everywhere' and for 'closed loop stable everywhere'."""
+def robustness_checks(rows, *, length_m=None) -> list:
+    """Per scheme, over the box: :class:`Check` of 'better than the same passive car in heave and
+    within the limits everywhere' and of 'closed loop stable everywhere'. ``length_m``: the road
+    of the rows; a heave miss on a road shorter than ``ROBUSTNESS_LENGTH_M`` is not judged (a
+    broken limit is a miss on any road)."""
     out = []
+    short = None if length_m is None else short_record(length_m, ROBUSTNESS_LENGTH_M, "m")
     for s in dict.fromkeys(r["scheme"] for r in rows):
         mine = [r for r in rows if r["scheme"] == s]
         worst = min(mine, key=lambda r: r["improvement_pct"]["heave"])
         broken = [r for r in mine if r["limits_violated"]]
-        out.append((f"{s}: beats the passive car with the same payload / damper in rms heave, "
-                    "within the limits, over the box",
-                    f"least heave improvement {worst['improvement_pct']['heave']:+.1f} % "
-                    f"(payload {worst['payload_kg']:.0f} kg, damper x{worst['damper_scale']:g}); "
-                    f"limits broken at {len(broken)} of {len(mine)} points",
-                    worst["improvement_pct"]["heave"] > 0.0 and not broken))
+        out.append(Check(f"{s}: beats the passive car with the same payload / damper in rms heave, "
+                         "within the limits, over the box",
+                         f"least heave improvement {worst['improvement_pct']['heave']:+.1f} % "
+                         f"(payload {worst['payload_kg']:.0f} kg, damper x{worst['damper_scale']:g}); "
+                         f"limits broken at {len(broken)} of {len(mine)} points",
+                         worst["improvement_pct"]["heave"] > 0.0 and not broken,
+                         None if broken else short))
         unstable = [r for r in mine if not r["poles"]["stable"]]
         nominal = mine[0]  # BOX starts with the nominal car
         top = max(r["poles"]["max_abs_eigenvalue"] for r in mine)
         at_rest = [r for r in mine if not r["poles_at_rest"]["stable"]]
-        out.append((f"{s}: linearised closed loop (road-equivalent damper) stable over the box",
-                    f"unstable at {len(unstable)} of {len(mine)} points; max |z| {top:.7f} "
-                    f"(nominal {nominal['poles']['max_abs_eigenvalue']:.7f}); with the damper at "
-                    f"rest unstable at {len(at_rest)} of {len(mine)}", not unstable))
+        out.append(Check(f"{s}: linearised closed loop (road-equivalent damper) stable over the box",
+                         f"unstable at {len(unstable)} of {len(mine)} points; max |z| {top:.7f} "
+                         f"(nominal {nominal['poles']['max_abs_eigenvalue']:.7f}); with the damper at "
+                         f"rest unstable at {len(at_rest)} of {len(mine)}", not unstable))
     return out
 
 
-def _tau(t):
-    if not math.isfinite(t):
-        return "inf"
-    return f"{t:.3g}" if t > 0 else f"grows {-t:.3g}"
-
-
-def robustness_markdown(rows, *, road, seed, length_m) -> list:
-    """The report section: the table and the reading of the poles."""
-    lines = ["## Robustness: payload and damper spread", "",
-             f"Designs on the nominal car; the simulated car carries the payload at its sprung centre "
-             f"of mass (springs set for the nominal car) and scaled dampers. Road {road}, seed {seed}, "
-             f"{length_m:g} m at 100 km/h; improvement on the passive car with the same variation. "
-             "Poles: the closed loop linearised at the varied car's trim with the road-equivalent "
-             "damper (the designs' c, scaled); slowest time constant tau = -h / ln|z| (s; 'grows' = "
-             "an unstable mode's growth time), least damping ratio of the modes above "
-             f"{OSCILLATORY_HZ:g} Hz; last column: stable with the digressive damper linearised at "
-             "rest (its steepest slope, 2.4 x c).", "",
-             "| scheme | payload (kg) | damper x | heave / pitch / roll improvement | limits "
-             "| stable | max abs z | slowest tau (s) | least zeta | stable at rest |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        imp = " / ".join(f"{r['improvement_pct'][k]:+.1f}%" for k in ("heave", "pitch", "roll"))
-        p = r["poles"]
-        zeta = "-" if p["least_damping_ratio"] is None else f"{p['least_damping_ratio']:.3f}"
-        lines.append(f"| {r['scheme']} | {r['payload_kg']:.0f} | {r['damper_scale']:g} | {imp} | "
-                     f"{'BROKEN' if r['limits_violated'] else 'ok'} | {'yes' if p['stable'] else 'NO'} | "
-                     f"{p['max_abs_eigenvalue']:.7f} | {_tau(p['slowest_time_constant_s'])} | {zeta} | "
-                     f"{'yes' if r['poles_at_rest']['stable'] else 'NO'} |")
-    lines += ["", "Reading the poles (how far they move from the nominal car over the box):", ""]
-    for s in dict.fromkeys(r["scheme"] for r in rows):
-        mine = [r["poles"] for r in rows if r["scheme"] == s]
-        nom = mine[0]  # BOX starts with the nominal car
-        zetas = [p["least_damping_ratio"] for p in mine if p["least_damping_ratio"] is not None]
-        state = "stable" if nom["stable"] else "unstable (a slow drift; the reference limits bound it)"
-        lines.append(f"- {s}: nominal {state}, slowest tau {_tau(nom['slowest_time_constant_s'])} s; "
-                     f"over the box max |z| {min(p['max_abs_eigenvalue'] for p in mine):.7f} .. "
-                     f"{max(p['max_abs_eigenvalue'] for p in mine):.7f}, least zeta "
-                     + (f"{min(zetas):.3f} .. {max(zetas):.3f}" if zetas else "-")
-                     + f"; stable at {sum(p['stable'] for p in mine)} of {len(mine)} points "
-                     f"({sum(r['poles_at_rest']['stable'] for r in rows if r['scheme'] == s)} "
-                     "with the damper at rest).")
-    return lines + [""]
-
-
-ROBUSTNESS_LENGTH_M = 300.0
-"""The road of the chapters' robustness table: the chapter's length, at most this."""
-
-
-def robustness_section(schemes, designs, *, seeds, length_m, workers=1, scheduler=None,
-                       progress=print, progress_bar=False):
-    """What a chapter report adds (chapters 5-7): ``(rows, checks, markdown lines)`` for its
-    ``schemes`` on road A, the chapter's first seed, ``min(length_m, ROBUSTNESS_LENGTH_M)``."""
+def robustness_section(schemes, designs, *, seeds, length_m, runner: Runner | None = None) -> dict:
+    """What a chapter adds (chapters 5-7) for its ``schemes`` on road A, the chapter's first seed,
+    ``min(length_m, ROBUSTNESS_LENGTH_M)``: ``rows`` (:func:`robustness_rows`), ``checks``
+    (:func:`robustness_checks`) and the ``road``, ``seed`` and ``length_m`` they ran on
+    (:func:`savgs_drake.reporting.robustness.robustness_markdown` formats them)."""
+    runner = runner or Runner()
     length = min(length_m, ROBUSTNESS_LENGTH_M)
     savgs = [s for s in schemes if s != "passive"]
-    progress(f"robustness: {len(savgs)} scheme(s) and passive at {len(BOX)} payload / damper points")
-    rows = robustness_rows(savgs, designs, seed=seeds[0], length_m=length, workers=workers,
-                           scheduler=scheduler, progress_bar=progress_bar)
-    return rows, robustness_checks(rows), robustness_markdown(rows, road="A", seed=seeds[0],
-                                                               length_m=length)
+    runner.log(f"robustness: {len(savgs)} scheme(s) and passive at {len(BOX)} payload / damper points")
+    rows = robustness_rows(savgs, designs, seed=seeds[0], length_m=length, runner=runner)
+    return {"rows": rows, "checks": robustness_checks(rows, length_m=length), "road": "A",
+            "seed": seeds[0], "length_m": length}

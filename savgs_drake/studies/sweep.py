@@ -12,7 +12,7 @@ end.
 import itertools
 
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-from savgs_drake.studies.designs import prepare_full_car
+from savgs_drake.studies.designs import prepare_full_car, scheme_design
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.studies.parallel import CaseFailure, map_cases
 
@@ -40,8 +40,7 @@ def sweep_configs(schemes, road, seeds, speeds_kmh, length_m, *, payload_kg=0.0,
 
 def sweep_case(config: FullCarConfig, design=None) -> dict:
     """One case's scalar figures (a top-level function, for dask workers)."""
-    trim, design = prepare_full_car(config, design=design)
-    m = simulate_full_car(config, trim=trim, design=design).metrics
+    m = simulate_full_car(config, prepare_full_car(config, design=design)).metrics
     return {k: m[k] for k in FIGURES}
 
 
@@ -51,8 +50,7 @@ def sweep(configs, *, workers=1, scheduler=None, progress_bar=False) -> list:
     designs = {}
     for cfg in configs:
         if cfg.scheme not in designs:
-            designs[cfg.scheme] = prepare_full_car(FullCarConfig(
-                scheme=cfg.scheme, road=FullCarRoadConfig(kind="flat")))[1]
+            designs[cfg.scheme] = scheme_design(cfg.scheme, "full").design
     results = map_cases(sweep_case, [(c, designs[c.scheme]) for c in configs], workers=workers,
                         scheduler=scheduler, progress=progress_bar, desc="sweep", on_error="return",
                         recycle_after=None if scheduler else RECYCLE_AFTER_CASES)

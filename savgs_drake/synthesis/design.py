@@ -1,7 +1,9 @@
 """Verified H-infinity designs chosen by name (``savgs-drake design``): car, plant and weights.
 
 * ``car="quarter"``: QA-SAVGS (:func:`savgs_drake.synthesis.hinf.design_quarter_car`) on ``plant="ours"``
-  (our Drake linearisation of the rear corner at 90 deg) or ``plant="thesis-qcl"`` (the QCL printed
+  (our Drake linearisation of the rear corner at 90 deg with its road-equivalent damper: the
+  synthesis plant of the design ``simulate`` uses,
+  :func:`savgs_drake.synthesis.recipes.design_linearisation`) or ``plant="thesis-qcl"`` (the QCL printed
   in seed 4.3.1, in its Table 4.1 reading: deflections and road height in cm), with the retuned
   weights (``hinf_quarter_car.yaml``) or the seed 4.3.3 ones (``hinf_quarter_car_thesis.yaml``);
 * ``car="full"``: F-SAVGS (:func:`savgs_drake.synthesis.hinf_full_car.design_full_car`) on our FCL. There is
@@ -18,12 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from savgs_drake import thesis
-from savgs_drake.linear.corner import LinearCorner, linearise
+from savgs_drake.linear.corner import LinearCorner
 from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import ParameterError, models_dir
 from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, GAMMA_TOL, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
+from savgs_drake.synthesis.recipes import design_linearisation
 
 PLANTS = {"quarter": ("ours", "thesis-qcl"), "full": ("ours",)}
 """Plants allowed for each car."""
@@ -68,7 +71,13 @@ class DesignRun:
     """:class:`~savgs_drake.synthesis.hinf.HinfDesign` or
     :class:`~savgs_drake.synthesis.hinf_full_car.FullCarDesign`."""
     synthesis_time_s: float
-    """Wall time of the synthesis alone (the plant's linearisation excluded)."""
+    """Wall time of the synthesis alone (the plant's linearisation excluded), or of reading it
+    from the design cache."""
+    design_key: str = ""
+    """The design cache's key when the design is a scheme's (``simulate`` prints the same)."""
+    design_source: str = "computed, not cached"
+    scheme: str = ""
+
     def as_json(self):
         d, P = self.design, self.design.P
         data = d.as_json()
@@ -81,7 +90,8 @@ class DesignRun:
                 "ab13dd_norm": data["ab13dd_norm"], "ab13dd_agrees": data["ab13dd_agrees"],
                 "peak_frequency_hz": data["peak_frequency_hz"],
                 "bisection_iterations": data["bisection_iterations"], "gamma_tol": GAMMA_TOL,
-                "design_relaxation": DESIGN_RELAXATION, "synthesis_time_s": self.synthesis_time_s}
+                "design_relaxation": DESIGN_RELAXATION, "synthesis_time_s": self.synthesis_time_s,
+                "scheme": self.scheme, "design_key": self.design_key, "design_source": self.design_source}
 
     def save(self, path: str | Path):
         """Write the generalised plant ``P_A..P_D`` (last inputs the controls, last outputs the
@@ -101,7 +111,7 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
     check_choice(car, plant, weights)
     weights_file = WEIGHT_FILES[car, weights]
     if car == "quarter":
-        lin = thesis_qcl_corner() if plant == "thesis-qcl" else linearise("rear", 90.0)
+        lin = thesis_qcl_corner() if plant == "thesis-qcl" else design_linearisation("rear")
         w = load_weights(models_dir() / weights_file)
         t0 = time.perf_counter()
         design = design_quarter_car(lin, w)

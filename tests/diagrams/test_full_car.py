@@ -14,8 +14,7 @@ def road_a(q1_designs, f_design):
     runs, designs = {}, {"q1-savgs": q1_designs, "f-savgs": f_design}
     for s in ("passive", "q1-savgs", "f-savgs"):
         config = FullCarConfig(scheme=s, road=road)
-        trim, design = prepare_full_car(config, design=designs.get(s))
-        runs[s] = simulate_full_car(config, trim=trim, design=design).metrics
+        runs[s] = simulate_full_car(config, prepare_full_car(config, design=designs.get(s))).metrics
     return runs
 
 
@@ -29,8 +28,8 @@ def test_q1_savgs_improves_comfort_on_road_a_within_limits(road_a):
 
 
 def test_left_bump_excites_pitch_and_roll_and_only_the_left_wheels():
-    m = simulate_full_car(FullCarConfig(scheme="passive", road=FullCarRoadConfig(
-        kind="bump-left", bump_duration_s=2.0))).metrics
+    cfg = FullCarConfig(scheme="passive", road=FullCarRoadConfig(kind="bump-left", bump_duration_s=2.0))
+    m = simulate_full_car(cfg, prepare_full_car(cfg)).metrics
     fl, fr, rl, rr = m["suspension_travel_range_m"]
     assert fl > 1.5 * fr and rl > 1.1 * rr
     t_fl, t_fr, t_rl, t_rr = m["tyre_deflection_peak_m"]
@@ -40,9 +39,9 @@ def test_left_bump_excites_pitch_and_roll_and_only_the_left_wheels():
 
 def test_bad_full_car_configuration():
     with pytest.raises(ValueError, match="scheme = 'g-savgs'"):
-        make_full_car_diagram(FullCarConfig(scheme="g-savgs"), trim=None)
+        make_full_car_diagram(FullCarConfig(scheme="g-savgs"), None)
     with pytest.raises(ValueError, match=r"speed_kmh = 500.0 is outside the allowed range \[1, 300\]"):
-        make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)), trim=None)
+        make_full_car_diagram(FullCarConfig(road=FullCarRoadConfig(speed_kmh=500.0)), None)
 
 
 def test_f_savgs_beats_q1_and_passive_on_road_a(road_a):

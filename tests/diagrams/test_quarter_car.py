@@ -14,8 +14,8 @@ def test_scheme_rests_at_the_trim_on_a_still_load(scheme, rear_qa_design):
     # force-sine before its start time: nothing excites the car.
     cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="force-sine", duration_s=0.5,
                                                           start_s=10.0))
-    trim, design = prepare_quarter_car(cfg, design=rear_qa_design if scheme != "passive" else None)
-    run = simulate_quarter_car(cfg, trim=trim, design=design)
+    design = rear_qa_design if scheme != "passive" else None
+    run = simulate_quarter_car(cfg, prepare_quarter_car(cfg, design=design))
     assert np.max(np.abs(run.signals["sprung_acceleration_m_per_s2"])) < 1e-3
     assert run.metrics["link_angle_min_deg"] == pytest.approx(90.0, abs=0.01)
 
@@ -30,11 +30,11 @@ def test_qa_savgs_improves_comfort_on_a_short_random_road(rear_qa_design):
 
 def test_bad_configuration_is_rejected():
     with pytest.raises(ValueError, match="scheme = 'magic'"):
-        make_quarter_car_diagram(QuarterCarConfig(scheme="magic"), trim=None)
+        make_quarter_car_diagram(QuarterCarConfig(scheme="magic"), None)
     with pytest.raises(ValueError, match="road = 'ice'"):
-        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")), trim=None)
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(kind="ice")), None)
     with pytest.raises(ValueError, match=r"duration_s = 0.1 is outside the allowed range \[0.5, 600\]"):
-        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)), trim=None)
+        make_quarter_car_diagram(QuarterCarConfig(road=RoadConfig(duration_s=0.1)), None)
 
 
 def test_after_the_bump_the_corner_returns_to_its_trim(rear_qa_design):
