@@ -50,8 +50,8 @@ def _actuated(params, seconds, tr):
     return _advance(diagram, context, seconds)
 
 
-def _scheme(config, tr, design):
-    diagram, handles = make_quarter_car_diagram(config, trim=tr, design=design)
+def _scheme(config, prepared):
+    diagram, handles = make_quarter_car_diagram(config, prepared)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     return _advance(diagram, context, config.road.duration_s)
@@ -65,8 +65,8 @@ def measure(seconds: float, repeats: int) -> dict:
     rates = {}
     for key, scheme in (("passive", "passive"), ("qa_savgs", "qa-savgs")):
         cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="random", duration_s=seconds))
-        case = prepare_quarter_car(cfg)
-        rates[key] = max(_scheme(cfg, *case) for _ in range(repeats))
+        prepared = prepare_quarter_car(cfg)  # trim and design (cached) outside the timing
+        rates[key] = max(_scheme(cfg, prepared) for _ in range(repeats))
     return {"simulated_s": seconds, "repeats": repeats,
             "held_corner_sim_s_per_wall_s": held, "actuated_corner_sim_s_per_wall_s": act,
             "actuator_overhead_fraction": held / act - 1.0,

@@ -16,11 +16,12 @@ from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make
 
 from savgs_drake.studies.designs import prepare_full_car
 
-SCHEMES = {"passive": "passive", "q1_savgs": "q1-savgs", "f_savgs": "f-savgs"}
+BENCH_SCHEMES = {"passive": "passive", "q1_savgs": "q1-savgs", "f_savgs": "f-savgs"}
+"""JSON key -> scheme name (the keys are what a baseline run compares)."""
 
 
-def _rate(config, trim, design):
-    diagram, handles = make_full_car_diagram(config, trim=trim, design=design)
+def _rate(config, prepared):
+    diagram, handles = make_full_car_diagram(config, prepared)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)
@@ -32,14 +33,14 @@ def _rate(config, trim, design):
 
 def measure(length_m: float, repeats: int) -> dict:
     cases = {}
-    for key, scheme in SCHEMES.items():
+    for key, scheme in BENCH_SCHEMES.items():
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
-        cases[key] = (cfg, *prepare_full_car(cfg))
+        cases[key] = (cfg, prepare_full_car(cfg))  # trim and design (cached) outside the timing
     rates = {k: max(_rate(*case) for _ in range(repeats)) for k, case in cases.items()}
     out = {"length_m": length_m, "repeats": repeats}
     out.update({f"{k}_sim_s_per_wall_s": r for k, r in rates.items()})
     out["f_over_passive_wall_time"] = rates["passive"] / rates["f_savgs"]
-    out["estimated_wall_s_for_1km_at_100kmh"] = {SCHEMES[k]: 36.0 / r for k, r in rates.items()}
+    out["estimated_wall_s_for_1km_at_100kmh"] = {BENCH_SCHEMES[k]: 36.0 / r for k, r in rates.items()}
     return out
 
 

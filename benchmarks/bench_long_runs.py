@@ -21,7 +21,7 @@ import time
 import numpy as np
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 
-from savgs_drake.studies.designs import prepare_full_car
+from savgs_drake.studies.designs import prepare_full_car, scheme_design
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.studies.parallel import map_cases
 from savgs_drake.studies.sweep import RECYCLE_AFTER_CASES, sweep_case, sweep_configs
@@ -40,7 +40,7 @@ def peak_rss_mb() -> float:
 
 def many(scheme, cases, length_m, warmup) -> dict:
     configs = sweep_configs([scheme], "A", list(range(cases)), [100.0], length_m)
-    design = prepare_full_car(FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat")))[1]
+    design = scheme_design(scheme, "full").design
     rss, t0 = [], time.perf_counter()
     for cfg in configs:
         sweep_case(cfg, design)
@@ -60,7 +60,7 @@ def _case_and_memory(config, design):
 
 def recycled(scheme, cases, length_m, recycle_after) -> dict:
     configs = sweep_configs([scheme], "A", list(range(cases)), [100.0], length_m)
-    design = prepare_full_car(FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat")))[1]
+    design = scheme_design(scheme, "full").design
     before, t0 = rss_mb(), time.perf_counter()
     worker = map_cases(_case_and_memory, [(c, design) for c in configs], workers=1, progress=False,
                        recycle_after=recycle_after)
@@ -74,9 +74,9 @@ def recycled(scheme, cases, length_m, recycle_after) -> dict:
 
 def long(scheme, length_m) -> dict:
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
-    trim, design = prepare_full_car(cfg)
+    prepared = prepare_full_car(cfg)
     before, t0 = rss_mb(), time.perf_counter()
-    run = simulate_full_car(cfg, trim=trim, design=design)
+    run = simulate_full_car(cfg, prepared)
     wall = time.perf_counter() - t0
     logged = sum(v.nbytes for v in run.signals.values())
     m = run.metrics

@@ -181,7 +181,7 @@ class FullCarConfig:
             return
         if not schemes.get(self.scheme, "full").actuated:
             raise ParameterError(f"fault = {str(self.faults[0])!r}: faults are injected into the "
-                                 f"actuators and sensors of a SAVGS scheme, not {self.scheme!r}")
+                                 f"actuators and sensors of a SAVGS scheme, not the {self.scheme} car")
         duration = (self.manoeuvre_profile().duration_s if self.manoeuvre
                     else self.road.duration_s)
         for f in self.faults:

@@ -4,7 +4,8 @@
 * :func:`measure_bandwidth`: sine dwells of the reference around the trim; the link-velocity
   response |w / w_ref| (= |theta / theta_ref|) is read by a least-squares fit of the fundamental
   over whole periods, and the -3 dB frequency interpolated;
-* :func:`energy_balance`: bus energy against the plant's link work plus every loss;
+* :func:`energy_balance`: bus energy from the drive's terminal quantities against the
+  plant's link work plus the actuator model's losses;
 * :func:`aggressive_reference`: the standard aggressive test (steps of +-90 deg, a 30 Hz chirp and
   a random walk), seeded.
 """
@@ -118,26 +119,50 @@ def measure_bandwidth(corner: str | Corner = "rear", *, amplitude_deg=1.0,
 def energy_balance(points: OperatingPoints, actuator: Actuator = None):
     """Energy balance of a run: electrical energy in = work done on the link + all losses.
 
-    The drive holds its current over each plant step while the link moves by the plant's angle
-    increment; over step k the link turns at the mean speed w_k = (theta_k+1 - theta_k) / h. The
-    bus energy and the losses of the step are the actuator model's at (i_k, w_k); the link work is
-    what the plant received, torque_k x (theta_k+1 - theta_k). Their mismatch, normalised by the
-    energy throughput (integral of |P_bus|), is ``relative_error``. The left-point sums of the
-    sampled port values are returned too (``sampled_*``): at 1 ms they differ from the above by
-    about J h integral(alpha^2), the price of sampling a fast-moving link.
+    The three terms come from three different places, so the balance is a check and not an
+    identity of the actuator model:
+
+    * ``electrical_energy_J``, from the drive's terminal quantities, derived here from the
+      parameters and not taken from :class:`PmsmModel`: with i_d = 0 and the q-axis current i_k
+      (logged ``q_current_A``) held over plant step k, P_ac = 3/2 v_q i_q with
+      v_q = R i_q + w_e psi and w_e = p N w_l, so the step's AC energy is exactly
+      3/2 R i_k^2 h + 3/2 p psi N i_k (theta_k+1 - theta_k), whatever the speed does inside the
+      step (P_ac is linear in it); the bus gives E_ac / (eta_dcac eta_dcdc) when drawing and
+      E_ac eta_dcac eta_dcdc when regenerating;
+    * ``link_work_J``, from the plant: the torque at the plant's actuation input (the actuated
+      corner's ``link_torque_Nm``, which is wired to it and held over the step; the plant does
+      not export its applied actuation) times the plant's own link-angle increment
+      theta_k+1 - theta_k (Drake's discrete plant moves by h w_k+1, w its logged link speed);
+      the actuator's ``mechanical_power_W`` is not used;
+    * ``losses_J``: the actuator model's six losses (the only source of the heat) for the held
+      current i_k at the step's mean plant speed (theta_k+1 - theta_k) / h.
+
+    Their mismatch, normalised by the energy throughput (sum of |E_bus| over the steps), is
+    ``relative_error``. It is not zero by construction: it is the bus power the model gives
+    against the terminal-quantity one, plus the torque the model gives at the plant's speed
+    against the torque the plant received (computed at the speed sampled at the step's start).
+    The left-point sums of the sampled port values are returned too (``sampled_*``): at 1 ms they
+    differ from the above by about J h integral(alpha^2), the price of sampling a fast-moving link.
     """
-    model = PmsmModel(actuator or load_actuator())
+    a = actuator or load_actuator()
+    model = PmsmModel(a)
     t = points.time_s
     dt = np.diff(t)
-    dtheta = np.diff(points["link_angle_rad"])
-    i = points["q_current_A"][:-1]
-    ops = [model.evaluate(a, b) for a, b in zip(i, dtheta / dt, strict=True)]
-    p_bus = np.array([op.electrical_power_W for op in ops])
-    losses = np.array([op.loss_power_W for op in ops])
+    dtheta = np.diff(points["link_angle_rad"])  # the plant's link motion over each step
+    i = points["q_current_A"][:-1]               # the held q-axis current of each step
+    # Terminal quantities: 3/2 (v_d i_d + v_q i_q) with i_d = 0, integrated over the step.
+    w_e_dt = a.pole_pairs * a.gear_ratio * dtheta  # electrical angle turned, rad
+    e_ac = 1.5 * (a.resistance_ohm * i * dt + w_e_dt * a.magnet_flux_Vs_per_rad) * i
+    eta = a.dcac_efficiency * a.dcdc_efficiency
+    e_bus_steps = np.where(e_ac >= 0, e_ac / eta, e_ac * eta)
+    # The plant's work: its actuation torque over its own angle increment.
     work = float(np.sum(points["link_torque_Nm"][:-1] * dtheta))
-    e_bus = float(np.sum(p_bus * dt))
+    # The model's losses for the held current (no re-limiting) at the plant's mean step speed.
+    losses = np.array([model.evaluate(x, w, current_limits=(x, x)).loss_power_W
+                       for x, w in zip(i, dtheta / dt, strict=True)])
+    e_bus = float(np.sum(e_bus_steps))
     e_loss = float(np.sum(losses * dt))
-    scale = float(np.sum(np.abs(p_bus) * dt))
+    scale = float(np.sum(np.abs(e_bus_steps)))
     return {"electrical_energy_J": e_bus, "link_work_J": work, "losses_J": e_loss,
             "relative_error": abs(e_bus - work - e_loss) / scale,
             "sampled_electrical_energy_J": float(np.sum(points["electrical_power_W"][:-1] * dt)),

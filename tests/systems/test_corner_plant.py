@@ -30,12 +30,31 @@ def test_ports_have_documented_names_and_sizes(corner_params, drive, command):
     assert handles.plant.num_constraints() == 1
 
 
-def test_sdf_holds_each_hardpoint_once(corner_params):
-    params = corner_params["front"]
-    text = render_sdf(params)
-    for name in ("A", "B", "C", "G", "H"):
+# How often each hardpoint's "y z" appears in the rendered SDF, by the elements that place it
+# (savgs_corner.sdf and savgs_corner_upper_wishbone.sdf.in, filled by render_sdf):
+# A the lower_wishbone_pivot pose; B the lower_ball_joint pose; C the upper_wishbone_pivot pose;
+# D both ends of the ball constraint (p_AP on the upper wishbone, p_BQ on the hub: every body frame
+# is frame S at q = 0); E none (a strut force-element point, not in the SDF); G twice, the
+# single_link's inertial pose (its CM is at its pivot) and the single_link_pivot pose; H twice, the
+# hub's inertial pose (the hub's mass is lumped at the wheel centre) and the tyre visual on it.
+# With the C-D bushing there is no upper wishbone fragment (no C, no D), and half the upper wishbone's
+# mass is lumped at D on the hub, so the hub's CM leaves H: H only in the tyre visual.
+SDF_HARDPOINT_COUNTS = {
+    "ball": {"A": 1, "B": 1, "C": 1, "D": 2, "E": 0, "G": 2, "H": 2},
+    "bushing": {"A": 1, "B": 1, "C": 0, "D": 0, "E": 0, "G": 2, "H": 1},
+}
+
+
+@pytest.mark.parametrize("loop_closure", sorted(SDF_HARDPOINT_COUNTS))
+def test_sdf_places_each_hardpoint_where_the_template_says(corner_name, corner_params,
+                                                           loop_closure):
+    params = corner_params[corner_name]
+    text = render_sdf(params, loop_closure=loop_closure)
+    expected = SDF_HARDPOINT_COUNTS[loop_closure]
+    assert set(expected) == set(HARDPOINT_NAMES)
+    for name in HARDPOINT_NAMES:
         y, z = getattr(params.hardpoints_m, name)
-        assert text.count(f"{float(y)!r} {float(z)!r}") >= 1, name
+        assert text.count(f"{float(y)!r} {float(z)!r}") == expected[name], name
     # The template itself carries no coordinates: every number is a placeholder.
     from savgs_drake.params import models_dir
 

@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from savgs_drake.systems.pmsm_actuator import PmsmModel
 
+from savgs_drake.analysis.monitor import OperatingPoints
 from savgs_drake.analysis.trim import trim
-from savgs_drake.params import ParameterError, load_inner_loop
+from savgs_drake.params import ParameterError, load_actuator, load_inner_loop
 from savgs_drake.studies.inner_loop import (
     aggressive_reference,
     energy_balance,
@@ -57,11 +59,31 @@ def test_reference_is_clamped_to_the_design_range():
     assert 160.0 - guard - 0.05 < run.limits.link_angle_max_deg <= 160.0
 
 
-def test_energy_balance_within_one_percent():
+def test_energy_balance_within_half_a_percent():
+    """Bus energy from the drive's terminal quantities = the plant's link work + the model's
+    losses (``energy_balance``: three separate sources). Achieved 0.27 % of the throughput on this
+    run (the residual is the torque the plant receives, computed at the step's first speed, against
+    the model's at the plant's mean step speed); 0.5 % allows under 2x."""
     t, ref = aggressive_reference(3, duration_s=3.0)
-    balance = energy_balance(run_reference(t, ref).points)
-    assert balance["relative_error"] < 0.01
+    points = run_reference(t, ref).points
+    balance = energy_balance(points)
+    assert balance["relative_error"] < 0.005
     assert balance["losses_J"] > 0.0
+    # The terminal-quantity bus energy is the model's bus power at the plant's step speed.
+    model = PmsmModel(load_actuator())
+    dt = np.diff(points.time_s)
+    w = np.diff(points["link_angle_rad"]) / dt
+    e_model = sum(model.evaluate(i, wk).electrical_power_W * h
+                  for i, wk, h in zip(points["q_current_A"][:-1], w, dt, strict=True))
+    assert balance["electrical_energy_J"] == pytest.approx(e_model, rel=1e-9)
+    # The check can fail: a plant receiving 25 % more torque than the drive accounts for, or a bus
+    # power taken at the stale sampled speed (the logged port), breaks it.
+    more = OperatingPoints(points.time_s,
+                           {**points.signals, "link_torque_Nm": 1.25 * points["link_torque_Nm"]})
+    assert energy_balance(more)["relative_error"] > 0.01
+    stale = (balance["sampled_electrical_energy_J"] - balance["link_work_J"]
+             - balance["sampled_losses_J"])
+    assert abs(stale) > 0.05 * balance["electrical_energy_J"]  # achieved 13 %
 
 
 def test_measured_bandwidth_is_about_18_hz():
