@@ -206,40 +206,53 @@ def _add_sources(builder, road: RoadConfig):
             force.GetOutputPort("external_force_N"))
 
 
-def _add_road(builder, config: RoadConfig, road):
-    """The config's sources (``road`` None), the System ``road`` (height and rate as for
-    :func:`road_output_ports`; its ``external_force_N`` output if it has one, else no force), or
-    (``"exported"``) the three as the diagram's input ports."""
-    if road is None:
-        return _add_sources(builder, config)
+def _add_road(builder, config: RoadConfig, road, force):
+    """The road height, its rate and the external force: the config's sources, or the caller's
+    System ``road`` (height and rate as for :func:`road_output_ports`; its ``external_force_N``
+    too if it has one) and ``force`` (its ``external_force_N`` output, or its first), or
+    (``road="exported"``) the three as the diagram's input ports."""
     if isinstance(road, str):
-        if road != "exported":
-            raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported'")
+        if road != "exported" or force is not None:
+            raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported' (and "
+                                 "no force with 'exported')")
         ports = []
         for name in ("road_height_m", "road_height_rate_m_per_s", "external_force_N"):
             through = builder.AddNamedSystem(f"{name}_input", PassThrough(1))
             builder.ExportInput(through.get_input_port(), name)
             ports.append(through.get_output_port())
         return tuple(ports)
-    src = builder.AddNamedSystem("road", road)
-    height, rate = road_output_ports(src, 1)
-    if src.HasOutputPort("external_force_N"):
-        force = src.GetOutputPort("external_force_N")
+    if road is None:
+        height, rate, own_force = _add_sources(builder, config)
     else:
+        src = builder.AddNamedSystem("road", road)
+        height, rate = road_output_ports(src, 1)
+        own_force = src.GetOutputPort("external_force_N") if src.HasOutputPort("external_force_N") \
+            else None
+    if force is not None:
+        load = builder.AddNamedSystem("load", force)
+        own_force = (load.GetOutputPort("external_force_N") if load.HasOutputPort("external_force_N")
+                     else load.get_output_port(0))
+        if own_force.size() != 1:
+            raise ValueError(f"force System output {own_force.get_name()!r} has {own_force.size()} "
+                             "rows; the corner takes one external force (N)")
+    elif own_force is None:
         t = knots(config.duration_s)
-        force = builder.AddNamedSystem("force", force_source(t[[0, -1]], [0.0, 0.0])).GetOutputPort(
-            "external_force_N")
-    return height, rate, force
+        own_force = builder.AddNamedSystem("force", force_source(t[[0, -1]], [0.0, 0.0])
+                                           ).GetOutputPort("external_force_N")
+    return height, rate, own_force
 
 
-def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, road=None, meshcat=None):
+def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, road=None, force=None,
+                             meshcat=None):
     """Build ``config``'s scheme on the quarter car and nothing else, from ``prepared``
     (:class:`Prepared`: the :class:`QuarterCarParams`, the corner's trim at its trim angle with the
     config's damper model, the scheme's design;
     :func:`savgs_drake.studies.designs.prepare_quarter_car` makes it). ``road``: None (the config's
     road and force), any Drake System with ``road_height_m`` and ``road_height_rate_m_per_s``
     outputs (or a height and its rate as its first two outputs, e.g. ``Sine``) and optionally
-    ``external_force_N``, or ``"exported"`` (the three become the diagram's input ports).
+    ``external_force_N``, or ``"exported"`` (the three become the diagram's input ports);
+    ``force``: any Drake System whose ``external_force_N`` output (or its first) is the force on
+    the sprung mass (N, positive up), in place of the config's.
     ``meshcat``: a ``pydrake.geometry.Meshcat`` to draw the corner on. Returns ``(diagram,
     handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
@@ -252,7 +265,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
     trim.check_matches(corner_params.name, config.damper_model, corner_params.link.trim_angle_deg)
     scheme.check_design(design)
     builder = DiagramBuilder()
-    height, rate, force = _add_road(builder, config.road, road)
+    height, rate, force = _add_road(builder, config.road, road, force)
     if scheme.actuated:
         corner, ah = make_actuated_corner(corner_params, params.actuator, params.inner,
                                           damper_model=config.damper_model)

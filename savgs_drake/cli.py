@@ -352,7 +352,18 @@ def _parser():
     cd.add_argument("--length-m", type=_ranged("--length-m", float, 100, 1e5), default=1000.0)
     cd.add_argument("--seed", type=_seed, default=0)
     cd.add_argument("--check-only", action="store_true",
-                    help="score the packaged knees on the road without calibrating")
+                    help="score the packaged knees on the road without calibrating (with "
+                         "--road-equivalent: compare the stored equivalents with a new measurement)")
+    cd.add_argument("--road-equivalent", action="store_true",
+                    help="instead: measure each corner's road-equivalent damper coefficient (its "
+                         "nonlinear passive quarter car on the chapter-4 random road, seed 1000, "
+                         "60 s), the damper of the chapter-4 synthesis plants")
+    cd.add_argument("--corner", action="append", default=None,
+                    help="with --road-equivalent: front, rear or a corner YAML path (repeatable; "
+                         "default front and rear)")
+    cd.add_argument("--write", action="store_true",
+                    help="with --road-equivalent: write the measured values into the corner YAML "
+                         "files (damper.road_equivalent_Ns_per_m; the packaged files for front/rear)")
     cd.add_argument("--json", action="store_true")
     _add_design_parser(sub)
     sdf = sub.add_parser("sdf", help="print the rendered corner SDF")
@@ -517,8 +528,39 @@ def _reproduce(chapter, out, args, runner):
     return write(out, result)
 
 
+def _road_equivalents(args):
+    """``calibrate-damper --road-equivalent``: measure, compare with the stored value, write."""
+    from savgs_drake.params import load_corner, models_dir
+    from savgs_drake.studies import damper_calibration as dcal
+
+    corners = args.corner or ["front", "rear"]
+    if args.write and args.check_only:
+        raise ParameterError("--write = True with --check-only: give one of the two")
+    paths = {c: (models_dir() / f"corner_{c}.yaml" if c in ("front", "rear") else Path(c))
+             for c in corners}
+    stored = {c: load_corner(c).damper.road_equivalent_Ns_per_m for c in corners}  # refuses bad paths
+    rows, lines = [], []
+    for c in corners:
+        measured = dcal.quarter_car_road_equivalent(c)
+        change = measured / stored[c] - 1.0
+        rows.append({"corner": c, "file": str(paths[c]), "stored_Ns_per_m": stored[c],
+                     "measured_Ns_per_m": measured, "relative_change": change})
+        lines.append(f"{c}: road_equivalent_Ns_per_m: {measured!r}   # stored {stored[c]!r} "
+                     f"({change:+.2e}) in {paths[c]}")
+    if args.write:
+        for row in rows:
+            dcal.write_road_equivalent(row["file"], row["measured_Ns_per_m"])
+        lines.append("written")
+    _print(args, {"road_equivalents": rows, "written": bool(args.write)}, "\n".join(lines))
+
+
 def _calibrate_damper(args):
     from savgs_drake.studies import damper_calibration as dcal
+
+    if args.road_equivalent:
+        return _road_equivalents(args)
+    if args.corner or args.write:
+        raise ParameterError("--corner and --write apply only with --road-equivalent")
 
     road = dict(road_class=args.road_class, speed_kmh=args.speed_kmh, length_m=args.length_m,
                 seed=args.seed)

@@ -198,3 +198,29 @@ def test_calibration_fixed_point_settles_and_meets_its_own_target():
     assert all(abs(last[a] / before[a] - 1) < 0.01 for a in ("front", "rear"))
     for c in CORNERS:
         assert cal.check.equivalent_ratio[c] == pytest.approx(1.0, abs=dcal.TOLERANCE_EQUIVALENT), c
+
+
+def test_the_stored_road_equivalents_are_current(corner_params):
+    """The chapter-4 designs' damper is data (``damper.road_equivalent_Ns_per_m``): measured
+    again on the same road it must be what the packaged corners store (same machine: bit for bit;
+    1e-9 allows another processor's last bits)."""
+    from savgs_drake.studies.damper_calibration import quarter_car_road_equivalent
+
+    for corner in ("front", "rear"):
+        stored = corner_params[corner].damper.road_equivalent_Ns_per_m
+        assert quarter_car_road_equivalent(corner) == pytest.approx(stored, rel=1e-9), (
+            f"{corner}: stale; run savgs-drake calibrate-damper --road-equivalent --write")
+
+
+def test_writing_a_road_equivalent_changes_that_line_only(tmp_path):
+    from savgs_drake.params import load_corner, models_dir
+    from savgs_drake.studies.damper_calibration import write_road_equivalent
+
+    path = tmp_path / "corner.yaml"
+    path.write_text((models_dir() / "corner_front.yaml").read_text())
+    write_road_equivalent(path, 7000.123456789)
+    before = (models_dir() / "corner_front.yaml").read_text().splitlines()
+    after = path.read_text().splitlines()
+    changed = [(a, b) for a, b in zip(before, after, strict=True) if a != b]
+    assert len(changed) == 1 and "# measured" in changed[0][1]
+    assert load_corner(path).damper.road_equivalent_Ns_per_m == 7000.123456789

@@ -60,11 +60,12 @@ class QuarterCarRun:
     design: object = None
 
 
-def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=None) -> QuarterCarRun:
+def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=None,
+                         force=None) -> QuarterCarRun:
     """Simulate ``config`` from the trim and compute every metric. ``prepared``: the parameters,
     the corner's trim and the scheme's design (:func:`savgs_drake.studies.designs.prepare_quarter_car`
-    makes it); ``road``: another road System (:func:`make_quarter_car_diagram`)."""
-    diagram, handles = make_quarter_car_diagram(config, prepared, road=road)
+    makes it); ``road``, ``force``: another road or load System (:func:`make_quarter_car_diagram`)."""
+    diagram, handles = make_quarter_car_diagram(config, prepared, road=road, force=force)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)

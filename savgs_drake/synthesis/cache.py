@@ -47,18 +47,26 @@ def _hash_files(paths) -> str:
     return h.hexdigest()
 
 
+DESIGN_CODE = ("params.py", "thesis.py", "linear", "synthesis", "analysis")
+"""What of ``savgs_drake`` a design's computation runs (with all of ``savgs_drake.systems`` and
+``savgs_drake.diagrams``, where the schemes' recipes are); the studies, the reporting, the CLI and
+the test helpers are not part of any design."""
+
+
 @functools.cache
 def code_fingerprint() -> str:
-    """A hash of the package's source (every ``.py`` of ``savgs_drake``, ``savgs_drake.systems`` and
+    """A hash of the source a design runs (:data:`DESIGN_CODE`, ``savgs_drake.systems``,
     ``savgs_drake.diagrams``) and of the versions of :data:`LIBRARIES` (once per process)."""
     import savgs_drake
     import savgs_drake.diagrams
     import savgs_drake.systems
 
-    h = hashlib.sha256()
-    for pkg in (savgs_drake, savgs_drake.systems, savgs_drake.diagrams):
-        root = Path(pkg.__file__).parent
-        h.update(_hash_files(p for p in root.rglob("*.py") if "__pycache__" not in p.parts).encode())
+    core = Path(savgs_drake.__file__).parent
+    roots = [core / name for name in DESIGN_CODE]
+    roots += [Path(pkg.__file__).parent for pkg in (savgs_drake.systems, savgs_drake.diagrams)]
+    files = [p for r in roots for p in ([r] if r.is_file() else r.rglob("*.py"))
+             if "__pycache__" not in p.parts]
+    h = hashlib.sha256(_hash_files(files).encode())
     for lib in LIBRARIES:
         try:
             h.update(f"{lib}={importlib.metadata.version(lib)};".encode())
