@@ -6,9 +6,9 @@ import json
 import shutil
 
 import pytest
+from savgs_drake.diagrams import schemes
 
 from savgs_drake.cli import main
-from savgs_drake.diagrams import schemes
 from savgs_drake.params import models_dir
 from savgs_drake.synthesis import cache
 

@@ -9,6 +9,9 @@ meshcat's script inline. Nothing here runs unless asked: a normal ``simulate`` h
 visualizer (the geometry is registered but never evaluated).
 """
 
+import contextlib
+import logging
+
 import numpy as np
 from pydrake.geometry import Box, Meshcat, Rgba
 from pydrake.math import RigidTransform
@@ -60,17 +63,33 @@ def _record_path(meshcat, path, position, duration_s):
         anim.SetTransform(k, path, RigidTransform(position(k / FPS)))
 
 
-def animate(config, out_html, *, trim, design=None, duration_s=None, live=False, meshcat=None):
-    """Run ``config`` (a ``FullCarConfig`` or ``QuarterCarConfig``) for its case's duration (or
+@contextlib.contextmanager
+def _drake_log_quiet():
+    """Drake's logger (spdlog, forwarded to Python's ``logging`` as ``drake``) at WARNING while the
+    block runs: Meshcat's "listening for connections at http://localhost:7000" is an INFO line."""
+    logger = logging.getLogger("drake")
+    level = logger.level
+    logger.setLevel(max(logging.WARNING, level))
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+def animate(config, out_html, prepared, *, duration_s=None, live=False, meshcat=None):
+    """Run ``config`` (a ``FullCarConfig`` or ``QuarterCarConfig``, with its ``prepared``
+    parameters, trim and design) for its case's duration (or
     ``duration_s``, if shorter) with the visualizer recording, and write ``out_html``. ``live``:
     also show it while it runs, at real time, on ``meshcat``'s port. Returns what was written."""
     from savgs_drake.diagrams.full_car import FullCarConfig, make_full_car_diagram
     from savgs_drake.diagrams.quarter_car import make_quarter_car_diagram
 
-    meshcat = meshcat or Meshcat()
+    if meshcat is None:
+        with contextlib.nullcontext() if live else _drake_log_quiet():
+            meshcat = Meshcat()  # announces its port on drake's logger: said only when live
     full = isinstance(config, FullCarConfig)
     make = make_full_car_diagram if full else make_quarter_car_diagram
-    diagram, handles = make(config, trim=trim, design=design, meshcat=meshcat)
+    diagram, handles = make(config, prepared, meshcat=meshcat)
     end = handles.duration_s if full else config.road.duration_s
     if duration_s is not None:
         end = min(end, duration_s)

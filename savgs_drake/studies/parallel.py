@@ -22,7 +22,9 @@ on a loaded machine (a 120 s timeout, then a closed nanny and a hung call).
 
 import contextlib
 import dataclasses as dc
+import logging
 import os
+from collections.abc import Callable
 
 from savgs_drake.params import ParameterError
 
@@ -50,6 +52,27 @@ def _bar(total, desc, enabled):
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, disable=not enabled, unit="case", leave=False)
+
+
+@dc.dataclass
+class Runner:
+    """How a study runs its cases, carried as one object instead of four arguments: ``workers``
+    processes or an existing dask ``scheduler`` (:func:`map_cases`), a progress bar on the
+    terminal, and ``log`` for the study's one-line progress messages."""
+
+    workers: int = 1
+    scheduler: str | None = None
+    progress_bar: bool = False
+    log: Callable[[str], object] = print
+
+    def map(self, fn, cases, *, desc: str = "cases", **kw):
+        """:func:`map_cases` with this runner's settings (``kw``: ``on_error``, ``recycle_after``)."""
+        return map_cases(fn, cases, workers=self.workers, scheduler=self.scheduler,
+                         progress=self.progress_bar, desc=desc, **kw)
+
+    def where(self) -> str:
+        """Where the cases run, for a log line: ``"2 worker(s)"`` or the scheduler's address."""
+        return f"{self.workers if self.scheduler is None else self.scheduler} worker(s)"
 
 
 def map_cases(fn, cases, *, workers: int | None = None, scheduler: str | None = None,
@@ -149,15 +172,30 @@ def _call_pickled(payload: bytes) -> bytes:
 
 def _run_on_cluster(fn, cases, workers, scheduler, keep, bar):
     """The cases on a ``LocalCluster`` of ``workers`` (or ``scheduler``); each outcome, in order,
-    to ``keep``."""
+    to ``keep``. While the cluster lives, distributed logs only errors, in this process (its
+    loggers, and ``silence_logs`` on the cluster's handlers) and in the worker processes it spawns
+    (``DASK_LOGGING__DISTRIBUTED``, read when they import distributed): a run prints only the
+    study's progress, not the nanny's and workers' warnings (a worker killed at close, an event
+    loop unresponsive on a loaded machine). The scheduler's HTTP routes (there is no dashboard)
+    take a free local port, so a second cluster on the machine does not warn about 8787."""
     from dask.distributed import Client, LocalCluster, as_completed
 
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, env=WORKER_ENV)
-    client = Client(cluster if cluster is not None else scheduler)
-    try:
+    quiet = logging.ERROR
+    names = ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]
+    levels = {n: logging.getLogger(n).level for n in names}
+    with contextlib.ExitStack() as stack:
+        stack.callback(lambda: [logging.getLogger(n).setLevel(v) for n, v in levels.items()])
+        for n, v in levels.items():
+            logging.getLogger(n).setLevel(max(v, quiet))
+        cluster = None
+        if scheduler is None:
+            stack.enter_context(_environment({"DASK_LOGGING__DISTRIBUTED": "error"}))
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, env=WORKER_ENV, silence_logs=quiet,
+                                   scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
+            stack.callback(cluster.close)
+        client = Client(cluster if cluster is not None else scheduler)
+        stack.callback(client.close)
         with bar:
             done = [client.submit(fn, *case, pure=False) for case in cases]
             for _ in as_completed(done):
@@ -167,7 +205,3 @@ def _run_on_cluster(fn, cases, workers, scheduler, keep, bar):
                     keep(error=f.exception())
                 else:
                     keep(f.result())
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
