@@ -50,16 +50,17 @@ def add_attitude_pid(rig, gains):
 FE_MEASUREMENTS = ("suspension_deflection_rate_m_per_s", "body_rate", "body_acceleration")
 
 
-def add_fe_loop(rig, design, z_lin_reference_port):
+def add_fe_loop(rig, design, z_lin_reference):
     """FE-SAVGS's loop (seed 6.3, Fig 6.8): the FECL controller of ``design`` (a
     :class:`savgs_drake.synthesis.recipes.FeSavgsDesign`) from [z_lin tracking errors, suspension
     extension rates at the wheels, heave/pitch/roll accelerations] to z_lin rate commands,
-    alpha^-1 at each link, integrated and saturated; ``z_lin_reference_port``: the four z_lin
-    references (m). Returns the link-angle references."""
+    alpha^-1 at each link, integrated and saturated; ``z_lin_reference(rig)`` adds the source of
+    the four z_lin references (m) and returns its port (called once the conversion is in place,
+    so the states keep the order of the first build). Returns the link-angle references."""
     n = rig.n
     conv, references = add_conversion_and_references(rig, design.tables, washout_hz=0.0)
     both = rig.add("z_lin_and_reference", Multiplexer([n, n]))
-    rig.connect(z_lin_reference_port, both.get_input_port(0))
+    rig.connect(z_lin_reference(rig), both.get_input_port(0))
     rig.connect(conv.GetOutputPort("z_lin_m"), both.get_input_port(1))
     err = rig.add("tracking_error", MatrixGain(np.hstack([np.eye(n), -np.eye(n)])))
     rig.connect(both.get_output_port(), err.get_input_port())

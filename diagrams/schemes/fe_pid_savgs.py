@@ -21,14 +21,17 @@ from savgs_drake.synthesis.recipes import FePidSavgsDesign, fe_pid_savgs_design
 
 
 def add(rig, design):
-    lo, hi = rig.reference_range_rad
-    pid_references = add_attitude_pid(rig, design.pid)
-    beta = rig.parts["z_lin_reference"] = rig.add("z_lin_reference", LinkConversion(
-        [design.fe.tables[rig.axle(c)] for c in rig.corners], lo, hi))
-    rig.connect(pid_references, beta.GetInputPort("link_angle_rad"))
-    still = rig.add("z_lin_reference_rate_unused", ConstantVectorSource(np.zeros(rig.n)))
-    rig.connect(still.get_output_port(), beta.GetInputPort("z_lin_rate_m_per_s"))
-    return add_fe_loop(rig, design.fe, beta.GetOutputPort("z_lin_m"))
+    def pid_references_through_beta(rig):
+        lo, hi = rig.reference_range_rad
+        pid_references = add_attitude_pid(rig, design.pid)
+        beta = rig.parts["z_lin_reference"] = rig.add("z_lin_reference", LinkConversion(
+            [design.fe.tables[rig.axle(c)] for c in rig.corners], lo, hi))
+        rig.connect(pid_references, beta.GetInputPort("link_angle_rad"))
+        still = rig.add("z_lin_reference_rate_unused", ConstantVectorSource(np.zeros(rig.n)))
+        rig.connect(still.get_output_port(), beta.GetInputPort("z_lin_rate_m_per_s"))
+        return beta.GetOutputPort("z_lin_m")
+
+    return add_fe_loop(rig, design.fe, pid_references_through_beta)
 
 
 SCHEME = Scheme(name="fe-pid-savgs", cars=("full",), add=add,

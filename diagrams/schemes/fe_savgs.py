@@ -14,9 +14,13 @@ from savgs_drake.diagrams.schemes._parts import FE_MEASUREMENTS, add_fe_loop
 from savgs_drake.synthesis.recipes import FeSavgsDesign, fe_savgs_design
 
 
-def add(rig, design):
+def _zero_references(rig):
     ref = rig.parts["z_lin_reference"] = rig.add("z_lin_reference", ConstantVectorSource(np.zeros(rig.n)))
-    return add_fe_loop(rig, design, ref.get_output_port())
+    return ref.get_output_port()
+
+
+def add(rig, design):
+    return add_fe_loop(rig, design, _zero_references)
 
 
 SCHEME = Scheme(name="fe-savgs", cars=("full",), add=add,
