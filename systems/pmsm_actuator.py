@@ -43,6 +43,13 @@ FRICTION_SMOOTHING_RAD_PER_S = 1.0
 LOSS_NAMES = ("copper", "core", "stray", "mechanical", "gearbox", "converters")
 
 
+def _drives(torque, speed) -> bool:
+    """Whether the motor drives the link (torque and speed of one sign, standstill included): by
+    the signs, not the product, whose underflow at a subnormal speed would flip the answer between
+    the forward model and its inverse."""
+    return torque == 0 or speed == 0 or (torque > 0) == (speed > 0)
+
+
 @dc.dataclass(frozen=True)
 class OperatingPoint:
     """Everything the actuator model computes for one (current command, link speed)."""
@@ -114,7 +121,7 @@ class PmsmModel:
         a = self.p
         t_core, t_stray, t_mech = self._shaft_losses(i_q, w_m)
         t_m = self.kt * i_q - t_core - t_stray - t_mech
-        if t_m * w_m >= 0:
+        if _drives(t_m, w_m):
             t_l = a.gear_efficiency * a.gear_ratio * t_m
         else:
             t_l = a.gear_ratio * t_m / a.gear_efficiency
@@ -148,7 +155,7 @@ class PmsmModel:
         :meth:`evaluate` inside the current limits)."""
         a = self.p
         w_m = a.gear_ratio * w_l
-        if t_l * w_m >= 0:
+        if _drives(t_l, w_m):
             t_m = t_l / (a.gear_efficiency * a.gear_ratio)
         else:
             t_m = t_l * a.gear_efficiency / a.gear_ratio

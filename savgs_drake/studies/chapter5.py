@@ -16,7 +16,7 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_corner
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
-from savgs_drake.studies.designs import full_car_design, quarter_car_design
+from savgs_drake.studies.designs import scheme_design
 from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_BUMP_S, FULL_ROAD_M, ChapterResult, Check, explain, short_record
@@ -31,9 +31,7 @@ THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 def chapter5_designs() -> dict:
     """The designs every chapter-5 case shares, computed once: Q1-SAVGS's two axle designs and
     F-SAVGS's full-car design, by scheme."""
-    return {"passive": None,
-            "q1-savgs": {axle: quarter_car_design(axle) for axle in ("front", "rear")},
-            "f-savgs": full_car_design()}
+    return {s: scheme_design(s, "full").design for s in SCHEMES}
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S, *,

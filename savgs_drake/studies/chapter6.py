@@ -16,7 +16,7 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.studies.designs import fe_savgs_design, full_car_design, q2_savgs_design
+from savgs_drake.studies.designs import scheme_design
 from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_BUMP_S, FULL_ROAD_M, ChapterResult, Check, explain, short_record
@@ -30,7 +30,7 @@ PSD_BAND_HZ = (1.5, 2.5)
 
 
 def chapter6_designs() -> dict:
-    return {"passive": None, "f-savgs": full_car_design(), "fe-savgs": fe_savgs_design()}
+    return {s: scheme_design(s, "full").design for s in SCHEMES}
 
 
 def run_chapter6(seeds=(0, 1), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S, *,
@@ -133,7 +133,7 @@ def study_chapter6(*, seeds=(0, 1), length_m=FULL_ROAD_M, bump_duration_s=FULL_B
     res = checks(summary, length_m=length_m)
     rob = None
     if robustness:
-        rob = robustness_section(("q2-savgs", "fe-savgs"), {**designs, "q2-savgs": q2_savgs_design()},
+        rob = robustness_section(("q2-savgs", "fe-savgs"), {**designs, "q2-savgs": scheme_design("q2-savgs", "full").design},
                                  seeds=seeds, length_m=length_m, runner=runner)
         res += explain("chapter6", rob["checks"])
     data = {"designs": designs, "robustness": rob, "seeds": tuple(seeds), "length_m": length_m}

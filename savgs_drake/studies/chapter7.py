@@ -13,8 +13,8 @@ import numpy as np
 
 from savgs_drake import thesis
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.params import load_attitude_pid, load_inner_loop
-from savgs_drake.studies.designs import fe_pid_savgs_design, fe_savgs_design
+from savgs_drake.params import load_inner_loop
+from savgs_drake.studies.designs import scheme_design
 from savgs_drake.studies.full_car import manoeuvre_case, road_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_BUMP_S, FULL_ROAD_M, ChapterResult, Check, explain, short_record
@@ -32,8 +32,7 @@ def chapter7_designs() -> dict:
     """Passive, the PID gains, the chapter-6 FE-SAVGS design and FE-PID-SAVGS's own FE design
     (``hinf_fe_pid_savgs.yaml``: the heavier tracking weight, so the FE loop does not yield to
     the manoeuvre's moments that the PID corrects)."""
-    return {"passive": None, "pid-savgs": load_attitude_pid(), "fe-savgs": fe_savgs_design(),
-            "fe-pid-savgs": fe_pid_savgs_design()}
+    return {s: scheme_design(s, "full").design for s in SCHEMES}
 
 
 def run_chapter7(seeds=(0, 1), length_m=FULL_ROAD_M, *, steady_ay=STEADY_AY, step_ay=STEP_AY,

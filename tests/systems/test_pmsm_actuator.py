@@ -196,3 +196,15 @@ def test_power_band_holds_the_bus_power_inside_the_limits():
 
 def test_scalar_conversion():
     assert isinstance(PmsmActuator(P).ToAutoDiffXd(), PmsmActuator_[AutoDiffXd])
+
+
+@pytest.mark.parametrize("w_link", [-5e-324, 5e-324, -1e-310, -0.0])
+def test_inverse_torque_map_agrees_at_subnormal_speeds(w_link):
+    """The gearbox's power direction is read from the signs of torque and speed: their product
+    underflows to -0.0 at a subnormal speed, which once made the inverse take the link as driving
+    the motor while the forward model took the motor as driving the link (0.5 N m came back as
+    0.5 eta^2)."""
+    m = PmsmModel(P)
+    for torque in (0.5, -0.5):
+        assert m.evaluate(m.current_for_torque(torque, w_link), w_link).link_torque_Nm == pytest.approx(
+            torque, abs=1e-9)
