@@ -133,8 +133,9 @@ def study_chapter6(*, seeds=(0, 1), length_m=FULL_ROAD_M, bump_duration_s=FULL_B
     res = checks(summary, length_m=length_m)
     rob = None
     if robustness:
-        rob = robustness_section(("q2-savgs", "fe-savgs"), {**designs, "q2-savgs": scheme_design("q2-savgs", "full").design},
-                                 seeds=seeds, length_m=length_m, runner=runner)
+        q2 = scheme_design("q2-savgs", "full").design
+        rob = robustness_section(("q2-savgs", "fe-savgs"), {**designs, "q2-savgs": q2}, seeds=seeds,
+                                 length_m=length_m, runner=runner)
         res += explain("chapter6", rob["checks"])
     data = {"designs": designs, "robustness": rob, "seeds": tuple(seeds), "length_m": length_m}
     return ChapterResult("chapter6", runs, summary, res, data)

@@ -1,0 +1,159 @@
+"""The chapter-5 report (:func:`savgs_drake.studies.chapter5.study_chapter5`'s result):
+``report.md`` and ``report.html`` (tables beside seed Tables 5.2-5.3 and 7.2, the targets met or
+missed with the reason of each miss, the robustness table), ``metrics.json`` and the figures of
+seed Figs 5.7-5.14."""
+
+import json
+from pathlib import Path
+
+from savgs_drake import thesis
+from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.params import load_actuator, load_inner_loop
+from savgs_drake.reporting.atomic import atomic_write_text
+from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.html import write_report_html
+from savgs_drake.reporting.markdown import checks_table, table
+from savgs_drake.reporting.robustness import robustness_markdown
+from savgs_drake.studies.chapter5 import BODY, SCHEMES, THESIS_RCI, THESIS_TYRE_PEAK_CM_C
+from savgs_drake.studies.results import ChapterResult
+from savgs_drake.systems.full_car_plant import CORNERS
+
+FIGURES = ("fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png", "fig5_9_pitch_roll_psd_road_C.png",
+           "fig5_10_pitch_roll_psd_road_A.png", "fig5_11_road_A_time.png", "fig5_12_13_bump_left.png",
+           "fig5_14_envelope_road_C.png")
+
+
+def _plt():
+    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
+
+    return plt
+
+
+def write_chapter5(out_dir, result: ChapterResult) -> dict:
+    """Write ``result``'s report.md, report.html, metrics.json and figures into ``out_dir``;
+    returns what metrics.json holds."""
+    plt = _plt()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    runs, summary, d = result.runs, result.summary, result.data
+    acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
+    for road, fig_no in (("C", "5_7"), ("A", "5_8")):
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, acc_keys, [f"{c} acc." for c in CORNERS],
+                   out / f"fig{fig_no}_acc_psd_road_{road}.png")
+    rot = ["pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
+    for road, fig_no in (("C", "5_9"), ("A", "5_10")):
+        psd_figure(plt, f"road {road}", runs[road], SCHEMES, rot, ["pitch acc.", "roll acc."],
+                   out / f"fig{fig_no}_pitch_roll_psd_road_{road}.png")
+    time_figure(plt, runs["A"], SCHEMES,
+                ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2", *rot],
+                ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],
+                out / "fig5_11_road_A_time.png", "road A, 5-10 s", window=(5.0, 10.0))
+    time_figure(plt, runs["bump-left"], SCHEMES,
+                ["rear_left_sprung_acceleration_m_per_s2", "rear_left_tyre_deflection_m", *rot],
+                ["RL acc. (m/s^2)", "RL tyre defl. (m)", "pitch acc.", "roll acc."],
+                out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
+    envelope_figure(plt, runs["C"]["f-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
+                    out / "fig5_14_envelope_road_C.png")
+    rob = d["robustness"]
+    rob_lines = [] if rob is None else robustness_markdown(rob["rows"], road=rob["road"], seed=rob["seed"],
+                                                           length_m=rob["length_m"])
+    design = d["designs"]["f-savgs"]
+    refs = d["passive_references"]
+    atomic_write_text(out / "report.md", _report(summary, result.checks, design, d["seeds"], d["length_m"],
+                                                 refs) + "\n".join(["", *rob_lines]))
+    write_report_html(out, "Chapter 5 reproduced")
+    data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
+            "robustness": None if rob is None else rob["rows"],
+            "checks": [c.as_json() for c in result.checks]}
+    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
+    return data
+
+
+def _report(summary, res, design, seeds, length_m, refs):
+    lines = ["# Chapter 5 reproduced: full car, passive vs Q1-SAVGS vs F-SAVGS", "",
+             f"F-SAVGS design on our FCL: gamma {design.gamma:.3f} (optimum {design.gamma_opt:.3f}), "
+             f"controller order {design.K.nstates}. Roads: ISO 8608 (harmonic sum from 0.011 cycles/m, "
+             f"ISO's lower end, not the text's 0.1), {length_m:g} m at 100 km/h, seeds "
+             f"{list(seeds)}, starting at zero height; bump under the left wheels at 20 km/h. The FCL's "
+             "damper is the calibrated c, which is the nonlinear damper's equivalent on road C (the "
+             "calibration road); on road A the damper is stiffer than c (table below), and one "
+             "controller serves both roads as in the thesis.", "",
+             "## The passive car beside Table 7.2 and the linear 7-DOF model", "",
+             "rms body accelerations (heave m/s^2, pitch and roll rad/s^2) of the nonlinear passive "
+             "car, of the linear 7-DOF model (k_eq, c_eq from our kinematics) driven by the same four "
+             "road profiles, and Table 7.2 (road A only); damper equivalent -E[F v]/E[v^2] per corner "
+             "over the calibrated c.", ""]
+    t72 = thesis.TABLE_7_2_PASSIVE_A
+    ref_rows = []
+    for road in ("A", "C"):
+        for r in refs[road]:
+            p = " / ".join(f"{r['passive_rms'][k]:.4f}" for k in BODY)
+            q = " / ".join(f"{r['seven_dof_rms'][k]:.4f}" for k in BODY)
+            qe = " / ".join(f"{r['seven_dof_equivalent_rms'][k]:.4f}" for k in BODY)
+            t = " / ".join(f"{t72[k]:.4f}" for k in BODY) if road == "A" else "-"
+            e = ", ".join(f"{x:.2f}" for x in r["damper_equivalent_ratio"])
+            ref_rows.append((road, r["seed"], p, q, qe, t, e))
+    lines += table(("road", "seed", "passive heave / pitch / roll", "7-DOF (c_eq)",
+                    "7-DOF (road equivalent)", "Table 7.2", "damper equivalent / c (FL, FR, RL, RR)"),
+                   ref_rows)
+    lines += ["", "Reading the gaps: on road C the damper is c by calibration and the 7-DOF with c_eq "
+              "is the reference; on road A the digressive damper acts as the (stiffer) equivalent in "
+              "the last column, and the 7-DOF with that damper is the like-for-like reference (the "
+              "pitch acceleration in particular follows the damping). Roll: our roll mode sits ~9 % "
+              "below the 7-DOF's (the body drags the linkage sideways: camber and contact shift under "
+              "vertical-only tyres, tests/test_full_car.py). Table 7.2 is the thesis's AutoSim car "
+              "(hardpoints unpublished) on its own road realisation (its text starts the "
+              "harmonic sum at 0.1 cycles/m).", ""]
+    for road in ("A", "C"):
+        lines += [f"## Road {road}: RCI per corner (m/s^2), beside seed Table 5.2", ""]
+        th = THESIS_RCI[road]
+        rci_rows = []
+        for row in summary[road]:
+            for i, c in enumerate(CORNERS):
+                tp, tq, tf = th["passive"][i], th["q1-savgs"][i], th["f-savgs"][i]
+                tq_pct = "-" if tp is None else f"{improvement_pct(tp, tq):.1f}%"
+                tf_pct = "-" if tp is None else f"{improvement_pct(tp, tf):.1f}%"
+                rci = {s: row[s]["rci_m_per_s2"][i] for s in SCHEMES}
+                imp = {s: row[f"{s}_improvement_pct"]["rci"][i] for s in ("q1-savgs", "f-savgs")}
+                rci_rows.append((row["seed"], c, f"{rci['passive']:.4f}", f"{rci['q1-savgs']:.4f}",
+                                 f"{imp['q1-savgs']:+.1f}%", f"{rci['f-savgs']:.4f}",
+                                 f"{imp['f-savgs']:+.1f}%", tp if tp is not None else "-", tq_pct, tf_pct))
+        lines += table(("seed", "corner", "passive", "Q1", "Q1 %", "F", "F %", "thesis passive",
+                        "thesis Q1 %", "thesis F %"), rci_rows)
+        lines += ["", f"## Road {road}: tyre-deflection peaks (cm), MCI, power", ""]
+        peak_rows = []
+        for row in summary[road]:
+            for s in SCHEMES:
+                m = row[s]
+                peaks = ", ".join(f"{x * 100:.2f}" for x in m["tyre_deflection_peak_m"])
+                body = " / ".join(f"{m[f'rms_{k}']:.3f}" for k in (
+                    "heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
+                    "roll_acceleration_rad_per_s2"))
+                power = ", ".join(f"{x:.0f}" for x in m["power_mean_W"])
+                peak_rows.append((row["seed"], s, peaks, f"{m['mci_rad_per_s2']:.3f}", body, power,
+                                  "BROKEN" if m["limits_violated"] else "ok"))
+        lines += table(("seed", "scheme", "tyre peak FL, FR, RL, RR (cm)", "MCI (rad/s^2)",
+                        "rms heave / pitch / roll", "mean power per actuator (W)", "limits"), peak_rows)
+        if road == "C":
+            lines += ["", "Thesis road C tyre peaks (cm), Table 5.3: " + "; ".join(
+                f"{s} {', '.join(str(x) for x in v)}" for s, v in THESIS_TYRE_PEAK_CM_C.items())]
+        lines.append("")
+    b = summary["bump-left"][0]
+    lines += ["## Left-side bump", ""]
+    bump_rows = []
+    for s in SCHEMES:
+        m = b[s]
+        imp = b.get(f"{s}_improvement_pct", {"rms_pitch": 0.0, "rms_roll": 0.0})
+        bump_rows.append((s, f"{m['rms_pitch_acceleration_rad_per_s2']:.3f}",
+                          f"{m['rms_roll_acceleration_rad_per_s2']:.3f}", f"{imp['rms_pitch']:+.1f}%",
+                          f"{imp['rms_roll']:+.1f}%"))
+    lines += table(("scheme", "rms pitch", "rms roll", "pitch %", "roll %"), bump_rows)
+    lines += ["", "Thesis (F-SAVGS): pitch -44 %, roll -67 %.", "",
+              "The thesis's pair on road A (corner RCI 27-41 % with tyre peaks within 2 % of passive) "
+              "is not reached here: with the printed weights W_t is inert (gamma sits on the wheel-hop "
+              "invariant point of the corner accelerations) and the RCI bought costs tyre deflection; "
+              "the road-holding weights (`hinf_full_car_road_holding.yaml`) trade the other way. The "
+              "measured trade-off is in the README (chapter 5).", "", "## Targets", ""]
+    lines += checks_table(res)
+    lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in FIGURES]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,89 @@
+# Recorded misses: the chapter targets that the full records (the chapters' defaults) miss, each
+# measured and explained in the README's chapter sections (quoted briefly here).
+#
+# Per chapter, a list of
+#   check:  a regular expression searched in the check's name (Python `re.search`);
+#   reason: why it misses, as measured.
+# A failing check takes the reason of the first entry of its chapter that matches
+# (savgs_drake.studies.results.explain). A check that fails with no reason is unexplained, and the
+# chapter tests fail on it. A miss on a record shorter than the target's is not listed here: it
+# gets its reason from the record's length (savgs_drake.studies.results.short_record).
+
+chapter4:
+  - check: '^random road RCI improvement >= 30%'
+    reason: >-
+      beyond what this design reaches on this plant: the H2 bound of the same synthesis plant
+      needs ~3.4 rad/s rms link rate for 30 % even for the optimal linear controller, and our
+      H-infinity design sits ~10 points under the bound at its 3.85 rad/s, ~6 of them the
+      H-infinity criterion (it flattens the weighted worst case instead of minimising the rms)
+      and ~4 the nonlinear loop (inner-loop saturations, angle limits, the damper's
+      nonlinearity); pushing harder rides the link limits with no gain (README, chapter 4, the
+      frontier)
+  - check: '^stretch: mean RCI within 2 points of the H2 bound'
+    reason: >-
+      ~10 points under the bound: ~6 are the H-infinity criterion (the same controller on the
+      linear plant scores 27.5 % at 3.6 rad/s) and ~4 the nonlinear loop; closing it needs an
+      H2 / mixed design, road preview or more inner-loop bandwidth (README, chapter 4)
+
+chapter5:
+  - check: '^road A seed \d+: F-SAVGS RCI improvement >= thesis per corner'
+    reason: >-
+      gamma is set by the corner-acceleration invariant point at wheel hop (10.4 Hz), which no
+      controller moves, so the printed W_t is inert; the thesis's pair (27-41 % RCI with tyre
+      peaks within 2 %) does not follow on this plant with these measurements (README,
+      chapter 5)
+  - check: '^road C seed \d+: F-SAVGS RCI >= '
+    reason: >-
+      the same inert W_t (gamma on the wheel-hop invariant point); one controller, designed with
+      the calibrated damper c, serves both roads as in the thesis (README, chapter 5)
+  - check: '^road [AC] seed \d+: F-SAVGS tyre peak not worse than passive'
+    reason: >-
+      the RCI the controller buys comes half from the 9-12 Hz band, paid with wheel-hop tyre
+      deflection; making W_t active trades ~0.7 RCI points per % of rms tyre deflection
+      (hinf_full_car_road_holding.yaml; README, chapter 5)
+  - check: '^q1-savgs: linearised closed loop \(road-equivalent damper\) stable over the box'
+    reason: >-
+      unstable at the nominal car too: four slow real modes grow with a time constant of
+      1.07-1.1 s (the integrated link references drifting; the reference limits bound them in the
+      runs); the variation does not cause it, and it is not fixed (README, Robustness)
+
+chapter6:
+  - check: '^road A seed [12]: FE-SAVGS heave rms improvement >= '
+    reason: >-
+      a narrow miss (1.0 and 0.3 points on seeds 1 and 2, met on seed 0) of the weights'
+      balance: W_trk x 30000 keeps z_lin within a link's reach, and the body weights and W_act
+      trade heave against pitch, roll and the 2 Hz PSD, which are met (hinf_fe_savgs.yaml;
+      README, chapter 6)
+  - check: '^road C seed \d+: FE-SAVGS (heave PSD at ~2 Hz reduced|better than F-SAVGS on heave rms)'
+    reason: >-
+      the bound is the link's range: the design's linear closed loop asks z_lin up to 0.033 m
+      (rms 0.010 m), beyond a link's reach 8-10 % of the time, so the links reach 0 and 160 deg
+      and FE-SAVGS falls behind F-SAVGS there (README, chapter 6)
+  - check: '^q2-savgs: linearised closed loop \(road-equivalent damper\) stable over the box'
+    reason: >-
+      Q1-SAVGS's slow instability, also at the nominal car: four unstable real poles at the trim,
+      within 2.1 % of Q1's, the integrated link references drifting; not caused by the variation,
+      not fixed (README, chapter 6 and Robustness)
+
+chapter7:
+  - check: '^road A seed 0: FE-PID-SAVGS heave rms improvement >= '
+    reason: >-
+      39.5 % against 39.55 % (0.05 points): W_trk x 150000 (hinf_fe_pid_savgs.yaml) trades road
+      comfort for attitude and puts road A where the thesis's FE-PID-SAVGS has it (README,
+      chapter 7)
+  - check: '^steady cornering a_y (5|8|9|10)\.0 m/s\^2: roll reduced'
+    reason: >-
+      the links' reach: from 5 m/s^2 on PID-SAVGS's links are at 0 and 160 deg (a rear link
+      gives -0.017..+0.019 m of z_lin, less than the 0.022 m the roll needs at 5 m/s^2), and
+      FE-PID-SAVGS trails PID-SAVGS, its FE loop tracking the references with slow modes
+      (17-150 s) in the 8 s window (README, chapter 7)
+  - check: '^step steer a_y (1|3|5|10)\.0 m/s\^2: peak roll reduced'
+    reason: >-
+      FE-PID-SAVGS sits 12-14 points behind PID-SAVGS: the W_trk x 150000 trade of road comfort
+      against attitude (hinf_fe_pid_savgs.yaml); at 10 m/s^2 also the links' reach (README,
+      chapter 7)
+  - check: '^accel-brake: (pid-savgs|fe-pid-savgs) braking pitch corrected by >= '
+    reason: >-
+      the tuned pitch gains (attitude_pid.yaml) cut the braking pitch by 48 %, short of the
+      thesis's ~50 %: pitch p 100 gets 59 % but brings the peak electrical power to 493 W,
+      against the 500 W limit (README, chapter 7)
