@@ -397,7 +397,7 @@ def _print(args, data, text):
 
 def _run(args):
     if args.command == "report":
-        from savgs_drake.reporting.atomic import atomic_folder
+        from savgs_drake.atomic import atomic_folder
         from savgs_drake.reporting.corners import write_report
 
         with atomic_folder(args.out) as tmp:
@@ -441,7 +441,7 @@ def _run(args):
     elif args.command == "simulate":
         run, prepared = _simulate(args)
         if args.save is not None:
-            from savgs_drake.reporting.atomic import save_signals
+            from savgs_drake.atomic import save_signals
 
             save_signals(args.save, run.time_s, run.signals)
         m = {**run.metrics, "design_key": prepared.design_key, "design_source": prepared.design_source}
@@ -459,7 +459,7 @@ def _run(args):
         runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
                         progress_bar=sys.stderr.isatty(),
                         log=lambda msg: print(msg, file=sys.stderr, flush=True))
-        from savgs_drake.reporting.atomic import atomic_folder
+        from savgs_drake.atomic import atomic_folder
 
         with atomic_folder(args.out) as tmp:
             data = _reproduce(args.chapter, tmp, args, runner)
@@ -468,7 +468,7 @@ def _run(args):
                          for c in data["checks"])
         _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
     elif args.command == "road":
-        from savgs_drake.reporting.atomic import atomic_write_text
+        from savgs_drake.atomic import atomic_write_text
         from savgs_drake.systems.road_sources import iso8608_tracks
 
         x, left, right = iso8608_tracks(args.road_class, args.length_m, args.seed)
@@ -780,7 +780,7 @@ def _sweep(args):
                  progress_bar=sys.stderr.isatty())
     failed = [r for r in rows if not r["ok"]]
     if args.out is not None:
-        from savgs_drake.reporting.atomic import atomic_write_text
+        from savgs_drake.atomic import atomic_write_text
 
         atomic_write_text(args.out, json.dumps({"rows": rows, "failed": len(failed)}, indent=2,
                                                allow_nan=False) + "\n")

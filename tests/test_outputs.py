@@ -6,8 +6,8 @@ import stat
 
 import pytest
 
+from savgs_drake.atomic import atomic_folder, atomic_write_text
 from savgs_drake.params import ParameterError, load_actuator, load_attitude_pid, load_vehicle, models_dir
-from savgs_drake.reporting.atomic import atomic_folder, atomic_write_text
 
 
 def _mode(path):

@@ -23,9 +23,9 @@ from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Line
 
 from savgs_drake.analysis.trim import holding_torque_setter, trim_context
 from savgs_drake.analysis.trim import zero_inputs as zero_inputs_of
+from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear import lti
 from savgs_drake.params import Corner, load_corner
-from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, make_corner_plant
 
 RIGID_LOOP = "ball"

@@ -33,9 +33,9 @@ import control
 import numpy as np
 
 from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear import lti
 from savgs_drake.params import load_corner, load_vehicle
-from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.full_car_plant import CORNERS, corner_layout, full_car_corner_params
 

@@ -17,9 +17,9 @@ import dataclasses as dc
 import numpy as np
 
 from savgs_drake.analysis.kinematics import equivalent_properties
+from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear import lti
 from savgs_drake.params import load_corner
-from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.systems.corner_plant import make_corner_plant
 
 STATE_NAMES = ["sprung_velocity_m_per_s", "unsprung_velocity_m_per_s", "suspension_deflection_m",

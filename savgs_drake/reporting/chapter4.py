@@ -12,8 +12,8 @@ import numpy as np
 from savgs_drake.analysis import metrics
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
+from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
-from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.reporting.html import write_report_html
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.studies.chapter4 import CASES, FRONTIER_ACT3_SCALES, FRONTIER_BUDGETS_RAD_PER_S, THESIS

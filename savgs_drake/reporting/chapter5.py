@@ -8,8 +8,8 @@ from pathlib import Path
 
 from savgs_drake import thesis
 from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import load_actuator, load_inner_loop
-from savgs_drake.reporting.atomic import atomic_write_text
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.html import write_report_html
 from savgs_drake.reporting.markdown import checks_table, table

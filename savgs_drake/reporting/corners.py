@@ -15,10 +15,10 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis.kinematics import CornerKinematics, equivalent_properties
 from savgs_drake.analysis.trim import trim
+from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.linear import lti, qecl
 from savgs_drake.linear.corner import linearise
 from savgs_drake.params import load_corner
-from savgs_drake.reporting.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.systems.corner_plant import make_corner_plant
 
 CORNERS = ("front", "rear")

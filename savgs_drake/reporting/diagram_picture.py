@@ -7,8 +7,8 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import ParameterError
-from savgs_drake.reporting.atomic import atomic_write_text
 
 SUFFIXES = (".dot", ".svg")
 

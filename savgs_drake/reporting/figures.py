@@ -4,7 +4,7 @@ import numpy as np
 
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
-from savgs_drake.reporting.atomic import atomic_savefig
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.systems.full_car_plant import CORNERS
 
 

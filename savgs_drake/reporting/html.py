@@ -68,7 +68,7 @@ def markdown_to_html(text: str, *, base: Path, title: str = "report") -> str:
 
 def write_report_html(out_dir: Path, title: str) -> Path:
     """``out_dir/report.html`` from ``out_dir/report.md`` and its figures."""
-    from savgs_drake.reporting.atomic import atomic_write_text
+    from savgs_drake.atomic import atomic_write_text
 
     out_dir = Path(out_dir)
     path = out_dir / "report.html"

@@ -17,7 +17,7 @@ from pydrake.geometry import Box, Meshcat, Rgba
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 
-from savgs_drake.reporting.atomic import atomic_write_text
+from savgs_drake.atomic import atomic_write_text
 
 FPS = 30.0
 CAMERA_FULL = ([-3.0, -3.6, 1.6], [0.2, 0.0, 0.35])

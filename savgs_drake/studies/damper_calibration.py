@@ -264,7 +264,7 @@ def quarter_car_road_equivalent(corner: str | Path | Corner = "rear", *,
 def write_road_equivalent(path: str | Path, value_Ns_per_m: float):
     """Set ``damper.road_equivalent_Ns_per_m`` in the corner YAML ``path`` to ``value_Ns_per_m``
     (its full precision), keeping every other line and comment; atomically."""
-    from savgs_drake.reporting.atomic import atomic_write_text
+    from savgs_drake.atomic import atomic_write_text
 
     path = Path(path)
     text = path.read_text()

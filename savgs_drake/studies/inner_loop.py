@@ -24,9 +24,9 @@ from savgs_drake.analysis.monitor import (
     plot_envelope,
 )
 from savgs_drake.analysis.trim import trim
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.diagrams.inner_loop_rig import make_inner_loop_rig
 from savgs_drake.params import Actuator, Corner, InnerLoop, load_actuator, load_corner, load_inner_loop
-from savgs_drake.reporting.atomic import atomic_savefig
 from savgs_drake.systems.actuated_corner import start_at_trim
 from savgs_drake.systems.pmsm_actuator import PmsmModel
 

@@ -20,10 +20,10 @@ from pathlib import Path
 import numpy as np
 
 from savgs_drake import thesis
+from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear.corner import LinearCorner
 from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import ParameterError, models_dir
-from savgs_drake.reporting.atomic import atomic_save_npz
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, GAMMA_TOL, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
 from savgs_drake.synthesis.recipes import design_linearisation
