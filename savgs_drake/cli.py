@@ -458,7 +458,7 @@ def _run(args):
 
         runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
                         progress_bar=sys.stderr.isatty(),
-                        log=lambda msg: print(msg, file=sys.stderr, flush=True))
+                        log=lambda msg: print(f"[{args.chapter}] {msg}", file=sys.stderr, flush=True))
         from savgs_drake.atomic import atomic_folder
 
         with atomic_folder(args.out) as tmp:
@@ -512,7 +512,7 @@ def _reproduce(chapter, out, args, runner):
         from savgs_drake.studies.chapter4 import study_chapter4
 
         result = study_chapter4(seeds=seeds, runner=runner)
-        runner.log("figures and report")
+        runner.log(f"figures and report into {args.out}")
         return write_chapter4(out, result)
     from savgs_drake.reporting import chapter5 as report5
     from savgs_drake.reporting import chapter6 as report6
@@ -524,7 +524,7 @@ def _reproduce(chapter, out, args, runner):
                     "chapter7": (chapter7.study_chapter7, report7.write_chapter7)}[chapter]
     result = study(seeds=seeds, length_m=args.length_m, runner=runner,
                    robustness=not args.no_robustness)
-    runner.log("figures and report")
+    runner.log(f"figures and report into {args.out}")
     return write(out, result)
 
 

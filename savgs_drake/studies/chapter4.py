@@ -245,7 +245,8 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     corner's :func:`chapter4_setup`, computed here when None. ``data``: ``design``, ``setup``,
     ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`) and ``damper_equivalents``."""
     runner = runner or Runner()
-    runner.log("design: road-equivalent damper, linearisation, H-infinity synthesis")
+    runner.log("design: QA-SAVGS on the road-equivalent linearisation (from the design cache "
+               "unless an input changed)")
     setup = setup or chapter4_setup("rear")
     runs = run_chapter4(seeds, durations, runner=runner, setup=setup)
     summary = summarise(runs)

@@ -49,3 +49,22 @@ def test_f_savgs_beats_q1_and_passive_on_road_a(road_a):
     assert np.mean(f["rci_m_per_s2"]) < np.mean(q["rci_m_per_s2"]) < np.mean(p["rci_m_per_s2"])
     assert f["mci_rad_per_s2"] < p["mci_rad_per_s2"]
     assert not f["limits_violated"], f["violations"]
+
+
+def test_any_four_wheel_system_is_a_road_and_a_wrong_one_is_named():
+    """A Drake ``Sine`` with one row per wheel drives the car in place of the ISO road (its value
+    and rate as the first two outputs); a one-wheel road is refused with the port and the sizes."""
+    import math
+
+    from pydrake.systems.primitives import Sine
+
+    cfg = FullCarConfig(scheme="passive", road=FullCarRoadConfig(kind="flat", length_m=40.0))
+    prepared = prepare_full_car(cfg)
+    w = 2 * math.pi * np.array([1.0, 1.0, 2.0, 2.0])
+    run = simulate_full_car(cfg, prepared, road=Sine(np.full(4, 0.004), w, np.zeros(4)))
+    t = run.time_s
+    for k, c in enumerate(("front_left", "front_right", "rear_left", "rear_right")):
+        np.testing.assert_allclose(run.signals[f"{c}_road_height_m"], 0.004 * np.sin(w[k] * t), atol=1e-12)
+    assert run.metrics["rms_heave_acceleration_m_per_s2"] > 0.01
+    with pytest.raises(ValueError, match="has 1 rows; the car has 4 wheel"):
+        make_full_car_diagram(cfg, prepared, road=Sine(0.004, 2.0, 0.0, 1))

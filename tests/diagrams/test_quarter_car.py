@@ -44,3 +44,45 @@ def test_after_the_bump_the_corner_returns_to_its_trim(rear_qa_design):
     link_deg = np.degrees(run.signals["link_angle_rad"])
     assert abs(susp[-1] - susp[0]) < 3e-3
     assert abs(link_deg[-1] - 90.0) < 10.0
+
+
+def test_a_users_road_and_load_plug_into_a_shipped_scheme_and_the_ports_can_be_exported(rear_qa_design):
+    """The builder composes: a Drake ``Sine`` is a road (value and rate as its first two outputs),
+    a ``ConstantVectorSource`` a load; the same road fed through exported input ports gives the
+    same run, bit for bit."""
+    import math
+
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource, Sine
+
+    from savgs_drake.analysis.monitor import operating_points
+
+    cfg = QuarterCarConfig(scheme="qa-savgs", road=RoadConfig(kind="flat", duration_s=1.0))
+    prepared = prepare_quarter_car(cfg, design=rear_qa_design)
+    w = 2 * math.pi * 1.5
+    own = simulate_quarter_car(cfg, prepared, road=Sine(0.005, w, 0.0, 1),
+                               force=ConstantVectorSource([-300.0]))
+    t = own.time_s
+    np.testing.assert_allclose(own.signals["road_height_m"], 0.005 * np.sin(w * t), atol=1e-12)
+    np.testing.assert_array_equal(own.signals["external_force_N"], -300.0)
+    assert own.metrics["rci_m_per_s2"] > 0.05 and not own.metrics["limits_violated"]
+
+    # The ports exported: the car is a block of the user's own diagram, driven from outside.
+    car, handles = make_quarter_car_diagram(cfg, prepared, road="exported")
+    names = [car.get_input_port(k).get_name() for k in range(car.num_input_ports())]
+    assert names == ["road_height_m", "road_height_rate_m_per_s", "external_force_N"]
+    builder = DiagramBuilder()
+    builder.AddSystem(car)
+    sine = builder.AddSystem(Sine(0.005, w, 0.0, 1))
+    load = builder.AddSystem(ConstantVectorSource([-300.0]))
+    builder.Connect(sine.get_output_port(0), car.GetInputPort("road_height_m"))
+    builder.Connect(sine.get_output_port(1), car.GetInputPort("road_height_rate_m_per_s"))
+    builder.Connect(load.get_output_port(), car.GetInputPort("external_force_N"))
+    outer = builder.Build()
+    context = outer.CreateDefaultContext()
+    handles.start(context)  # any root context that holds the car
+    Simulator(outer, context).AdvanceTo(cfg.road.duration_s)
+    fed = operating_points(handles.loggers, context).signals
+    for name in ("sprung_acceleration_m_per_s2", "tyre_deflection_m", "link_angle_rad"):
+        np.testing.assert_array_equal(fed[name], own.signals[name])
