@@ -10,6 +10,7 @@ from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.synthesis.hinf import GAMMA_TOL
 from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, fecl_closed_loop, load_fe_weights
+from savgs_drake.testing import assert_stable
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +33,7 @@ def test_closed_loop_on_the_drake_car_is_stable_at_its_trim(design, damper_model
     """The sampled loop (plant, inner loops, conversions, controller, integrators), linearised at
     the trim; the nonlinear damper enters with its steepest slope (at rest)."""
     cl = closed_loop("full", "fe-savgs", damper_model=damper_model, design=design)
-    assert cl.stable, cl.modes()
+    assert_stable(cl)
 
 
 def test_a_short_road_keeps_every_limit(design):

@@ -13,6 +13,7 @@ from savgs_drake.params import load_vehicle
 from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.testing import assert_stable
 
 
 def _run(scheme, manoeuvre, ay):
@@ -44,7 +45,7 @@ def test_pid_schemes_are_stable_at_their_trim(scheme):
     """Every mode decays but one integrator at rest: with equal front and rear gains nothing drives
     the warp combination of the four PID increments."""
     cl = closed_loop("full", scheme, damper_model="nonlinear")
-    assert cl.stable, cl.modes()
+    assert_stable(cl)
     assert cl.marginal_integrators == 1
 
 

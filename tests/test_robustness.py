@@ -11,6 +11,7 @@ from savgs_drake.params import ParameterError, load_corner, load_vehicle, varied
 from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.testing import assert_stable
 
 FULL_PAYLOAD_KG = 0.2 * load_vehicle().sprung_mass_kg
 
@@ -77,7 +78,7 @@ def test_the_quarter_car_trim_follows_its_payload():
 def test_qa_savgs_stays_stable_over_the_box(payload_share, scale, rear_qa_design):
     cl = closed_loop("quarter", "qa-savgs", design=rear_qa_design,
                      payload_kg=payload_share * QUARTER_PAYLOAD_KG, damper_scale=scale)
-    assert cl.stable, cl.modes()
+    assert_stable(cl)
 
 
 def test_qa_savgs_with_payload_beats_the_same_passive_corner(rear_qa_design):
@@ -96,7 +97,7 @@ def test_qa_savgs_with_payload_beats_the_same_passive_corner(rear_qa_design):
 def test_full_car_schemes_stay_stable_at_the_box_corners(scheme, share, scale, designs):
     cl = closed_loop("full", scheme, design=designs[scheme], payload_kg=share * FULL_PAYLOAD_KG,
                      damper_scale=scale)
-    assert cl.stable, cl.modes()
+    assert_stable(cl)
 
 
 def test_fe_savgs_with_payload_and_soft_dampers_beats_the_same_passive_car(designs):

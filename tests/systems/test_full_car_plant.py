@@ -7,6 +7,7 @@ from savgs_drake.systems.full_car_plant import CORNERS, corner_layout, make_full
 
 from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.params import GRAVITY_M_PER_S2, load_vehicle
+from savgs_drake.testing import assert_trim_holds
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +40,7 @@ def test_trim_tyres_carry_the_weight_split_57_43(trim90):
     rear_sprung = f["rear_left"] + f["rear_right"] - unsprung
     assert front_sprung / (front_sprung + rear_sprung) == pytest.approx(0.57, abs=1e-3)
     assert trim90.residual < 1e-8
+    assert_trim_holds(trim90, link_angle_deg=90.0)  # a fixed point of the plant, links at 90 deg
 
 
 def test_symmetric_corners_mirror_each_other(trim90):
