@@ -14,6 +14,7 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
+from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import write_report_html
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.studies.chapter4 import CASES, FRONTIER_ACT3_SCALES, FRONTIER_BUDGETS_RAD_PER_S, THESIS
@@ -25,12 +26,6 @@ FIGURES = ("fig4_6_singular_values.png", "fig4_7_controller_bode.png", "fig_plan
            "fig4_12_bump.png", "fig4_13_force_sine.png", "fig_force_random.png",
            "fig4_15_force_random_psd.png", "fig4_16_envelope.png")
 """The figures listed at the report's end (``fig_frontier.png`` is shown in its section)."""
-
-
-def _plt():
-    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
-
-    return plt
 
 
 def _frontier_plot(plt, frontier, chosen, path):

@@ -11,6 +11,7 @@ from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import write_report_html
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.reporting.robustness import robustness_markdown
@@ -21,12 +22,6 @@ from savgs_drake.systems.full_car_plant import CORNERS
 FIGURES = ("fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png", "fig5_9_pitch_roll_psd_road_C.png",
            "fig5_10_pitch_roll_psd_road_A.png", "fig5_11_road_A_time.png", "fig5_12_13_bump_left.png",
            "fig5_14_envelope_road_C.png")
-
-
-def _plt():
-    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
-
-    return plt
 
 
 def write_chapter5(out_dir, result: ChapterResult) -> dict:

@@ -11,18 +11,13 @@ import numpy as np
 from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
+from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import write_report_html
 from savgs_drake.reporting.markdown import checks_list, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter6 import BODY, SCHEMES
 from savgs_drake.studies.results import ChapterResult
 from savgs_drake.systems.full_car_plant import CORNERS
-
-
-def _plt():
-    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
-
-    return plt
 
 
 def write_chapter6(out_dir, result: ChapterResult) -> dict:

@@ -19,6 +19,7 @@ from savgs_drake.atomic import atomic_savefig, atomic_write_text
 from savgs_drake.linear import lti, qecl
 from savgs_drake.linear.corner import linearise
 from savgs_drake.params import load_corner
+from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.systems.corner_plant import make_corner_plant
 
 CORNERS = ("front", "rear")
@@ -99,12 +100,6 @@ def summary_table(summaries) -> str:
 
 
 # --- plots -------------------------------------------------------------------------------------
-
-def _plt():
-    import matplotlib.pyplot as plt  # the backend is the caller's (the CLI selects Agg)
-
-    return plt
-
 
 def plot_geometry(handles, angles_deg=(0.0, 90.0, 160.0), ax=None):
     """The corner in the y-z plane at several link angles (design wishbone pose)."""

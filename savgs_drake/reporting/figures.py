@@ -8,6 +8,14 @@ from savgs_drake.atomic import atomic_savefig
 from savgs_drake.systems.full_car_plant import CORNERS
 
 
+def pyplot():
+    """``matplotlib.pyplot``, imported when a figure is drawn; the backend is the caller's (the CLI
+    and the tests select Agg, notebooks show figures inline)."""
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def psd_figure(plt, title, by_scheme, schemes, keys, titles, path):
     """One panel per signal ``keys`` (labelled ``titles``): each scheme's PSD in dB, averaged over
     its runs (``by_scheme[scheme]``: a list of runs with ``signals`` and ``time_s``), 0.3-30 Hz."""
