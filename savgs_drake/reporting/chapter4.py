@@ -282,7 +282,8 @@ def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):
               f"{tr['rci_m_per_s2'][2]} % together with RHI {tr['rhi_m'][2]} %, lies beyond this bound at "
               f"every rms link rate up to {FRONTIER_BUDGETS_RAD_PER_S[-1]:.0f} rad/s, so no linear "
               "controller with these measurements reaches it on this plant; the thesis's own QCL with "
-              "its own weights gives 30-40 % with RHI about flat (seed README, known defects).", "",
+              "its own weights gives 30-40 % with RHI about flat (README, \"Known defects of the "
+              "thesis text\").", "",
               "![frontier](fig_frontier.png)"]
     lines += ["", "## Targets of the issue", ""] + checks_table(checks)
     lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in FIGURES]
