@@ -87,6 +87,8 @@ PORT_ENTRIES = {
     "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
 }
 """The measurements (car output ports) the controllers read, and the signal of each entry."""
+
+
 def full_schemes() -> list:
     """The registered schemes that fit the full car."""
     return schemes.names("full")
@@ -143,7 +145,8 @@ class FullCarConfig:
     damper_model: str = "nonlinear"
     inner_profile: str = "full_car"
     hinf_weights: str = ""
-    """F-SAVGS weights YAML ('' = systems/models/hinf_full_car.yaml)."""
+    """A weights YAML for the scheme's design ('' = its packaged one: hinf_full_car.yaml for
+    F-SAVGS, hinf_fe_savgs.yaml for FE-SAVGS, hinf_fe_pid_savgs.yaml for FE-PID-SAVGS)."""
     manoeuvre: str = ""
     """'' (a road case) or one of ``MANOEUVRES``, on the flat road."""
     lateral_acceleration_m_per_s2: float = 5.0
