@@ -184,11 +184,13 @@ def test_the_library_never_selects_a_matplotlib_backend():
     assert out.stdout.strip() == "None"
 
 
-FULL_SCHEMES = ("passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
-"""The shipped full-car schemes (the registry may hold more: a user's)."""
+def _full_schemes():
+    from savgs_drake.diagrams import schemes
+
+    return schemes.names("full")
 
 
-@pytest.mark.parametrize("scheme", FULL_SCHEMES)
+@pytest.mark.parametrize("scheme", _full_schemes())
 def test_every_full_car_scheme_animates_and_draws(scheme, full_car_designs, tmp_path):
     from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 
