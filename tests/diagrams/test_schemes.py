@@ -4,8 +4,8 @@ or a wrong design is one clear error."""
 from pathlib import Path
 
 import pytest
-
 from savgs_drake.diagrams import schemes
+
 from savgs_drake.params import ParameterError
 
 
