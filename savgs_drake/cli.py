@@ -768,7 +768,7 @@ def _diagram(args):
 
 
 def _sweep(args):
-    from savgs_drake.studies.parallel import default_workers
+    from savgs_drake.studies.parallel import Runner, default_workers
     from savgs_drake.studies.sweep import sweep, sweep_configs
 
     if args.seeds is not None and args.seed_count is not None:
@@ -776,8 +776,8 @@ def _sweep(args):
     seeds = list(range(args.seed_count)) if args.seed_count else (args.seeds or [0])
     configs = sweep_configs(args.scheme, args.road, seeds, args.speed_kmh, args.length_m,
                             payload_kg=args.payload_kg, damper_scale=args.damper_scale)
-    rows = sweep(configs, workers=args.workers or default_workers(), scheduler=args.scheduler,
-                 progress_bar=sys.stderr.isatty())
+    rows = sweep(configs, runner=Runner(workers=args.workers or default_workers(),
+                                        scheduler=args.scheduler, progress_bar=sys.stderr.isatty()))
     failed = [r for r in rows if not r["ok"]]
     if args.out is not None:
         from savgs_drake.atomic import atomic_write_text

@@ -73,7 +73,7 @@ def test_a_sweep_reports_the_failed_case_and_keeps_the_others(tmp_path, capsys):
 
     configs = (sweep_configs(["passive"], "A", [0, 1], [100.0], 30.0)
                + sweep_configs(["passive"], "H", [0], [300.0], 100.0))
-    rows = sweep(configs, workers=1)
+    rows = sweep(configs)
     assert [r["ok"] for r in rows] == [True, True, False]
     assert "SimulationDiverged" in rows[2]["error"] and "tyre_deflection" in rows[2]["error"]
     assert rows[0]["rms_heave_acceleration_m_per_s2"] != rows[1]["rms_heave_acceleration_m_per_s2"]

@@ -14,7 +14,7 @@ import itertools
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.studies.designs import prepare_full_car, scheme_design
 from savgs_drake.studies.full_car import simulate_full_car
-from savgs_drake.studies.parallel import CaseFailure, map_cases
+from savgs_drake.studies.parallel import CaseFailure, Runner
 
 FIGURES = ("rms_heave_acceleration_m_per_s2", "rms_pitch_acceleration_rad_per_s2",
            "rms_roll_acceleration_rad_per_s2", "mci_rad_per_s2", "rci_m_per_s2", "rhi_m",
@@ -44,16 +44,18 @@ def sweep_case(config: FullCarConfig, design=None) -> dict:
     return {k: m[k] for k in FIGURES}
 
 
-def sweep(configs, *, workers=1, scheduler=None, progress_bar=False) -> list:
-    """Run ``configs`` (:func:`sweep_configs`); one row per case: ``scheme``, ``road``, ``seed``,
-    ``speed_kmh``, ``ok`` and the ``FIGURES``, or ``ok`` False and ``error``."""
+def sweep(configs, *, runner: Runner | None = None) -> list:
+    """Run ``configs`` (:func:`sweep_configs`) with ``runner`` (serial when None); one row per
+    case: ``scheme``, ``road``, ``seed``, ``speed_kmh``, ``ok`` and the ``FIGURES``, or ``ok``
+    False and ``error``."""
+    runner = runner or Runner()
     designs = {}
     for cfg in configs:
         if cfg.scheme not in designs:
             designs[cfg.scheme] = scheme_design(cfg.scheme, "full").design
-    results = map_cases(sweep_case, [(c, designs[c.scheme]) for c in configs], workers=workers,
-                        scheduler=scheduler, progress=progress_bar, desc="sweep", on_error="return",
-                        recycle_after=None if scheduler else RECYCLE_AFTER_CASES)
+    results = runner.map(sweep_case, [(c, designs[c.scheme]) for c in configs], desc="sweep",
+                         on_error="return",
+                         recycle_after=None if runner.scheduler else RECYCLE_AFTER_CASES)
     rows = []
     for cfg, res in zip(configs, results, strict=True):
         row = {"scheme": cfg.scheme, "road": cfg.road.kind, "seed": cfg.road.seed,
