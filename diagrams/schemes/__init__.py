@@ -26,6 +26,7 @@ import dataclasses as dc
 import importlib
 import importlib.metadata
 import pkgutil
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -110,8 +111,12 @@ def _load():
         if not info.name.startswith("_"):
             register(importlib.import_module(f"{__name__}.{info.name}").SCHEME)
     for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        obj = ep.load()
-        register(getattr(obj, "SCHEME", obj))
+        try:  # a broken plug-in is named and skipped: the shipped schemes still work
+            obj = ep.load()
+            register(getattr(obj, "SCHEME", obj))
+        except Exception as err:  # noqa: BLE001 - whatever a third party's import raises
+            warnings.warn(f"scheme entry point {ep.name!r} = {ep.value!r} ({ENTRY_POINT_GROUP}) was "
+                          f"not registered: {type(err).__name__}: {err}", stacklevel=2)
 
 
 def names(car: str | None = None) -> list:

@@ -55,3 +55,20 @@ def test_a_scheme_registered_at_run_time_is_built_by_name():
                 == runs["passive"]["sprung_acceleration_m_per_s2"]).all()
     finally:
         schemes._REGISTRY.pop(mine.name)
+
+
+def test_a_broken_plug_in_is_named_and_skipped(monkeypatch):
+    import importlib.metadata
+
+    broken = importlib.metadata.EntryPoint("broken", "no_such_module_here:SCHEME", schemes.ENTRY_POINT_GROUP)
+    not_a_scheme = importlib.metadata.EntryPoint("odd", "math:pi", schemes.ENTRY_POINT_GROUP)
+    monkeypatch.setattr(importlib.metadata, "entry_points",
+                        lambda group: [broken, not_a_scheme] if group == schemes.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(schemes, "_REGISTRY", {})
+    monkeypatch.setattr(schemes, "_LOADED", False)
+    with pytest.warns(UserWarning) as seen:
+        names = schemes.names()
+    assert "passive" in names and "broken" not in names
+    said = " | ".join(str(w.message) for w in seen)
+    assert "'broken' = 'no_such_module_here:SCHEME'" in said and "ModuleNotFoundError" in said
+    assert "'odd' = 'math:pi'" in said and "TypeError" in said
