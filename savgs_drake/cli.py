@@ -395,109 +395,114 @@ def _print(args, data, text):
         print(text)
 
 
-def _run(args):
-    if args.command == "report":
-        from savgs_drake.atomic import atomic_folder
-        from savgs_drake.reporting.corners import write_report
+def _cmd_report(args):
+    from savgs_drake.atomic import atomic_folder
+    from savgs_drake.reporting.corners import write_report
 
-        with atomic_folder(args.out) as tmp:
-            out = write_report(tmp, args.angle_deg, progress=(lambda m: print(m, file=sys.stderr)))
-        _print(args, out["summaries"], out["table"] + f"\n\nwritten to {args.out}/")
-    elif args.command == "equivalent":
-        from savgs_drake.analysis.kinematics import equivalent_properties
-        from savgs_drake.params import load_corner
-        from savgs_drake.systems.corner_plant import make_corner_plant
+    with atomic_folder(args.out) as tmp:
+        out = write_report(tmp, args.angle_deg, progress=(lambda m: print(m, file=sys.stderr)))
+    _print(args, out["summaries"], out["table"] + f"\n\nwritten to {args.out}/")
 
-        _, handles = make_corner_plant(load_corner(args.corner))
-        eq = equivalent_properties(handles, args.angle_deg).as_json()
-        _print(args, eq, "\n".join(f"{k}: {v}" for k, v in eq.items() if "table" not in k))
-    elif args.command == "trim":
-        from savgs_drake.analysis.trim import trim
 
-        res = trim(args.corner, args.angle_deg).as_json()
-        _print(args, res, "\n".join(f"{k}: {v}" for k, v in res.items()))
-    elif args.command == "linearise" and args.closed_loop:
-        _closed_loop(args)
-    elif args.command == "linearise":
-        from savgs_drake.linear.corner import linearise
+def _cmd_equivalent(args):
+    from savgs_drake.analysis.kinematics import equivalent_properties
+    from savgs_drake.params import load_corner
+    from savgs_drake.systems.corner_plant import make_corner_plant
 
-        if (args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear"
-                or args.payload_kg != 0.0 or args.damper_scale != 1.0):
-            raise ParameterError("--car, --scheme, --damper-model, --payload-kg and --damper-scale "
-                                 "apply only with --closed-loop")
-        lin = linearise(args.corner, args.angle_deg)
-        if args.save is not None:
-            lin.save(args.save)
-        data = lin.as_json()
-        modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.3f}"
-                          for m in data["modes"])
-        _print(args, data, f"{data['n_states']} states\ninputs {data['inputs']}\n"
-                           f"outputs {data['outputs']}\nmodes:\n{modes}")
-    elif args.command == "actuator":
-        from savgs_drake.studies.inner_loop import actuator_report
+    _, handles = make_corner_plant(load_corner(args.corner))
+    eq = equivalent_properties(handles, args.angle_deg).as_json()
+    _print(args, eq, "\n".join(f"{k}: {v}" for k, v in eq.items() if "table" not in k))
 
-        data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
-        _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
-    elif args.command == "simulate":
-        run, prepared = _simulate(args)
-        if args.save is not None:
-            from savgs_drake.atomic import save_signals
 
-            save_signals(args.save, run.time_s, run.signals)
-        m = {**run.metrics, "design_key": prepared.design_key, "design_source": prepared.design_source}
-        _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
-    elif args.command == "sweep":
-        _sweep(args)
-    elif args.command == "diagram":
-        _diagram(args)
-    elif args.command == "animate":
-        _animate(args)
-    elif args.command == "reproduce":
-        args.out = args.out or Path("out") / args.chapter
-        from savgs_drake.studies.parallel import Runner, default_workers
+def _cmd_trim(args):
+    from savgs_drake.analysis.trim import trim
 
-        runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
-                        progress_bar=sys.stderr.isatty(),
-                        log=lambda msg: print(f"[{args.chapter}] {msg}", file=sys.stderr, flush=True))
-        from savgs_drake.atomic import atomic_folder
+    res = trim(args.corner, args.angle_deg).as_json()
+    _print(args, res, "\n".join(f"{k}: {v}" for k, v in res.items()))
 
-        with atomic_folder(args.out) as tmp:
-            data = _reproduce(args.chapter, tmp, args, runner)
-        text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
-                         + ("" if c["pass"] else f" (missed: {c['reason'] or 'no recorded reason'})")
-                         for c in data["checks"])
-        _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
-    elif args.command == "road":
-        from savgs_drake.atomic import atomic_write_text
-        from savgs_drake.systems.road_sources import iso8608_tracks
 
-        x, left, right = iso8608_tracks(args.road_class, args.length_m, args.seed)
-        rows = "\n".join(f"{a:.3f},{b:.6e},{c:.6e}" for a, b, c in zip(x, left, right, strict=True))
-        atomic_write_text(args.save, "distance_m,left_height_m,right_height_m\n" + rows + "\n")
-        print(f"ISO 8608 class {args.road_class}, {args.length_m:g} m, seed {args.seed}: "
-              f"rms left {np.std(left) * 1e3:.2f} mm, right {np.std(right) * 1e3:.2f} mm -> {args.save}")
-    elif args.command == "calibrate":
-        from savgs_drake.analysis.calibration import calibrate
-        from savgs_drake.params import load_corner
+def _cmd_linearise(args):
+    if args.closed_loop:
+        return _closed_loop(args)
+    from savgs_drake.linear.corner import linearise
 
-        res = calibrate(load_corner(args.corner))
-        hp = res.params.hardpoints_m
-        data = {"corner": args.corner, "E": hp.E, "G": hp.G,
-                "damper_linear_Ns_per_m": res.params.damper.linear_Ns_per_m,
-                "alpha_m_per_rad": res.alpha_m_per_rad, "k_eq_N_per_m": res.k_eq_N_per_m,
-                "c_eq_Ns_per_m": res.c_eq_Ns_per_m, "installation_ratio": res.installation_ratio}
-        _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
-    elif args.command == "calibrate-damper":
-        _calibrate_damper(args)
-    elif args.command == "design":
-        _design(args)
-    elif args.command in ("qecl", "fecl"):
-        _equivalent_model(args)
-    elif args.command == "sdf":
-        from savgs_drake.params import load_corner
-        from savgs_drake.systems.corner_plant import render_sdf
+    if (args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear"
+            or args.payload_kg != 0.0 or args.damper_scale != 1.0 or args.no_cache):
+        raise ParameterError("--car, --scheme, --damper-model, --payload-kg, --damper-scale and "
+                             "--no-cache apply only with --closed-loop")
+    lin = linearise(args.corner, args.angle_deg)
+    if args.save is not None:
+        lin.save(args.save)
+    data = lin.as_json()
+    modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.3f}"
+                      for m in data["modes"])
+    _print(args, data, f"{data['n_states']} states\ninputs {data['inputs']}\n"
+                       f"outputs {data['outputs']}\nmodes:\n{modes}")
 
-        print(render_sdf(load_corner(args.corner)))
+
+def _cmd_actuator(args):
+    from savgs_drake.studies.inner_loop import actuator_report
+
+    data = actuator_report(args.corner, args.profile, seed=args.seed, plot=args.plot)
+    _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
+
+
+def _cmd_simulate(args):
+    run, prepared = _simulate(args)
+    if args.save is not None:
+        from savgs_drake.atomic import save_signals
+
+        save_signals(args.save, run.time_s, run.signals)
+    m = {**run.metrics, "design_key": prepared.design_key, "design_source": prepared.design_source}
+    _print(args, m, "\n".join(f"{k}: {v}" for k, v in m.items()))
+
+
+def _cmd_reproduce(args):
+    args.out = args.out or Path("out") / args.chapter
+    from savgs_drake.studies.parallel import Runner, default_workers
+
+    runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
+                    progress_bar=sys.stderr.isatty(),
+                    log=lambda msg: print(f"[{args.chapter}] {msg}", file=sys.stderr, flush=True))
+    from savgs_drake.atomic import atomic_folder
+
+    with atomic_folder(args.out) as tmp:
+        data = _reproduce(args.chapter, tmp, args, runner)
+    text = "\n".join(f"[{'x' if c['pass'] else ' '}] {c['check']}: {c['measured']}"
+                     + ("" if c["pass"] else f" (missed: {c['reason'] or 'no recorded reason'})")
+                     for c in data["checks"])
+    _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
+
+
+def _cmd_road(args):
+    from savgs_drake.atomic import atomic_write_text
+    from savgs_drake.systems.road_sources import iso8608_tracks
+
+    x, left, right = iso8608_tracks(args.road_class, args.length_m, args.seed)
+    rows = "\n".join(f"{a:.3f},{b:.6e},{c:.6e}" for a, b, c in zip(x, left, right, strict=True))
+    atomic_write_text(args.save, "distance_m,left_height_m,right_height_m\n" + rows + "\n")
+    print(f"ISO 8608 class {args.road_class}, {args.length_m:g} m, seed {args.seed}: "
+          f"rms left {np.std(left) * 1e3:.2f} mm, right {np.std(right) * 1e3:.2f} mm -> {args.save}")
+
+
+def _cmd_calibrate(args):
+    from savgs_drake.analysis.calibration import calibrate
+    from savgs_drake.params import load_corner
+
+    res = calibrate(load_corner(args.corner))
+    hp = res.params.hardpoints_m
+    data = {"corner": args.corner, "E": hp.E, "G": hp.G,
+            "damper_linear_Ns_per_m": res.params.damper.linear_Ns_per_m,
+            "alpha_m_per_rad": res.alpha_m_per_rad, "k_eq_N_per_m": res.k_eq_N_per_m,
+            "c_eq_Ns_per_m": res.c_eq_Ns_per_m, "installation_ratio": res.installation_ratio}
+    _print(args, data, "\n".join(f"{k}: {v}" for k, v in data.items()))
+
+
+def _cmd_sdf(args):
+    from savgs_drake.params import load_corner
+    from savgs_drake.systems.corner_plant import render_sdf
+
+    print(render_sdf(load_corner(args.corner)))
 
 
 def _reproduce(chapter, out, args, runner):
@@ -849,6 +854,32 @@ def _simulate(args):
     cfg.road.check_scored()
     prepared = prepare_full_car(cfg, use_cache=not args.no_cache)
     return simulate_full_car(cfg, prepared), prepared
+
+
+_COMMANDS = {
+    "report": _cmd_report,
+    "equivalent": _cmd_equivalent,
+    "trim": _cmd_trim,
+    "linearise": _cmd_linearise,
+    "actuator": _cmd_actuator,
+    "simulate": _cmd_simulate,
+    "sweep": _sweep,
+    "diagram": _diagram,
+    "animate": _animate,
+    "reproduce": _cmd_reproduce,
+    "road": _cmd_road,
+    "calibrate": _cmd_calibrate,
+    "calibrate-damper": _calibrate_damper,
+    "design": _design,
+    "qecl": _equivalent_model,
+    "fecl": _equivalent_model,
+    "sdf": _cmd_sdf,
+}
+"""Each subcommand's handler (``args`` from :func:`_parser`)."""
+
+
+def _run(args):
+    _COMMANDS[args.command](args)
 
 
 def main(argv=None):
