@@ -17,12 +17,16 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
 from savgs_drake.studies.designs import prepare_quarter_car, scheme_design
 from savgs_drake.studies.inner_loop import SimulationDiverged
 from savgs_drake.studies.parallel import Runner
-from savgs_drake.studies.quarter_car import DEFAULT_DURATIONS_S, QuarterCarRun, simulate_quarter_car
+from savgs_drake.studies.quarter_car import (
+    DEFAULT_DURATIONS_S,
+    QuarterCarRun,
+    case_config,
+    simulate_quarter_car,
+)
 from savgs_drake.studies.results import ChapterResult, Check, explain, short_record
 from savgs_drake.synthesis.h2_bound import h2_frontier
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
@@ -47,16 +51,10 @@ def run_case(scheme: str, road: str, *, seed: int = 0, duration_s: float | None 
     are computed (:func:`savgs_drake.studies.designs.prepare_quarter_car`) when not given.
     ``check_scored``: refuse (ParameterError) a record too short for the case's metrics, before
     any work (the CLI's check; otherwise those figures are None)."""
-    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
-                    **road_kwargs)
-    if check_scored:
-        rc.check_scored()
-    config = QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights,
-                              damper_scale=damper_scale, payload_kg=payload_kg)
-    prepared = prepare_quarter_car(config, design=design)
-    if trim is not None:
-        prepared = prepared._replace(trim=trim)
-    return simulate_quarter_car(config, prepared)
+    config = case_config(scheme, road, seed=seed, duration_s=duration_s, hinf_weights=hinf_weights,
+                         damper_scale=damper_scale, payload_kg=payload_kg, check_scored=check_scored,
+                         **road_kwargs)
+    return simulate_quarter_car(config, prepare_quarter_car(config, design=design, trim=trim))
 
 
 @dc.dataclass

@@ -25,10 +25,7 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
         prepare, make = prepare_full_car, make_full_car_diagram
     else:
         raise ParameterError(f"car = {car!r} is not one of ['quarter', 'full']")
-    prepared = prepare(config, design=design, use_cache=use_cache)
-    if trim is not None:
-        prepared = prepared._replace(trim=trim)
-    diagram, handles = make(config, prepared)
+    diagram, handles = make(config, prepare(config, design=design, trim=trim, use_cache=use_cache))
     step = (handles.corner if car == "quarter" else handles.car_handles).time_step_s
     context = diagram.CreateDefaultContext()
     handles.start(context)

@@ -5,7 +5,8 @@ the scheme's own recipe in :mod:`savgs_drake.synthesis.recipes`, through the on-
 by content). Designs are always the nominal car's; the simulated car carries the config's payload
 and damper scale."""
 
-from savgs_drake.analysis.trim import trim, trim_full_car
+from savgs_drake.analysis.trim import trim as trim_corner
+from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarParams
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, QuarterCarParams
@@ -27,24 +28,25 @@ def _with_design(params, tr, design, scheme, car, use_cache, **request) -> Prepa
     return Prepared(params, tr, got.design, got.key, got.source)
 
 
-def prepare_quarter_car(config: QuarterCarConfig, *, design=None, use_cache: bool = True) -> Prepared:
+def prepare_quarter_car(config: QuarterCarConfig, *, design=None, trim=None,
+                        use_cache: bool = True) -> Prepared:
     """``config``'s :class:`Prepared`: the :class:`QuarterCarParams`, the corner's trim at its trim
-    angle and (unless ``design`` is given) the scheme's design for ``config.corner`` with
-    ``config.hinf_weights``."""
+    angle (unless ``trim`` is given) and (unless ``design`` is given) the scheme's design for
+    ``config.corner`` with ``config.hinf_weights``."""
     params = QuarterCarParams.load(config)
-    tr = trim(params.corner, params.corner.link.trim_angle_deg, link_drive="velocity",
-              damper_model=config.damper_model)
+    tr = trim or trim_corner(params.corner, params.corner.link.trim_angle_deg, link_drive="velocity",
+                             damper_model=config.damper_model)
     return _with_design(params, tr, design, config.scheme, "quarter", use_cache,
                         corner=config.corner, weights=config.hinf_weights)
 
 
-def prepare_full_car(config: FullCarConfig, *, front=None, rear=None, design=None,
+def prepare_full_car(config: FullCarConfig, *, front=None, rear=None, design=None, trim=None,
                      use_cache: bool = True) -> Prepared:
     """``config``'s :class:`Prepared`: the :class:`FullCarParams` (``front``, ``rear``: corner
-    parameters instead of the packaged ones), the car's trim at 90 deg and (unless ``design`` is
-    given) the scheme's design with ``config.hinf_weights``."""
+    parameters instead of the packaged ones), the car's trim at 90 deg (unless ``trim`` is given)
+    and (unless ``design`` is given) the scheme's design with ``config.hinf_weights``."""
     params = FullCarParams.load(config, front=front, rear=rear)
-    tr = trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
-                       **params.plant_kwargs())
+    tr = trim or trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
+                               **params.plant_kwargs())
     return _with_design(params, tr, design, config.scheme, "full", use_cache,
                         weights=config.hinf_weights)
