@@ -29,10 +29,10 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer, PassThrough
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
-from savgs_drake.diagrams.rig import Prepared, Rig, road_output_ports
+from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.link_drives import LinkDrives
@@ -87,11 +87,6 @@ PORT_ENTRIES = {
     "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
 }
 """The measurements (car output ports) the controllers read, and the signal of each entry."""
-
-
-def full_schemes() -> list:
-    """The registered schemes that fit the full car."""
-    return schemes.names("full")
 
 
 def measured_signals(scheme: str) -> list:
@@ -380,11 +375,7 @@ def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, 
     if isinstance(road, str):
         if road != "exported":
             raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported'")
-        ports = []
-        for name in ("road_height_m", "road_height_rate_m_per_s"):
-            through = builder.AddNamedSystem(f"{name}_input", PassThrough(n))
-            builder.ExportInput(through.get_input_port(), name)
-            ports.append(through.get_output_port())
+        ports = export_inputs(builder, ("road_height_m", "road_height_rate_m_per_s"), n)
     else:
         ports = road_output_ports(builder.AddNamedSystem("road", road), n)
     for name, port in zip(("road_height_m", "road_height_rate_m_per_s"), ports, strict=True):
@@ -437,13 +428,10 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
               trim, ch.time_step_s, (lo, hi), handles.loggers, handles.parts, handles.sensors.port,
               link_rate_inputs=None if scheme.actuated else lambda port: _connect_link_rates(
                   builder, car, port))
-    references = scheme.add(rig, design)
+    references = scheme.wire(rig, design)
     if scheme.actuated:
-        if references is None:
-            raise ValueError(f"scheme {scheme.name!r} is actuated but its add() returned no link "
-                             "references")
         handles.link_references = references
-        _add_supervision(builder, car, ch, config, params, handles)
+        _add_supervision(builder, car, ch, config, rig.reference_range_rad, handles)
     for s in CORNER_SIGNALS:
         handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
@@ -489,14 +477,14 @@ def _add_drives(builder, car, ch, config, params, handles):
         [f"{c}_link_speed_rad_per_s" for c in CORNERS])
 
 
-def _add_supervision(builder, car, ch, config, params, handles):
+def _add_supervision(builder, car, ch, config, reference_range_rad, handles):
     """The scheme's references into the drives: directly, or (``config.supervised``) through the
     :class:`FaultSupervisor`, fed the link encoders and every measurement the controllers read."""
     refs, drives = handles.link_references, handles.drives
     if not config.supervised:
         builder.Connect(refs, drives.GetInputPort("link_angle_reference_rad"))
         return
-    lo, hi = map(math.radians, params.inner.reference_range_deg())
+    lo, hi = reference_range_rad
     sup = builder.AddNamedSystem("fault_supervisor", FaultSupervisor(
         len(CORNERS), len(handles.sensors.signals()), time_step_s=ch.time_step_s,
         angle_min_rad=lo, angle_max_rad=hi, safe_angle_rad=math.radians(90.0),

@@ -22,10 +22,10 @@ import dataclasses as dc
 import math
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, PassThrough
+from pydrake.systems.primitives import LogVectorOutput
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
-from savgs_drake.diagrams.rig import Prepared, Rig, road_output_ports
+from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.road_sources import (
@@ -134,11 +134,6 @@ class QuarterCarConfig:
                              payload_kg=self.payload_kg)
 
 
-def quarter_schemes() -> list:
-    """The registered schemes that fit the quarter car."""
-    return schemes.names("quarter")
-
-
 @dc.dataclass
 class QuarterCarParams:
     """The loaded parameters a quarter-car diagram is built from (the builder reads no file):
@@ -215,12 +210,8 @@ def _add_road(builder, config: RoadConfig, road, force):
         if road != "exported" or force is not None:
             raise ParameterError(f"road = {road!r}: give a Drake System, None or 'exported' (and "
                                  "no force with 'exported')")
-        ports = []
-        for name in ("road_height_m", "road_height_rate_m_per_s", "external_force_N"):
-            through = builder.AddNamedSystem(f"{name}_input", PassThrough(1))
-            builder.ExportInput(through.get_input_port(), name)
-            ports.append(through.get_output_port())
-        return tuple(ports)
+        return tuple(export_inputs(builder, ("road_height_m", "road_height_rate_m_per_s",
+                                             "external_force_N"), 1))
     if road is None:
         height, rate, own_force = _add_sources(builder, config)
     else:
@@ -286,11 +277,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
               handles.corner.time_step_s, (lo, hi), handles.loggers, handles.parts,
               corner.GetOutputPort, link_rate_inputs=rates,
               trim_angle_deg=corner_params.link.trim_angle_deg)
-    references = scheme.add(rig, design)
+    references = scheme.wire(rig, design)
     if scheme.actuated:
-        if references is None:
-            raise ValueError(f"scheme {scheme.name!r} is actuated but its add() returned no link "
-                             "reference")
         builder.Connect(references, corner.GetInputPort("link_angle_reference_rad"))
         handles.loggers.update(add_actuator_logging(builder, corner))
     builder.Connect(height, corner.GetInputPort("road_height_m"))

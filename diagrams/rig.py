@@ -14,7 +14,7 @@ import math
 import typing
 from collections.abc import Callable
 
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, PassThrough
 
 from savgs_drake.analysis.monitor import log_rows
 
@@ -96,6 +96,17 @@ class Prepared(typing.NamedTuple):
     design: object = None
     design_key: str = ""
     design_source: str = "given"
+
+
+def export_inputs(builder, names, size: int) -> list:
+    """Each of ``names`` as an input port of the diagram being built (``size`` rows, through a
+    ``PassThrough``); returns the output ports the car is connected to."""
+    ports = []
+    for name in names:
+        through = builder.AddNamedSystem(f"{name}_input", PassThrough(size))
+        builder.ExportInput(through.get_input_port(), name)
+        ports.append(through.get_output_port())
+    return ports
 
 
 def road_output_ports(system, size: int) -> list:

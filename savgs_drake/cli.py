@@ -612,25 +612,31 @@ def _design(args):
     one line on stderr and exit status 2, before any work. Our plant with the retuned weights is
     the scheme's own design (``--scheme``, default qa-savgs / f-savgs), the one ``simulate``
     uses, through the design cache (the same ``design_key``)."""
-    from savgs_drake.synthesis.design import PLANTS, WEIGHT_FILES, DesignRun, synthesise
+    from savgs_drake.synthesis.design import PLANTS, DesignRun, synthesise
 
     if args.plant not in PLANTS[args.car]:
         raise ParameterError(f"--plant = {args.plant!r} is not allowed with --car {args.car}; "
                              f"allowed: {', '.join(PLANTS[args.car])}")
-    if (args.plant, args.weights) == ("ours", "retuned") or args.scheme:
+    ours = (args.plant, args.weights) == ("ours", "retuned")
+    if args.scheme and not ours:
+        raise ParameterError(f"--scheme = {args.scheme!r} designs on our plant with its own weights "
+                             "(--plant ours --weights retuned)")
+    if ours:
+        from savgs_drake.diagrams import schemes
         from savgs_drake.studies.designs import scheme_design
+        from savgs_drake.synthesis.hinf import HinfDesign
+        from savgs_drake.synthesis.hinf_full_car import FullCarDesign
+        from savgs_drake.synthesis.recipes import FeSavgsDesign
 
-        scheme = _checked_scheme(args)
-        if (args.plant, args.weights) != ("ours", "retuned"):
-            raise ParameterError(f"--scheme = {scheme!r} designs on our plant with its own weights "
-                                 "(--plant ours --weights retuned)")
-        got = scheme_design(scheme, args.car, use_cache=not args.no_cache)
-        hinf = getattr(got.design, "hinf", got.design)
-        if not hasattr(hinf, "P"):
-            raise ParameterError(f"--scheme = {scheme!r}: its design is not one H-infinity "
+        scheme = schemes.get(_checked_scheme(args), args.car)
+        one_synthesis = (HinfDesign, FullCarDesign, FeSavgsDesign)
+        if not (isinstance(scheme.design_type, type) and issubclass(scheme.design_type, one_synthesis)):
+            raise ParameterError(f"--scheme = {scheme.name!r}: its design is not one H-infinity "
                                  "synthesis (give qa-savgs, f-savgs or fe-savgs)")
-        run = DesignRun(args.car, args.plant, args.weights, WEIGHT_FILES[args.car, args.weights],
-                        hinf, float(round(got.seconds, 3)), got.key, got.source, scheme)
+        got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+        run = DesignRun(args.car, args.plant, args.weights, scheme.weights_file,
+                        getattr(got.design, "hinf", got.design), float(round(got.seconds, 3)),
+                        got.key, got.source, scheme.name)
     else:
         run = synthesise(args.car, args.plant, args.weights)
     if args.save is not None:

@@ -10,7 +10,6 @@ from savgs_drake.diagrams.full_car import (
     PORT_ENTRIES,
     FullCarConfig,
     FullCarRoadConfig,
-    full_schemes,
     make_full_car_diagram,
     measured_signals,
 )
@@ -119,7 +118,7 @@ def test_fault_specs_parse_and_refuse():
     assert "rear_left_suspension_deflection_m" in measured_signals("f-savgs")
     from savgs_drake.diagrams import schemes
 
-    for name in full_schemes():  # every actuated scheme reads named ports of the car
+    for name in schemes.names("full"):  # every actuated scheme reads named ports of the car
         scheme = schemes.get(name, "full")
         assert set(scheme.measurements) <= set(PORT_ENTRIES), name
         assert bool(scheme.measurements) == scheme.actuated, name

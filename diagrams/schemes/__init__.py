@@ -6,9 +6,10 @@ trim as rigid brackets), the car output ports its controllers read (``measuremen
 recipe (``design``: a pure function of the loaded parameters, see :class:`DesignRequest`) and how it
 joins a car's builder (``add``). The builders (:mod:`savgs_drake.diagrams.quarter_car`,
 :mod:`savgs_drake.diagrams.full_car`) build the plant, the road, the drives and the logging, then
-call ``scheme.add(rig, design)`` with a *rig* (:class:`savgs_drake.diagrams.rig.Rig`): the builder,
-the car, the trim, the measurements as the controllers read them, the reference range, a logger. An
-actuated scheme returns the output port of its link-angle references (one per corner, rad); the
+call ``scheme.add(rig, design)`` (through ``scheme.wire``, which holds it to its contract) with a
+*rig* (:class:`savgs_drake.diagrams.rig.Rig`): the builder, the car, the trim, the measurements as
+the controllers read them, the reference range, a logger. An actuated scheme returns the output
+port of its link-angle references (one per corner, rad); the
 others connect the link-rate inputs themselves (``rig.drive_link_rates``) and return None.
 
 Where the registry finds schemes:
@@ -68,11 +69,21 @@ class Scheme:
     of their entries); the quarter car's controllers read its ports directly."""
     design_type: type | tuple | None = None
     """What ``add`` accepts as a design (checked before building; None: anything)."""
-    thesis: str = ""
-    """Where the scheme is in the thesis (seed section), for the help text."""
+    weights_file: str = ""
+    """The packaged weights file (in ``systems/models``) its design uses when the request names
+    none ('' = no weights); ``savgs-drake design`` reports it."""
 
     def fits(self, car: str) -> bool:
         return car in self.cars
+
+    def wire(self, rig, design):
+        """``add(rig, design)``, holding it to its contract: an actuated scheme returns its
+        link-angle references (ValueError otherwise); the others return None."""
+        references = self.add(rig, design)
+        if self.actuated and references is None:
+            raise ValueError(f"scheme {self.name!r} is actuated but its add() returned no link "
+                             "references")
+        return references
 
     def check_design(self, design):
         """ValueError unless ``design`` is what this scheme's ``add`` takes."""

@@ -36,5 +36,5 @@ def add(rig, design):
 
 SCHEME = Scheme(name="f-savgs", cars=("full",), add=add,
                 design=lambda request: full_car_design(request.weights or None),
-                design_type=FullCarDesign, measurements=MEASUREMENTS,
+                design_type=FullCarDesign, weights_file="hinf_full_car.yaml", measurements=MEASUREMENTS,
                 summary="one full-car H-infinity controller on the FCL (deflections, body accelerations)")

@@ -36,6 +36,6 @@ def add(rig, design):
 
 SCHEME = Scheme(name="fe-pid-savgs", cars=("full",), add=add,
                 design=lambda request: fe_pid_savgs_design(request.weights or None),
-                design_type=FePidSavgsDesign,
+                design_type=FePidSavgsDesign, weights_file="hinf_fe_pid_savgs.yaml",
                 measurements=tuple(dict.fromkeys(FE_MEASUREMENTS + PID_MEASUREMENTS)),
                 summary="FE-SAVGS for the ride with the attitude PID's references through beta")

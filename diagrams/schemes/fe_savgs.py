@@ -25,5 +25,5 @@ def add(rig, design):
 
 SCHEME = Scheme(name="fe-savgs", cars=("full",), add=add,
                 design=lambda request: fe_savgs_design(request.weights or None),
-                design_type=FeSavgsDesign, measurements=FE_MEASUREMENTS,
+                design_type=FeSavgsDesign, weights_file="hinf_fe_savgs.yaml", measurements=FE_MEASUREMENTS,
                 summary="H-infinity on the hand-derived FECL through the alpha/beta link conversion")

@@ -33,5 +33,5 @@ def add(rig, design):
 
 
 SCHEME = Scheme(name="q1-savgs", cars=("full",), add=add, design=lambda request: q1_savgs_design(),
-                design_type=AxleDesigns, measurements=CORNER_PORTS,
+                design_type=AxleDesigns, weights_file="hinf_quarter_car.yaml", measurements=CORNER_PORTS,
                 summary="each axle's quarter-car H-infinity design at its two corners")

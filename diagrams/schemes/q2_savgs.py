@@ -36,5 +36,5 @@ def add(rig, design):
 
 
 SCHEME = Scheme(name="q2-savgs", cars=("full",), add=add, design=lambda request: q2_savgs_design(),
-                design_type=Q2SavgsDesign, measurements=CORNER_PORTS,
+                design_type=Q2SavgsDesign, weights_file="hinf_quarter_car.yaml", measurements=CORNER_PORTS,
                 summary="each axle's H-infinity design on its hand-derived QECL")

@@ -33,5 +33,5 @@ def add(rig, design):
 
 
 SCHEME = Scheme(name="qa-savgs", cars=("quarter",), add=add, design=design, design_type=HinfDesign,
-                measurements=MEASUREMENTS,
+                weights_file="hinf_quarter_car.yaml", measurements=MEASUREMENTS,
                 summary="H-infinity on the corner's sprung acceleration and suspension deflection")
