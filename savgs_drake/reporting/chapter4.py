@@ -3,7 +3,6 @@
 reductions, the frontier, the targets met or missed with the reason of each miss),
 ``metrics.json`` and the figures of seed Figs 4.6-4.16 and ``fig_frontier.png``."""
 
-import json
 from pathlib import Path
 
 import control
@@ -12,10 +11,10 @@ import numpy as np
 from savgs_drake.analysis import metrics
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
-from savgs_drake.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report_html
+from savgs_drake.reporting.html import write_report
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.studies.chapter4 import CASES, FRONTIER_ACT3_SCALES, FRONTIER_BUDGETS_RAD_PER_S, THESIS
 from savgs_drake.studies.results import ChapterResult
@@ -188,13 +187,10 @@ def write_chapter4(out_dir, result: ChapterResult) -> dict:
     _save(fig, out / "fig4_16_envelope.png")
     report = _report_md(summary, result.checks, design, d["seeds"], frontier, chosen,
                         d["damper_equivalents"])
-    atomic_write_text(out / "report.md", report)
-    write_report_html(out, "Chapter 4 reproduced")
-    data = {"design": design.as_json(), "summary": summary, "frontier": frontier, "chosen": chosen,
-            "damper_equivalents": d["damper_equivalents"],
-            "checks": [c.as_json() for c in result.checks]}
-    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
-    return data
+    return write_report(out, "Chapter 4 reproduced", report,
+                        {"design": design.as_json(), "summary": summary, "frontier": frontier,
+                         "chosen": chosen, "damper_equivalents": d["damper_equivalents"]},
+                        result.checks)
 
 
 def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents):

@@ -3,16 +3,14 @@
 missed with the reason of each miss, the robustness table), ``metrics.json`` and the figures of
 seed Figs 5.7-5.14."""
 
-import json
 from pathlib import Path
 
 from savgs_drake import thesis
 from savgs_drake.analysis.metrics import improvement_pct
-from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report_html
+from savgs_drake.reporting.html import write_report
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter5 import BODY, SCHEMES, THESIS_RCI, THESIS_TYRE_PEAK_CM_C
@@ -50,18 +48,12 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
     envelope_figure(plt, runs["C"]["f-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
                     out / "fig5_14_envelope_road_C.png")
     rob = d["robustness"]
-    rob_lines = [] if rob is None else robustness_markdown(rob["rows"], road=rob["road"], seed=rob["seed"],
-                                                           length_m=rob["length_m"])
     design = d["designs"]["f-savgs"]
     refs = d["passive_references"]
-    atomic_write_text(out / "report.md", _report(summary, result.checks, design, d["seeds"], d["length_m"],
-                                                 refs) + "\n".join(["", *rob_lines]))
-    write_report_html(out, "Chapter 5 reproduced")
-    data = {"design": design.as_json(), "summary": summary, "passive_references": refs,
-            "robustness": None if rob is None else rob["rows"],
-            "checks": [c.as_json() for c in result.checks]}
-    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
-    return data
+    report = _report(summary, result.checks, design, d["seeds"], d["length_m"], refs)
+    return write_report(out, "Chapter 5 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+                        {"design": design.as_json(), "summary": summary, "passive_references": refs,
+                         "robustness": None if rob is None else rob["rows"]}, result.checks)
 
 
 def _report(summary, res, design, seeds, length_m, refs):

@@ -3,16 +3,14 @@
 the reason of each miss, the robustness table), ``metrics.json`` and the figures of seed Figs
 6.10-6.14."""
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from savgs_drake.atomic import atomic_write_text
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report_html
+from savgs_drake.reporting.html import write_report
 from savgs_drake.reporting.markdown import checks_list, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter6 import BODY, SCHEMES
@@ -47,17 +45,12 @@ def write_chapter6(out_dir, result: ChapterResult) -> dict:
     envelope_figure(plt, runs["C"]["fe-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
                     out / "fig6_14_envelope_road_C.png", f"FE-SAVGS, road C seed {seeds[0]}")
     rob = d["robustness"]
-    rob_lines = [] if rob is None else robustness_markdown(rob["rows"], road=rob["road"], seed=rob["seed"],
-                                                           length_m=rob["length_m"])
-    data = {"designs": {"f-savgs": designs["f-savgs"].as_json(),
-                        "fe-savgs": designs["fe-savgs"].hinf.as_json()},
-            "summary": summary, "robustness": None if rob is None else rob["rows"],
-            "checks": [c.as_json() for c in result.checks]}
-    atomic_write_text(out / "report.md", _report(summary, result.checks, designs, seeds, d["length_m"])
-                      + "\n".join(["", *rob_lines]))
-    write_report_html(out, "Chapter 6 reproduced")
-    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
-    return data
+    report = _report(summary, result.checks, designs, seeds, d["length_m"])
+    return write_report(out, "Chapter 6 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+                        {"designs": {"f-savgs": designs["f-savgs"].as_json(),
+                                     "fe-savgs": designs["fe-savgs"].hinf.as_json()},
+                         "summary": summary, "robustness": None if rob is None else rob["rows"]},
+                        result.checks)
 
 
 def _report(summary, res, designs, seeds, length_m):

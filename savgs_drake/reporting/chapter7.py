@@ -3,16 +3,15 @@
 missed with the reason of each miss, the robustness table), ``metrics.json`` and the figures of
 seed Figs 7.2-7.9."""
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from savgs_drake.atomic import atomic_savefig, atomic_write_text
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report_html
+from savgs_drake.reporting.html import write_report
 from savgs_drake.reporting.markdown import checks_list, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter7 import ATTITUDE_SCHEMES, BODY, SCHEMES, reduction_pct
@@ -68,15 +67,10 @@ def write_chapter7(out_dir, result: ChapterResult) -> dict:
     envelope_figure(plt, ab[last][0], lim, act, out / "fig7_9b_envelope_accel_brake.png",
                     f"{last}, acceleration and braking")
     rob = d["robustness"]
-    rob_lines = [] if rob is None else robustness_markdown(rob["rows"], road=rob["road"], seed=rob["seed"],
-                                                           length_m=rob["length_m"])
-    data = {"summary": summary, "robustness": None if rob is None else rob["rows"],
-            "checks": [c.as_json() for c in result.checks]}
-    atomic_write_text(out / "report.md", _report(summary, result.checks, seeds, d["length_m"])
-                      + "\n".join(["", *rob_lines]))
-    write_report_html(out, "Chapter 7 reproduced")
-    atomic_write_text(out / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
-    return data
+    report = _report(summary, result.checks, seeds, d["length_m"])
+    return write_report(out, "Chapter 7 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+                        {"summary": summary, "robustness": None if rob is None else rob["rows"]},
+                        result.checks)
 
 
 def _report(summary, res, seeds, length_m):

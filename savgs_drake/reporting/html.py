@@ -66,6 +66,22 @@ def markdown_to_html(text: str, *, base: Path, title: str = "report") -> str:
             f"</title><style>{STYLE}</style></head><body>\n" + body + "\n</body></html>\n")
 
 
+def write_report(out_dir: Path, title: str, report_md: str, data: dict, checks) -> dict:
+    """A chapter's report set in ``out_dir``: ``report.md``, ``report.html`` (through
+    :func:`write_report_html`) and ``metrics.json`` (``data`` with the ``checks`` last); returns
+    what metrics.json holds."""
+    import json
+
+    from savgs_drake.atomic import atomic_write_text
+
+    out_dir = Path(out_dir)
+    atomic_write_text(out_dir / "report.md", report_md)
+    write_report_html(out_dir, title)
+    data = {**data, "checks": [c.as_json() for c in checks]}
+    atomic_write_text(out_dir / "metrics.json", json.dumps(data, indent=2, default=float) + "\n")
+    return data
+
+
 def write_report_html(out_dir: Path, title: str) -> Path:
     """``out_dir/report.html`` from ``out_dir/report.md`` and its figures."""
     from savgs_drake.atomic import atomic_write_text

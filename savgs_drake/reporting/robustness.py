@@ -13,8 +13,13 @@ def _tau(t):
     return f"{t:.3g}" if t > 0 else f"grows {-t:.3g}"
 
 
-def robustness_markdown(rows, *, road, seed, length_m) -> list:
-    """The report section: the table and the reading of the poles."""
+def robustness_markdown(section) -> list:
+    """The report section of a :func:`savgs_drake.studies.robustness.robustness_section` (its
+    ``rows``, ``road``, ``seed``, ``length_m``): the table and the reading of the poles; no lines
+    for None (the table skipped)."""
+    if section is None:
+        return []
+    rows, road, seed, length_m = (section[k] for k in ("rows", "road", "seed", "length_m"))
     lines = ["## Robustness: payload and damper spread", "",
              f"Designs on the nominal car; the simulated car carries the payload at its sprung centre "
              f"of mass (springs set for the nominal car) and scaled dampers. Road {road}, seed {seed}, "
