@@ -141,7 +141,7 @@ def test_chapter6_short(tmp_path, f_design, fe_design):
     _met_or_explained(result, tmp_path)
     _tables_keep_their_columns(tmp_path)
     row = data["summary"]["A"][0]["fe-savgs"]
-    assert set(row["improvement_pct"]) == {"heave", "pitch", "roll"}
+    assert row["improvement_pct"]["heave"] > 20.0  # FE-SAVGS's aim, clear even on 30 m of road A
 
 
 def test_chapter7_short(tmp_path, fe_design, fe_pid_design):
@@ -172,4 +172,10 @@ def test_chapter7_short(tmp_path, fe_design, fe_pid_design):
     assert abs(pid["roll_angle_steady_deg"]) < 0.1 * sc["passive"]["3.0"]["roll_angle_steady_deg"]
     assert not pid["limits_violated"]
     assert all(0.0 <= lo and hi <= 160.0 for lo, hi in pid["link_angle_range_deg"])
-    assert "pitch_angle_peak_braking_deg" in data["summary"]["manoeuvres"]["accel-brake"]["passive"]["0.0"]
+    # Load transfer: the passive car pitches nose up accelerating and nose down braking (Drake axes,
+    # pitch positive nose down); PID-SAVGS takes off at least a third of the braking pitch.
+    ab = data["summary"]["manoeuvres"]["accel-brake"]
+    assert ab["passive"]["0.0"]["pitch_angle_peak_deg"] < -0.2
+    assert ab["passive"]["0.0"]["pitch_angle_peak_braking_deg"] > 0.5
+    assert 0.0 < ab["pid-savgs"]["0.0"]["pitch_angle_peak_braking_deg"] < (
+        2 / 3 * ab["passive"]["0.0"]["pitch_angle_peak_braking_deg"])
