@@ -178,7 +178,28 @@ _seed = _ranged("--seed", int, 0, 2**32 - 1, "[0, 2^32)")
 _duration = _ranged("--duration", float, 0.5, 600)
 
 
-def _parser():
+SCHEME_COMMANDS = ("simulate", "linearise", "animate", "diagram", "sweep", "design")
+"""The subcommands that take ``--scheme``: only they load the scheme registry to build their
+choices and help (it imports pydrake and the syntheses, about 3 s), so ``--help``, ``road``,
+``sdf`` and the other commands start at once."""
+
+
+def _subcommand(argv) -> str | None:
+    """The subcommand named in ``argv`` (its first word that is not an option), if any."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def _parser(with_schemes: bool = True):
+    """The command line; ``with_schemes=False``: the ``--scheme`` options without the registry's
+    choices and lists (for a command that takes none)."""
+    if with_schemes:
+        names, listed = _schemes, _scheme_help
+    else:
+        def names(car=None):
+            return None
+
+        def listed(**defaults):
+            return "a registered scheme"
     p = _Parser(prog="savgs-drake", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -215,7 +236,7 @@ def _parser():
                           "trim, flat road): n_states, stable, max_abs_eigenvalue, five least-"
                           "damped modes")
     lin.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    lin.add_argument("--scheme", help="with --closed-loop; " + _scheme_help())
+    lin.add_argument("--scheme", help="with --closed-loop; " + listed())
     lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
                      help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
                           "linearised at rest; linear: the synthesis model's)")
@@ -230,7 +251,7 @@ def _parser():
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
     sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
-    sim.add_argument("--scheme", choices=_schemes(), default=None, help=_scheme_help())
+    sim.add_argument("--scheme", choices=names(), default=None, help=listed())
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
@@ -289,7 +310,7 @@ def _parser():
     an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
                         "write one HTML file that replays it offline in a browser")
     an.add_argument("--car", choices=["quarter", "full"], default="full")
-    an.add_argument("--scheme", default=None, help=_scheme_help())
+    an.add_argument("--scheme", default=None, help=listed())
     an.add_argument("--road", default=None, help="as simulate (full default A, quarter random)")
     an.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
                                             "brake-in-turn"], default=None,
@@ -307,7 +328,7 @@ def _parser():
     dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
                         "as .dot, or drawn to .svg by Graphviz's dot")
     dg.add_argument("--car", choices=["quarter", "full"], default="full")
-    dg.add_argument("--scheme", default=None, help=_scheme_help(default_full="fe-pid-savgs"))
+    dg.add_argument("--scheme", default=None, help=listed(default_full="fe-pid-savgs"))
     dg.add_argument("--max-depth", type=_ranged("--max-depth", int, 0, 10), default=1,
                     help="levels of nested diagrams drawn (default 1: the scheme's blocks, the "
                          "car as one)")
@@ -318,8 +339,9 @@ def _parser():
     sw = sub.add_parser("sweep", help="many full-car cases (schemes x speeds x seeds) on one ISO "
                         "road class: one row per case; a failed case is reported beside the others "
                         "(exit 1 once all have run)")
-    sw.add_argument("--scheme", nargs="+", default=["f-savgs"], choices=_schemes("full"),
-                    help="one or more schemes (default f-savgs): " + " | ".join(_schemes("full")))
+    sw.add_argument("--scheme", nargs="+", default=["f-savgs"], choices=names("full"),
+                    help="one or more full-car schemes (default f-savgs): "
+                         + " | ".join(names("full") or ["a registered scheme"]))
     sw.add_argument("--road", default="A", choices=list("ABCDEFGH"), help="ISO 8608 class (default A)")
     sw.add_argument("--seeds", type=_seed, nargs="+", default=None, help="road seeds (default 0)")
     sw.add_argument("--seed-count", type=_ranged("--seed-count", int, 1, 100000), default=None,
@@ -889,7 +911,8 @@ def _run(args):
 
 
 def main(argv=None):
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = _parser(with_schemes=_subcommand(argv) in SCHEME_COMMANDS).parse_args(argv)
     import signal
 
     import matplotlib
