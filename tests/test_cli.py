@@ -159,3 +159,16 @@ def test_calibrate_damper_check_only_json(capsys):
     assert set(check["equivalent_ratio"]) == {"front_left", "front_right", "rear_left", "rear_right"}
     assert {"max_equivalent_error", "max_psd_error_db", "met", "knee_m_per_s"} <= set(check)
     assert check["road"] == "C" and check["speed_kmh"] == 100.0
+
+
+def test_only_the_scheme_commands_load_the_registry():
+    """``--help``, ``road``, ``sdf``...: no scheme registry (pydrake.systems and the syntheses) is
+    imported to build their parser; ``simulate`` lists every registered scheme."""
+    code = ("import atexit, sys; from savgs_drake import cli; atexit.register(lambda: print('REGISTRY', "
+            "'savgs_drake.diagrams.schemes' in sys.modules)); cli.main(sys.argv[1:])")
+    for argv, loaded in ((["road", "--help"], False), (["simulate", "--help"], True)):
+        out = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True,
+                             timeout=300)
+        assert out.returncode == 0, out.stderr
+        assert f"REGISTRY {loaded}" in out.stdout, (argv, out.stdout[-300:])
+    assert "fe-pid-savgs" in out.stdout
