@@ -29,13 +29,14 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
+from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.link_drives import LinkDrives
+from savgs_drake.systems.link_drives import LinkDrives, drive_signal_names
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
 from savgs_drake.systems.road_sources import (
     delayed,
@@ -47,7 +48,7 @@ from savgs_drake.systems.road_sources import (
 from savgs_drake.systems.sensor_loss import SensorLoss
 from savgs_drake.systems.single_track import SingleTrackModel
 
-from savgs_drake.analysis.monitor import log_rows
+from savgs_drake.analysis.monitor import LogBook
 from savgs_drake.faults import Fault
 from savgs_drake.params import (
     Actuator,
@@ -223,6 +224,8 @@ class FullCarParams:
     payload_kg: float = 0.0
     manoeuvre: object = None
     """The :class:`ManoeuvreProfile` of the config's manoeuvre (None for a road case)."""
+    loop_closure: str = DEFAULT_LOOP_CLOSURE
+    """How each corner's wishbone loop is closed (:data:`LOOP_CLOSURES`)."""
 
     @classmethod
     def load(cls, config: "FullCarConfig", *, front: Corner | None = None,
@@ -236,7 +239,7 @@ class FullCarParams:
     def plant_kwargs(self) -> dict:
         """The car as :func:`make_full_car_plant` (and :func:`trim_full_car`) keywords."""
         return {"vehicle": self.vehicle, "front": self.front, "rear": self.rear,
-                "payload_kg": self.payload_kg}
+                "payload_kg": self.payload_kg, "loop_closure": self.loop_closure}
 
 
 @dc.dataclass
@@ -365,7 +368,8 @@ class Sensors:
         self.builder.Connect(mux.get_output_port(), input_port)
 
 
-def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, loggers: dict, road):
+def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, book: LogBook,
+              road):
     """The road into the car's eight road inputs: the config's (``road`` None), the System
     ``road`` (its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs, else its first two,
     one row per corner), or (``road="exported"``) the diagram's own input ports."""
@@ -383,7 +387,7 @@ def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, 
         builder.Connect(port, split.get_input_port())
         for k, c in enumerate(CORNERS):
             builder.Connect(split.get_output_port(k), car.GetInputPort(f"{c}_{name}"))
-    loggers["road_height_m"] = log_rows(builder, ports[0], [f"{c}_road_height_m" for c in CORNERS])
+    book.add("road_height_m", ports[0], [f"{c}_road_height_m" for c in CORNERS])
 
 
 def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None):
@@ -408,8 +412,9 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
                                   damper_model=config.damper_model, **params.plant_kwargs())
     builder.AddSystem(car)
     handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
+    book = LogBook(builder)
     handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
-    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, handles.loggers, road)
+    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, book, road)
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
     handles.manoeuvre = params.manoeuvre
     if handles.manoeuvre is None:
@@ -422,21 +427,21 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
         zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))
         builder.Connect(zero.get_output_port(), car.GetInputPort(name))
     if scheme.actuated:
-        _add_drives(builder, car, ch, config, params, handles)
+        _add_drives(builder, car, ch, config, params, handles, book)
     lo, hi = map(math.radians, params.inner.reference_range_deg())
     rig = Rig("full", builder, car, CORNERS, {c: ch.corner_params[c.split("_")[0]] for c in CORNERS},
-              trim, ch.time_step_s, (lo, hi), handles.loggers, handles.parts, handles.sensors.port,
+              trim, ch.time_step_s, (lo, hi), book, handles.parts, handles.sensors.port,
               link_rate_inputs=None if scheme.actuated else lambda port: _connect_link_rates(
                   builder, car, port))
     references = scheme.wire(rig, design)
     if scheme.actuated:
         handles.link_references = references
-        _add_supervision(builder, car, ch, config, rig.reference_range_rad, handles)
+        _add_supervision(builder, car, ch, config, rig.reference_range_rad, handles, book)
     for s in CORNER_SIGNALS:
-        handles.loggers[s] = log_rows(builder, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
-    handles.loggers["body_acceleration"] = log_rows(builder, car.GetOutputPort("body_acceleration"),
-                                                    BODY_SIGNALS)
-    handles.loggers["body_pose"] = log_rows(builder, car.GetOutputPort("body_pose"), POSE_SIGNALS)
+        book.add(s, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
+    book.add("body_acceleration", car.GetOutputPort("body_acceleration"), BODY_SIGNALS)
+    book.add("body_pose", car.GetOutputPort("body_pose"), POSE_SIGNALS)
+    handles.loggers = book.build()
     if meshcat is not None:
         add_visualizer(builder, car.GetOutputPort("geometry_query"), meshcat)
     diagram = builder.Build()
@@ -451,7 +456,7 @@ def _connect_link_rates(builder, car, port):
         builder.Connect(rates.get_output_port(k), car.GetInputPort(f"{c}_link_rate_rad_per_s"))
 
 
-def _add_drives(builder, car, ch, config, params, handles):
+def _add_drives(builder, car, ch, config, params, handles, book):
     """The four PMSM actuators and inner position loops as one :class:`LinkDrives`, their torques
     into the car and their signals logged."""
     n = len(CORNERS)
@@ -469,15 +474,17 @@ def _add_drives(builder, car, ch, config, params, handles):
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
     handles.drives = drives
-    for name in DRIVE_SIGNALS:
-        handles.loggers[name] = log_rows(builder, drives.GetOutputPort(name),
-                                         [f"{c}_{name}" for c in CORNERS])
-    handles.loggers["link_speed_rad_per_s"] = log_rows(
-        builder, car.GetOutputPort("link_speed_rad_per_s"),
-        [f"{c}_link_speed_rad_per_s" for c in CORNERS])
+    rows = drive_signal_names(CORNERS)
+    logged = [f"{c}_{name}" for name in DRIVE_SIGNALS for c in CORNERS]
+    pick = builder.AddNamedSystem("logged_drive_signals", MatrixGain(
+        np.eye(len(rows))[[rows.index(r) for r in logged]]))
+    builder.Connect(drives.GetOutputPort("drive_signals"), pick.get_input_port())
+    book.add("drive_signals", pick.get_output_port(), logged)
+    book.add("link_speed_rad_per_s", car.GetOutputPort("link_speed_rad_per_s"),
+             [f"{c}_link_speed_rad_per_s" for c in CORNERS])
 
 
-def _add_supervision(builder, car, ch, config, reference_range_rad, handles):
+def _add_supervision(builder, car, ch, config, reference_range_rad, handles, book):
     """The scheme's references into the drives: directly, or (``config.supervised``) through the
     :class:`FaultSupervisor`, fed the link encoders and every measurement the controllers read."""
     refs, drives = handles.link_references, handles.drives
@@ -497,5 +504,4 @@ def _add_supervision(builder, car, ch, config, reference_range_rad, handles):
                     drives.GetInputPort("link_angle_reference_rad"))
     builder.Connect(sup.GetOutputPort("drive_enabled"), drives.GetInputPort("drive_enabled"))
     handles.supervisor = sup
-    handles.loggers["fault_detected"] = log_rows(builder, sup.GetOutputPort("fault_detected"),
-                                                 ["fault_detected"])
+    book.add("fault_detected", sup.GetOutputPort("fault_detected"), ["fault_detected"])

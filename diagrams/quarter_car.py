@@ -22,7 +22,6 @@ import dataclasses as dc
 import math
 
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
@@ -39,7 +38,7 @@ from savgs_drake.systems.road_sources import (
     smoothed_bump,
 )
 
-from savgs_drake.analysis.monitor import add_actuator_logging
+from savgs_drake.analysis.monitor import LOGGED, LogBook
 from savgs_drake.params import (
     Actuator,
     Corner,
@@ -256,6 +255,7 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
     trim.check_matches(corner_params.name, config.damper_model, corner_params.link.trim_angle_deg)
     scheme.check_design(design)
     builder = DiagramBuilder()
+    book = LogBook(builder)
     height, rate, force = _add_road(builder, config.road, road, force)
     if scheme.actuated:
         corner, ah = make_actuated_corner(corner_params, params.actuator, params.inner,
@@ -274,21 +274,23 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
             builder.Connect(port, corner.GetInputPort("link_rate_rad_per_s"))
     lo, hi = map(math.radians, params.inner.reference_range_deg())
     rig = Rig("quarter", builder, corner, ("corner",), {"corner": corner_params}, trim,
-              handles.corner.time_step_s, (lo, hi), handles.loggers, handles.parts,
+              handles.corner.time_step_s, (lo, hi), book, handles.parts,
               corner.GetOutputPort, link_rate_inputs=rates,
               trim_angle_deg=corner_params.link.trim_angle_deg)
     references = scheme.wire(rig, design)
     if scheme.actuated:
         builder.Connect(references, corner.GetInputPort("link_angle_reference_rad"))
-        handles.loggers.update(add_actuator_logging(builder, corner))
+        for name in LOGGED:
+            book.add(name, corner.GetOutputPort(name))
     builder.Connect(height, corner.GetInputPort("road_height_m"))
     builder.Connect(rate, corner.GetInputPort("road_height_rate_m_per_s"))
     builder.Connect(force, corner.GetInputPort("external_force_N"))
     for name in PLANT_SIGNALS:
-        if name not in handles.loggers:
-            handles.loggers[name] = LogVectorOutput(corner.GetOutputPort(name), builder)
-    handles.loggers["road_height_m"] = LogVectorOutput(height, builder)
-    handles.loggers["external_force_N"] = LogVectorOutput(force, builder)
+        if name not in book:
+            book.add(name, corner.GetOutputPort(name))
+    book.add("road_height_m", height)
+    book.add("external_force_N", force)
+    handles.loggers = book.build()
     if meshcat is not None:
         add_visualizer(builder, corner.GetOutputPort("geometry_query"), meshcat)
     diagram = builder.Build()

@@ -14,9 +14,9 @@ import math
 import typing
 from collections.abc import Callable
 
-from pydrake.systems.primitives import LogVectorOutput, PassThrough
+from pydrake.systems.primitives import PassThrough
 
-from savgs_drake.analysis.monitor import log_rows
+from savgs_drake.analysis.monitor import LogBook
 
 
 @dc.dataclass
@@ -36,7 +36,8 @@ class Rig:
     time_step_s: float
     reference_range_rad: tuple
     """(low, high) of the link-angle references the inner loop accepts (rad)."""
-    loggers: dict
+    loggers: LogBook
+    """Where the diagram's logs are gathered (:meth:`log`)."""
     parts: dict
     """Named Systems a scheme keeps for its caller (e.g. FE-SAVGS's ``z_lin_reference``)."""
     measure: Callable
@@ -69,8 +70,7 @@ class Rig:
 
     def log(self, name: str, port, rows=None):
         """Log ``port`` every step under ``name`` (or as the row signals ``rows``)."""
-        self.loggers[name] = (LogVectorOutput(port, self.builder) if rows is None
-                              else log_rows(self.builder, port, rows))
+        self.loggers.add(name, port, rows)
 
     def per_corner(self, stem: str) -> list:
         """``[f"{corner}_{stem}" ...]`` (the quarter car's signals carry no corner prefix)."""

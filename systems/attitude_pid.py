@@ -85,11 +85,13 @@ def AttitudePid_(T):
                 raise ValueError(f"increment range [{increment_min_rad}, {increment_max_rad}] rad "
                                  "must contain 0 (the trim)")
             self._G = gain_matrix(gains)
+            self._G_rows = self._G.tolist()
             tau, h = gains.filter_time_constant_s, float(time_step_s)
             self._blend = h / (tau + h)
             self._h = h
-            for name in ("body_pose", "body_rate", "body_acceleration"):
-                self.DeclareVectorInputPort(name, 3)
+            # The ports are kept: get_input_port costs more than the Eval, every step.
+            self._inputs = [self.DeclareVectorInputPort(name, 3)
+                            for name in ("body_pose", "body_rate", "body_acceleration")]
             # State: the 9 filtered measurements, then the 4 increments.
             state = self.DeclareDiscreteState(BasicVector_[T](np.zeros(9 + N_CORNERS)))
             self.DeclarePeriodicDiscreteUpdateEvent(h, 0.0, self._update)
@@ -103,21 +105,21 @@ def AttitudePid_(T):
                             increment_max_rad=hi, converter=converter)
 
         def _measurements(self, context):
-            pose = self.get_input_port(0).Eval(context)
+            pose, rate, acceleration = (port.Eval(context).tolist() for port in self._inputs)
             trim = self._args[2]
-            x = [pose[k] - trim[k] for k in range(3)]
-            return x + self.get_input_port(1).Eval(context).tolist() \
-                + self.get_input_port(2).Eval(context).tolist()
+            return [pose[k] - trim[k] for k in range(3)] + rate + acceleration
 
         def _update(self, context, discrete_state):
-            s = context.get_discrete_state_vector().CopyToVector()
+            s = context.get_discrete_state_vector().CopyToVector().tolist()
             u = self._measurements(context)
             b = self._blend
             f = [s[k] + b * (u[k] - s[k]) for k in range(9)]
             lo, hi = self._args[3], self._args[4]
             new = list(f)
-            for k in range(N_CORNERS):
-                rate = sum(self._G[k, j] * f[j] for j in range(9))
+            for k, row in enumerate(self._G_rows):
+                rate = 0.0  # summed in order (sum() of floats is compensated from Python 3.12)
+                for g, fj in zip(row, f, strict=True):
+                    rate = rate + g * fj
                 new.append(sclip(s[9 + k] + self._h * rate, lo, hi))
             discrete_state.get_mutable_vector().SetFromVector(np.array(new))
 

@@ -57,6 +57,7 @@ from savgs_drake.systems.suspension_forces import (
     CornerLinkage,
     Mount,
     SuspensionForces,
+    split_signals,
 )
 
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
@@ -419,6 +420,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         builder.Connect(plant.get_state_output_port(), s.get_input_port())
 
     holding = None
+    signals = split_signals(builder, forces)
     builder.ExportInput(forces.GetInputPort("road_height_m"), "road_height_m")
     builder.ExportInput(forces.GetInputPort("road_height_rate_m_per_s"), "road_height_rate_m_per_s")
     builder.ExportInput(ext.get_input_port(), "external_force_N")
@@ -440,7 +442,7 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
         (speed.get_output_port(), "link_speed_rad_per_s"),
         (plant.get_state_output_port(), "state"),
         (scene_graph.get_query_output_port(), "geometry_query"),
-    ] + [(forces.GetOutputPort(n), n) for n in FORCE_OUTPUTS]:
+    ] + [(signals[n], n) for n in FORCE_OUTPUTS]:
         builder.ExportOutput(port, name)
     handles = CornerHandles(
         params=params, geometry=geometry, plant=plant, forces=forces,

@@ -70,7 +70,7 @@ from savgs_drake.systems.corner_plant import (
     rigid_corner_plant,
     spring_free_length,
 )
-from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces
+from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces, split_signals
 
 from savgs_drake.params import (
     GRAVITY_M_PER_S2,
@@ -280,10 +280,11 @@ def _export_outputs(builder, plant, handles, nq, nv):
     nx = nq + nv
     forces = handles.forces
     n = len(CORNERS)
+    signals = split_signals(builder, forces)
     for signal in FORCE_OUTPUTS:
-        builder.ExportOutput(forces.GetOutputPort(signal), signal)
+        builder.ExportOutput(signals[signal], signal)
         demux = builder.AddNamedSystem(f"{signal}_by_corner", Demultiplexer(n, 1))
-        builder.Connect(forces.GetOutputPort(signal), demux.get_input_port())
+        builder.Connect(signals[signal], demux.get_input_port())
         for k, name in enumerate(CORNERS):
             builder.ExportOutput(demux.get_output_port(k), f"{name}_{signal}")
     for port in ("road_height_m", "road_height_rate_m_per_s"):

@@ -19,9 +19,11 @@
     - electrical_power_W
     - mechanical_power_W
     - losses_W
+    - drive_signals
 
 Every port holds one entry per corner (``losses_W``: the six ``LOSS_NAMES`` powers of corner 0,
-then corner 1, ...). Per corner this is exactly :class:`LinkPositionController_` followed by
+then corner 1, ...); ``drive_signals`` is all of them in one vector (``OUTPUTS`` order, then
+``losses_W``), what the builders log, in one Python callback per step. Per corner this is exactly :class:`LinkPositionController_` followed by
 :class:`PmsmActuator_` (seed Fig 4.2): the same :class:`InnerLoopLaw` and :class:`PmsmModel`
 equations. Because the actuator has no state, the operating point the controller predicts for its
 current command at the sampled speed *is* the actuator's, so it is computed once and every output
@@ -58,6 +60,13 @@ OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_
 """One entry per corner each (``losses_W``, declared after them, has six per corner)."""
 
 
+def drive_signal_names(corners) -> list:
+    """The row names of ``drive_signals`` for ``corners`` (in the System's corner order):
+    ``<corner>_<output>`` for every output of ``OUTPUTS``, then ``<corner>_<loss>_loss_W``."""
+    return ([f"{c}_{name}" for name in OUTPUTS for c in corners]
+            + [f"{c}_{loss}_loss_W" for c in corners for loss in LOSS_NAMES])
+
+
 @TemplateSystem.define("LinkDrives_", T_list=SCALARS)
 def LinkDrives_(T):
     class Impl(LeafSystem_[T]):
@@ -68,8 +77,9 @@ def LinkDrives_(T):
             self._args = (inner, actuator, inertias, time_step_s, power_loss_s)
             self.laws = [InnerLoopLaw(inner, actuator, j, time_step_s, T) for j in inertias]
             n = self.num_corners = len(inertias)
-            for name in ("link_angle_reference_rad", "link_angle_rad", "link_speed_rad_per_s"):
-                self.DeclareVectorInputPort(name, n)
+            # The ports are kept: get_input_port costs more than the Eval, every step.
+            self._inputs = [self.DeclareVectorInputPort(name, n) for name in
+                            ("link_angle_reference_rad", "link_angle_rad", "link_speed_rad_per_s")]
             self.power_loss_s = None if power_loss_s is None else tuple(map(float, power_loss_s))
             faulty = self.power_loss_s is not None
             self._per_corner = STATES_PER_CORNER + (FAULT_STATES_PER_CORNER if faulty else 0)
@@ -77,13 +87,15 @@ def LinkDrives_(T):
                 if len(self.power_loss_s) != n:
                     raise ValueError(f"power_loss_s = {power_loss_s} does not have one time per "
                                      f"corner ({n})")
-                self.DeclareVectorInputPort("drive_enabled", n)
+                self._enabled_input = self.DeclareVectorInputPort("drive_enabled", n)
             self._state = self.DeclareDiscreteState(self._per_corner * n)
             self._cached = declare_cached(self, "operating points", self._calc)
             self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
             for name in OUTPUTS:
                 self.DeclareVectorOutputPort(name, n, self._output(name))
             self.DeclareVectorOutputPort("losses_W", len(LOSS_NAMES) * n, self._output("losses_W"))
+            self.DeclareVectorOutputPort("drive_signals", (len(OUTPUTS) + len(LOSS_NAMES)) * n,
+                                         self._calc_signals)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -96,9 +108,7 @@ def LinkDrives_(T):
                 x.SetAtIndex(self._per_corner * k + 2, t)
 
         def _calc(self, context):
-            ref = self.get_input_port(0).Eval(context).tolist()
-            theta = self.get_input_port(1).Eval(context).tolist()
-            w = self.get_input_port(2).Eval(context).tolist()
+            ref, theta, w = (port.Eval(context).tolist() for port in self._inputs)
             x = context.get_discrete_state(self._state).CopyToVector().tolist()
             m = self._per_corner
             enabled = self._enabled(context)
@@ -111,25 +121,22 @@ def LinkDrives_(T):
                     op = law.model.evaluate(0.0 * w[k], w[k])
                     row = (op, op.link_torque_Nm, row[2], row[3], True, w[k])
                 rows.append(row)
-            # Every output's vector, built once per step: the port callbacks only copy.
+            # Every output's vector, built once per step into one array (``drive_signals``, the
+            # port the builders log: one callback); the named ports copy their blocks of it.
             ops = [r[0] for r in rows]
-            out = {
-                "link_torque_Nm": [op.link_torque_Nm for op in ops],
-                "current_command_A": [op.current_A for op in ops],
-                "angle_reference_clamped_rad": [r[2] for r in rows],
-                "phase_current_A": [sabs(op.current_A) for op in ops],
-                "voltage_V": [op.voltage_V for op in ops],
-                "electrical_power_W": [op.electrical_power_W for op in ops],
-                "mechanical_power_W": [op.link_torque_Nm * r[5] for op, r in zip(ops, rows, strict=True)],
-                "losses_W": [p for op in ops for p in op.losses_W],
-            }
-            out["torque_reference_Nm"] = out["link_torque_Nm"]
-            out["q_current_A"] = out["current_command_A"]
-            return rows, {k: np.array(v) for k, v in out.items()}
+            torque = [op.link_torque_Nm for op in ops]
+            current = [op.current_A for op in ops]
+            signals = np.array(
+                torque + current + torque + [r[2] for r in rows] + current
+                + [sabs(i) for i in current] + [op.voltage_V for op in ops]
+                + [op.electrical_power_W for op in ops]
+                + [t * r[5] for t, r in zip(torque, rows, strict=True)]
+                + [p for op in ops for p in op.losses_W])
+            return rows, signals
 
         def _enabled(self, context):
             """The ``drive_enabled`` input (None when built without faults)."""
-            return None if self.power_loss_s is None else self.get_input_port(3).Eval(context).tolist()
+            return None if self.power_loss_s is None else self._enabled_input.Eval(context).tolist()
 
         @staticmethod
         def _off(state, enabled):
@@ -137,9 +144,16 @@ def LinkDrives_(T):
             return state[STATES_PER_CORNER] > 0.5 or enabled < 0.5
 
         def _output(self, name):
+            n = self.num_corners
+            k = OUTPUTS.index(name) if name in OUTPUTS else len(OUTPUTS)
+            size = n * (len(LOSS_NAMES) if name == "losses_W" else 1)
+
             def calc(context, output):
-                output.SetFromVector(self._cached.Eval(context)[1][name])
+                output.SetFromVector(self._cached.Eval(context)[1][k * n:k * n + size])
             return calc
+
+        def _calc_signals(self, context, output):
+            output.SetFromVector(self._cached.Eval(context)[1])
 
         def _update(self, context, discrete_state):
             x = context.get_discrete_state(self._state).CopyToVector().tolist()

@@ -29,8 +29,8 @@ controller and the monitor use it too. :class:`PmsmActuator` is the Drake System
 System, so that form was dropped.)
 """
 
-import dataclasses as dc
 import math
+import typing
 
 import pydrake.math
 from pydrake.systems.framework import LeafSystem_
@@ -50,8 +50,7 @@ def _drives(torque, speed) -> bool:
     return torque == 0 or speed == 0 or (torque > 0) == (speed > 0)
 
 
-@dc.dataclass(frozen=True)
-class OperatingPoint:
+class OperatingPoint(typing.NamedTuple):
     """Everything the actuator model computes for one (current command, link speed)."""
 
     current_A: object
@@ -70,16 +69,23 @@ class PmsmModel:
     """The actuator equations of the module docstring, for float or AutoDiffXd scalars."""
 
     def __init__(self, params: Actuator, T=float):
-        self.p = params.validate()
+        self.p = a = params.validate()
         # Plain math for doubles (fast), Drake's overloads for AutoDiffXd.
         lib = math if T is float else pydrake.math
         self._sqrt, self._tanh = lib.sqrt, lib.tanh
-        a = self.p
         self.kt = 1.5 * a.pole_pairs * a.magnet_flux_Vs_per_rad      # N m / A
         self.k_stray = 1.5 * a.pole_pairs * a.stray_loss_Vs_per_rad  # N m / A
         self.c_core = 1.5 * a.pole_pairs**2 * a.magnet_flux_Vs_per_rad**2 / a.core_resistance_ohm
         self.v_max = a.dc_voltage_V / math.sqrt(3.0)
         self.eta_conv = a.dcac_efficiency * a.dcdc_efficiency
+        # The parameters the per-step equations read, as plain attributes (and the constant
+        # factors their products start with, which leaves every result bit for bit the same).
+        self._R, self._L, self._psi = a.resistance_ohm, a.inductance_H, a.magnet_flux_Vs_per_rad
+        self._N, self._eta = a.gear_ratio, a.gear_efficiency
+        self._eta_N = a.gear_efficiency * a.gear_ratio
+        self._p_N = a.pole_pairs * a.gear_ratio            # w_e = p N w_l
+        self._friction, self._damping = a.static_friction_Nm, a.winding_damping_Nms_per_rad
+        self._peak = a.current_peak_A
 
     # -- helpers -----------------------------------------------------------------------------
     def _spin(self, w_m):
@@ -87,23 +93,20 @@ class PmsmModel:
 
     def _shaft_losses(self, i_q, w_m):
         """Core, stray and mechanical drag torques on the motor shaft (signed, oppose w_m)."""
-        a = self.p
         s = self._spin(w_m)
         return (self.c_core * w_m, self.k_stray * sabs(i_q) * s,
-                a.static_friction_Nm * s + a.winding_damping_Nms_per_rad * w_m)
+                self._friction * s + self._damping * w_m)
 
     def voltage(self, i_q, w_l):
-        a = self.p
-        w_e = a.pole_pairs * a.gear_ratio * w_l
-        v_q = a.resistance_ohm * i_q + w_e * a.magnet_flux_Vs_per_rad
-        v_d = -w_e * a.inductance_H * i_q
+        w_e = self._p_N * w_l
+        v_q = self._R * i_q + w_e * self._psi
+        v_d = -w_e * self._L * i_q
         return self._sqrt(v_q * v_q + v_d * v_d)
 
     def current_limits(self, w_l):
         """(i_min, i_max): peak current and the bus voltage limit at link speed ``w_l``."""
-        a = self.p
-        w_e = a.pole_pairs * a.gear_ratio * w_l
-        R, L, psi = a.resistance_ohm, a.inductance_H, a.magnet_flux_Vs_per_rad
+        w_e = self._p_N * w_l
+        R, L, psi = self._R, self._L, self._psi
         # |v|^2 = (R^2 + (w_e L)^2) i^2 + 2 R w_e psi i + (w_e psi)^2 <= v_max^2
         qa = R * R + (w_e * L) ** 2
         qb = 2 * R * w_e * psi
@@ -113,36 +116,34 @@ class PmsmModel:
             return 0.0 * w_l, 0.0 * w_l
         root = self._sqrt(disc)
         lo, hi = (-qb - root) / (2 * qa), (-qb + root) / (2 * qa)
-        return smax(lo, -a.current_peak_A), smin(hi, a.current_peak_A)
+        return smax(lo, -self._peak), smin(hi, self._peak)
 
     def _torques(self, i_q, w_m):
         """Shaft loss torques, motor torque and link torque for current ``i_q`` (inside the
         limits) at motor speed ``w_m``."""
-        a = self.p
         t_core, t_stray, t_mech = self._shaft_losses(i_q, w_m)
         t_m = self.kt * i_q - t_core - t_stray - t_mech
         if _drives(t_m, w_m):
-            t_l = a.gear_efficiency * a.gear_ratio * t_m
+            t_l = self._eta_N * t_m
         else:
-            t_l = a.gear_ratio * t_m / a.gear_efficiency
+            t_l = self._N * t_m / self._eta
         return t_core, t_stray, t_mech, t_m, t_l
 
     def link_torque(self, i_q, w_l):
         """Link torque for a current ``i_q`` already inside the drive's limits (the torque part of
         :meth:`evaluate` alone)."""
-        return self._torques(i_q, self.p.gear_ratio * w_l)[4]
+        return self._torques(i_q, self._N * w_l)[4]
 
     # -- forward model -----------------------------------------------------------------------
     def evaluate(self, i_command, w_l, current_limits=None) -> OperatingPoint:
         """The operating point for a current command at link speed ``w_l``; ``current_limits``
         may pass :meth:`current_limits` of ``w_l`` when the caller already has it."""
-        a = self.p
         lo, hi = current_limits if current_limits is not None else self.current_limits(w_l)
         i_q = smin(smax(i_command, lo), hi)
-        w_m = a.gear_ratio * w_l
+        w_m = self._N * w_l
         t_em = self.kt * i_q
         t_core, t_stray, t_mech, t_m, t_l = self._torques(i_q, w_m)
-        p_cu = 1.5 * a.resistance_ohm * i_q * i_q
+        p_cu = 1.5 * self._R * i_q * i_q
         p_ac = p_cu + t_em * w_m
         p_bus = p_ac / self.eta_conv if p_ac >= 0 else p_ac * self.eta_conv
         losses = (p_cu, t_core * w_m, t_stray * w_m, t_mech * w_m, t_m * w_m - t_l * w_l,
@@ -153,14 +154,13 @@ class PmsmModel:
     def current_for_torque(self, t_l, w_l):
         """The q-axis current that gives link torque ``t_l`` at link speed ``w_l`` (exact inverse of
         :meth:`evaluate` inside the current limits)."""
-        a = self.p
-        w_m = a.gear_ratio * w_l
+        w_m = self._N * w_l
         if _drives(t_l, w_m):
-            t_m = t_l / (a.gear_efficiency * a.gear_ratio)
+            t_m = t_l / self._eta_N
         else:
-            t_m = t_l * a.gear_efficiency / a.gear_ratio
+            t_m = t_l * self._eta / self._N
         s = self._spin(w_m)
-        rhs = t_m + self.c_core * w_m + a.static_friction_Nm * s + a.winding_damping_Nms_per_rad * w_m
+        rhs = t_m + self.c_core * w_m + self._friction * s + self._damping * w_m
         # kt i - k_stray |i| s = rhs
         if rhs >= 0:
             return rhs / (self.kt - self.k_stray * s)
@@ -169,10 +169,9 @@ class PmsmModel:
     def current_range_for_power(self, w_l, p_min, p_max, i_wanted):
         """The current interval, containing or nearest ``i_wanted``, in which the bus power stays in
         [p_min, p_max] at link speed ``w_l``: P_ac = 3/2 R i^2 + 3/2 w_e psi i is quadratic in i."""
-        a = self.p
-        w_e = a.pole_pairs * a.gear_ratio * w_l
-        qa = 1.5 * a.resistance_ohm
-        qb = 1.5 * w_e * a.magnet_flux_Vs_per_rad
+        w_e = self._p_N * w_l
+        qa = 1.5 * self._R
+        qb = 1.5 * w_e * self._psi
         # P_ac <= p_max * eta: always two real roots (p_max > 0).
         qc = -p_max * self.eta_conv
         root = self._sqrt(qb * qb - 4 * qa * qc)

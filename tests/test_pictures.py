@@ -22,7 +22,9 @@ def test_the_dot_file_names_every_block_of_the_scheme(tmp_path, capsys):
     assert main(["diagram", "--car", "full", "--scheme", "pid-savgs", "--loggers", "--out",
                  str(out)]) == 0
     with_logs = out.read_text()
-    assert with_logs.count("VectorLogSink") > 10 and with_logs.count("->") > dot.count("->")
+    # One logger (the diagram's LogBook) behind the multiplexer of everything logged.
+    assert with_logs.count("VectorLogSink") == 1 and "name=logged_signals" in with_logs
+    assert "name=logged_signals" not in dot and with_logs.count("->") > dot.count("->") + 10
     assert main(["diagram", "--car", "quarter", "--scheme", "passive", "--max-depth", "2",
                  "--out", str(out)]) == 0
     assert "name=plant" in out.read_text()

@@ -9,7 +9,7 @@ electrical-power curves computed from the actuator's own loss model).
 import dataclasses as dc
 
 import numpy as np
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from savgs_drake.params import Actuator, ActuatorLimits
 from savgs_drake.systems.pmsm_actuator import PmsmModel
@@ -66,11 +66,17 @@ def add_actuator_logging(builder, system, publish_period_s=0.0, names=LOGGED):
 
 @dc.dataclass(frozen=True)
 class RowsLog:
-    """One logger on a vector port whose rows are separate named signals (lean logging: one
-    logger per car-wide vector instead of one per corner)."""
+    """Rows ``first_row`` .. ``first_row + size - 1`` of one logger's vector: the row signals
+    ``names``, or (``names`` None) one signal, a row or a block of rows."""
 
     logger: object
-    names: tuple
+    names: tuple | None
+    first_row: int = 0
+    size: int | None = None
+
+    def FindLog(self, context):
+        """The whole logger's log (its ``data()`` holds every row, not only these)."""
+        return self.logger.FindLog(context)
 
 
 def log_rows(builder, port, names, publish_period_s=0.0) -> RowsLog:
@@ -81,18 +87,68 @@ def log_rows(builder, port, names, publish_period_s=0.0) -> RowsLog:
     return RowsLog(LogVectorOutput(port, builder, publish_period_s), tuple(names))
 
 
+class LogBook:
+    """Every signal a diagram logs, in one Drake ``VectorLogSink`` fed by one ``Multiplexer``.
+
+    A logger is an event per simulator step, and a diagram logs a dozen ports: ``add`` them here
+    while building, then ``build()`` adds the one multiplexer and logger and returns the
+    ``RowsLog`` of each key (what :func:`operating_points` reads). The samples are those of one
+    logger per port: the same times and values."""
+
+    def __init__(self, builder):
+        self.builder = builder
+        self._entries = {}
+        self.logs = None
+
+    def __contains__(self, key):
+        return key in self._entries
+
+    def add(self, key: str, port, names=None):
+        """Log ``port`` under ``key``: as the row signals ``names``, or as one signal (``names``
+        None: a row, or a block of rows)."""
+        if self.logs is not None:
+            raise RuntimeError(f"log {key!r}: this LogBook is already built")
+        if names is not None and port.size() != len(names):
+            raise ValueError(f"port {port.get_name()!r} has {port.size()} rows, names has {len(names)}")
+        self._entries[key] = (port, None if names is None else tuple(names))
+
+    def build(self) -> dict:
+        """Add the multiplexer and the logger; key -> :class:`RowsLog`."""
+        ports = [port for port, _ in self._entries.values()]
+        if not ports:
+            self.logs = {}
+            return self.logs
+        mux = self.builder.AddNamedSystem("logged_signals", Multiplexer([p.size() for p in ports]))
+        for k, port in enumerate(ports):
+            self.builder.Connect(port, mux.get_input_port(k))
+        logger = LogVectorOutput(mux.get_output_port(), self.builder)
+        logger.set_name("signal_log")
+        self.logs, row = {}, 0
+        for key, (port, names) in self._entries.items():
+            self.logs[key] = RowsLog(logger, names, row, port.size())
+            row += port.size()
+        return self.logs
+
+
 def operating_points(loggers, context) -> OperatingPoints:
     """Read back ``loggers`` (name -> logger, or any key -> :class:`RowsLog`) after a run."""
     signals = {}
     time_s = None
+    data_of = {}  # one read per logger (a LogBook's keys share one)
     for name, logger in loggers.items():
-        log = (logger.logger if isinstance(logger, RowsLog) else logger).FindLog(context)
-        data = log.data()
-        time_s = log.sample_times()
+        sink = logger.logger if isinstance(logger, RowsLog) else logger
+        if id(sink) not in data_of:
+            log = sink.FindLog(context)
+            data_of[id(sink)] = log.data()
+            time_s = log.sample_times()
+        data = data_of[id(sink)]
         if isinstance(logger, RowsLog):
-            signals.update(zip(logger.names, data, strict=True))
-        else:
-            signals[name] = data[0] if data.shape[0] == 1 else data
+            size = data.shape[0] - logger.first_row if logger.size is None else logger.size
+            data = data[logger.first_row:logger.first_row + size]
+            if logger.names is not None:
+                signals.update(zip(logger.names, data, strict=True))
+                continue
+        signals[name] = data[0] if data.shape[0] == 1 else data
     return OperatingPoints(np.asarray(time_s), signals)
 
 

@@ -16,6 +16,7 @@ from savgs_drake.analysis.kinematics import CornerKinematics, TrimError
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, ParameterError, load_corner
 from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
+from savgs_drake.systems.suspension_forces import SIGNALS
 
 __all__ = ["Trim", "TrimError", "trim", "trim_context", "trim_full_car", "zero_inputs"]
 
@@ -92,10 +93,9 @@ def force_outputs(forces, root_context: Context, corners, *, prefixed: bool = Tr
     corner, ``<corner>_<name>`` when ``prefixed``."""
     ctx = forces.GetMyContextFromRoot(root_context)
     out = {}
-    for i in range(1, forces.num_output_ports()):  # 0 is the generalised force
-        port = forces.get_output_port(i)
-        for corner, value in zip(corners, port.Eval(ctx), strict=True):
-            out[f"{corner}_{port.get_name()}" if prefixed else port.get_name()] = float(value)
+    for name in SIGNALS:
+        for corner, value in zip(corners, forces.GetOutputPort(name).Eval(ctx), strict=True):
+            out[f"{corner}_{name}" if prefixed else name] = float(value)
     return out
 
 

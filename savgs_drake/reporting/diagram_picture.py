@@ -22,10 +22,11 @@ def check_can_draw(path: Path):
 
 
 def without_loggers(dot: str) -> str:
-    """``dot`` without its ``VectorLogSink`` nodes and the edges into them (the logs every scheme
-    carries would otherwise crowd the picture)."""
+    """``dot`` without its ``VectorLogSink`` nodes, the blocks that gather what they log (named
+    ``logged_...``: :class:`savgs_drake.analysis.monitor.LogBook`) and the edges into them (the
+    logs every scheme carries would otherwise crowd the picture)."""
     node = re.compile(r"^(s\d+) \[shape=none, border=0, label=<\n(?:(?!^>\];).*\n)*?"
-                      r"<B>VectorLogSink</B>\n(?:.*\n)*?>\];\n", re.M)
+                      r"(?:<B>VectorLogSink</B>(?:<BR/>)?|name=logged_\w+)\n(?:.*\n)*?>\];\n", re.M)
     sinks = set(node.findall(dot))
     dot = node.sub("", dot)
     return "".join(line for line in dot.splitlines(keepends=True)

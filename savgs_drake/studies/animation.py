@@ -17,6 +17,7 @@ from pydrake.geometry import Box, Meshcat, Rgba
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 
+from savgs_drake.analysis.monitor import operating_points
 from savgs_drake.atomic import atomic_write_text
 
 FPS = 30.0
@@ -110,8 +111,8 @@ def animate(config, out_html, prepared, *, duration_s=None, live=False, meshcat=
     if full:
         _record_path(meshcat, "/road", lambda t: [-distance(t), 0.0, 0.0], end)
     else:
-        log = handles.loggers["road_height_m"].FindLog(context)
-        t_log, z = log.sample_times(), log.data()[0]
+        points = operating_points(handles.loggers, context)
+        t_log, z = points.time_s, points["road_height_m"]
         # The patch is 2 cm thick: its top at the road height.
         _record_path(meshcat, "/road/patch",
                      lambda t: [0.0, 0.0, float(np.interp(t, t_log, z)) - 0.01], end)
