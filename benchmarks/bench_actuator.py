@@ -5,7 +5,9 @@ alone, the best of ``--repeats`` runs:
   and with the actuator + inner position loop, on a 1 cm road step from the trim
   (``actuator_overhead_fraction``). (Before this version the bare corner had a constant link torque,
   under which the road step sets the link spinning: not a comparable case, so its key is gone.)
-* ``passive`` / ``qa_savgs``: the chapter-4 schemes on the random road (``qa_over_passive_wall_time``).
+* every quarter-car scheme of the registry (``passive``, ``qa_savgs``, and any the user
+  registered) on the random road, taken in turn, and each controller's wall time over the
+  passive car's (``<scheme>_over_passive_wall_time``; ``qa_over_passive_wall_time`` too).
 
 Run: ``python benchmarks/bench_actuator.py [--seconds 5] [--repeats 5] [--baseline REF]``; prints
 JSON. ``--baseline REF`` also runs commit REF's own benchmark in the same session
@@ -18,6 +20,7 @@ import math
 import time
 
 from pydrake.systems.analysis import Simulator
+from savgs_drake.diagrams import schemes as registry
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 
@@ -62,17 +65,22 @@ def measure(seconds: float, repeats: int) -> dict:
     tr = trim(params, 90.0, link_drive="torque", damper_model="nonlinear")
     held = max(_held(params, seconds) for _ in range(repeats))
     act = max(_actuated(params, seconds, tr) for _ in range(repeats))
-    rates = {}
-    for key, scheme in (("passive", "passive"), ("qa_savgs", "qa-savgs")):
+    cases = {}
+    for scheme in registry.names("quarter"):  # every quarter-car scheme, the user's too
         cfg = QuarterCarConfig(scheme=scheme, road=RoadConfig(kind="random", duration_s=seconds))
-        prepared = prepare_quarter_car(cfg)  # trim and design (cached) outside the timing
-        rates[key] = max(_scheme(cfg, prepared) for _ in range(repeats))
-    return {"simulated_s": seconds, "repeats": repeats,
-            "held_corner_sim_s_per_wall_s": held, "actuated_corner_sim_s_per_wall_s": act,
-            "actuator_overhead_fraction": held / act - 1.0,
-            "passive_sim_s_per_wall_s": rates["passive"],
-            "qa_savgs_sim_s_per_wall_s": rates["qa_savgs"],
-            "qa_over_passive_wall_time": rates["passive"] / rates["qa_savgs"]}
+        cases[scheme.replace("-", "_")] = (cfg, prepare_quarter_car(cfg))  # trim, design outside
+    rates = dict.fromkeys(cases, 0.0)
+    for _ in range(repeats):  # in turn, so that every scheme sees the same load
+        for key, case in cases.items():
+            rates[key] = max(rates[key], _scheme(*case))
+    out = {"simulated_s": seconds, "repeats": repeats,
+           "held_corner_sim_s_per_wall_s": held, "actuated_corner_sim_s_per_wall_s": act,
+           "actuator_overhead_fraction": held / act - 1.0}
+    out.update({f"{k}_sim_s_per_wall_s": r for k, r in rates.items()})
+    out.update({f"{k}_over_passive_wall_time": rates["passive"] / r for k, r in rates.items()
+                if k != "passive"})
+    out["qa_over_passive_wall_time"] = rates["passive"] / rates["qa_savgs"]
+    return out
 
 
 def main(argv=None):

@@ -1,26 +1,60 @@
-"""Benchmark: full car on ISO road A at 100 km/h, passive, Q1-SAVGS and F-SAVGS, simulated
-seconds per wall second of the simulation alone (trim, synthesis and diagram build excluded), the
-best of ``--repeats`` runs.
+"""Benchmark: the full car on ISO road A at 100 km/h, every full-car scheme of the registry,
+simulated seconds per wall second of the simulation alone (trim, synthesis and diagram build
+excluded), the best of ``--repeats`` runs taken in turn (scheme after scheme, so that every scheme
+sees the same machine load).
 
-Run: ``python benchmarks/bench_full_car.py [--length-m 100] [--repeats 3] [--baseline REF]``;
-prints JSON. ``--baseline REF`` also runs commit REF's own benchmark (``benchmarks/_baseline.py``)
-in the same session, alternating with ours, and reports both and the speed-ups.
+Prints JSON: ``<scheme>_sim_s_per_wall_s`` for every scheme (``-`` as ``_``: ``passive``,
+``q1_savgs``, ``f_savgs``, ``fe_pid_savgs``, ...), ``<scheme>_over_passive_wall_time`` for every
+controller (``f_over_passive_wall_time`` too, the key of earlier versions), the estimated wall time
+of a 1 km run, and ``targets``: the issue-21 targets (F- and FE-PID-SAVGS at 5x real time or
+better, every controller at most 1.3x the passive car's wall time) as measured in this run.
+
+Run: ``python benchmarks/bench_full_car.py [--length-m 100] [--repeats 3] [--loop-closure ball]
+[--schemes passive,f-savgs] [--baseline REF]``. ``--loop-closure bushing`` measures the
+constraint-free C-D bushing instead of the rigid ball loop (a lever whose metric change is
+measured in README "Speed", not the default). ``--baseline REF`` also runs commit REF's own
+benchmark (``benchmarks/_baseline.py``) in the same session, alternating with ours, and reports
+both and the speed-ups.
 """
 
 import argparse
+import dataclasses as dc
 import json
 import time
 
 from pydrake.systems.analysis import Simulator
-from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
+from savgs_drake.diagrams import schemes as registry
+from savgs_drake.diagrams.full_car import (
+    FullCarConfig,
+    FullCarParams,
+    FullCarRoadConfig,
+    make_full_car_diagram,
+)
+from savgs_drake.systems.corner_plant import LOOP_CLOSURES
 
+from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.studies.designs import prepare_full_car
 
-BENCH_SCHEMES = {"passive": "passive", "q1_savgs": "q1-savgs", "f_savgs": "f-savgs"}
-"""JSON key -> scheme name (the keys are what a baseline run compares)."""
+TARGET_SIM_S_PER_WALL_S = 5.0
+"""F-SAVGS and FE-PID-SAVGS (issue 21)."""
+TARGET_OVER_PASSIVE = 1.3
+"""Every controller's wall time over the passive car's (issue 21)."""
 
 
-def _rate(config, prepared):
+def key_of(scheme: str) -> str:
+    return scheme.replace("-", "_")
+
+
+def _prepare(scheme: str, length_m: float, loop_closure: str):
+    cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
+    params = dc.replace(FullCarParams.load(cfg), loop_closure=loop_closure)
+    trim = trim_full_car(90.0, link_drive="velocity", damper_model=cfg.damper_model,
+                         **params.plant_kwargs())
+    # Trim and design (cached) outside the timing.
+    return cfg, prepare_full_car(cfg, trim=trim)._replace(params=params)
+
+
+def _rate(config, prepared) -> float:
     diagram, handles = make_full_car_diagram(config, prepared)
     context = diagram.CreateDefaultContext()
     handles.start(context)
@@ -31,16 +65,41 @@ def _rate(config, prepared):
     return config.road.duration_s / (time.perf_counter() - t0)
 
 
-def measure(length_m: float, repeats: int) -> dict:
-    cases = {}
-    for key, scheme in BENCH_SCHEMES.items():
-        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
-        cases[key] = (cfg, prepare_full_car(cfg))  # trim and design (cached) outside the timing
-    rates = {k: max(_rate(*case) for _ in range(repeats)) for k, case in cases.items()}
-    out = {"length_m": length_m, "repeats": repeats}
+def targets(out: dict) -> dict:
+    """The issue-21 targets against the rates of ``out`` (the schemes it has)."""
+    res = {}
+    for scheme in ("f_savgs", "fe_pid_savgs"):
+        if f"{scheme}_sim_s_per_wall_s" in out:
+            res[f"{scheme} >= {TARGET_SIM_S_PER_WALL_S:g}x real time"] = (
+                out[f"{scheme}_sim_s_per_wall_s"] >= TARGET_SIM_S_PER_WALL_S)
+    ratios = {k: v for k, v in out.items() if k.endswith("_over_passive_wall_time")
+              and k != "f_over_passive_wall_time"}
+    if ratios:
+        worst = max(ratios, key=ratios.get)
+        res[f"every controller <= {TARGET_OVER_PASSIVE:g}x passive wall time"] = (
+            ratios[worst] <= TARGET_OVER_PASSIVE)
+        res["slowest controller"] = worst.removesuffix("_over_passive_wall_time")
+    return res
+
+
+def measure(length_m: float, repeats: int, schemes=None, loop_closure: str = "ball") -> dict:
+    schemes = list(schemes or registry.names("full"))
+    if "passive" not in schemes:
+        schemes.insert(0, "passive")
+    cases = {key_of(s): _prepare(s, length_m, loop_closure) for s in schemes}
+    rates = dict.fromkeys(cases, 0.0)
+    for _ in range(repeats):  # in turn, so that every scheme sees the same load
+        for key, case in cases.items():
+            rates[key] = max(rates[key], _rate(*case))
+    out = {"length_m": length_m, "repeats": repeats, "loop_closure": loop_closure}
     out.update({f"{k}_sim_s_per_wall_s": r for k, r in rates.items()})
-    out["f_over_passive_wall_time"] = rates["passive"] / rates["f_savgs"]
-    out["estimated_wall_s_for_1km_at_100kmh"] = {BENCH_SCHEMES[k]: 36.0 / r for k, r in rates.items()}
+    for k, r in rates.items():
+        if k != "passive":
+            out[f"{k}_over_passive_wall_time"] = rates["passive"] / r
+    if "f_savgs" in rates:
+        out["f_over_passive_wall_time"] = rates["passive"] / rates["f_savgs"]
+    out["estimated_wall_s_for_1km_at_100kmh"] = {s: 36.0 / rates[key_of(s)] for s in schemes}
+    out["targets"] = targets(out)
     return out
 
 
@@ -48,20 +107,35 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length-m", type=float, default=100.0)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--schemes", help="comma-separated scheme names (default: every full-car "
+                        "scheme of the registry)")
+    parser.add_argument("--loop-closure", choices=LOOP_CLOSURES, default="ball")
     parser.add_argument("--baseline", metavar="REF", help="git commit to compare with")
     args = parser.parse_args(argv)
+    schemes = args.schemes.split(",") if args.schemes else None
+    for s in schemes or ():
+        try:
+            registry.get(s, "full")
+        except ValueError as err:  # an unknown name: one line, before any work
+            parser.error(str(err))
     if args.baseline is None:
-        print(json.dumps(measure(args.length_m, args.repeats), indent=2))
+        print(json.dumps(measure(args.length_m, args.repeats, schemes, args.loop_closure), indent=2))
         return
     from _baseline import baseline, best, speedups
 
     ours, theirs = [], []
     for _ in range(args.repeats):  # alternate, so both see the same machine load
-        ours.append(measure(args.length_m, 1))
-        theirs.append(baseline(args.baseline, "bench_full_car.py", ["--length-m", str(args.length_m)]))
+        ours.append(measure(args.length_m, 1, schemes, args.loop_closure))
+        theirs.append(baseline(args.baseline, "bench_full_car.py",
+                               ["--length-m", str(args.length_m), "--repeats", "1"]))
     current, base = best(ours), best(theirs)
     for d in (current, base):
-        d["f_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d["f_savgs_sim_s_per_wall_s"]
+        for k in [k for k in d if k.endswith("_sim_s_per_wall_s") and k != "passive_sim_s_per_wall_s"]:
+            stem = k.removesuffix("_sim_s_per_wall_s")
+            d[f"{stem}_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d[k]
+        if "f_savgs_sim_s_per_wall_s" in d:
+            d["f_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d["f_savgs_sim_s_per_wall_s"]
+    current["targets"] = targets(current)
     print(json.dumps({**current, "repeats": args.repeats,
                       "baseline": {"ref": args.baseline, **base},
                       "speedup_over_baseline": speedups(current, base)}, indent=2))

@@ -59,3 +59,43 @@ def test_envelope_stays_inside_torque_speed_and_power_limits():
         assert p <= LIM.power_max_W + 1.0
     # Driving at top speed is power-limited well below the torque limit.
     assert hi[-1] < 0.2 * LIM.torque_Nm
+
+
+def test_one_logbook_logger_reads_back_as_one_logger_per_port():
+    """A LogBook's single logger gives every port's samples exactly as a logger of its own would:
+    named rows, a one-row signal, a block of rows; adding after build() and a wrong row count are
+    refused."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import LogVectorOutput, Sine
+
+    from savgs_drake.analysis.monitor import LogBook, RowsLog, operating_points
+
+    builder = DiagramBuilder()
+    two = builder.AddSystem(Sine([1.0, 2.0], [3.0, 5.0], [0.0, 0.5]))
+    three = builder.AddSystem(Sine([0.5, 1.5, 2.5], [2.0, 7.0, 1.0], [0.1, 0.2, 0.3]))
+    one = builder.AddSystem(Sine([4.0], [11.0], [0.0]))
+    book = LogBook(builder)
+    book.add("pair", two.get_output_port(0), ["a", "b"])
+    book.add("block", three.get_output_port(0))
+    book.add("single", one.get_output_port(0))
+    with pytest.raises(ValueError, match="has 2 rows, names has 1"):
+        book.add("bad", two.get_output_port(0), ["a"])
+    own = {"pair": RowsLog(LogVectorOutput(two.get_output_port(0), builder), ("a", "b")),
+           "block": LogVectorOutput(three.get_output_port(0), builder),
+           "single": LogVectorOutput(one.get_output_port(0), builder)}
+    logs = book.build()
+    with pytest.raises(RuntimeError, match="already built"):
+        book.add("late", one.get_output_port(0))
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    sim = Simulator(diagram, ctx)
+    sim.get_mutable_integrator().set_fixed_step_mode(True)
+    sim.get_mutable_integrator().set_maximum_step_size(1e-3)
+    sim.AdvanceTo(0.05)
+    merged, separate = operating_points(logs, ctx), operating_points(own, ctx)
+    np.testing.assert_array_equal(merged.time_s, separate.time_s)
+    assert merged.signals.keys() == separate.signals.keys() == {"a", "b", "block", "single"}
+    for name in ("a", "b", "block", "single"):
+        np.testing.assert_array_equal(merged[name], separate[name])
+    assert merged["block"].shape == (3, len(merged.time_s)) and merged["single"].ndim == 1

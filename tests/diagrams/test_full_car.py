@@ -68,3 +68,30 @@ def test_any_four_wheel_system_is_a_road_and_a_wrong_one_is_named():
     assert run.metrics["rms_heave_acceleration_m_per_s2"] > 0.01
     with pytest.raises(ValueError, match="has 1 rows; the car has 4 wheel"):
         make_full_car_diagram(cfg, prepared, road=Sine(0.004, 2.0, 0.0, 1))
+
+
+def test_one_logger_and_the_constraint_free_closure_holds_its_trim():
+    """The full car logs through one logger (LogBook); with ``loop_closure="bushing"`` the plant
+    has no constraint and stays at its own trim on the flat road."""
+    import dataclasses as dc
+
+    from pydrake.systems.analysis import Simulator
+
+    from savgs_drake.analysis.monitor import operating_points
+    from savgs_drake.analysis.trim import trim_full_car
+    from savgs_drake.diagrams.full_car import FullCarParams
+
+    config = FullCarConfig(scheme="passive", road=FullCarRoadConfig(kind="flat", length_m=20.0))
+    params = dc.replace(FullCarParams.load(config), loop_closure="bushing")
+    tr = trim_full_car(90.0, damper_model=config.damper_model, **params.plant_kwargs())
+    diagram, handles = make_full_car_diagram(config, prepare_full_car(config, trim=tr)._replace(
+        params=params))
+    assert handles.car_handles.plant.num_constraints() == 0
+    sinks = [s for s in diagram.GetSystems() if type(s).__name__ == "VectorLogSink"]
+    assert len(sinks) == 1
+    context = diagram.CreateDefaultContext()
+    handles.start(context)
+    Simulator(diagram, context).AdvanceTo(0.3)
+    pts = operating_points(handles.loggers, context)
+    assert np.ptp(pts["heave_m"]) < 1e-6 and np.abs(pts["front_left_tyre_deflection_m"] -
+                                                   pts["front_left_tyre_deflection_m"][0]).max() < 1e-7

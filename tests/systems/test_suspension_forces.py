@@ -6,7 +6,7 @@ from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, InitializeAutoDif
 from pydrake.multibody.tree import JacobianWrtVariable
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.suspension_forces import SuspensionForces_, damper_force
+from savgs_drake.systems.suspension_forces import SIGNALS, SuspensionForces_, damper_force
 
 from savgs_drake.params import load_corner
 
@@ -66,6 +66,10 @@ def _check_against_drake(plant, forces, instances, rng, road_z, road_zd):
                     value, rel=1e-10, abs=1e-10), name
         np.testing.assert_allclose(forces.GetOutputPort("generalized_force").Eval(fc), Q_total,
                                    rtol=1e-9, atol=1e-7)
+        # The one vector the plants read holds every named output, signal after signal.
+        blocks = forces.GetOutputPort("corner_signals").Eval(fc).reshape(len(SIGNALS), -1)
+        for name, block in zip(SIGNALS, blocks, strict=True):
+            np.testing.assert_array_equal(block, forces.GetOutputPort(name).Eval(fc))
 
 
 @pytest.mark.parametrize("model", ["linear", "nonlinear"])
