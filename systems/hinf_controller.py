@@ -25,18 +25,20 @@ from pydrake.systems.primitives import AffineSystem, Demultiplexer, Multiplexer,
 
 
 def make_hinf_link_reference(K, *, time_step_s: float, trim_outputs, trim_angle_rad,
-                             angle_min_rad: float, angle_max_rad: float, washout_hz: float = 0.0,
+                             angle_min_rad: float, angle_max_rad: float, washout_hz=0.0,
                              input_names=("sprung_acceleration_m_per_s2", "suspension_deflection_m"),
                              output_names=("link_angle_reference_rad",)):
     """``K``: python-control StateSpace from the measurements ``input_names`` (SI deviations from
     the trim values ``trim_outputs``) to link rates (rad/s), one per name in ``output_names``.
-    Each rate is integrated (leaking back to ``trim_angle_rad`` with ``washout_hz`` > 0) and
-    saturated to [angle_min_rad, angle_max_rad]. Returns the Diagram."""
+    Each rate is integrated (leaking back to ``trim_angle_rad`` with ``washout_hz`` > 0, one value
+    or one per output) and saturated to [angle_min_rad, angle_max_rad]. Returns the Diagram.
+    Several controllers side by side are one ``K`` (``control.append``): one discrete system and
+    one event per step instead of one each."""
     A, B, C = _strictly_proper(K)
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     if m != len(input_names) or p != len(output_names):
         raise ValueError(f"controller is {p}x{m}, names are {len(output_names)}x{len(input_names)}")
-    leak = -2 * np.pi * washout_hz * np.eye(p)
+    leak = -2 * np.pi * np.diag(np.broadcast_to(np.asarray(washout_hz, float), (p,)))
     Aa = np.block([[A, np.zeros((n, p))], [C, leak]])
     Ba = np.vstack([B, np.zeros((p, m))])
     Ad, Bd = zoh(Aa, Ba, time_step_s)
