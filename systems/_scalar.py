@@ -28,6 +28,8 @@ def sclip(x, lo, hi):
 
 def value_of(x):
     """The double value of a float or AutoDiffXd."""
+    if type(x) is float:  # the simulation's case, every step: no attribute lookup
+        return x
     return float(x.value()) if hasattr(x, "value") else float(x)
 
 

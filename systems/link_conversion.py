@@ -68,7 +68,9 @@ class ConversionTable:
 def _interp(table_x, table_y, x):
     """Linear interpolation (clamped) that keeps AutoDiffXd derivatives."""
     x0, dx = table_x[0], table_x[1] - table_x[0]
-    k = int(min(max(math.floor((value_of(x) - x0) / dx), 0), len(table_x) - 2))
+    last = len(table_x) - 2
+    k = math.floor((value_of(x) - x0) / dx)
+    k = 0 if k < 0 else (last if k > last else k)
     t = (x - table_x[k]) / dx
     return table_y[k] + (table_y[k + 1] - table_y[k]) * t
 
