@@ -113,6 +113,9 @@ def main(argv=None):
     parser.add_argument("--baseline", metavar="REF", help="git commit to compare with")
     args = parser.parse_args(argv)
     schemes = args.schemes.split(",") if args.schemes else None
+    if args.baseline is not None and args.loop_closure != "ball":
+        parser.error(f"--loop-closure {args.loop_closure} with --baseline: an older commit's own "
+                     "benchmark times the rigid (ball) loop only")
     for s in schemes or ():
         try:
             registry.get(s, "full")
@@ -126,8 +129,7 @@ def main(argv=None):
     ours, theirs = [], []
     for _ in range(args.repeats):  # alternate, so both see the same machine load
         ours.append(measure(args.length_m, 1, schemes, args.loop_closure))
-        theirs.append(baseline(args.baseline, "bench_full_car.py",
-                               ["--length-m", str(args.length_m), "--repeats", "1"]))
+        theirs.append(baseline(args.baseline, "bench_full_car.py", ["--length-m", str(args.length_m)]))
     current, base = best(ours), best(theirs)
     for d in (current, base):
         for k in [k for k in d if k.endswith("_sim_s_per_wall_s") and k != "passive_sim_s_per_wall_s"]:

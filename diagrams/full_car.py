@@ -29,15 +29,16 @@ import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
+from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
 from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.link_drives import LinkDrives, drive_signal_names
+from savgs_drake.systems.link_drives import OUTPUTS, LinkDrives
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
+from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
 from savgs_drake.systems.road_sources import (
     delayed,
     iso8608_tracks,
@@ -406,6 +407,9 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
         raise TypeError(f"prepared.params = {type(params).__name__}: a FullCarParams "
                         "(FullCarParams.load(config)) is needed")
     trim.check_matches("full_car", config.damper_model, 90.0)
+    if trim.loop_closure != params.loop_closure:
+        raise ValueError(f"trim loop_closure = {trim.loop_closure!r} does not match the car's "
+                         f"({params.loop_closure!r}): trim the car it simulates")
     scheme.check_design(design)
     builder = DiagramBuilder()
     car, ch = make_full_car_plant(link_drive="torque" if scheme.actuated else "velocity",
@@ -474,12 +478,12 @@ def _add_drives(builder, car, ch, config, params, handles, book):
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
     handles.drives = drives
-    rows = drive_signal_names(CORNERS)
-    logged = [f"{c}_{name}" for name in DRIVE_SIGNALS for c in CORNERS]
-    pick = builder.AddNamedSystem("logged_drive_signals", MatrixGain(
-        np.eye(len(rows))[[rows.index(r) for r in logged]]))
-    builder.Connect(drives.GetOutputPort("drive_signals"), pick.get_input_port())
-    book.add("drive_signals", pick.get_output_port(), logged)
+    # The logged blocks of the one drive_signals vector (one Python callback), split natively.
+    blocks = builder.AddNamedSystem("logged_drive_signals", Demultiplexer(
+        [n] * len(OUTPUTS) + [len(LOSS_NAMES) * n]))
+    builder.Connect(drives.GetOutputPort("drive_signals"), blocks.get_input_port())
+    for name in DRIVE_SIGNALS:
+        book.add(name, blocks.get_output_port(OUTPUTS.index(name)), [f"{c}_{name}" for c in CORNERS])
     book.add("link_speed_rad_per_s", car.GetOutputPort("link_speed_rad_per_s"),
              [f"{c}_link_speed_rad_per_s" for c in CORNERS])
 

@@ -23,11 +23,12 @@
 
 Every port holds one entry per corner (``losses_W``: the six ``LOSS_NAMES`` powers of corner 0,
 then corner 1, ...); ``drive_signals`` is all of them in one vector (``OUTPUTS`` order, then
-``losses_W``), what the builders log, in one Python callback per step. Per corner this is exactly :class:`LinkPositionController_` followed by
-:class:`PmsmActuator_` (seed Fig 4.2): the same :class:`InnerLoopLaw` and :class:`PmsmModel`
-equations. Because the actuator has no state, the operating point the controller predicts for its
-current command at the sampled speed *is* the actuator's, so it is computed once and every output
-reads it: one cached evaluation and one discrete update per step for the whole car, instead of two
+``losses_W``), what the full car logs, in one Python callback per step. Per corner this is exactly
+:class:`LinkPositionController_` followed by :class:`PmsmActuator_` (seed Fig 4.2): the same
+:class:`InnerLoopLaw` and :class:`PmsmModel` equations. Because the actuator has no state, the
+operating point the controller predicts for its current command at the sampled speed *is* the
+actuator's, so it is computed once and every output reads it: one cached evaluation and one
+discrete update per step for the whole car, instead of two
 systems and 14 ports per corner.
 
 Discrete state (period ``time_step_s``), per corner: [speed-loop integral (N m), previous link

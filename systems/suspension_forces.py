@@ -251,7 +251,7 @@ def SuspensionForces_(T):
             Q = [self._zero] * self._nv
             rows = [self._corner(k, x, body, z[k], zd[k], Q) for k in range(len(self.corners))]
             # Every output's vector, built once: the port callbacks only copy.
-            signals = np.array(rows).T
+            signals = np.ascontiguousarray(np.array(rows).T)
             return np.array(Q), signals, signals.reshape(-1)
 
         def _calc_generalized(self, context, output):

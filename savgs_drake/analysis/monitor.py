@@ -73,10 +73,8 @@ class RowsLog:
     names: tuple | None
     first_row: int = 0
     size: int | None = None
-
-    def FindLog(self, context):
-        """The whole logger's log (its ``data()`` holds every row, not only these)."""
-        return self.logger.FindLog(context)
+    """(read back with :func:`operating_points`: ``logger.FindLog(context).data()`` holds the rows
+    of every key of its LogBook, not only these)"""
 
 
 def log_rows(builder, port, names, publish_period_s=0.0) -> RowsLog:

@@ -76,10 +76,10 @@ def test_one_logger_and_the_constraint_free_closure_holds_its_trim():
     import dataclasses as dc
 
     from pydrake.systems.analysis import Simulator
+    from savgs_drake.diagrams.full_car import FullCarParams
 
     from savgs_drake.analysis.monitor import operating_points
     from savgs_drake.analysis.trim import trim_full_car
-    from savgs_drake.diagrams.full_car import FullCarParams
 
     config = FullCarConfig(scheme="passive", road=FullCarRoadConfig(kind="flat", length_m=20.0))
     params = dc.replace(FullCarParams.load(config), loop_closure="bushing")
@@ -87,6 +87,8 @@ def test_one_logger_and_the_constraint_free_closure_holds_its_trim():
     diagram, handles = make_full_car_diagram(config, prepare_full_car(config, trim=tr)._replace(
         params=params))
     assert handles.car_handles.plant.num_constraints() == 0
+    with pytest.raises(ValueError, match="trim loop_closure = 'ball' does not match the car's"):
+        make_full_car_diagram(config, prepare_full_car(config)._replace(params=params))
     sinks = [s for s in diagram.GetSystems() if type(s).__name__ == "VectorLogSink"]
     assert len(sinks) == 1
     context = diagram.CreateDefaultContext()
