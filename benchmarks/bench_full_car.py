@@ -54,15 +54,16 @@ def _prepare(scheme: str, length_m: float, loop_closure: str):
     return cfg, prepare_full_car(cfg, trim=trim)._replace(params=params)
 
 
-def _rate(config, prepared) -> float:
+def _rate(config, prepared, duration_s=None) -> float:
+    duration_s = duration_s or config.road.duration_s
     diagram, handles = make_full_car_diagram(config, prepared)
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)
     sim.Initialize()
     t0 = time.perf_counter()
-    sim.AdvanceTo(config.road.duration_s)
-    return config.road.duration_s / (time.perf_counter() - t0)
+    sim.AdvanceTo(duration_s)
+    return duration_s / (time.perf_counter() - t0)
 
 
 def targets(out: dict) -> dict:
@@ -83,10 +84,10 @@ def targets(out: dict) -> dict:
 
 
 def measure(length_m: float, repeats: int, schemes=None, loop_closure: str = "ball") -> dict:
-    schemes = list(schemes or registry.names("full"))
-    if "passive" not in schemes:
-        schemes.insert(0, "passive")
+    schemes = ["passive"] + [s for s in schemes or registry.names("full") if s != "passive"]
     cases = {key_of(s): _prepare(s, length_m, loop_closure) for s in schemes}
+    for case in cases.values():  # untimed: a first run pays for cold caches (measured: 1.5-2x)
+        _rate(*case, duration_s=0.3)
     rates = dict.fromkeys(cases, 0.0)
     for _ in range(repeats):  # in turn, so that every scheme sees the same load
         for key, case in cases.items():
@@ -137,6 +138,9 @@ def main(argv=None):
             d[f"{stem}_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d[k]
         if "f_savgs_sim_s_per_wall_s" in d:
             d["f_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d["f_savgs_sim_s_per_wall_s"]
+    current["estimated_wall_s_for_1km_at_100kmh"] = {
+        k.removesuffix("_sim_s_per_wall_s"): 36.0 / v for k, v in current.items()
+        if k.endswith("_sim_s_per_wall_s")}
     current["targets"] = targets(current)
     print(json.dumps({**current, "repeats": args.repeats,
                       "baseline": {"ref": args.baseline, **base},
