@@ -1,7 +1,8 @@
 """Benchmark: what each per-step Python System of the full car costs, alone, in microseconds per
 1 ms step (the best of ``--repeats`` batches): the work the simulator asks of it once per step
 (its cached evaluation through the output ports the diagram reads, and its discrete update),
-after an input or state change that invalidates its caches (the change's own cost taken off), at an operating point near the trim.
+after an input or state change that invalidates its caches (the change's own cost taken off), at
+an operating point near the trim.
 
 * ``suspension_forces``: the strut, tyre and sensor of the four corners (``generalized_force`` and
   ``corner_signals``);

@@ -36,9 +36,8 @@ from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_p
 from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
-from savgs_drake.systems.link_drives import OUTPUTS, LinkDrives
+from savgs_drake.systems.link_drives import LinkDrives, split_drive_signals
 from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
-from savgs_drake.systems.pmsm_actuator import LOSS_NAMES
 from savgs_drake.systems.road_sources import (
     delayed,
     iso8608_tracks,
@@ -473,17 +472,14 @@ def _add_drives(builder, car, ch, config, params, handles, book):
                                                               ch.time_step_s, power_loss_s))
     for name in ("link_angle_rad", "link_speed_rad_per_s"):
         builder.Connect(car.GetOutputPort(name), drives.GetInputPort(name))
+    signals = split_drive_signals(builder, drives)  # one Python callback for all of them
     torque = builder.AddNamedSystem("link_torque_by_corner", Demultiplexer(n, 1))
-    builder.Connect(drives.GetOutputPort("link_torque_Nm"), torque.get_input_port())
+    builder.Connect(signals["link_torque_Nm"], torque.get_input_port())
     for k, c in enumerate(CORNERS):
         builder.Connect(torque.get_output_port(k), car.GetInputPort(f"{c}_link_torque_Nm"))
     handles.drives = drives
-    # The logged blocks of the one drive_signals vector (one Python callback), split natively.
-    blocks = builder.AddNamedSystem("logged_drive_signals", Demultiplexer(
-        [n] * len(OUTPUTS) + [len(LOSS_NAMES) * n]))
-    builder.Connect(drives.GetOutputPort("drive_signals"), blocks.get_input_port())
     for name in DRIVE_SIGNALS:
-        book.add(name, blocks.get_output_port(OUTPUTS.index(name)), [f"{c}_{name}" for c in CORNERS])
+        book.add(name, signals[name], [f"{c}_{name}" for c in CORNERS])
     book.add("link_speed_rad_per_s", car.GetOutputPort("link_speed_rad_per_s"),
              [f"{c}_link_speed_rad_per_s" for c in CORNERS])
 

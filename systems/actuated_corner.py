@@ -30,7 +30,7 @@ import dataclasses as dc
 
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
-from savgs_drake.systems.link_drives import LinkDrives
+from savgs_drake.systems.link_drives import LinkDrives, split_drive_signals
 
 from savgs_drake.params import Actuator, Corner, InnerLoop
 
@@ -62,7 +62,8 @@ def make_actuated_corner(params: Corner, actuator: Actuator, inner: InnerLoop, *
     builder.Connect(corner.GetOutputPort("link_angle_rad"), drive.GetInputPort("link_angle_rad"))
     builder.Connect(corner.GetOutputPort("link_speed_rad_per_s"),
                     drive.GetInputPort("link_speed_rad_per_s"))
-    builder.Connect(drive.GetOutputPort("link_torque_Nm"), corner.GetInputPort("link_torque_Nm"))
+    signals = split_drive_signals(builder, drive)
+    builder.Connect(signals["link_torque_Nm"], corner.GetInputPort("link_torque_Nm"))
     builder.ExportInput(drive.GetInputPort("link_angle_reference_rad"), "link_angle_reference_rad")
     for name in PLANT_INPUTS:
         builder.ExportInput(corner.GetInputPort(name), name)
@@ -70,7 +71,7 @@ def make_actuated_corner(params: Corner, actuator: Actuator, inner: InnerLoop, *
         port = corner.get_output_port(i)
         builder.ExportOutput(port, port.get_name())
     for name in ACTUATOR_OUTPUTS + CONTROLLER_OUTPUTS:
-        builder.ExportOutput(drive.GetOutputPort(name), name)
+        builder.ExportOutput(signals[name], name)
     diagram = builder.Build()
     diagram.set_name(f"actuated_corner_{params.name}")
     return diagram, ActuatedCornerHandles(corner_handles, corner, drive, inner, actuator)

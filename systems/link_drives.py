@@ -46,6 +46,7 @@ brake, and a *jam* seizes it: those are the plant's joint locks, applied at the 
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.primitives import Demultiplexer
 from pydrake.systems.scalar_conversion import TemplateSystem
 from savgs_drake.systems._scalar import SCALARS, declare_cached, sabs
 from savgs_drake.systems.link_position_controller import InnerLoopLaw
@@ -175,3 +176,14 @@ def LinkDrives_(T):
 
 
 LinkDrives = LinkDrives_[None]
+
+
+def split_drive_signals(builder, drives) -> dict:
+    """``drives``' outputs (every name of ``OUTPUTS`` and ``losses_W``) as the outputs of one native
+    Drake ``Demultiplexer`` of its ``drive_signals``: one Python callback per step however many
+    are read (the plant's torque included)."""
+    n = drives.num_corners
+    split = builder.AddNamedSystem(f"{drives.get_name()}_signals", Demultiplexer(
+        [n] * len(OUTPUTS) + [len(LOSS_NAMES) * n]))
+    builder.Connect(drives.GetOutputPort("drive_signals"), split.get_input_port())
+    return {name: split.get_output_port(k) for k, name in enumerate(OUTPUTS + ("losses_W",))}
