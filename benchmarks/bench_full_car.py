@@ -18,7 +18,6 @@ both and the speed-ups.
 """
 
 import argparse
-import dataclasses as dc
 import json
 import time
 
@@ -26,13 +25,11 @@ from pydrake.systems.analysis import Simulator
 from savgs_drake.diagrams import schemes as registry
 from savgs_drake.diagrams.full_car import (
     FullCarConfig,
-    FullCarParams,
     FullCarRoadConfig,
     make_full_car_diagram,
 )
 from savgs_drake.systems.corner_plant import LOOP_CLOSURES
 
-from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.studies.designs import prepare_full_car
 
 TARGET_SIM_S_PER_WALL_S = 5.0
@@ -47,11 +44,8 @@ def key_of(scheme: str) -> str:
 
 def _prepare(scheme: str, length_m: float, loop_closure: str):
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind="A", length_m=length_m))
-    params = dc.replace(FullCarParams.load(cfg), loop_closure=loop_closure)
-    trim = trim_full_car(90.0, link_drive="velocity", damper_model=cfg.damper_model,
-                         **params.plant_kwargs())
     # Trim and design (cached) outside the timing.
-    return cfg, prepare_full_car(cfg, trim=trim)._replace(params=params)
+    return cfg, prepare_full_car(cfg, loop_closure=loop_closure)
 
 
 def _rate(config, prepared, duration_s=None) -> float:

@@ -11,13 +11,11 @@ Run: ``python benchmarks/compare_loop_closures.py [--schemes passive,f-savgs,fe-
 """
 
 import argparse
-import dataclasses as dc
 import json
 import time
 
-from savgs_drake.diagrams.full_car import FullCarConfig, FullCarParams, FullCarRoadConfig
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 
-from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 
@@ -28,10 +26,7 @@ METRICS = ("rci_m_per_s2", "tyre_deflection_peak_m", "rhi_m", "suspension_travel
 
 def run(scheme, road, loop_closure):
     config = FullCarConfig(scheme=scheme, road=road)
-    params = dc.replace(FullCarParams.load(config), loop_closure=loop_closure)
-    trim = trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
-                         **params.plant_kwargs())
-    prepared = prepare_full_car(config, trim=trim)._replace(params=params)
+    prepared = prepare_full_car(config, loop_closure=loop_closure)
     t0 = time.perf_counter()
     metrics = simulate_full_car(config, prepared).metrics
     return metrics, time.perf_counter() - t0

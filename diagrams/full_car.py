@@ -229,12 +229,14 @@ class FullCarParams:
 
     @classmethod
     def load(cls, config: "FullCarConfig", *, front: Corner | None = None,
-             rear: Corner | None = None) -> "FullCarParams":
+             rear: Corner | None = None,
+             loop_closure: str = DEFAULT_LOOP_CLOSURE) -> "FullCarParams":
         config.validate()
         car = config.car_params(front, rear)
         return cls(front=car["front"], rear=car["rear"], vehicle=load_vehicle(),
                    actuator=load_actuator(), inner=load_inner_loop(config.inner_profile),
-                   payload_kg=car["payload_kg"], manoeuvre=config.manoeuvre_profile())
+                   payload_kg=car["payload_kg"], manoeuvre=config.manoeuvre_profile(),
+                   loop_closure=loop_closure)
 
     def plant_kwargs(self) -> dict:
         """The car as :func:`make_full_car_plant` (and :func:`trim_full_car`) keywords."""
@@ -405,10 +407,7 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     if not isinstance(params, FullCarParams):
         raise TypeError(f"prepared.params = {type(params).__name__}: a FullCarParams "
                         "(FullCarParams.load(config)) is needed")
-    trim.check_matches("full_car", config.damper_model, 90.0)
-    if trim.loop_closure != params.loop_closure:
-        raise ValueError(f"trim loop_closure = {trim.loop_closure!r} does not match the car's "
-                         f"({params.loop_closure!r}): trim the car it simulates")
+    trim.check_matches("full_car", config.damper_model, 90.0, params.loop_closure)
     scheme.check_design(design)
     builder = DiagramBuilder()
     car, ch = make_full_car_plant(link_drive="torque" if scheme.actuated else "velocity",

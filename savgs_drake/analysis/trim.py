@@ -67,13 +67,18 @@ class Trim:
         front = sum(f for c, f in self.tyre_force_N.items() if c.startswith("front"))
         return front / sum(self.tyre_force_N.values())
 
-    def check_matches(self, model: str, damper_model: str, angle_deg: float):
-        """ValueError unless this trim is of ``model`` with ``damper_model`` at ``angle_deg``."""
+    def check_matches(self, model: str, damper_model: str, angle_deg: float,
+                      loop_closure: str | None = None):
+        """ValueError unless this trim is of ``model`` with ``damper_model`` at ``angle_deg`` (and,
+        when given, with the wishbone loop closed by ``loop_closure``)."""
         mine = (self.model, self.damper_model, self.angle_deg)
         if mine != (model, damper_model, float(angle_deg)):
             raise ValueError(f"trim = (model {self.model!r}, damper_model {self.damper_model!r}, "
                              f"angle_deg {self.angle_deg}) does not match the diagram's (model "
                              f"{model!r}, damper_model {damper_model!r}, angle_deg {angle_deg})")
+        if loop_closure is not None and self.loop_closure != loop_closure:
+            raise ValueError(f"trim loop_closure = {self.loop_closure!r} does not match the "
+                             f"diagram's ({loop_closure!r}): trim the car it simulates")
         return self
 
     def as_json(self):

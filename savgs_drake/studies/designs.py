@@ -11,6 +11,7 @@ from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarParams
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, QuarterCarParams
 from savgs_drake.diagrams.rig import Prepared
+from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 
 
 def scheme_design(scheme: str, car: str, *, weights: str = "", corner: str = "rear",
@@ -41,11 +42,12 @@ def prepare_quarter_car(config: QuarterCarConfig, *, design=None, trim=None,
 
 
 def prepare_full_car(config: FullCarConfig, *, front=None, rear=None, design=None, trim=None,
-                     use_cache: bool = True) -> Prepared:
+                     use_cache: bool = True, loop_closure: str = DEFAULT_LOOP_CLOSURE) -> Prepared:
     """``config``'s :class:`Prepared`: the :class:`FullCarParams` (``front``, ``rear``: corner
-    parameters instead of the packaged ones), the car's trim at 90 deg (unless ``trim`` is given)
-    and (unless ``design`` is given) the scheme's design with ``config.hinf_weights``."""
-    params = FullCarParams.load(config, front=front, rear=rear)
+    parameters instead of the packaged ones; ``loop_closure``: how the wishbone loops are closed),
+    the car's trim at 90 deg (unless ``trim`` is given) and (unless ``design`` is given) the
+    scheme's design with ``config.hinf_weights``."""
+    params = FullCarParams.load(config, front=front, rear=rear, loop_closure=loop_closure)
     tr = trim or trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
                                **params.plant_kwargs())
     return _with_design(params, tr, design, config.scheme, "full", use_cache,

@@ -73,22 +73,18 @@ def test_any_four_wheel_system_is_a_road_and_a_wrong_one_is_named():
 def test_one_logger_and_the_constraint_free_closure_holds_its_trim():
     """The full car logs through one logger (LogBook); with ``loop_closure="bushing"`` the plant
     has no constraint and stays at its own trim on the flat road."""
-    import dataclasses as dc
-
     from pydrake.systems.analysis import Simulator
-    from savgs_drake.diagrams.full_car import FullCarParams
 
     from savgs_drake.analysis.monitor import operating_points
-    from savgs_drake.analysis.trim import trim_full_car
 
     config = FullCarConfig(scheme="passive", road=FullCarRoadConfig(kind="flat", length_m=20.0))
-    params = dc.replace(FullCarParams.load(config), loop_closure="bushing")
-    tr = trim_full_car(90.0, damper_model=config.damper_model, **params.plant_kwargs())
-    diagram, handles = make_full_car_diagram(config, prepare_full_car(config, trim=tr)._replace(
-        params=params))
+    prepared = prepare_full_car(config, loop_closure="bushing")
+    assert prepared.trim.loop_closure == "bushing"
+    diagram, handles = make_full_car_diagram(config, prepared)
     assert handles.car_handles.plant.num_constraints() == 0
-    with pytest.raises(ValueError, match="trim loop_closure = 'ball' does not match the car's"):
-        make_full_car_diagram(config, prepare_full_car(config)._replace(params=params))
+    ball_trim = prepare_full_car(config).trim
+    with pytest.raises(ValueError, match="trim loop_closure = 'ball' does not match the diagram's"):
+        make_full_car_diagram(config, prepared._replace(trim=ball_trim))
     sinks = [s for s in diagram.GetSystems() if type(s).__name__ == "VectorLogSink"]
     assert len(sinks) == 1
     context = diagram.CreateDefaultContext()
