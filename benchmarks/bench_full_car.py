@@ -88,12 +88,21 @@ def measure(length_m: float, repeats: int, schemes=None, loop_closure: str = "ba
             rates[key] = max(rates[key], _rate(*case))
     out = {"length_m": length_m, "repeats": repeats, "loop_closure": loop_closure}
     out.update({f"{k}_sim_s_per_wall_s": r for k, r in rates.items()})
+    return summarise(out)
+
+
+def summarise(out: dict) -> dict:
+    """Add to ``out`` (a run's ``<scheme>_sim_s_per_wall_s`` rates, ours or a baseline's) each
+    controller's wall time over the passive car's, the 1 km estimates and the targets."""
+    rates = {k.removesuffix("_sim_s_per_wall_s"): v for k, v in out.items()
+             if k.endswith("_sim_s_per_wall_s")}
     for k, r in rates.items():
         if k != "passive":
             out[f"{k}_over_passive_wall_time"] = rates["passive"] / r
     if "f_savgs" in rates:
         out["f_over_passive_wall_time"] = rates["passive"] / rates["f_savgs"]
-    out["estimated_wall_s_for_1km_at_100kmh"] = {s: 36.0 / rates[key_of(s)] for s in schemes}
+    out["estimated_wall_s_for_1km_at_100kmh"] = {k.replace("_", "-"): 36.0 / r
+                                                 for k, r in rates.items()}
     out["targets"] = targets(out)
     return out
 
@@ -125,17 +134,7 @@ def main(argv=None):
     for _ in range(args.repeats):  # alternate, so both see the same machine load
         ours.append(measure(args.length_m, 1, schemes, args.loop_closure))
         theirs.append(baseline(args.baseline, "bench_full_car.py", ["--length-m", str(args.length_m)]))
-    current, base = best(ours), best(theirs)
-    for d in (current, base):
-        for k in [k for k in d if k.endswith("_sim_s_per_wall_s") and k != "passive_sim_s_per_wall_s"]:
-            stem = k.removesuffix("_sim_s_per_wall_s")
-            d[f"{stem}_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d[k]
-        if "f_savgs_sim_s_per_wall_s" in d:
-            d["f_over_passive_wall_time"] = d["passive_sim_s_per_wall_s"] / d["f_savgs_sim_s_per_wall_s"]
-    current["estimated_wall_s_for_1km_at_100kmh"] = {
-        k.removesuffix("_sim_s_per_wall_s"): 36.0 / v for k, v in current.items()
-        if k.endswith("_sim_s_per_wall_s")}
-    current["targets"] = targets(current)
+    current, base = summarise(best(ours)), summarise(best(theirs))
     print(json.dumps({**current, "repeats": args.repeats,
                       "baseline": {"ref": args.baseline, **base},
                       "speedup_over_baseline": speedups(current, base)}, indent=2))

@@ -43,7 +43,7 @@ def _per_step_us(touch, work, steps, repeats):
     return min(batch(lambda: (touch(), work())) for _ in range(repeats)) - base
 
 
-def _discrete_touch(system, context):
+def _discrete_touch(context):
     x = context.get_discrete_state_vector().CopyToVector()
     return lambda: context.SetDiscreteState(x)
 
@@ -74,7 +74,7 @@ def measure(steps: int, repeats: int) -> dict:
         drives.GetInputPort(name).FixValue(dc_, np.full(4, v))
     ports = [drives.GetOutputPort(n) for n in ("link_torque_Nm", "drive_signals")]
     out["link_drives_us"] = _per_step_us(
-        _discrete_touch(drives, dc_),
+        _discrete_touch(dc_),
         lambda: ([p.Eval(dc_) for p in ports], drives.EvalUniquePeriodicDiscreteUpdate(dc_)),
         steps, repeats)
     law = drives.laws[0]
@@ -99,7 +99,7 @@ def measure(steps: int, repeats: int) -> dict:
         pid.GetInputPort(name).FixValue(pc, [0.01, 0.002, 0.003])
     pid_out = pid.GetOutputPort("link_angle_reference_increment_rad")
     out["attitude_pid_us"] = _per_step_us(
-        _discrete_touch(pid, pc),
+        _discrete_touch(pc),
         lambda: (pid_out.Eval(pc), pid.EvalUniquePeriodicDiscreteUpdate(pc)),
         steps, repeats)
     return out

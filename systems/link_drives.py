@@ -62,13 +62,6 @@ OUTPUTS = ("link_torque_Nm", "current_command_A", "torque_reference_Nm", "angle_
 """One entry per corner each (``losses_W``, declared after them, has six per corner)."""
 
 
-def drive_signal_names(corners) -> list:
-    """The row names of ``drive_signals`` for ``corners`` (in the System's corner order):
-    ``<corner>_<output>`` for every output of ``OUTPUTS``, then ``<corner>_<loss>_loss_W``."""
-    return ([f"{c}_{name}" for name in OUTPUTS for c in corners]
-            + [f"{c}_{loss}_loss_W" for c in corners for loss in LOSS_NAMES])
-
-
 @TemplateSystem.define("LinkDrives_", T_list=SCALARS)
 def LinkDrives_(T):
     class Impl(LeafSystem_[T]):

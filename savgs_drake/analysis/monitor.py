@@ -77,14 +77,6 @@ class RowsLog:
     of every key of its LogBook, not only these)"""
 
 
-def log_rows(builder, port, names, publish_period_s=0.0) -> RowsLog:
-    """Log the vector ``port`` (every step when ``publish_period_s`` is 0) as the row signals
-    ``names``."""
-    if port.size() != len(names):
-        raise ValueError(f"port {port.get_name()!r} has {port.size()} rows, names has {len(names)}")
-    return RowsLog(LogVectorOutput(port, builder, publish_period_s), tuple(names))
-
-
 class LogBook:
     """Every signal a diagram logs, in one Drake ``VectorLogSink`` fed by one ``Multiplexer``.
 
