@@ -3,7 +3,6 @@
 reductions, the frontier, the targets met or missed with the reason of each miss),
 ``metrics.json`` and the figures of seed Figs 4.6-4.16 and ``fig_frontier.png``."""
 
-from pathlib import Path
 
 import control
 import numpy as np
@@ -14,7 +13,7 @@ from savgs_drake.analysis.monitor import OperatingPoints, plot_envelope
 from savgs_drake.atomic import atomic_savefig
 from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report
+from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.studies.chapter4 import CASES, FRONTIER_ACT3_SCALES, FRONTIER_BUDGETS_RAD_PER_S, THESIS
 from savgs_drake.studies.results import ChapterResult
@@ -153,9 +152,7 @@ def _save(fig, path):
 def write_chapter4(out_dir, result: ChapterResult) -> dict:
     """Write ``result``'s report.md, report.html, metrics.json and figures into ``out_dir``;
     returns what metrics.json holds."""
-    plt = _plt()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    plt, out = _plt(), report_dir(out_dir)
     runs, summary, d = result.runs, result.summary, result.data
     design, frontier, chosen = d["design"], d["frontier"], d["chosen"]
     names = {"sine": "fig4_8_sine", "random": "fig4_10_random", "bump": "fig4_12_bump",

@@ -3,14 +3,13 @@
 missed with the reason of each miss, the robustness table), ``metrics.json`` and the figures of
 seed Figs 5.7-5.14."""
 
-from pathlib import Path
 
 from savgs_drake import thesis
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report
+from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter5 import BODY, SCHEMES, THESIS_RCI, THESIS_TYRE_PEAK_CM_C
@@ -25,9 +24,7 @@ FIGURES = ("fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png", "fig5_9_pit
 def write_chapter5(out_dir, result: ChapterResult) -> dict:
     """Write ``result``'s report.md, report.html, metrics.json and figures into ``out_dir``;
     returns what metrics.json holds."""
-    plt = _plt()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    plt, out = _plt(), report_dir(out_dir)
     runs, summary, d = result.runs, result.summary, result.data
     acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
     for road, fig_no in (("C", "5_7"), ("A", "5_8")):

@@ -3,14 +3,13 @@
 the reason of each miss, the robustness table), ``metrics.json`` and the figures of seed Figs
 6.10-6.14."""
 
-from pathlib import Path
 
 import numpy as np
 
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report
+from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_list, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter6 import BODY, SCHEMES
@@ -21,9 +20,7 @@ from savgs_drake.systems.full_car_plant import CORNERS
 def write_chapter6(out_dir, result: ChapterResult) -> dict:
     """Write ``result``'s report.md, report.html, metrics.json and figures into ``out_dir``;
     returns what metrics.json holds."""
-    plt = _plt()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    plt, out = _plt(), report_dir(out_dir)
     runs, summary, d = result.runs, result.summary, result.data
     seeds, designs = d["seeds"], d["designs"]
     for road in ("A", "C"):

@@ -3,7 +3,6 @@
 missed with the reason of each miss, the robustness table), ``metrics.json`` and the figures of
 seed Figs 7.2-7.9."""
 
-from pathlib import Path
 
 import numpy as np
 
@@ -11,7 +10,7 @@ from savgs_drake.atomic import atomic_savefig
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
-from savgs_drake.reporting.html import write_report
+from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_list, table
 from savgs_drake.reporting.robustness import robustness_markdown
 from savgs_drake.studies.chapter7 import ATTITUDE_SCHEMES, BODY, SCHEMES, reduction_pct
@@ -37,9 +36,7 @@ def _reduction_figure(plt, summary, kind, key, path, title):
 def write_chapter7(out_dir, result: ChapterResult) -> dict:
     """Write ``result``'s report.md, report.html, metrics.json and figures into ``out_dir``;
     returns what metrics.json holds."""
-    plt = _plt()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    plt, out = _plt(), report_dir(out_dir)
     runs, summary, d = result.runs, result.summary, result.data
     seeds = d["seeds"]
     for road in ("A", "C"):

@@ -66,6 +66,13 @@ def markdown_to_html(text: str, *, base: Path, title: str = "report") -> str:
             f"</title><style>{STYLE}</style></head><body>\n" + body + "\n</body></html>\n")
 
 
+def report_dir(out_dir) -> Path:
+    """A chapter's output folder, created (with its parents) if it is not there."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
 def write_report(out_dir: Path, title: str, report_md: str, data: dict, checks) -> dict:
     """A chapter's report set in ``out_dir``: ``report.md``, ``report.html`` (through
     :func:`write_report_html`) and ``metrics.json`` (``data`` with the ``checks`` last); returns
