@@ -32,7 +32,13 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, Multiplexer
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
-from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
+from savgs_drake.diagrams.rig import (
+    Prepared,
+    Rig,
+    connect_references,
+    export_inputs,
+    road_output_ports,
+)
 from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
@@ -392,7 +398,8 @@ def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, 
     book.add("road_height_m", ports[0], [f"{c}_road_height_m" for c in CORNERS])
 
 
-def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None):
+def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None,
+                          open_loop: bool = False):
     """Build ``config``'s scheme on the full car and nothing else, from ``prepared``
     (:class:`Prepared`: the :class:`FullCarParams`, the car's trim at 90 deg with the config's
     damper model, and the scheme's design; :func:`savgs_drake.studies.designs.prepare_full_car`
@@ -400,8 +407,13 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     heights and rates as its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs (or its
     first two), or ``"exported"`` (those two become the diagram's input ports). ``meshcat``: a
     ``pydrake.geometry.Meshcat`` to draw the car on (a ``MeshcatVisualizer``, off by default).
-    Returns ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
+    ``open_loop``: an actuated scheme's references and the drives' are exported instead of
+    connected (:func:`savgs_drake.diagrams.rig.connect_references`; not with faults). Returns
+    ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
     config.validate()
+    if open_loop and config.supervised:
+        raise ValueError("open_loop = True breaks the loop the fault supervisor sits in: build "
+                         "it without faults")
     scheme = schemes.get(config.scheme, "full")
     params, trim, design = prepared.params, prepared.trim, prepared.design
     if not isinstance(params, FullCarParams):
@@ -438,7 +450,7 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     references = scheme.wire(rig, design)
     if scheme.actuated:
         handles.link_references = references
-        _add_supervision(builder, car, ch, config, rig.reference_range_rad, handles, book)
+        _add_supervision(builder, car, ch, config, rig.reference_range_rad, handles, book, open_loop)
     for s in CORNER_SIGNALS:
         book.add(s, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     book.add("body_acceleration", car.GetOutputPort("body_acceleration"), BODY_SIGNALS)
@@ -483,12 +495,13 @@ def _add_drives(builder, car, ch, config, params, handles, book):
              [f"{c}_link_speed_rad_per_s" for c in CORNERS])
 
 
-def _add_supervision(builder, car, ch, config, reference_range_rad, handles, book):
+def _add_supervision(builder, car, ch, config, reference_range_rad, handles, book, open_loop):
     """The scheme's references into the drives: directly, or (``config.supervised``) through the
     :class:`FaultSupervisor`, fed the link encoders and every measurement the controllers read."""
     refs, drives = handles.link_references, handles.drives
     if not config.supervised:
-        builder.Connect(refs, drives.GetInputPort("link_angle_reference_rad"))
+        connect_references(builder, refs, drives.GetInputPort("link_angle_reference_rad"),
+                           open_loop=open_loop)
         return
     lo, hi = reference_range_rad
     sup = builder.AddNamedSystem("fault_supervisor", FaultSupervisor(

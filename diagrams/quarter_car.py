@@ -24,7 +24,13 @@ import math
 from pydrake.systems.framework import DiagramBuilder
 from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams._viewer import add_visualizer
-from savgs_drake.diagrams.rig import Prepared, Rig, export_inputs, road_output_ports
+from savgs_drake.diagrams.rig import (
+    Prepared,
+    Rig,
+    connect_references,
+    export_inputs,
+    road_output_ports,
+)
 from savgs_drake.systems.actuated_corner import make_actuated_corner, start_at_trim
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.road_sources import (
@@ -233,7 +239,7 @@ def _add_road(builder, config: RoadConfig, road, force):
 
 
 def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, road=None, force=None,
-                             meshcat=None):
+                             meshcat=None, open_loop: bool = False):
     """Build ``config``'s scheme on the quarter car and nothing else, from ``prepared``
     (:class:`Prepared`: the :class:`QuarterCarParams`, the corner's trim at its trim angle with the
     config's damper model, the scheme's design;
@@ -243,8 +249,10 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
     ``external_force_N``, or ``"exported"`` (the three become the diagram's input ports);
     ``force``: any Drake System whose ``external_force_N`` output (or its first) is the force on
     the sprung mass (N, positive up), in place of the config's.
-    ``meshcat``: a ``pydrake.geometry.Meshcat`` to draw the corner on. Returns ``(diagram,
-    handles)``; call ``handles.start(context)`` before simulating."""
+    ``meshcat``: a ``pydrake.geometry.Meshcat`` to draw the corner on. ``open_loop``: an actuated
+    scheme's references and the drive's are exported instead of connected
+    (:func:`savgs_drake.diagrams.rig.connect_references`). Returns ``(diagram, handles)``; call
+    ``handles.start(context)`` before simulating."""
     config.validate()
     scheme = schemes.get(config.scheme, "quarter")
     params, trim, design = prepared.params, prepared.trim, prepared.design
@@ -279,7 +287,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
               trim_angle_deg=corner_params.link.trim_angle_deg)
     references = scheme.wire(rig, design)
     if scheme.actuated:
-        builder.Connect(references, corner.GetInputPort("link_angle_reference_rad"))
+        connect_references(builder, references, corner.GetInputPort("link_angle_reference_rad"),
+                           open_loop=open_loop)
         for name in LOGGED:
             book.add(name, corner.GetOutputPort(name))
     builder.Connect(height, corner.GetInputPort("road_height_m"))

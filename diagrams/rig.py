@@ -98,6 +98,25 @@ class Prepared(typing.NamedTuple):
     design_source: str = "given"
 
 
+LOOP_INPUT = "drive_link_angle_reference_rad"
+"""With the loop broken (``open_loop=True`` in a car's builder): the drives' link-angle references,
+an input of the diagram (rad, one row per corner)."""
+LOOP_OUTPUT = "scheme_link_angle_reference_rad"
+"""With the loop broken: the scheme's link-angle references, an output of the diagram (rad)."""
+
+
+def connect_references(builder, references, drive_input, *, open_loop: bool = False):
+    """The scheme's link-angle references (output port) into the drives' reference input; with
+    ``open_loop`` the two are exported instead (as :data:`LOOP_OUTPUT` and :data:`LOOP_INPUT`), so
+    the diagram is the loop broken at the plant input (loop gains and margins,
+    :func:`savgs_drake.studies.closed_loop.open_loop`)."""
+    if open_loop:
+        builder.ExportInput(drive_input, LOOP_INPUT)
+        builder.ExportOutput(references, LOOP_OUTPUT)
+    else:
+        builder.Connect(references, drive_input)
+
+
 def export_inputs(builder, names, size: int) -> list:
     """Each of ``names`` as an input port of the diagram being built (``size`` rows, through a
     ``PassThrough``); returns the output ports the car is connected to."""

@@ -75,18 +75,30 @@ def linearise_diagram(diagram, context, *, tolerance: float = 1e-6):
     Drake's ``EvalUniquePeriodicDiscreteUpdate`` on the AutoDiffXd-converted diagram (Drake's
     ``Linearize`` takes a single discrete state group only; a closed loop has one per system).
     Returns A over the concatenated discrete state groups."""
+    return discrete_linearisation(diagram, context, tolerance=tolerance)[0]
+
+
+def discrete_linearisation(diagram, context, *, input_port: int | None = None,
+                           output_port: int | None = None, tolerance: float = 1e-6):
+    """(A, B, C, D) of x+ = A x + B u, y = C x + D u about ``context`` (a fixed point, as for
+    :func:`linearise_diagram`), u the diagram's input port ``input_port`` at the value fixed in
+    ``context`` and y its output port ``output_port`` (B, C, D empty when None)."""
     ad = diagram.ToAutoDiffXd()
     ctx = ad.CreateDefaultContext()
     ctx.SetTimeStateAndParametersFrom(context)
     groups = context.get_discrete_state()
     sizes = [groups.get_vector(i).size() for i in range(groups.num_groups())]
     x0 = np.concatenate([groups.get_vector(i).CopyToVector() for i in range(len(sizes))])
-    seeded = InitializeAutoDiff(x0)[:, 0]
+    u0 = (np.zeros(0) if input_port is None
+          else np.asarray(diagram.get_input_port(input_port).Eval(context), dtype=float))
+    seeded = InitializeAutoDiff(np.concatenate([x0, u0]))[:, 0]
     mutable = ctx.get_mutable_discrete_state()
     start = 0
     for i, n in enumerate(sizes):
         mutable.get_mutable_vector(i).SetFromVector(seeded[start:start + n])
         start += n
+    if input_port is not None:
+        ad.get_input_port(input_port).FixValue(ctx, seeded[start:])
     update = ad.EvalUniquePeriodicDiscreteUpdate(ctx)
     nxt = np.concatenate([update.get_vector(i).CopyToVector() for i in range(len(sizes))])
     values = ExtractValue(nxt)[:, 0]
@@ -94,4 +106,10 @@ def linearise_diagram(diagram, context, *, tolerance: float = 1e-6):
     if drift > tolerance:
         raise ValueError(f"the context is not an equilibrium of the closed loop: the discrete "
                          f"update moves the state by {drift:.3g} (tolerance {tolerance:g})")
-    return ExtractGradient(nxt)
+    AB = ExtractGradient(nxt).reshape(len(x0), len(x0) + len(u0))
+    n = len(x0)
+    if output_port is None:
+        return AB[:, :n], AB[:, n:], np.zeros((0, n)), np.zeros((0, len(u0)))
+    y = ad.get_output_port(output_port).Eval(ctx)
+    CD = ExtractGradient(y).reshape(len(y), n + len(u0))
+    return AB[:, :n], AB[:, n:], CD[:, :n], CD[:, n:]

@@ -2,6 +2,7 @@
 
 import control
 import numpy as np
+import scipy.linalg
 
 
 def modes(A, *, drop_zero=False):
@@ -43,3 +44,21 @@ def sampled_response(sys: control.StateSpace, time_s, inputs) -> np.ndarray:
     t = np.asarray(time_s)
     discrete = control.sample_system(sys, float(t[1] - t[0]), "foh")
     return control.forced_response(discrete, T=t, U=inputs).outputs
+
+
+def stable_part(sys: control.StateSpace) -> tuple:
+    """The additive decomposition sys = stable + unstable (continuous time): returns
+    ``(stable, n_dropped)``, the part whose poles have negative real parts (with all of the direct
+    feedthrough D) and the number of poles left out (real part >= 0). A real Schur form ordered
+    left-half-plane first, then the Sylvester equation that decouples the two blocks; ``sys``
+    itself when every pole is stable."""
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+    T, Z, n1 = scipy.linalg.schur(A, output="real", sort="lhp")
+    if n1 == A.shape[0]:
+        return sys, 0
+    A11, A12, A22 = T[:n1, :n1], T[:n1, n1:], T[n1:, n1:]
+    # [I X; 0 I] block-diagonalises T when A11 X - X A22 + A12 = 0.
+    X = scipy.linalg.solve_sylvester(A11, -A22, -A12)
+    Bt, Ct = Z.T @ B, C @ Z
+    stable = control.ss(A11, Bt[:n1] - X @ Bt[n1:], Ct[:, :n1], D)
+    return stable, A.shape[0] - n1

@@ -6,7 +6,8 @@
   :func:`savgs_drake.synthesis.recipes.design_linearisation`) or ``plant="thesis-qcl"`` (the QCL printed
   in seed 4.3.1, in its Table 4.1 reading: deflections and road height in cm), with the retuned
   weights (``hinf_quarter_car.yaml``) or the seed 4.3.3 ones (``hinf_quarter_car_thesis.yaml``);
-* ``car="full"``: F-SAVGS (:func:`savgs_drake.synthesis.hinf_full_car.design_full_car`) on our FCL. There is
+* ``car="full"``: F-SAVGS (:func:`savgs_drake.synthesis.hinf_full_car.design_full_car`) on our FCL
+  (:func:`savgs_drake.synthesis.recipes.design_fcl`: its dampers at their slope at rest). There is
   one full-car weights file, ``hinf_full_car.yaml``: it *is* the seed 5.3.2 set (plus the scalings
   the thesis does not give), never retuned, so ``weights="retuned"`` and ``"thesis"`` both name it.
 
@@ -22,11 +23,10 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear.corner import LinearCorner
-from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.params import ParameterError, models_dir
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, GAMMA_TOL, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
-from savgs_drake.synthesis.recipes import design_linearisation
+from savgs_drake.synthesis.recipes import design_fcl, design_linearisation
 
 PLANTS = {"quarter": ("ours", "thesis-qcl"), "full": ("ours",)}
 """Plants allowed for each car."""
@@ -116,7 +116,7 @@ def synthesise(car: str = "quarter", plant: str = "ours", weights: str = "retune
         t0 = time.perf_counter()
         design = design_quarter_car(lin, w)
     else:
-        fcl = linearise_full_car(90.0, road_input="height")
+        fcl = design_fcl()
         w = load_full_car_weights(models_dir() / weights_file)
         t0 = time.perf_counter()
         design = design_full_car(fcl, w)

@@ -33,6 +33,7 @@ import scipy.linalg.lapack
 import scipy.optimize
 
 from savgs_drake.linear.corner import LinearCorner
+from savgs_drake.linear.lti import stable_part
 from savgs_drake.params import ParameterError, _check, _positive, load_model_yaml
 
 DESIGN_RELAXATION = 1.1
@@ -273,15 +274,27 @@ class HinfSolution:
     """The measured norm of F_l(P, K): stable and below ``gamma``."""
     iterations: int
     """Number of gammas tried (sb10ad runs)."""
+    unstable_poles_dropped: int = 0
+    """Poles of the central controller in the right half plane that ``K`` leaves out (its stable
+    part, :func:`solve_hinf`'s ``stable_controller``)."""
 
 
 def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
                relax: float | None = DESIGN_RELAXATION, tol: float = GAMMA_TOL,
-               label: str = "the generalised plant") -> HinfSolution:
+               label: str = "the generalised plant", stable_controller: bool = True
+               ) -> HinfSolution:
     """Verified H-infinity synthesis: our own bisection on gamma, each gamma checked.
 
     A gamma is accepted only if sb10ad (job 4, that gamma) returns its central controller K, K
     stabilises F_l(P, K) and the norm of F_l(P, K) measured by :func:`peak_gain` is below gamma.
+    With ``stable_controller`` (the default) K is the central controller's stable part
+    (:func:`savgs_drake.linear.lti.stable_part`) whenever the central controller has poles in the
+    right half plane, and that K is what is verified. Why: the quarter-car central controllers
+    have two slow unstable poles (+0.07 and +1.15 rad/s at the QA-SAVGS design) that only the
+    loop's low-frequency gain holds; a 14 % loss of that gain (1.35 dB) frees them, and on the
+    full car, where a corner's link moves its deflection less (the body is held by the other
+    three corners), Q1- and Q2-SAVGS drifted at +0.1 to +0.9 /s. The stable part differs from the
+    central controller only below ~0.3 Hz (measured) and costs ~2 % of closed-loop norm.
     sb10ad's own bisection (job 1) is not used: it trusts Riccati solutions that are numerically
     singular and so accepts gammas far below the optimum (on the thesis QCL with the seed weights
     it reports 1.25 while the true optimum is 2.54; the controller it returns there reaches 3.0).
@@ -305,41 +318,42 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     iterations = 0
 
     def attempt(gamma):
-        """(K, closed-loop PeakGain) or (None, reason of the rejection)."""
+        """(K, closed-loop PeakGain, poles dropped) or (None, reason of the rejection, 0)."""
         nonlocal iterations
         iterations += 1
         try:
             out = sb10ad(n, m, p, ncon, nmeas, gamma, P.A, P.B, P.C, P.D, job=4)
         except (SlycotError, ValueError) as err:
-            return None, f"sb10ad returns no controller ({' '.join(str(err).split())[:120]})"
-        K = control.ss(*out[1:5])
+            return None, f"sb10ad returns no controller ({' '.join(str(err).split())[:120]})", 0
+        K, dropped = control.ss(*out[1:5]), 0
+        if stable_controller:
+            K, dropped = stable_part(K)
         cl = peak_gain(lft(P, K, nmeas, ncon), stop_above=gamma)
         if cl.verifies(gamma):
-            return K, cl
+            return K, cl, dropped
         return None, ("the closed loop is unstable" if not cl.stable else
-                      f"the closed-loop norm is {cl.norm:.6g} >= gamma")
+                      f"the closed-loop norm is {cl.norm:.6g} >= gamma"), 0
 
-    K_max, cl_max = attempt(gamma_max)
-    if K_max is None:
+    top = attempt(gamma_max)
+    if top[0] is None:
         raise InfeasibleSynthesis(f"no verified H-infinity controller for {what} with gamma <= "
-                                  f"gamma_max = {gamma_max:g}: at gamma_max {cl_max}")
-    lo, hi, best = max(feedthrough_bound(P, nmeas, ncon), GAMMA_FLOOR * gamma_max), gamma_max, \
-        (K_max, cl_max)
+                                  f"gamma_max = {gamma_max:g}: at gamma_max {top[1]}")
+    lo, hi, best = max(feedthrough_bound(P, nmeas, ncon), GAMMA_FLOOR * gamma_max), gamma_max, top
     while hi > lo * (1 + tol):
         mid = math.sqrt(lo * hi)
-        K, cl = attempt(mid)
-        if K is None:
+        found = attempt(mid)
+        if found[0] is None:
             lo = mid
         else:
-            hi, best = mid, (K, cl)
+            hi, best = mid, found
     gamma_opt = hi
     if relax is None:
-        return HinfSolution(best[0], gamma_opt, gamma_opt, best[1], iterations)
+        return HinfSolution(best[0], gamma_opt, gamma_opt, best[1], iterations, best[2])
     gamma = min(relax * gamma_opt, gamma_max)
     while True:
-        K, cl = (K_max, cl_max) if gamma >= gamma_max else attempt(gamma)
+        K, cl, dropped = top if gamma >= gamma_max else attempt(gamma)
         if K is not None:
-            return HinfSolution(K, gamma, gamma_opt, cl, iterations)
+            return HinfSolution(K, gamma, gamma_opt, cl, iterations, dropped)
         gamma = min(gamma * 1.1, gamma_max)
 
 
@@ -443,6 +457,8 @@ class HinfDesign:
     """The measured norm of F_l(P, K_inf) that verified ``gamma``."""
     iterations: int
     """Gammas tried by the synthesis."""
+    unstable_poles_dropped: int = 0
+    """Right-half-plane poles of the central controller left out of ``K_inf`` (its stable part)."""
     n_measurements = 2
     n_controls = 1
 
@@ -463,7 +479,8 @@ def verification_json(design) -> dict:
     return {"closed_loop_norm": cl.norm, "verified": cl.verifies(design.gamma),
             "ab13dd_norm": cl.ab13dd, "ab13dd_agrees": cl.ab13dd_agrees,
             "peak_frequency_hz": cl.frequency_rad_per_s / (2 * math.pi),
-            "bisection_iterations": design.iterations}
+            "bisection_iterations": design.iterations,
+            "unstable_poles_dropped": design.unstable_poles_dropped}
 
 
 def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = None) -> HinfDesign:
@@ -478,7 +495,8 @@ def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = No
     cm = w.units.deflection_m
     K = control.ss(K_th.A, K_th.B @ np.diag([1.0, 1 / cm]), K_th.C, K_th.D @ np.diag([1.0, 1 / cm]))
     return HinfDesign(gamma=sol.gamma, gamma_opt=sol.gamma_opt, K_inf=sol.K, K=K, P=P, plant_si=G,
-                      weights=w, closed_loop=sol.closed_loop, iterations=sol.iterations)
+                      weights=w, closed_loop=sol.closed_loop, iterations=sol.iterations,
+                      unstable_poles_dropped=sol.unstable_poles_dropped)
 
 
 def closed_loop_hinf_norm(design) -> float:

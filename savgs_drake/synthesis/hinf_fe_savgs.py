@@ -96,6 +96,8 @@ class FeDesign:
     weights: FeWeights
     closed_loop: PeakGain
     iterations: int
+    unstable_poles_dropped: int = 0
+    """Right-half-plane poles of the central controller left out (:func:`hinf.solve_hinf`)."""
     n_measurements = N_MEASUREMENTS
     n_controls = N_CORNERS
 
@@ -234,4 +236,5 @@ def design_fe_savgs(model: Fecl, weights: FeWeights | None = None) -> FeDesign:
     pre = control.append(*([integ] * N_CORNERS + [one] * (N_MEASUREMENTS - N_CORNERS)))
     K = control.series(pre, sol.K)
     return FeDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, control.ss(K.A, K.B, K.C, K.D),
-                    P, w, sol.closed_loop, sol.iterations)
+                    P, w, sol.closed_loop, sol.iterations,
+                    sol.unstable_poles_dropped)

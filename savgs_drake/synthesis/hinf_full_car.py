@@ -83,6 +83,8 @@ class FullCarDesign:
     closed_loop: PeakGain
     """The measured norm of F_l(P, K_inf) that verified ``gamma``."""
     iterations: int
+    unstable_poles_dropped: int = 0
+    """Right-half-plane poles of the central controller left out (:func:`hinf.solve_hinf`)."""
     n_measurements = 7
     n_controls = N_CORNERS
 
@@ -145,4 +147,5 @@ def design_full_car(fcl_height, weights: FullCarWeights | None = None) -> FullCa
                                                 w.w_rot_meas.ss()]))
     K = control.series(pre, sol.K)
     return FullCarDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, control.ss(K.A, K.B, K.C, K.D),
-                         P, w, sol.closed_loop, sol.iterations)
+                         P, w, sol.closed_loop, sol.iterations,
+                         sol.unstable_poles_dropped)

@@ -6,11 +6,23 @@ weights) that never run a simulation.
   coefficient -E[F v] / E[v^2] of the nonlinear passive quarter car on the chapter-4 random road,
   a calibration result stored in the corner's YAML (``damper.road_equivalent_Ns_per_m``, written by
   ``savgs-drake calibrate-damper --road-equivalent --write``; a test re-measures it);
-* Q1-SAVGS: that design for each axle; Q2-SAVGS (seed Table 3.7): the same weights on each axle's
-  hand-derived QECL;
-* F-SAVGS (seed 5.3): the design on our FCL; FE-SAVGS (seed 6.2): on the FECL, with each axle's
-  alpha/beta conversion table; FE-PID-SAVGS (seed 7.1): its own FE design and the attitude PID's
-  gains; PID-SAVGS: the gains alone.
+* Q1-SAVGS: the same weights on each axle's corner, linearised with the damper's slope at rest
+  (:func:`at_rest_corner`, below); Q2-SAVGS (seed Table 3.7): the same weights on each axle's
+  hand-derived QECL with the road-equivalent damper;
+* F-SAVGS (seed 5.3): the design on our FCL, its dampers at their slope at rest; FE-SAVGS
+  (seed 6.2): on the FECL, with each axle's alpha/beta conversion table; FE-PID-SAVGS (seed 7.1):
+  its own FE design and the attitude PID's gains; PID-SAVGS: the gains alone.
+
+Why the two full-car H-infinity designs on the corner linearisation (F, Q1) see the damper at
+rest, c0 = c / 0.41 (the digressive curve's steepest slope), not c or the road equivalent: the
+link's motion reaches the body through the damper, and above ~50 Hz that path closes a loop
+(link rate -> damper force -> body and corner accelerations -> controller) whose gain is the
+damper's slope. Designed with c, F-SAVGS met c0 = 2.44 c at the trim and went unstable at
+75.3 Hz (|z| 1.0104, zeta -0.022: `linearise --closed-loop`); Q1-SAVGS on the road equivalent
+(1.47 c) kept 0.2 % damping at 79 Hz with the dampers x1.2. Designed on c0, the slope can only
+fall from there (faster strokes), and every point of payload 0..+20 % x damper 0.8..1.2 is stable
+at rest and on the linear damper (tests/test_stability.py). Smooth roads, where the strokes are
+slow, see nearly c0 too: on road A both schemes gained RCI (measured in the README, chapter 5).
 
 Every design returned is a typed dataclass that pickles (with cloudpickle: python-control state
 spaces hold lambdas), so the scheme registry can cache it on disk
@@ -62,6 +74,14 @@ def design_corner(corner: str | Path | Corner = "rear", damper_Ns_per_m: float |
     return with_damper_coefficient(params, c)
 
 
+def at_rest_corner(corner: str | Path | Corner = "rear") -> Corner:
+    """The corner parameters with a linear damper of the nonlinear curve's slope at rest, c0 (the
+    damper a linearisation at the trim sees; the full-car designs' synthesis plant, module
+    docstring)."""
+    params = corner if isinstance(corner, Corner) else load_corner(corner)
+    return with_damper_coefficient(params, params.damper.c0_Ns_per_m)
+
+
 def design_linearisation(corner: str | Path | Corner = "rear", damper_Ns_per_m: float | None = None):
     """The chapter-4 synthesis plant: our linearisation of :func:`design_corner` at 90 deg (the
     design, the weight sweep and the H2 bound share it)."""
@@ -89,14 +109,24 @@ class AxleDesigns:
 
 
 def q1_savgs_design() -> AxleDesigns:
-    """Q1-SAVGS (seed 4.4.2, method 1): the chapter-4 design on each axle's corner."""
-    return AxleDesigns(*(quarter_car_design(axle) for axle in AXLES))
+    """Q1-SAVGS (seed 4.4.2, method 1): the chapter-4 weights on each axle's corner at 90 deg,
+    its damper at its slope at rest (:func:`at_rest_corner`)."""
+    return AxleDesigns(*(quarter_car_design(axle, linearisation=linearise(at_rest_corner(axle), 90.0))
+                         for axle in AXLES))
+
+
+def design_fcl():
+    """The F-SAVGS synthesis plant: our FCL at 90 deg in road-height form, its dampers at their
+    slope at rest (:func:`at_rest_corner`)."""
+    return linearise_full_car(90.0, road_input="height", front=at_rest_corner("front"),
+                              rear=at_rest_corner("rear"))
 
 
 def full_car_design(weights: str | Path | None = None, *, fcl=None):
-    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None) at 90 deg with
-    the weights file ``weights`` (None: ``hinf_full_car.yaml``)."""
-    fcl = linearise_full_car(90.0, road_input="height") if fcl is None else fcl
+    """F-SAVGS: the design on our FCL (road-height form, ``fcl``: computed when None, its dampers
+    at their slope at rest, :func:`at_rest_corner`) at 90 deg with the weights file ``weights``
+    (None: ``hinf_full_car.yaml``)."""
+    fcl = design_fcl() if fcl is None else fcl
     return design_full_car(fcl, load_full_car_weights(weights or None))
 
 
