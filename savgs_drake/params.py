@@ -531,7 +531,9 @@ def load_model_yaml(schema, name_or_path, stem):
 
 
 MAX_PAYLOAD_KG = 1000.0
-DAMPER_SCALE_RANGE = (0.5, 2.0)
+DAMPER_SCALE_RANGE = (0.5, 3.0)
+"""x every damper's coefficient: up to 3 so that the linear damper reaches 1.2 x the digressive
+curve's slope at rest (c0 = 2.44 c) and road A's equivalent (2.16 c) in the stability sweep."""
 
 
 def check_variation(payload_kg: float, damper_scale: float):

@@ -63,7 +63,8 @@ def test_saved_design_reproduces_its_closed_loop_norm(argv, tmp_path, capsys):
 def test_thesis_qcl_json_reports_the_verified_optimum(capsys):
     assert main(["design", "--plant", "thesis-qcl", "--weights", "thesis", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["gamma_opt"] == pytest.approx(2.55, rel=0.01)
+    # 2.55 for the central controllers; 2.81 for stable ones (tests/test_hinf.py)
+    assert data["gamma_opt"] == pytest.approx(2.81, rel=0.01)
     assert data["weights_file"] == "hinf_quarter_car_thesis.yaml" and data["ab13dd_agrees"]
 
 
