@@ -26,7 +26,9 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
 * ``linearise --corner {front,rear} [--angle-deg 90] [--save FILE.npz]``: reduced LTI model;
 * ``linearise --closed-loop --car {quarter,full} --scheme S [--damper-model {nonlinear,linear}]``:
   the scheme's whole nonlinear closed loop linearised at its trim (discrete): n_states, stable,
-  max_abs_eigenvalue and the five least-damped modes;
+  max_abs_eigenvalue and the five least-damped modes; ``--margins`` adds ``loop_margins``, each
+  link-reference loop's gain, phase, delay and disk margins (loop at a time) and the disk margin
+  of all of them at once;
 * ``actuator --corner {front,rear} [--profile full_car|chapter4] [--seed N]``: inner-loop
   bandwidth and a standard aggressive run on the loaded corner (limits, energy balance);
 * ``sweep --scheme S [S ...] --road {A..H} (--seeds N ... | --seed-count N) [--speed-kmh V ...]
@@ -239,7 +241,10 @@ def _parser(with_schemes: bool = True):
     lin.add_argument("--scheme", help="with --closed-loop; " + listed())
     lin.add_argument("--damper-model", choices=["nonlinear", "linear"], default="nonlinear",
                      help="with --closed-loop: the plant's damper (nonlinear: the simulated one, "
-                          "linearised at rest; linear: the synthesis model's)")
+                          "linearised at rest; linear: the calibrated c, road C's equivalent)")
+    lin.add_argument("--margins", action="store_true",
+                     help="with --closed-loop (an actuated scheme): loop_margins, each link-"
+                          "reference loop's gain, phase, delay and disk margins")
     act = sub.add_parser("actuator", help="actuator + inner loop on the loaded corner: "
                          "bandwidth and a standard aggressive run")
     act.add_argument("--corner", choices=["front", "rear"], default="rear")
@@ -449,9 +454,10 @@ def _cmd_linearise(args):
     from savgs_drake.linear.corner import linearise
 
     if (args.scheme is not None or args.car != "quarter" or args.damper_model != "nonlinear"
-            or args.payload_kg != 0.0 or args.damper_scale != 1.0 or args.no_cache):
-        raise ParameterError("--car, --scheme, --damper-model, --payload-kg, --damper-scale and "
-                             "--no-cache apply only with --closed-loop")
+            or args.payload_kg != 0.0 or args.damper_scale != 1.0 or args.no_cache
+            or args.margins):
+        raise ParameterError("--car, --scheme, --damper-model, --payload-kg, --damper-scale, "
+                             "--margins and --no-cache apply only with --closed-loop")
     lin = linearise(args.corner, args.angle_deg)
     if args.save is not None:
         lin.save(args.save)
@@ -691,19 +697,32 @@ def _equivalent_model(args):
 
 
 def _closed_loop(args):
-    from savgs_drake.studies.closed_loop import closed_loop
+    from savgs_drake.diagrams import schemes
+    from savgs_drake.studies.closed_loop import closed_loop, loop_margins, open_loop
 
     scheme = _checked_scheme(args)
     if args.save is not None or args.corner != "rear" or args.angle_deg != 90.0:
         raise ParameterError("--save, --corner and --angle-deg do not apply with --closed-loop "
                              "(the closed loop is linearised at its 90 deg trim)")
-    data = closed_loop(args.car, scheme, damper_model=args.damper_model, payload_kg=args.payload_kg,
-                       damper_scale=args.damper_scale, use_cache=not args.no_cache).as_json()
+    if args.margins and not schemes.get(scheme).actuated:
+        raise ParameterError(f"--margins: --scheme = {scheme!r} drives no links, so it has no "
+                             "link-reference loop; allowed: an actuated scheme")
+    variation = {"damper_model": args.damper_model, "payload_kg": args.payload_kg,
+                 "damper_scale": args.damper_scale, "use_cache": not args.no_cache}
+    data = closed_loop(args.car, scheme, **variation).as_json()
+    text = ""
+    if args.margins:
+        corners = ["corner"] if args.car == "quarter" else [
+            "front_left", "front_right", "rear_left", "rear_right"]
+        margins = loop_margins(open_loop(args.car, scheme, **variation), corners)
+        data["loop_margins"] = [m.as_json() for m in margins]
+        text = "\nloop margins (loop at a time; 'all': every loop at once):\n" + "\n".join(
+            f"  {m.describe()}" for m in margins)
     modes = "\n".join(f"  {m['frequency_hz']:.4g} Hz, zeta {m['damping_ratio']:.4f}"
                       for m in data["modes"])
     _print(args, data, f"{args.car} car, {scheme}, closed loop: {data['n_states']} states, "
                        f"{'stable' if data['stable'] else 'UNSTABLE'} (max |z| "
-                       f"{data['max_abs_eigenvalue']:.6f}); least-damped modes:\n{modes}")
+                       f"{data['max_abs_eigenvalue']:.6f}); least-damped modes:\n{modes}{text}")
 
 
 def _refuse_flags(args, flags, why):

@@ -74,3 +74,24 @@ def test_cli_closed_loop_json(capsys):
     assert any(1.5 < m["frequency_hz"] < 3.0 for m in data["modes"])
     assert main(["linearise", "--closed-loop", "--car", "full", "--scheme", "qa-savgs"]) == 2
     assert "--scheme = 'qa-savgs' is not one of" in capsys.readouterr().err
+    assert main(["linearise", "--closed-loop", "--car", "quarter", "--scheme", "passive",
+                 "--margins"]) == 2
+    assert "--margins: --scheme = 'passive' drives no links" in capsys.readouterr().err
+
+
+def test_cli_closed_loop_margins_json(capsys):
+    """``--margins``: one row per link-reference loop and one for all at once; margins that do
+    not exist are null."""
+    assert main(["linearise", "--closed-loop", "--car", "quarter", "--scheme", "qa-savgs",
+                 "--margins", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    corner, every = data["loop_margins"]
+    assert corner["loop"] == "corner" and every["loop"] == "all"
+    assert set(corner) == {"loop", "gain_margin_db", "phase_margin_deg", "crossover_hz",
+                           "delay_margin_ms", "disk_margin", "disk_gain_margin_db",
+                           "disk_phase_margin_deg"}
+    assert every["gain_margin_db"] is None and every["disk_margin"] == corner["disk_margin"]
+    # The disk's gain and phase follow from its size (balanced disk, skew 0).
+    a = corner["disk_margin"]
+    assert corner["disk_gain_margin_db"] == pytest.approx(20 * np.log10((2 + a) / (2 - a)))
+    assert 0.4 < a and corner["delay_margin_ms"] > 5.0

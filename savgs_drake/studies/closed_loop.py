@@ -78,7 +78,10 @@ class Margins:
     gain_margin_db: float
     """Smallest gain change (dB, either sign: negative is a gain reduction) that destabilises."""
     phase_margin_deg: float
+    """Smallest phase change that takes a gain crossover onto -1, either sign (python-control's:
+    180 deg + the loop's phase there; negative: a phase lead of that much)."""
     crossover_hz: float
+    """The gain crossover of ``phase_margin_deg``."""
     delay_margin_ms: float
     """The extra loop delay that destabilises (over every gain crossover)."""
     disk_margin: float
@@ -86,7 +89,18 @@ class Margins:
     disk_phase_margin_deg: float
 
     def as_json(self):
-        return dc.asdict(self)
+        """JSON-safe: a margin that does not exist (no crossover: inf; the ``all`` row's classical
+        margins) is None."""
+        return {k: None if isinstance(v, float) and not np.isfinite(v) else v
+                for k, v in dc.asdict(self).items()}
+
+    def describe(self) -> str:
+        disk = (f"disk {self.disk_margin:.3f} ({self.disk_gain_margin_db:.2f} dB, "
+                f"{self.disk_phase_margin_deg:.1f} deg)")
+        if self.loop == "all":
+            return f"{self.loop}: {disk}"
+        return (f"{self.loop}: gain {self.gain_margin_db:.2f} dB, phase {self.phase_margin_deg:.1f} "
+                f"deg at {self.crossover_hz:.3g} Hz, delay {self.delay_margin_ms:.1f} ms, {disk}")
 
 
 def _db(g):
