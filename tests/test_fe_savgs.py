@@ -9,8 +9,8 @@ from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.synthesis.hinf import GAMMA_TOL
-from savgs_drake.synthesis.recipes import AxleDesigns, quarter_car_design
 from savgs_drake.synthesis.hinf_fe_savgs import design_fe_savgs, fecl_closed_loop, load_fe_weights
+from savgs_drake.synthesis.recipes import AxleDesigns, quarter_car_design
 from savgs_drake.testing import assert_stable
 
 

@@ -3,8 +3,8 @@
 
 import numpy as np
 import pytest
-
 from savgs_drake.diagrams import schemes
+
 from savgs_drake.studies.closed_loop import closed_loop, loop_margins, open_loop
 from savgs_drake.studies.stability import road_equivalent_scale, stability_sweep
 
