@@ -113,14 +113,10 @@ def test_chapter5_short(tmp_path, q1_designs, f_design):
     assert [(r["scheme"], r["damper_scale"]) for r in rob] == [
         (s, d) for _, d in BOX for s in ("q1-savgs", "f-savgs")]
     for r in rob:
-        # The measured state of each loop over the box (README, robustness): F-SAVGS stable with
-        # its road-equivalent damper at every point; Q1-SAVGS's four slow real modes grow at every
-        # point, as at the nominal car (a recorded miss), |z| just above 1, never a fast blow-up.
-        z = r["poles"]["max_abs_eigenvalue"]
-        if r["scheme"] == "f-savgs":
-            assert r["poles"]["stable"] and z < 1.0, r["poles"]
-        else:
-            assert not r["poles"]["stable"] and 1.0 < z < 1.002, r["poles"]
+        # Both loops stable at every point of the box, with the calibrated damper and at rest
+        # (tests/test_stability.py sweeps every scheme further).
+        assert r["poles"]["stable"] and r["poles"]["max_abs_eigenvalue"] < 1.0, r["poles"]
+        assert r["poles_at_rest"]["stable"], r["poles_at_rest"]
     page = (tmp_path / "report.html").read_text()  # one file: the figures inline, nothing fetched
     assert page.count("data:image/png;base64,") == 7 and 'src="http' not in page
     assert "<h2>Robustness: payload and damper spread</h2>" in page

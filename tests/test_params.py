@@ -14,6 +14,7 @@ from savgs_drake.params import (
     load_vehicle,
     models_dir,
 )
+from savgs_drake.synthesis.h2_design import load_h2_weights
 from savgs_drake.synthesis.hinf import load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import load_full_car_weights
@@ -35,6 +36,7 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "attitude_pid": load_attitude_pid,
     "attitude_pid_thesis": load_attitude_pid,
     "single_track": load_single_track,
+    "h2_quarter_car": load_h2_weights,
 }
 
 

@@ -24,8 +24,8 @@ def test_the_variation_moves_what_it_says_and_nothing_else():
     soft = varied_corner(c, damper_scale=0.8)
     assert soft.damper.linear_Ns_per_m == pytest.approx(0.8 * c.damper.linear_Ns_per_m)
     assert soft.spring_stiffness_N_per_m == c.spring_stiffness_N_per_m
-    with pytest.raises(ParameterError, match="damper_scale = 3.0 is outside"):
-        varied_corner(c, damper_scale=3.0)
+    with pytest.raises(ParameterError, match="damper_scale = 3.5 is outside"):
+        varied_corner(c, damper_scale=3.5)
     with pytest.raises(ParameterError, match="payload_kg = -1.0 is outside"):
         varied_vehicle(v, payload_kg=-1.0)
 

@@ -41,6 +41,7 @@ from savgs_drake.linear.full_car import linearise_full_car
 from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
 from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
+from savgs_drake.synthesis.h2_design import design_h2, load_h2_weights
 from savgs_drake.synthesis.hinf import HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
@@ -94,6 +95,13 @@ def quarter_car_design(corner: str | Path | Corner = "rear", weights: str | Path
     of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
     lin = design_linearisation(corner) if linearisation is None else linearisation
     return design_quarter_car(lin, load_weights(weights or None))
+
+
+def h2_savgs_design(corner: str | Path | Corner = "rear", weights: str | Path | None = None):
+    """H2-SAVGS: the H2 bound's frontier controller (:mod:`savgs_drake.synthesis.h2_design`) on
+    :func:`design_linearisation` of ``corner`` with the weights file ``weights`` (None:
+    ``h2_quarter_car.yaml``)."""
+    return design_h2(design_linearisation(corner), load_h2_weights(weights or None))
 
 
 @dc.dataclass
