@@ -652,15 +652,18 @@ def _design(args):
     if ours:
         from savgs_drake.diagrams import schemes
         from savgs_drake.studies.designs import scheme_design
+        from savgs_drake.synthesis.h2_design import H2Design
         from savgs_drake.synthesis.hinf import HinfDesign
         from savgs_drake.synthesis.hinf_full_car import FullCarDesign
         from savgs_drake.synthesis.recipes import FeSavgsDesign
 
         scheme = schemes.get(_checked_scheme(args), args.car)
+        if scheme.design_type is H2Design:
+            return _h2_design(args, scheme)
         one_synthesis = (HinfDesign, FullCarDesign, FeSavgsDesign)
         if not (isinstance(scheme.design_type, type) and issubclass(scheme.design_type, one_synthesis)):
             raise ParameterError(f"--scheme = {scheme.name!r}: its design is not one H-infinity "
-                                 "synthesis (give qa-savgs, f-savgs or fe-savgs)")
+                                 "or H2 synthesis (give qa-savgs, h2-savgs, f-savgs or fe-savgs)")
         got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
         run = DesignRun(args.car, args.plant, args.weights, scheme.weights_file,
                         getattr(got.design, "hinf", got.design), float(round(got.seconds, 3)),
@@ -677,6 +680,32 @@ def _design(args):
                        f"{data['closed_loop_norm']:.5g} "
                        f"({'verified' if data['verified'] else 'NOT verified'}), controller order "
                        f"{data['order']}, {data['synthesis_time_s']:.2f} s; {which}"
+                       + (f"\nwritten to {args.save}" if args.save is not None else ""))
+
+
+def _h2_design(args, scheme):
+    """``design --scheme h2-savgs``: the H2 design's norm, order and verification; ``--save``
+    writes its controller K_A..K_D."""
+    from savgs_drake.atomic import atomic_save_npz
+    from savgs_drake.studies.designs import scheme_design
+
+    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    d = got.design
+    data = {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
+            **d.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
+            "design_key": got.key, "design_source": got.source}
+    if args.save is not None:
+        atomic_save_npz(args.save, K_A=d.K.A, K_B=d.K.B, K_C=d.K.C, K_D=d.K.D,
+                        n_measurements=d.n_measurements, n_controls=d.n_controls,
+                        h2_norm=d.h2_norm)
+    _print(args, data, f"{args.car} car, {scheme.name} ({scheme.weights_file}): H2 norm "
+                       f"{data['h2_norm']:.5g} (cost {data['cost']:.6g}, Riccati "
+                       f"{data['cost_riccati']:.6g}: {'verified' if data['verified'] else 'NOT verified'}), "
+                       f"controller order {data['order']}; on the synthesis plant RCI "
+                       f"{data['linear_rci_improvement_pct']:.1f} %, RHI "
+                       f"{data['linear_rhi_improvement_pct']:.1f} % at "
+                       f"{data['linear_link_rate_rms_rad_per_s']:.2f} rad/s rms; design "
+                       f"{got.key} ({got.source})"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
 
 

@@ -4,7 +4,8 @@ As QA-SAVGS (the PMSM actuator and inner position loop follow an integrated, sat
 reference from the sprung acceleration and the suspension deflection), with the controller of
 the H2 bound's frontier at the rms link rate of ``h2_quarter_car.yaml``
 (:func:`savgs_drake.synthesis.recipes.h2_savgs_design`, on the same synthesis plant as QA-SAVGS
-and the bound). The reference integrates without a washout, as the synthesis plant does.
+and the bound). The reference leaks back to the trim with the design's washout, which the
+synthesis plant carries too.
 """
 
 from savgs_drake.diagrams.schemes import Scheme
@@ -25,7 +26,8 @@ def add(rig, design):
     ref = rig.add("h2_savgs_controller", make_hinf_link_reference(
         design.K, time_step_s=rig.time_step_s,
         trim_outputs=[0.0, rig.trim.outputs["suspension_deflection_m"]],
-        trim_angle_rad=rig.trim_angle_rad, angle_min_rad=lo, angle_max_rad=hi, washout_hz=0.0))
+        trim_angle_rad=rig.trim_angle_rad, angle_min_rad=lo, angle_max_rad=hi,
+        washout_hz=design.weights.link_washout_hz))
     for name in MEASUREMENTS:
         rig.connect(rig.measurement(name), ref.GetInputPort(name))
     return ref.GetOutputPort("link_angle_reference_rad")

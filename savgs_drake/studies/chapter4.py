@@ -65,12 +65,15 @@ class Chapter4Setup:
     damper_Ns_per_m: float
     linearisation: object
     design: object
+    h2_design: object = None
+    """H2-SAVGS's design (:mod:`savgs_drake.synthesis.h2_design`), on the same synthesis plant."""
 
 
 def chapter4_setup(corner: str = "rear") -> Chapter4Setup:
     c = design_damper_Ns_per_m(corner)
     lin = design_linearisation(corner, c)
-    return Chapter4Setup(c, lin, scheme_design("qa-savgs", "quarter", corner=corner).design)
+    return Chapter4Setup(c, lin, scheme_design("qa-savgs", "quarter", corner=corner).design,
+                         scheme_design("h2-savgs", "quarter", corner=corner).design)
 
 
 def run_chapter4(seeds=(0, 1, 2), durations=None, *, runner: Runner | None = None,
@@ -114,6 +117,32 @@ def _frontier_case(scale, seed, duration_s, passive, linearisation):
             "link_rate_rms_rad_per_s": metrics.rms(run.signals["link_speed_rad_per_s"]),
             "limits_violated": m["limits_violated"],
             "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
+
+
+def _h2_case(seed, duration_s, passive, design, linearisation):
+    """H2-SAVGS on the random road of ``seed``, scored against that road's ``passive`` metrics,
+    with the H2 bound at the rms link rate it measured (a dask-able case)."""
+    run = run_case("h2-savgs", "random", seed=seed, duration_s=duration_s, design=design)
+    m = run.metrics
+    rate = metrics.rms(run.signals["link_speed_rad_per_s"])
+    return {"seed": seed, "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
+            "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
+            "link_rate_rms_rad_per_s": rate, "h2_bound_rci_pct": h2_at(rate, linearisation),
+            "power_mean_W": m["power_mean_W"], "limits_violated": m["limits_violated"],
+            "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
+
+
+def run_h2_savgs(runs, durations=None, *, runner: Runner | None = None,
+                 setup: Chapter4Setup | None = None) -> dict:
+    """H2-SAVGS on every random-road seed of ``runs`` (the chapter's, for their passive metrics):
+    its design's own figures on the synthesis plant (``design``) and one row per seed."""
+    runner = runner or Runner()
+    setup = setup or chapter4_setup()
+    passive = runs["random"]["passive"]
+    cases = [(p.config.road.seed, (durations or {}).get("random"), p.metrics, setup.h2_design,
+              setup.linearisation) for p in passive]
+    runner.log(f"[h2-savgs] {len(cases)} random-road runs")
+    return {"design": setup.h2_design.as_json(), "rows": runner.map(_h2_case, cases, desc="h2-savgs")}
 
 
 def run_frontier(seed=0, duration_s=None, *, passive=None, runner: Runner | None = None,
@@ -180,13 +209,14 @@ def _short(summary, case):
     return short_record(min(r["passive"]["duration_s"] for r in summary[case]), DEFAULT_DURATIONS_S[case])
 
 
-def checks(summary, chosen=None) -> list:
+def checks(summary, chosen=None, h2=None) -> list:
     """The issue's targets as :class:`Check`, each with the measured value, met or missed, and the
     reason of a miss: a record shorter than the case's default one (the records the targets are
     stated on; :func:`savgs_drake.studies.results.short_record`) for the figures of a record (rms,
     amplitudes, settling, mean power), or a recorded miss. A limit broken or a link out of range
     is a miss on any record. ``chosen``: the design's mean figures beside the H2 bound
-    (:func:`study_chapter4`), for the stretch target."""
+    (:func:`study_chapter4`), for the stretch target; ``h2``: H2-SAVGS's runs
+    (:func:`run_h2_savgs`), for its targets (issue 22)."""
     res = []
     rnd = summary["random"]
     rci = [r["improvement_pct"]["rci_m_per_s2"] for r in rnd]
@@ -216,6 +246,23 @@ def checks(summary, chosen=None) -> list:
         p = max(r["qa-savgs"]["power_mean_W"] for r in summary[case])
         res.append(Check(f"{case}: mean electrical power < 220 W", f"{p:.1f} W", p < 220.0,
                          _short(summary, case)))
+    if h2 is not None:
+        rows = h2["rows"]
+        res.append(Check(
+            f"H2-SAVGS random road RCI >= {TARGET_RCI_PCT:.0f}% with RHI not worse than passive "
+            "(every seed)", ", ".join(f"{r['rci_improvement_pct']:.1f}% / {r['rhi_improvement_pct']:+.1f}%"
+                                      for r in rows),
+            all(r["rci_improvement_pct"] >= TARGET_RCI_PCT and r["rhi_improvement_pct"] >= 0.0
+                for r in rows), _short(summary, "random")))
+        gaps = [r["h2_bound_rci_pct"] - r["rci_improvement_pct"] for r in rows]
+        res.append(Check(
+            "H2-SAVGS within 3 points of the H2 bound at its own rms link rate (every seed)",
+            ", ".join(f"{g:.1f} points below at {r['link_rate_rms_rad_per_s']:.2f} rad/s"
+                      for g, r in zip(gaps, rows, strict=True)),
+            all(g <= 3.0 for g in gaps), _short(summary, "random")))
+        broken = [r["seed"] for r in rows if r["limits_violated"]]
+        res.append(Check("H2-SAVGS: no actuator limit broken", "none" if not broken else
+                         ", ".join(f"seed {s}" for s in broken), not broken))
     if chosen is not None:
         gap = chosen["h2_bound_rci_pct"] - chosen["rci_pct"]
         res.append(Check(
@@ -239,9 +286,10 @@ def chosen_design(runs, summary, linearisation) -> dict:
 
 def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = None,
                    setup: Chapter4Setup | None = None) -> ChapterResult:
-    """Chapter 4: every case for both schemes, the frontier and the targets. ``setup``: the rear
-    corner's :func:`chapter4_setup`, computed here when None. ``data``: ``design``, ``setup``,
-    ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`) and ``damper_equivalents``."""
+    """Chapter 4: every case for both schemes, the frontier, H2-SAVGS on the random roads and the
+    targets. ``setup``: the rear corner's :func:`chapter4_setup`, computed here when None.
+    ``data``: ``design``, ``setup``, ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`),
+    ``h2_savgs`` (:func:`run_h2_savgs`) and ``damper_equivalents``."""
     runner = runner or Runner()
     runner.log("design: QA-SAVGS on the road-equivalent linearisation (from the design cache "
                "unless an input changed)")
@@ -252,6 +300,7 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     frontier = run_frontier(seeds[0], (durations or {}).get("random"),
                             passive=runs["random"]["passive"][0].metrics, runner=runner, setup=setup)
     chosen = chosen_design(runs, summary, setup.linearisation)
+    h2 = run_h2_savgs(runs, durations, runner=runner, setup=setup)
     data = {"design": setup.design, "setup": setup, "seeds": tuple(seeds), "frontier": frontier,
-            "chosen": chosen, "damper_equivalents": damper_equivalents(runs)}
-    return ChapterResult("chapter4", runs, summary, checks(summary, chosen), data)
+            "chosen": chosen, "h2_savgs": h2, "damper_equivalents": damper_equivalents(runs)}
+    return ChapterResult("chapter4", runs, summary, checks(summary, chosen, h2), data)

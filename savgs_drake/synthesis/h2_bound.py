@@ -138,6 +138,11 @@ class H2Options:
     """delta of ``link_rate = "actual"``: some weight on the command keeps D12 full rank and the
     command within ~1.2 x the actual link rate (at 3-5 rad/s); RCI is then 0.13 pp below its
     delta -> 0 limit (1e-3: -0.01 pp, but commands 1.6 x and controller poles at ~700 Hz)."""
+    command_rolloff_hz: tuple | None = None
+    """(zero, pole) of a frequency weight W(s) = (s / w_z + 1) / (s / w_p + 1) on the command's
+    rho term (one more plant state): 1 at low frequency, rising to w_p / w_z above the zero, so
+    the controller rolls off there (H2-SAVGS, :mod:`savgs_drake.synthesis.h2_design`). None (the
+    bound): a constant weight."""
 
     def validate(self):
         if self.link_rate not in ("actual", "command"):
@@ -150,6 +155,9 @@ class H2Options:
             if not getattr(self, key) >= 0:
                 raise ValueError(f"{key} = {getattr(self, key)!r} is outside the allowed range "
                                  "[0, inf)")
+        r = self.command_rolloff_hz
+        if r is not None and not (len(r) == 2 and 0 < r[0] < r[1]):
+            raise ValueError(f"command_rolloff_hz = {r!r}: (zero, pole) with 0 < zero < pole")
         return self
 
     @property
@@ -172,6 +180,8 @@ class RmsValues:
     """rms of the actual link rate (after the inner-loop lag)."""
     link_angle_rad: float
     """rms of the link angle deviation from the trim."""
+    weighted_command_rad_per_s: float
+    """rms of W u, the command through ``H2Options.command_rolloff_hz``'s weight (u without it)."""
 
 
 @dc.dataclass
@@ -265,20 +275,26 @@ class H2Problem:
         ng = Gu.nstates
         a = o.road.alpha_rad_s_per_m2 * o.road.speed_m_per_s
         wc = 2 * math.pi * o.road_rolloff_hz
-        n = ng + 2
+        nw = 0 if o.command_rolloff_hz is None else 1
+        n = ng + 2 + nw
         rate = wc * np.array([1.0, -1.0])  # road rate = wc (z - z_f), a row on [z, z_f]
         A = np.zeros((n, n))
         A[:ng, :ng] = Gu.A
-        A[:ng, ng:] = np.outer(Gu.B[:, 0], rate)
-        A[ng:, ng:] = [[-a, 0.0], [wc, -wc]]
+        A[:ng, ng:ng + 2] = np.outer(Gu.B[:, 0], rate)
+        A[ng:ng + 2, ng:ng + 2] = [[-a, 0.0], [wc, -wc]]
         B1 = np.zeros((n, 3))
         B1[ng, 0] = math.sqrt(o.road_rate_intensity)
         B2 = np.zeros((n, 1))
         B2[:ng, 0] = Gu.B[:, 1]
-        Cp = np.zeros((6, n))
+        # Rows: [tyre, acc, susp, link angle, actual link rate, command u, weighted command W u].
+        Cp = np.zeros((7, n))
         Cp[:5, :ng] = Gu.C
-        Cp[:5, ng:] = np.outer(Gu.D[:, 0], rate)
-        Dpu = np.vstack([Gu.D[:, [1]], [[1.0]]])
+        Cp[:5, ng:ng + 2] = np.outer(Gu.D[:, 0], rate)
+        Dpu = np.vstack([Gu.D[:, [1]], [[1.0]], [[1.0]]])
+        if nw:  # W u = (w_p / w_z) (u + (w_z - w_p) x_w), x_w' = -w_p x_w + u
+            wz, wp = (2 * math.pi * f for f in o.command_rolloff_hz)
+            A[n - 1, n - 1], B2[n - 1, 0] = -wp, 1.0
+            Cp[6, n - 1], Dpu[6, 0] = wp / wz * (wz - wp), wp / wz
         self.A, self.B1, self.B2, self.Cp, self.Dpu = A, B1, B2, Cp, Dpu
         # Measurements y = [acc, susp] + noise.
         self.C2, self.D22 = Cp[[1, 2]], Dpu[[1, 2]]
@@ -294,7 +310,7 @@ class H2Problem:
         o = self.options
         wl, wu = (0.0, 1.0) if o.link_rate == "command" else (1.0, o.command_weight_fraction)
         wts = np.sqrt([1.0, mu, o.deflection_weight, rho * wl, rho * wu])
-        idx = [1, 0, 2, 4, 5]
+        idx = [1, 0, 2, 4, 5 if o.command_rolloff_hz is None else 6]
         return wts[:, None] * self.Cp[idx], wts[:, None] * self.Dpu[idx]
 
     def rms(self, Acl, Bcl, Ccl, poles=None) -> RmsValues:
@@ -314,7 +330,7 @@ class H2Problem:
         return RmsValues(acc_m_per_s2=float(s[1]), tyre_deflection_m=float(s[0]),
                          suspension_deflection_m=float(s[2]),
                          link_rate_command_rad_per_s=float(s[5]), link_rate_rad_per_s=float(s[4]),
-                         link_angle_rad=float(s[3]))
+                         link_angle_rad=float(s[3]), weighted_command_rad_per_s=float(s[6]))
 
     def generalised_plant(self, rho, mu) -> control.StateSpace:
         """P with inputs [w_r, n_1, n_2, u] and outputs [z (5), y (2)], e.g. for ``h2syn``."""
@@ -335,9 +351,9 @@ class H2Problem:
     def cost(self, rms: RmsValues, rho, mu):
         """J of the module docstring from rms values."""
         o = self.options
-        rate = (rms.link_rate_command_rad_per_s**2 if o.link_rate == "command" else
-                rms.link_rate_rad_per_s**2 + o.command_weight_fraction
-                * rms.link_rate_command_rad_per_s**2)
+        u = rms.weighted_command_rad_per_s
+        rate = (u**2 if o.link_rate == "command" else
+                rms.link_rate_rad_per_s**2 + o.command_weight_fraction * u**2)
         return float(rms.acc_m_per_s2**2 + rho * rate + mu * rms.tyre_deflection_m**2
                      + o.deflection_weight * rms.suspension_deflection_m**2)
 
