@@ -47,7 +47,10 @@ def test_saved_design_reproduces_its_closed_loop_norm(argv, tmp_path, capsys):
     assert {"gamma_opt", "gamma", "order", "closed_loop_norm", "verified", "n_states",
             "synthesis_time_s"} <= set(data)
     assert data["verified"] and data["closed_loop_norm"] < data["gamma"]
-    assert data["gamma"] == pytest.approx(1.1 * data["gamma_opt"])
+    # 1.1 x gamma_opt, or a few 2 % steps above when the central controller's stable part
+    # needs them (hinf.solve_hinf)
+    steps = np.log(data["gamma"] / (1.1 * data["gamma_opt"])) / np.log(1.02)
+    assert steps == pytest.approx(round(steps), abs=1e-6) and 0 <= round(steps) <= 5
     saved = np.load(path)
     assert {"P_A", "P_B", "P_C", "P_D", "K_A", "K_B", "K_C", "K_D", "n_measurements",
             "n_controls"} <= set(saved.files)
@@ -63,8 +66,7 @@ def test_saved_design_reproduces_its_closed_loop_norm(argv, tmp_path, capsys):
 def test_thesis_qcl_json_reports_the_verified_optimum(capsys):
     assert main(["design", "--plant", "thesis-qcl", "--weights", "thesis", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    # 2.55 for the central controllers; 2.81 for stable ones (tests/test_hinf.py)
-    assert data["gamma_opt"] == pytest.approx(2.81, rel=0.01)
+    assert data["gamma_opt"] == pytest.approx(2.55, rel=0.01)
     assert data["weights_file"] == "hinf_quarter_car_thesis.yaml" and data["ab13dd_agrees"]
 
 

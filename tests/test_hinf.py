@@ -42,9 +42,10 @@ def design(linear_corners):
 def test_closed_loop_is_stable_and_its_norm_is_gamma(design):
     norm = closed_loop_hinf_norm(design)
     assert norm == design.closed_loop.norm and design.as_json()["verified"]
-    # The controller at the relaxed gamma (the stable part of the central one) stays below it.
+    # The controller at the relaxed gamma (the stable part of the central one) stays below it:
+    # 1.1 x gamma_opt, then 2 % steps up until the stable part verifies (two here).
     assert design.gamma_opt / (1 + GAMMA_TOL) < norm < design.gamma
-    assert design.gamma == pytest.approx(1.1 * design.gamma_opt)
+    assert design.gamma == pytest.approx(1.1 * 1.02**2 * design.gamma_opt)
     # The central controller has two slow right-half-plane poles; the implemented one none.
     assert design.unstable_poles_dropped == 2
     assert np.all(design.K_inf.poles().real < 0) and np.all(design.K.poles().real < 0)
@@ -132,26 +133,20 @@ def test_full_car_design_reaches_its_gamma_and_beats_open_loop(f_design):
 
 def test_thesis_qcl_with_thesis_weights_is_verified_at_its_true_optimum():
     """sb10ad's own bisection (job 1) accepts gammas far below the optimum on the printed QCL; the
-    verified bisection finds the central controllers' optimum (about 2.55) and a controller that
-    reaches its gamma. Between 2.55 and 2.81 the stable parts of the central controllers miss
-    their gamma, so the design's optimum is 10 % higher (acceptance is not monotone: the design,
-    at 1.1 x 2.81, reaches 2.63)."""
+    verified bisection finds the optimum (about 2.55) and a controller that reaches its gamma."""
     from slycot import sb10ad
 
     from savgs_drake.synthesis.design import thesis_qcl_corner
 
     w = load_weights(models_dir() / "hinf_quarter_car_thesis.yaml")
     d = design_quarter_car(thesis_qcl_corner(), w)
-    central = solve_hinf(d.P, nmeas=2, ncon=1, gamma_max=w.gamma_max, stable_controller=False)
-    assert central.gamma_opt == pytest.approx(2.55, rel=0.01)
-    assert d.gamma_opt == pytest.approx(2.81, rel=0.01)
+    assert d.gamma_opt == pytest.approx(2.55, rel=0.01)
     assert d.closed_loop.verifies(d.gamma) and closed_loop_hinf_norm(d) < d.gamma
-    # No stabilising controller beats the central optimum; the design's reaches 2.63.
-    assert central.gamma_opt / (1 + GAMMA_TOL) < d.closed_loop.norm
+    assert d.gamma_opt / (1 + GAMMA_TOL) < d.closed_loop.norm
     P = d.P
     est = sb10ad(P.nstates, 5, 6, 1, 2, 1e3, P.A, P.B, P.C, P.D, job=1, gtol=1e-4)
     K_est = control.ss(*est[1:5])
-    assert est[0] < 0.9 * central.gamma_opt and hinf_norm(lft(P, K_est, 2, 1)) > central.gamma_opt
+    assert est[0] < 0.9 * d.gamma_opt and hinf_norm(lft(P, K_est, 2, 1)) > d.gamma_opt
 
 
 def test_peak_gain_finds_a_narrow_resonance_and_rejects_unstable_systems():

@@ -287,14 +287,6 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
 
     A gamma is accepted only if sb10ad (job 4, that gamma) returns its central controller K, K
     stabilises F_l(P, K) and the norm of F_l(P, K) measured by :func:`peak_gain` is below gamma.
-    With ``stable_controller`` (the default) K is the central controller's stable part
-    (:func:`savgs_drake.linear.lti.stable_part`) whenever the central controller has poles in the
-    right half plane, and that K is what is verified. Why: the quarter-car central controllers
-    have two slow unstable poles (+0.07 and +1.15 rad/s at the QA-SAVGS design) that only the
-    loop's low-frequency gain holds; a 14 % loss of that gain (1.35 dB) frees them, and on the
-    full car, where a corner's link moves its deflection less (the body is held by the other
-    three corners), Q1- and Q2-SAVGS drifted at +0.1 to +0.9 /s. The stable part differs from the
-    central controller only below ~0.3 Hz (measured) and costs ~2 % of closed-loop norm.
     sb10ad's own bisection (job 1) is not used: it trusts Riccati solutions that are numerically
     singular and so accepts gammas far below the optimum (on the thesis QCL with the seed weights
     it reports 1.25 while the true optimum is 2.54; the controller it returns there reaches 3.0).
@@ -304,12 +296,22 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
        and gamma_max, until the smallest accepted gamma, gamma_opt, is within ``tol`` (relative)
        of the largest rejected one;
     3. the design gamma is ``relax`` x gamma_opt: the central controller a little away from the
-       optimum, where the Riccati solutions are well conditioned and the design reproducible. It is
-       checked the same way; if it is rejected, gamma grows by further 10 % steps (gamma_max, the
-       first one accepted, ends the search).
+       optimum, where the Riccati solutions are well conditioned and the design reproducible. With
+       ``stable_controller`` (the default) the design's K is that central controller's stable part
+       (:func:`savgs_drake.linear.lti.stable_part`) whenever it has poles in the right half
+       plane. It is checked the same way; if it is rejected, gamma grows by further 2 % steps
+       (gamma_max, the first one accepted, ends the search).
 
-    ``relax=None`` returns the controller at gamma_opt. Acceptance need not be monotone in gamma
-    (a rejection above the optimum would only make gamma_opt pessimistic, never unverified)."""
+    Why the stable part: the quarter-car central controllers have two slow unstable poles (+0.07
+    and +1.15 rad/s at the QA-SAVGS design) that only the loop's low-frequency gain holds; a 14 %
+    loss of that gain (1.35 dB) frees them, and on the full car, where a corner's link moves its
+    deflection less (the body is held by the other three corners), Q1- and Q2-SAVGS drifted at
+    +0.1 to +0.9 /s. The stable part differs from the central controller only below ~0.3 Hz
+    (measured) and its norm is ~2 % higher, so the design gamma is one or two steps up.
+
+    ``relax=None`` returns the central controller at gamma_opt. Acceptance need not be monotone in
+    gamma (a rejection above the optimum would only make gamma_opt pessimistic, never
+    unverified)."""
     from slycot import sb10ad
     from slycot.exceptions import SlycotError
 
@@ -317,8 +319,9 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     what = f"{label} (P: {n} states, {m} inputs, {p} outputs, {nmeas} measurements, {ncon} controls)"
     iterations = 0
 
-    def attempt(gamma):
-        """(K, closed-loop PeakGain, poles dropped) or (None, reason of the rejection, 0)."""
+    def attempt(gamma, stable=False):
+        """(K, closed-loop PeakGain, poles dropped) or (None, reason of the rejection, 0); with
+        ``stable``, K is the central controller's stable part."""
         nonlocal iterations
         iterations += 1
         try:
@@ -326,7 +329,7 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
         except (SlycotError, ValueError) as err:
             return None, f"sb10ad returns no controller ({' '.join(str(err).split())[:120]})", 0
         K, dropped = control.ss(*out[1:5]), 0
-        if stable_controller:
+        if stable:
             K, dropped = stable_part(K)
         cl = peak_gain(lft(P, K, nmeas, ncon), stop_above=gamma)
         if cl.verifies(gamma):
@@ -351,10 +354,15 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
         return HinfSolution(best[0], gamma_opt, gamma_opt, best[1], iterations, best[2])
     gamma = min(relax * gamma_opt, gamma_max)
     while True:
-        K, cl, dropped = top if gamma >= gamma_max else attempt(gamma)
-        if K is not None:
-            return HinfSolution(K, gamma, gamma_opt, cl, iterations, dropped)
-        gamma = min(gamma * 1.1, gamma_max)
+        K, cl, dropped = attempt(gamma, stable_controller)
+        if K is not None or gamma >= gamma_max:
+            break
+        gamma = min(gamma * 1.02, gamma_max)
+    if K is None:
+        raise InfeasibleSynthesis(f"no verified H-infinity controller for {what}: from "
+                                  f"{relax:g} x gamma_opt = {relax * gamma_opt:.6g} up to gamma_max "
+                                  f"{cl}")
+    return HinfSolution(K, gamma, gamma_opt, cl, iterations, dropped)
 
 
 def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
@@ -483,11 +491,13 @@ def verification_json(design) -> dict:
             "unstable_poles_dropped": design.unstable_poles_dropped}
 
 
-def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = None) -> HinfDesign:
-    """Synthesise the QA-SAVGS controller on ``lin`` (our rear-corner linearisation)."""
+def design_quarter_car(lin: LinearCorner, weights: QuarterCarWeights | None = None, *,
+                       relax: float = DESIGN_RELAXATION) -> HinfDesign:
+    """Synthesise the QA-SAVGS controller on ``lin`` (our rear-corner linearisation), at ``relax``
+    x the optimal gamma (:func:`solve_hinf`)."""
     w = (weights or load_weights()).validate()
     P, G = generalised_plant(lin, w)
-    sol = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max,
+    sol = solve_hinf(P, nmeas=2, ncon=1, gamma_max=w.gamma_max, relax=relax,
                      label=f"the quarter car ({lin.corner} corner)")
     # Absorb W_act1, W_act2 and return to SI inputs (deflection in m -> thesis cm).
     shaping = control.append(w.w_act1.ss(), w.w_act2.ss())

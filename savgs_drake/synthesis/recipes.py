@@ -8,21 +8,23 @@ weights) that never run a simulation.
   ``savgs-drake calibrate-damper --road-equivalent --write``; a test re-measures it);
 * Q1-SAVGS: the same weights on each axle's corner, linearised with the damper's slope at rest
   (:func:`at_rest_corner`, below); Q2-SAVGS (seed Table 3.7): the same weights on each axle's
-  hand-derived QECL with the road-equivalent damper;
+  hand-derived QECL with the road-equivalent damper, 30 % above the optimal gamma
+  (:data:`Q2_DESIGN_RELAXATION`);
 * F-SAVGS (seed 5.3): the design on our FCL, its dampers at their slope at rest; FE-SAVGS
   (seed 6.2): on the FECL, with each axle's alpha/beta conversion table; FE-PID-SAVGS (seed 7.1):
   its own FE design and the attitude PID's gains; PID-SAVGS: the gains alone.
 
-Why the two full-car H-infinity designs on the corner linearisation (F, Q1) see the damper at
-rest, c0 = c / 0.41 (the digressive curve's steepest slope), not c or the road equivalent: the
+Why the full-car H-infinity designs on the corner linearisation (F, Q1) see the damper at rest,
+c0 = c / 0.41 (the digressive curve's steepest slope), not c or the road equivalent: the
 link's motion reaches the body through the damper, and above ~50 Hz that path closes a loop
 (link rate -> damper force -> body and corner accelerations -> controller) whose gain is the
 damper's slope. Designed with c, F-SAVGS met c0 = 2.44 c at the trim and went unstable at
 75.3 Hz (|z| 1.0104, zeta -0.022: `linearise --closed-loop`); Q1-SAVGS on the road equivalent
-(1.47 c) kept 0.2 % damping at 79 Hz with the dampers x1.2. Designed on c0, the slope can only
-fall from there (faster strokes), and every point of payload 0..+20 % x damper 0.8..1.2 is stable
-at rest and on the linear damper (tests/test_stability.py). Smooth roads, where the strokes are
-slow, see nearly c0 too: on road A both schemes gained RCI (measured in the README, chapter 5).
+(1.47 c) kept 0.2 % damping at 79 Hz with the dampers x1.2, Q2-SAVGS 1.5 %. Designed on c0,
+the slope can only fall from there (faster strokes), and every point of payload 0..+20 % x
+damper 0.8..1.2 is stable at rest and at roads A and C's equivalents (tests/test_stability.py).
+Smooth roads, where the strokes are slow, see nearly c0 too (road A: 0.89 c0): there the
+schemes gained RCI (measured in the README, chapter 5).
 
 Every design returned is a typed dataclass that pickles (with cloudpickle: python-control state
 spaces hold lambdas), so the scheme registry can cache it on disk
@@ -42,7 +44,7 @@ from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
 from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
 from savgs_drake.synthesis.h2_design import design_h2, load_h2_weights
-from savgs_drake.synthesis.hinf import HinfDesign, design_quarter_car, load_weights
+from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
 from savgs_drake.systems.corner_plant import make_corner_plant
@@ -90,11 +92,12 @@ def design_linearisation(corner: str | Path | Corner = "rear", damper_Ns_per_m: 
 
 
 def quarter_car_design(corner: str | Path | Corner = "rear", weights: str | Path | None = None, *,
-                       linearisation=None) -> HinfDesign:
+                       linearisation=None, relax: float = DESIGN_RELAXATION) -> HinfDesign:
     """QA-SAVGS: the H-infinity design on ``linearisation`` (default :func:`design_linearisation`
-    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``)."""
+    of ``corner``) with the weights file ``weights`` (None: ``hinf_quarter_car.yaml``), ``relax``
+    x the optimal gamma."""
     lin = design_linearisation(corner) if linearisation is None else linearisation
-    return design_quarter_car(lin, load_weights(weights or None))
+    return design_quarter_car(lin, load_weights(weights or None), relax=relax)
 
 
 def h2_savgs_design(corner: str | Path | Corner = "rear", weights: str | Path | None = None):
@@ -160,6 +163,14 @@ def fe_savgs_design(weights: str | Path | None = None, *, table_step_deg: float 
     return FeSavgsDesign(design_fe_savgs(model, load_fe_weights(weights or None)), tables, model)
 
 
+Q2_DESIGN_RELAXATION = 1.3
+"""Q2-SAVGS's central controllers sit 30 % above the optimal gamma, not 10 %: the QECL leaves
+out the hub and linkage dynamics the link's loop through the damper meets above 50 Hz, and at
+1.1 x the optimum the full car kept 1.5 % damping there with the dampers at rest x1.2 and a disk
+margin of 0.18 for all loops at once; at 1.3 x: 10.8 % and 0.49 (measured,
+tests/test_stability.py). On the corner linearisation (Q1-SAVGS) the damper at rest does it."""
+
+
 @dc.dataclass
 class Q2SavgsDesign:
     """Q2-SAVGS (seed Table 3.7): per axle, the chapter-4 design on that corner's QECL (its input
@@ -172,7 +183,8 @@ class Q2SavgsDesign:
 
 
 def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
-    """Q2-SAVGS on the QECL of each axle's corner, its damper the chapter-4 road equivalent."""
+    """Q2-SAVGS on the QECL of each axle's corner, its damper the chapter-4 road equivalent, at
+    :data:`Q2_DESIGN_RELAXATION` x the optimal gamma."""
     hinf, tables, alpha = {}, {}, {}
     for axle in AXLES:
         params = design_corner(axle)
@@ -186,7 +198,8 @@ def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
                            D=D @ scale, inputs=["road_height_rate_m_per_s", "external_force_N",
                                                 "link_rate_rad_per_s"],
                            outputs=list(QECL_OUTPUTS), discrete=None)
-        hinf[axle] = design_quarter_car(lin, load_weights(weights or None))
+        hinf[axle] = design_quarter_car(lin, load_weights(weights or None),
+                                        relax=Q2_DESIGN_RELAXATION)
         tables[axle] = ConversionTable.from_equivalent(eq)
         alpha[axle] = a
     return Q2SavgsDesign(hinf, tables, alpha)
