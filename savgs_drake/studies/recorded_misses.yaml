@@ -24,6 +24,20 @@ chapter4:
       ~10 points under the bound: ~6 are the H-infinity criterion (the same controller on the
       linear plant scores 27.5 % at 3.6 rad/s) and ~4 the nonlinear loop; closing it needs an
       H2 / mixed design, road preview or more inner-loop bandwidth (README, chapter 4)
+  - check: '^H2-SAVGS random road RCI >= 30% with RHI not worse than passive'
+    reason: >-
+      27.5-29.2 % (RHI +1.5..+3.4 %): the same controller on its synthesis plant gives 33.2 % at
+      4.0 rad/s, so ~4-6 points are the nonlinear loop (the digressive damper around its road
+      equivalent, inner-loop saturations) and the loop asks 8-14 % more link rate than the linear
+      design; the bound's own LQG (no washout, exact deflection sensor) is unstable on the Drake
+      corner, and the robustness the implemented one needs costs ~1 point on the linear plant
+      (h2_quarter_car.yaml; README, chapter 4)
+  - check: '^H2-SAVGS within 3 points of the H2 bound at its own rms link rate'
+    reason: >-
+      6.3-8.5 points below: ~1-2 are the robustness choices (washout, command roll-off, noisier
+      deflection sensor, 10x deflection weight; the design reaches 33.2 % where the bound is
+      34.3 % at 4.0 rad/s) and the rest the nonlinear loop, which also spends more link rate
+      than the linear design, so the bound is read further out (README, chapter 4)
 
 chapter5:
   - check: '^road A seed \d+: F-SAVGS RCI improvement >= thesis per corner'
@@ -41,11 +55,6 @@ chapter5:
       the RCI the controller buys comes half from the 9-12 Hz band, paid with wheel-hop tyre
       deflection; making W_t active trades ~0.7 RCI points per % of rms tyre deflection
       (hinf_full_car_road_holding.yaml; README, chapter 5)
-  - check: '^q1-savgs: linearised closed loop \(road-equivalent damper\) stable over the box'
-    reason: >-
-      unstable at the nominal car too: four slow real modes grow with a time constant of
-      1.07-1.1 s (the integrated link references drifting; the reference limits bound them in the
-      runs); the variation does not cause it, and it is not fixed (README, Robustness)
 
 chapter6:
   - check: '^road A seed [12]: FE-SAVGS heave rms improvement >= '
@@ -59,11 +68,6 @@ chapter6:
       the bound is the link's range: the design's linear closed loop asks z_lin up to 0.033 m
       (rms 0.010 m), beyond a link's reach 8-10 % of the time, so the links reach 0 and 160 deg
       and FE-SAVGS falls behind F-SAVGS there (README, chapter 6)
-  - check: '^q2-savgs: linearised closed loop \(road-equivalent damper\) stable over the box'
-    reason: >-
-      Q1-SAVGS's slow instability, also at the nominal car: four unstable real poles at the trim,
-      within 2.1 % of Q1's, the integrated link references drifting; not caused by the variation,
-      not fixed (README, chapter 6 and Robustness)
 
 chapter7:
   - check: '^road A seed 0: FE-PID-SAVGS heave rms improvement >= '
