@@ -13,17 +13,18 @@ chapter4:
   - check: '^random road RCI improvement >= 30%'
     reason: >-
       beyond what this design reaches on this plant: the H2 bound of the same synthesis plant
-      needs ~3.4 rad/s rms link rate for 30 % even for the optimal linear controller, and our
-      H-infinity design sits ~10 points under the bound at its 3.85 rad/s, ~6 of them the
-      H-infinity criterion (it flattens the weighted worst case instead of minimising the rms)
-      and ~4 the nonlinear loop (inner-loop saturations, angle limits, the damper's
-      nonlinearity); pushing harder rides the link limits with no gain (README, chapter 4, the
-      frontier)
+      needs ~3.3 rad/s rms link rate for 30 % even for the optimal linear controller, and our
+      H-infinity design sits ~8 points under the bound at its 3.5 rad/s, ~4 of them the
+      H-infinity criterion (it flattens the weighted worst case instead of minimising the rms;
+      on the linear plant it scores 26.8 % at 3.3 rad/s, the bound 30.5 %) and ~3.5 the
+      nonlinear loop (inner-loop saturations, angle limits, the damper's nonlinearity); pushing
+      harder rides the link limits with no gain (README, chapter 4, the frontier)
   - check: '^stretch: mean RCI within 2 points of the H2 bound'
     reason: >-
-      ~10 points under the bound: ~6 are the H-infinity criterion (the same controller on the
-      linear plant scores 27.5 % at 3.6 rad/s) and ~4 the nonlinear loop; closing it needs an
-      H2 / mixed design, road preview or more inner-loop bandwidth (README, chapter 4)
+      ~8 points under the bound: ~4 are the H-infinity criterion (the same controller on the
+      linear plant scores 26.8 % at 3.3 rad/s, the bound 30.5 %) and ~3.5 the nonlinear loop;
+      H2-SAVGS (the H2 design, run) gains ~5 points at 4.3-4.6 rad/s, and road preview or more
+      inner-loop bandwidth would be next (README, chapter 4)
   - check: '^H2-SAVGS random road RCI >= 30% with RHI not worse than passive'
     reason: >-
       27.5-29.2 % (RHI +1.5..+3.4 %): the same controller on its synthesis plant gives 33.2 % at
