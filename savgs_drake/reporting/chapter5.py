@@ -59,9 +59,10 @@ def _report(summary, res, design, seeds, length_m, refs):
              f"controller order {design.K.nstates}. Roads: ISO 8608 (harmonic sum from 0.011 cycles/m, "
              f"ISO's lower end, not the text's 0.1), {length_m:g} m at 100 km/h, seeds "
              f"{list(seeds)}, starting at zero height; bump under the left wheels at 20 km/h. The FCL's "
-             "damper is the calibrated c, which is the nonlinear damper's equivalent on road C (the "
-             "calibration road); on road A the damper is stiffer than c (table below), and one "
-             "controller serves both roads as in the thesis.", "",
+             "dampers are the digressive curve's slope at rest, c0 = c / 0.41 (issue 22: designed "
+             "with c, the loop went unstable at 75 Hz when the damper stiffened at rest); on road A "
+             "the damper works at 2.2 c, on road C at c (table below), and one controller serves "
+             "both roads as in the thesis.", "",
              "## The passive car beside Table 7.2 and the linear 7-DOF model", "",
              "rms body accelerations (heave m/s^2, pitch and roll rad/s^2) of the nonlinear passive "
              "car, of the linear 7-DOF model (k_eq, c_eq from our kinematics) driven by the same four "

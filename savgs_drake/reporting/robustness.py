@@ -25,8 +25,9 @@ def robustness_markdown(section) -> list:
              f"of mass (springs set for the nominal car) and scaled dampers. Road {road}, seed {seed}, "
              f"{length_m:g} m at 100 km/h; improvement on the passive car with the same variation. "
              "Poles: the closed loop linearised at the varied car's trim with the road-equivalent "
-             "damper (the designs' c, scaled); slowest time constant tau = -h / ln|z| (s; 'grows' = "
-             "an unstable mode's growth time), least damping ratio of the modes above "
+             "damper (the calibrated c, road C's equivalent, scaled); slowest time constant "
+             "tau = -h / ln|z| (s; 'grows' = an unstable mode's growth time), least damping ratio "
+             "of the modes above "
              f"{OSCILLATORY_HZ:g} Hz; last column: stable with the digressive damper linearised at "
              "rest (its steepest slope, 2.4 x c).", ""]
     table_rows = []

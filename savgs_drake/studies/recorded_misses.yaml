@@ -50,7 +50,7 @@ chapter5:
   - check: '^road C seed \d+: F-SAVGS RCI >= '
     reason: >-
       the same inert W_t (gamma on the wheel-hop invariant point); one controller, designed with
-      the calibrated damper c, serves both roads as in the thesis (README, chapter 5)
+      the dampers at their slope at rest, serves both roads as in the thesis (README, chapter 5)
   - check: '^road [AC] seed \d+: F-SAVGS tyre peak not worse than passive'
     reason: >-
       the RCI the controller buys comes half from the 9-12 Hz band, paid with wheel-hop tyre

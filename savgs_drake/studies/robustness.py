@@ -7,7 +7,7 @@ payload 0..+20 %, dampers 0.8..1.2):
 
 * the scheme's closed loop, linearised at the varied car's own trim
   (:func:`savgs_drake.studies.closed_loop.closed_loop`) with the road-equivalent damper (the
-  calibrated c the designs use, times the scale): stable or not, the slowest mode's time
+  calibrated c, road C's equivalent, times the scale): stable or not, the slowest mode's time
   constant (tau = -h / ln|z| of the largest |z| that is not a held integrator; negative: a
   growth time) and the least damping ratio of the oscillatory modes above 0.5 Hz. Those are the
   robust analysis: how far the closed-loop poles move over the box, next to where they start.
