@@ -709,6 +709,60 @@ def load_attitude_pid(path: str | Path | None = None) -> AttitudePid:
 
 
 @dc.dataclass
+class FuzzyRules:
+    """The consequents of FUZZY-SAVGS's four zero-order Sugeno rules: the skyhook share of the
+    blend (0: groundhook only, 1: skyhook only) when the body's and the wheel's speeds are small
+    or large."""
+
+    body_small_wheel_small: float
+    body_large_wheel_small: float
+    body_small_wheel_large: float
+    body_large_wheel_large: float
+
+    def validate(self):
+        for f in dc.fields(self):
+            _check(f"rules.{f.name}", getattr(self, f.name), 0.0, 1.0)
+
+
+@dc.dataclass
+class FuzzyBlend:
+    """FUZZY-SAVGS (``fuzzy_quarter_car.yaml``; :mod:`savgs_drake.systems.fuzzy_link_reference`):
+    a Sugeno blend of a skyhook and a groundhook link-rate law, scheduled on the estimated body and
+    wheel speeds."""
+
+    skyhook_gain_rad_per_m: float
+    """Link rate per body speed (rad/s per m/s) of the skyhook law."""
+    groundhook_gain_rad_per_m: float
+    """Link rate per wheel speed (rad/s per m/s) of the groundhook law."""
+    body_speed_scale_m_per_s: float
+    wheel_speed_scale_m_per_s: float
+    """Membership of "small": exp(-(v / scale)^2 / 2); "large" is its complement."""
+    rules: FuzzyRules
+    body_speed_leak_hz: float
+    """The body speed is the sprung acceleration integrated with this leak."""
+    rate_filter_hz: float
+    """The deflection rate is the deflection's derivative low-passed at this corner."""
+    link_washout_hz: float
+    """The integrated link reference leaks back to the trim at this corner."""
+
+    def validate(self) -> "FuzzyBlend":
+        _check("skyhook_gain_rad_per_m", self.skyhook_gain_rad_per_m, 0.0, 1e4)
+        _check("groundhook_gain_rad_per_m", self.groundhook_gain_rad_per_m, 0.0, 1e4)
+        _positive("body_speed_scale_m_per_s", self.body_speed_scale_m_per_s, 10.0)
+        _positive("wheel_speed_scale_m_per_s", self.wheel_speed_scale_m_per_s, 10.0)
+        self.rules.validate()
+        _positive("body_speed_leak_hz", self.body_speed_leak_hz, 10.0)
+        _positive("rate_filter_hz", self.rate_filter_hz, 400.0)
+        _check("link_washout_hz", self.link_washout_hz, 0.0, 5.0)
+        return self
+
+
+def load_fuzzy_blend(path: str | Path | None = None) -> FuzzyBlend:
+    """``fuzzy_quarter_car.yaml`` unless ``path``."""
+    return load_model_yaml(FuzzyBlend, path, "fuzzy_quarter_car")
+
+
+@dc.dataclass
 class SingleTrackParams:
     """The tyres and steering of the single-track model (``single_track.yaml``; ours, the thesis's
     AutoSim vehicle publishes neither)."""

@@ -90,10 +90,11 @@ def test_chapter4_short(tmp_path, chapter4_setup):
     bound = [p["rci_improvement_pct"] for p in data["frontier"]["h2"]["no_rhi_floor"]]
     assert all(b >= a - 1e-6 for a, b in zip(bound, bound[1:], strict=False))
     assert len(data["frontier"]["sweep"]) == 5
-    # H2-SAVGS on the same roads: its verified design and one row per seed, in the report.
-    h2 = data["h2_savgs"]
-    assert h2["design"]["verified"] and [r["seed"] for r in h2["rows"]] == [0]
-    assert "## H2-SAVGS: the bound's controller, run" in report
+    # H2- and FUZZY-SAVGS on the same roads: one row per seed each, in the report.
+    beside = data["beside"]
+    assert beside["h2-savgs"]["design"]["verified"] and beside["fuzzy-savgs"]["design"] is None
+    assert all([r["seed"] for r in b["rows"]] == [0] for b in beside.values())
+    assert "## H2-SAVGS: the bound's controller, run" in report and "## FUZZY-SAVGS" in report
 
 
 def test_chapter5_short(tmp_path, q1_designs, f_design):

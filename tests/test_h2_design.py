@@ -4,9 +4,9 @@ import json
 
 import numpy as np
 import pytest
+from savgs_drake.diagrams.schemes import DesignRequest, design_for
 
 from savgs_drake.cli import main
-from savgs_drake.diagrams.schemes import DesignRequest, design_for
 from savgs_drake.synthesis.h2_bound import H2Options, H2Problem
 from savgs_drake.synthesis.h2_design import H2Weights, load_h2_weights
 from savgs_drake.synthesis.recipes import design_linearisation

@@ -9,6 +9,7 @@ from savgs_drake.params import (
     load_attitude_pid,
     load_corner,
     load_corner_from_string,
+    load_fuzzy_blend,
     load_inner_loop,
     load_single_track,
     load_vehicle,
@@ -37,6 +38,7 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "attitude_pid_thesis": load_attitude_pid,
     "single_track": load_single_track,
     "h2_quarter_car": load_h2_weights,
+    "fuzzy_quarter_car": load_fuzzy_blend,
 }
 
 

@@ -26,7 +26,10 @@ FIGURES = ("fig4_6_singular_values.png", "fig4_7_controller_bode.png", "fig_plan
 """The figures listed at the report's end (``fig_frontier.png`` is shown in its section)."""
 
 
-def _frontier_plot(plt, frontier, chosen, path, h2=None):
+BESIDE_STYLE = {"h2-savgs": ("D", "C2", "H2-SAVGS"), "fuzzy-savgs": ("^", "C4", "FUZZY-SAVGS")}
+
+
+def _frontier_plot(plt, frontier, chosen, path, beside=None):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     sw = [p for p in frontier["sweep"] if not p["diverged"]]
     for name, style, label in (("rhi_not_worse", "-", "H2 bound, RHI not worse than passive"),
@@ -43,13 +46,14 @@ def _frontier_plot(plt, frontier, chosen, path, h2=None):
                  color="C0", label="QA-SAVGS weight sweep")
     for ax, xs in ((axes[0], chosen["link_rate_rms_rad_per_s"]), (axes[1], chosen["rhi_pct"])):
         ax.plot(xs, chosen["rci_pct"], "*", ms=14, color="C3", label="chosen design (mean over seeds)")
-    if h2 is not None:
-        rows = h2["rows"]
-        axes[0].plot([r["link_rate_rms_rad_per_s"] for r in rows],
-                     [r["rci_improvement_pct"] for r in rows], "D", color="C2",
-                     label="H2-SAVGS (each seed)")
-        axes[1].plot([r["rhi_improvement_pct"] for r in rows], [r["rci_improvement_pct"] for r in rows],
-                     "D", color="C2", label="H2-SAVGS (each seed)")
+    for name, got in (beside or {}).items():
+        marker, color, label = BESIDE_STYLE[name]
+        rows = got["rows"]
+        rci = [r["rci_improvement_pct"] for r in rows]
+        axes[0].plot([r["link_rate_rms_rad_per_s"] for r in rows], rci, marker, color=color,
+                     label=f"{label} (each seed)")
+        axes[1].plot([r["rhi_improvement_pct"] for r in rows], rci, marker, color=color,
+                     label=f"{label} (each seed)")
     tr = THESIS["random"]
     axes[0].axhline(tr["rci_m_per_s2"][2], color="C1", ls=":", label="thesis claim, RCI 49.7 %")
     axes[1].plot(tr["rhi_m"][2], tr["rci_m_per_s2"][2], "s", color="C1",
@@ -60,8 +64,8 @@ def _frontier_plot(plt, frontier, chosen, path, h2=None):
         ax.set_ylabel("RCI improvement (%)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("random road frontier: QA-SAVGS and H2-SAVGS designs and the H2 bound of the "
-                 "same plant")
+    fig.suptitle("random road frontier: QA-, H2- and FUZZY-SAVGS and the H2 bound of the same "
+                 "plant")
     fig.tight_layout()
     _save(fig, path)
 
@@ -181,7 +185,7 @@ def write_chapter4(out_dir, result: ChapterResult) -> dict:
     fig.tight_layout()
     _save(fig, out / "fig4_9_road_profile.png")
     _design_plots(plt, design, out)
-    _frontier_plot(plt, frontier, chosen, out / "fig_frontier.png", d.get("h2_savgs"))
+    _frontier_plot(plt, frontier, chosen, out / "fig_frontier.png", d.get("beside"))
     inner = load_inner_loop("chapter4")
     pts = [OperatingPoints(runs[c]["qa-savgs"][0].time_s, runs[c]["qa-savgs"][0].signals)
            for c in ("random", "force-random", "bump", "force-sine")]
@@ -191,19 +195,29 @@ def write_chapter4(out_dir, result: ChapterResult) -> dict:
     fig.tight_layout()
     _save(fig, out / "fig4_16_envelope.png")
     report = _report_md(summary, result.checks, design, d["seeds"], frontier, chosen,
-                        d["damper_equivalents"], d.get("h2_savgs"))
+                        d["damper_equivalents"], d.get("beside"))
     return write_report(out, "Chapter 4 reproduced", report,
                         {"design": design.as_json(), "summary": summary, "frontier": frontier,
-                         "chosen": chosen, "h2_savgs": d.get("h2_savgs"),
+                         "chosen": chosen, "beside": d.get("beside"),
                          "damper_equivalents": d["damper_equivalents"]},
                         result.checks)
 
 
-def _h2_section(h2) -> list:
-    """H2-SAVGS beside the bound (issue 22)."""
-    if h2 is None:
+def _beside_table(got) -> list:
+    rows = [(r["seed"], f"{r['rci_improvement_pct']:+.1f}", f"{r['rhi_improvement_pct']:+.1f}",
+             f"{r['link_rate_rms_rad_per_s']:.2f}", f"{r['h2_bound_rci_pct']:.1f}",
+             f"{r['h2_bound_rci_pct'] - r['rci_improvement_pct']:.1f}", f"{r['power_mean_W']:.0f}",
+             "{:.0f}..{:.0f}".format(*r["link_angle_range_deg"]),
+             "BROKEN" if r["limits_violated"] else "ok") for r in got["rows"]]
+    return table(("seed", "RCI (%)", "RHI (%)", "rms link rate (rad/s)", "H2 bound there (%)",
+                  "below the bound (points)", "mean P (W)", "link deg", "limits"), rows)
+
+
+def _beside_section(beside) -> list:
+    """H2- and FUZZY-SAVGS beside the bound (issue 22)."""
+    if not beside:
         return []
-    j = h2["design"]
+    j = beside["h2-savgs"]["design"]
     lines = ["", "## H2-SAVGS: the bound's controller, run", "",
              "`h2-savgs` is the H2 (LQG) controller of the bound's problem (`savgs_drake.synthesis."
              "h2_design`, `h2_quarter_car.yaml`: the link washout, a command roll-off from 4 to "
@@ -212,17 +226,15 @@ def _h2_section(h2) -> list:
              f"{j['linear_rhi_improvement_pct']:+.1f} % at {j['linear_link_rate_rms_rad_per_s']:.2f} "
              f"rad/s rms; H2 norm {j['h2_norm']:.4g}, order {j['order']}, "
              f"{'verified' if j['verified'] else 'NOT verified'}. On the nonlinear corner:", ""]
-    rows = [(r["seed"], f"{r['rci_improvement_pct']:+.1f}", f"{r['rhi_improvement_pct']:+.1f}",
-             f"{r['link_rate_rms_rad_per_s']:.2f}", f"{r['h2_bound_rci_pct']:.1f}",
-             f"{r['h2_bound_rci_pct'] - r['rci_improvement_pct']:.1f}", f"{r['power_mean_W']:.0f}",
-             "{:.0f}..{:.0f}".format(*r["link_angle_range_deg"]),
-             "BROKEN" if r["limits_violated"] else "ok") for r in h2["rows"]]
-    return lines + table(("seed", "RCI (%)", "RHI (%)", "rms link rate (rad/s)",
-                          "H2 bound there (%)", "below the bound (points)", "mean P (W)",
-                          "link deg", "limits"), rows)
+    lines += _beside_table(beside["h2-savgs"])
+    lines += ["", "## FUZZY-SAVGS: skyhook and groundhook, blended by rules", "",
+              "`fuzzy-savgs` (`systems/fuzzy_link_reference.py`, `fuzzy_quarter_car.yaml`): four "
+              "zero-order Sugeno rules on the estimated body and wheel speeds blend a skyhook and a "
+              "groundhook link-rate law; nothing is synthesised. On the nonlinear corner:", ""]
+    return lines + _beside_table(beside["fuzzy-savgs"])
 
 
-def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, h2=None):
+def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, beside=None):
     c_lin = frontier["design_damper_Ns_per_m"]
     c_cal = load_corner("rear").damper.linear_Ns_per_m
     lines = ["# Chapter 4 reproduced: quarter car, passive vs QA-SAVGS", "",
@@ -310,7 +322,7 @@ def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, h2
               "its own weights gives 30-40 % with RHI about flat (README, \"Known defects of the "
               "thesis text\").", "",
               "![frontier](fig_frontier.png)"]
-    lines += _h2_section(h2)
+    lines += _beside_section(beside)
     lines += ["", "## Targets of the issue", ""] + checks_table(checks)
     lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in FIGURES]
     return "\n".join(lines) + "\n"

@@ -119,10 +119,10 @@ def _frontier_case(scale, seed, duration_s, passive, linearisation):
             "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
 
 
-def _h2_case(seed, duration_s, passive, design, linearisation):
-    """H2-SAVGS on the random road of ``seed``, scored against that road's ``passive`` metrics,
+def _beside_case(scheme, seed, duration_s, passive, design, linearisation):
+    """``scheme`` on the random road of ``seed``, scored against that road's ``passive`` metrics,
     with the H2 bound at the rms link rate it measured (a dask-able case)."""
-    run = run_case("h2-savgs", "random", seed=seed, duration_s=duration_s, design=design)
+    run = run_case(scheme, "random", seed=seed, duration_s=duration_s, design=design)
     m = run.metrics
     rate = metrics.rms(run.signals["link_speed_rad_per_s"])
     return {"seed": seed, "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
@@ -132,17 +132,27 @@ def _h2_case(seed, duration_s, passive, design, linearisation):
             "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
 
 
-def run_h2_savgs(runs, durations=None, *, runner: Runner | None = None,
-                 setup: Chapter4Setup | None = None) -> dict:
-    """H2-SAVGS on every random-road seed of ``runs`` (the chapter's, for their passive metrics):
-    its design's own figures on the synthesis plant (``design``) and one row per seed."""
+BESIDE = ("h2-savgs", "fuzzy-savgs")
+"""The schemes run beside QA-SAVGS on the random roads and placed on the frontier (issue 22)."""
+
+
+def run_beside(runs, durations=None, *, runner: Runner | None = None,
+               setup: Chapter4Setup | None = None) -> dict:
+    """Each scheme of :data:`BESIDE` on every random-road seed of ``runs`` (the chapter's, for
+    their passive metrics): scheme -> {``design``: its design's own figures (H2-SAVGS's on the
+    synthesis plant; None for the fuzzy rules), ``rows``: one per seed}."""
     runner = runner or Runner()
     setup = setup or chapter4_setup()
     passive = runs["random"]["passive"]
-    cases = [(p.config.road.seed, (durations or {}).get("random"), p.metrics, setup.h2_design,
-              setup.linearisation) for p in passive]
-    runner.log(f"[h2-savgs] {len(cases)} random-road runs")
-    return {"design": setup.h2_design.as_json(), "rows": runner.map(_h2_case, cases, desc="h2-savgs")}
+    designs = {"h2-savgs": setup.h2_design,
+               "fuzzy-savgs": scheme_design("fuzzy-savgs", "quarter").design}
+    cases = [(s, p.config.road.seed, (durations or {}).get("random"), p.metrics, designs[s],
+              setup.linearisation) for s in BESIDE for p in passive]
+    runner.log(f"[{', '.join(BESIDE)}] {len(cases)} random-road runs")
+    rows = runner.map(_beside_case, cases, desc="beside")
+    return {s: {"design": designs[s].as_json() if hasattr(designs[s], "as_json") else None,
+                "rows": [r for (name, *_), r in zip(cases, rows, strict=True) if name == s]}
+            for s in BESIDE}
 
 
 def run_frontier(seed=0, duration_s=None, *, passive=None, runner: Runner | None = None,
@@ -216,7 +226,7 @@ def checks(summary, chosen=None, h2=None) -> list:
     amplitudes, settling, mean power), or a recorded miss. A limit broken or a link out of range
     is a miss on any record. ``chosen``: the design's mean figures beside the H2 bound
     (:func:`study_chapter4`), for the stretch target; ``h2``: H2-SAVGS's runs
-    (:func:`run_h2_savgs`), for its targets (issue 22)."""
+    (:func:`run_beside`), for its targets (issue 22)."""
     res = []
     rnd = summary["random"]
     rci = [r["improvement_pct"]["rci_m_per_s2"] for r in rnd]
@@ -289,7 +299,7 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     """Chapter 4: every case for both schemes, the frontier, H2-SAVGS on the random roads and the
     targets. ``setup``: the rear corner's :func:`chapter4_setup`, computed here when None.
     ``data``: ``design``, ``setup``, ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`),
-    ``h2_savgs`` (:func:`run_h2_savgs`) and ``damper_equivalents``."""
+    ``beside`` (:func:`run_beside`: H2- and FUZZY-SAVGS) and ``damper_equivalents``."""
     runner = runner or Runner()
     runner.log("design: QA-SAVGS on the road-equivalent linearisation (from the design cache "
                "unless an input changed)")
@@ -300,7 +310,8 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     frontier = run_frontier(seeds[0], (durations or {}).get("random"),
                             passive=runs["random"]["passive"][0].metrics, runner=runner, setup=setup)
     chosen = chosen_design(runs, summary, setup.linearisation)
-    h2 = run_h2_savgs(runs, durations, runner=runner, setup=setup)
+    beside = run_beside(runs, durations, runner=runner, setup=setup)
     data = {"design": setup.design, "setup": setup, "seeds": tuple(seeds), "frontier": frontier,
-            "chosen": chosen, "h2_savgs": h2, "damper_equivalents": damper_equivalents(runs)}
-    return ChapterResult("chapter4", runs, summary, checks(summary, chosen, h2), data)
+            "chosen": chosen, "beside": beside, "damper_equivalents": damper_equivalents(runs)}
+    return ChapterResult("chapter4", runs, summary, checks(summary, chosen, beside["h2-savgs"]),
+                         data)
