@@ -6,14 +6,14 @@ import math
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
-
-from savgs_drake.params import ParameterError, load_fuzzy_blend, models_dir
 from savgs_drake.systems.fuzzy_link_reference import FuzzyLinkReference
 
-H, TRIM_D, TRIM = 1e-3, 0.1, math.radians(90.0)
+from savgs_drake.params import ParameterError, load_fuzzy_blend, models_dir
+
+H, TRIM_D, TRIM, TOP = 1e-3, 0.1, math.radians(90.0), math.radians(160.0)
 
 
-def _system(blend=None, lo=0.0, hi=math.radians(160.0)):
+def _system(blend=None, lo=0.0, hi=TOP):
     return FuzzyLinkReference(blend or load_fuzzy_blend(), time_step_s=H, trim_deflection_m=TRIM_D,
                               trim_angle_rad=TRIM, angle_min_rad=lo, angle_max_rad=hi)
 
