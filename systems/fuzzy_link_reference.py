@@ -42,11 +42,6 @@ from savgs_drake.systems._scalar import SCALARS, sclip
 from savgs_drake.params import FuzzyBlend
 
 
-def _exp(x):
-    """exp for a float or an AutoDiffXd (pydrake's autodiff overloads ``np.exp``)."""
-    return math.exp(x) if type(x) is float else np.exp(x)
-
-
 @TemplateSystem.define("FuzzyLinkReference_", T_list=SCALARS)
 def FuzzyLinkReference_(T):
     class Impl(LeafSystem_[T]):
@@ -55,6 +50,17 @@ def FuzzyLinkReference_(T):
                        converter=None):
             LeafSystem_[T].__init__(self, converter)
             blend.validate()
+            if not (math.isfinite(time_step_s) and time_step_s > 0):
+                raise ValueError(f"time_step_s = {time_step_s!r} is outside the allowed range (0, inf)")
+            if not angle_min_rad <= trim_angle_rad <= angle_max_rad:
+                raise ValueError(f"trim_angle_rad = {trim_angle_rad!r} is outside [angle_min_rad, "
+                                 f"angle_max_rad] = [{angle_min_rad!r}, {angle_max_rad!r}]")
+            # Forward Euler at the step: each first-order filter must stay well inside h w < 2.
+            for key, hz in (("rate_filter_hz", blend.rate_filter_hz),
+                            ("body_speed_leak_hz", blend.body_speed_leak_hz)):
+                if 2 * math.pi * hz * time_step_s >= 1.0:
+                    raise ValueError(f"{key} = {hz!r} is too high for time_step_s = {time_step_s!r}: "
+                                     f"allowed below {1.0 / (2 * math.pi * time_step_s):.4g} Hz")
             self._args = (blend, float(time_step_s), float(trim_deflection_m), float(trim_angle_rad),
                           float(angle_min_rad), float(angle_max_rad))
             self._h = float(time_step_s)
@@ -89,8 +95,8 @@ def FuzzyLinkReference_(T):
         def share(self, v_b, v_w):
             """beta, the rules' weighted skyhook share."""
             blend = self._args[0]
-            mb = _exp(-0.5 * (v_b / blend.body_speed_scale_m_per_s) ** 2)
-            mw = _exp(-0.5 * (v_w / blend.wheel_speed_scale_m_per_s) ** 2)
+            mb = np.exp(-0.5 * (v_b / blend.body_speed_scale_m_per_s) ** 2)  # float or AutoDiffXd
+            mw = np.exp(-0.5 * (v_w / blend.wheel_speed_scale_m_per_s) ** 2)
             ss, ls, sl, ll = self._rules
             return mb * mw * ss + (1 - mb) * mw * ls + mb * (1 - mw) * sl + (1 - mb) * (1 - mw) * ll
 

@@ -22,7 +22,7 @@ def test_design_is_verified_on_its_synthesis_plant(h2_design):
     budget binds at the packaged rms link rate with RHI not worse than passive, and the controller
     itself is stable and strictly proper (order 10: plant, actuation, road filter, roll-off)."""
     d, w = h2_design, load_h2_weights()
-    assert d.verified and d.stable and d.frontier.budget_binding and d.frontier.rhi_floor_met
+    assert d.verified and d.frontier.budget_binding and d.frontier.rhi_floor_met
     p = d.frontier.point
     assert p.active.link_rate_rad_per_s == pytest.approx(w.link_rate_budget_rad_per_s, rel=1e-3)
     assert p.rhi_improvement_pct >= w.rhi_floor_pct - 1e-6 and p.rci_improvement_pct > 30.0
@@ -66,3 +66,24 @@ def test_cli_design_and_simulate(tmp_path, capsys):
     run = json.loads(capsys.readouterr().out)
     assert not run["limits_violated"] and run["scheme"] == "h2-savgs"
     assert {"time_s", "link_speed_rad_per_s", "sprung_acceleration_m_per_s2"} <= set(np.load(save).files)
+
+
+def test_stable_part_and_margins_refuse_what_they_cannot_do():
+    """A discrete system has no continuous stable part here; a margin needs one name per loop and
+    a frequency grid below Nyquist; the relaxation of the synthesis is at least 1."""
+    import control
+
+    from savgs_drake.linear.lti import stable_part
+    from savgs_drake.studies.closed_loop import loop_margins
+    from savgs_drake.synthesis.hinf import solve_hinf
+
+    with pytest.raises(ValueError, match="continuous-time"):
+        stable_part(control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], 1e-3))
+    H = control.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], 1e-3)
+    with pytest.raises(ValueError, match="one name per loop"):
+        loop_margins(H, ["a", "b"])
+    with pytest.raises(ValueError, match="f_max_hz = 600"):
+        loop_margins(H, ["a"], f_max_hz=600.0)
+    with pytest.raises(ValueError, match="relax = 0.5"):
+        solve_hinf(control.ss([[-1.0]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 0.0], [0.0, 0.0]]),
+                   1, 1, gamma_max=10.0, relax=0.5)

@@ -52,6 +52,8 @@ def stable_part(sys: control.StateSpace) -> tuple:
     feedthrough D) and the number of poles left out (real part >= 0). A real Schur form ordered
     left-half-plane first, then the Sylvester equation that decouples the two blocks; ``sys``
     itself when every pole is stable."""
+    if not sys.isctime():
+        raise ValueError(f"stable_part needs a continuous-time system; got dt = {sys.dt!r}")
     A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
     T, Z, n1 = scipy.linalg.schur(A, output="real", sort="lhp")
     if n1 == A.shape[0]:

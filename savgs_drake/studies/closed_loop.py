@@ -99,8 +99,10 @@ class Margins:
                 f"{self.disk_phase_margin_deg:.1f} deg)")
         if self.loop == "all":
             return f"{self.loop}: {disk}"
-        return (f"{self.loop}: gain {self.gain_margin_db:.2f} dB, phase {self.phase_margin_deg:.1f} "
-                f"deg at {self.crossover_hz:.3g} Hz, delay {self.delay_margin_ms:.1f} ms, {disk}")
+        phase = ("no gain crossover" if not np.isfinite(self.phase_margin_deg) else
+                 f"phase {self.phase_margin_deg:.1f} deg at {self.crossover_hz:.3g} Hz, delay "
+                 f"{self.delay_margin_ms:.1f} ms")
+        return f"{self.loop}: gain {self.gain_margin_db:.2f} dB, {phase}, {disk}"
 
 
 def _db(g):
@@ -114,7 +116,12 @@ def loop_margins(H: control.StateSpace, names, *, f_max_hz: float | None = None,
     all channels at once (``loop="all"``: the disk margin of the MIMO L = -H, simultaneous
     perturbations of every loop; no classical margins)."""
     n = H.ninputs
-    f_max = f_max_hz or 0.499 / H.dt
+    if len(names) != n:
+        raise ValueError(f"names = {list(names)!r}: one name per loop, {n} needed")
+    nyquist = 0.5 / H.dt
+    if f_max_hz is not None and not 0.01 < f_max_hz < nyquist:
+        raise ValueError(f"f_max_hz = {f_max_hz!r} is outside the allowed range (0.01, {nyquist:g})")
+    f_max = f_max_hz or 0.998 * nyquist
     omega = 2 * np.pi * np.logspace(-2, np.log10(f_max), points)
     out = []
     for k in range(n):
@@ -145,7 +152,7 @@ def _smallest_phase_margin(pms, wgcs):
     """The phase margin of smallest magnitude over every gain crossover, with its frequency."""
     pairs = [(float(p), float(w)) for p, w in zip(np.atleast_1d(pms), np.atleast_1d(wgcs), strict=True)
              if np.isfinite(p)]
-    return min(pairs, key=lambda pw: abs(pw[0]), default=(float("inf"), 0.0))
+    return min(pairs, key=lambda pw: abs(pw[0]), default=(float("inf"), float("nan")))
 
 
 def _delay_margin_ms(pms, wgcs):

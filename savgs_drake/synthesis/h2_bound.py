@@ -57,13 +57,13 @@ rho E[u^2] instead). Defaults: delta = 0.1, eps = 100 s^-4.
   deflection, 11 mm and 34 deg rms).
 
 Solution: the two Riccati equations of the H2 problem (scipy ``solve_continuous_are``, with cross
-terms) give the state feedback F and the filter gain L; the controller is the observer
-x_k' = (A + B2 F + L C2 + L D22 F) x_k - L y, u = F x_k (order 9). Every number returned comes from
-a Lyapunov solve of the closed loop (plant + controller K, not the synthesis' own cost; passive:
-u = 0 on the same plant and road); stability is judged on the separated spectrum (A + B2 F,
-A + L C2), which is exact, because the eigenvalues of the stiff closed-loop matrix itself can
-stray across the axis at the slow link mode. The tests compare it with python-control's ``h2syn``
-(slycot sb10hd), with a frequency-domain integral and with a hand-built two-mass car.
+terms) give the state feedback F and the filter gain L; the controller is the observer x_k' = (A +
+B2 F + L C2 + L D22 F) x_k - L y, u = F x_k (order 9; 10 with the command roll-off). Every number
+returned comes from a Lyapunov solve of the closed loop (plant + controller K, not the synthesis'
+own cost; passive: u = 0 on the same plant and road); stability is judged on the separated spectrum
+(A + B2 F, A + L C2), which is exact, because the eigenvalues of the stiff closed-loop matrix
+itself can stray across the axis at the slow link mode. The tests compare it with python-control's
+``h2syn`` (slycot sb10hd), with a frequency-domain integral and with a hand-built two-mass car.
 
 Frontier (:func:`h2_frontier`), "RCI at a link-rate budget with RHI not worse than passive": for
 each budget b (rms of the actual link rate l, rad/s, ``link_rate = "actual"``; or of u):
@@ -140,8 +140,8 @@ class H2Options:
     delta -> 0 limit (1e-3: -0.01 pp, but commands 1.6 x and controller poles at ~700 Hz)."""
     command_rolloff_hz: tuple | None = None
     """(zero, pole) of a frequency weight W(s) = (s / w_z + 1) / (s / w_p + 1) on the command's
-    rho term (one more plant state): 1 at low frequency, rising to w_p / w_z above the zero, so
-    the controller rolls off there (H2-SAVGS, :mod:`savgs_drake.synthesis.h2_design`). None (the
+    rho term (one more plant state): 1 at low frequency, rising from the zero to w_p / w_z above
+    the pole, so the controller rolls off there (H2-SAVGS, :mod:`savgs_drake.synthesis.h2_design`). None (the
     bound): a constant weight."""
 
     def validate(self):
@@ -156,7 +156,9 @@ class H2Options:
                 raise ValueError(f"{key} = {getattr(self, key)!r} is outside the allowed range "
                                  "[0, inf)")
         r = self.command_rolloff_hz
-        if r is not None and not (len(r) == 2 and 0 < r[0] < r[1]):
+        if r is not None and not (isinstance(r, tuple | list) and len(r) == 2
+                                  and all(isinstance(f, int | float) and math.isfinite(f) for f in r)
+                                  and 0 < r[0] < r[1]):
             raise ValueError(f"command_rolloff_hz = {r!r}: (zero, pole) with 0 < zero < pole")
         return self
 
@@ -250,10 +252,11 @@ def _index(names, name, default):
 class H2Problem:
     """The generalised plant of the module docstring, built once; :meth:`solve` per (rho, mu).
 
-    State x = [plant + actuation, z (OU road), z_f (low-passed road)]; exogenous input
-    w = [w_r, n_1, n_2] of unit intensity; physical outputs, rows of (``Cp``, ``Dpu``):
-    [tyre deflection, sprung acceleration, suspension deflection, link angle, actual link rate,
-    link rate command u].
+    State x = [plant + actuation, z (OU road), z_f (low-passed road)] (and, with
+    ``command_rolloff_hz``, the roll-off weight's state); exogenous input w = [w_r, n_1, n_2] of
+    unit intensity; physical outputs, rows of (``Cp``, ``Dpu``): [tyre deflection, sprung
+    acceleration, suspension deflection, link angle, actual link rate, link rate command u,
+    weighted command W u (u itself without the roll-off)].
 
     ``lin`` needs the road height rate and link rate inputs and the tyre deflection, sprung
     acceleration, suspension deflection and link angle outputs, found by the names of
@@ -304,9 +307,9 @@ class H2Problem:
         """rms values with u = 0 on the same plant and road."""
 
     def performance(self, rho, mu):
-        """(C1, D12) of z = [acc, sqrt(mu) tyre, sqrt(eps) susp, sqrt(rho) l, sqrt(rho) u]
-        (``link_rate = "command"``: no l row weight; ``"actual"``: u weighted by
-        sqrt(rho delta))."""
+        """(C1, D12) of z = [acc, sqrt(mu) tyre, sqrt(eps) susp, sqrt(rho) l, sqrt(rho) W u]
+        (``link_rate = "command"``: no l row weight; ``"actual"``: W u weighted by
+        sqrt(rho delta); W = 1 without ``command_rolloff_hz``)."""
         o = self.options
         wl, wu = (0.0, 1.0) if o.link_rate == "command" else (1.0, o.command_weight_fraction)
         wts = np.sqrt([1.0, mu, o.deflection_weight, rho * wl, rho * wu])

@@ -33,7 +33,6 @@ import math
 from pathlib import Path
 
 import control
-import numpy as np
 
 from savgs_drake.params import _check, load_model_yaml
 from savgs_drake.synthesis.h2_bound import FrontierPoint, H2Options, H2Problem
@@ -92,10 +91,10 @@ class H2Design:
     """An H2 design and its verification."""
 
     frontier: FrontierPoint
+    """Its loop on the synthesis plant is stable: :meth:`H2Problem.solve` refuses any other
+    (separated spectra)."""
     weights: H2Weights
     options: H2Options
-    stable: bool
-    """The synthesis plant's closed loop with ``K`` (separated spectra) decays."""
     n_measurements = 2
     n_controls = 1
 
@@ -112,7 +111,7 @@ class H2Design:
     @property
     def verified(self) -> bool:
         p = self.frontier.point
-        return bool(self.stable and abs(p.cost - p.cost_riccati) <= COST_TOLERANCE * p.cost)
+        return bool(abs(p.cost - p.cost_riccati) <= COST_TOLERANCE * p.cost)
 
     def as_json(self):
         p = self.frontier.point
@@ -140,15 +139,5 @@ def design_h2(lin, weights: H2Weights | None = None, options: H2Options | None =
                        outputs=list(G.output_labels))
     problem = H2Problem(G, w.options(options))
     point = problem.frontier_point(w.link_rate_budget_rad_per_s, w.rhi_floor_pct)
-    return H2Design(point, w, problem.options, _separated_stable(problem, point))
+    return H2Design(point, w, problem.options)
 
-
-def _separated_stable(problem, point) -> bool:
-    """The observer-based loop's spectrum is the state feedback's and the filter's (the stiff
-    closed-loop matrix's own eigenvalues can stray across the axis at the slow link mode)."""
-    K = point.point.controller
-    # K = (A + B2 F + L C2 + L D22 F, -L, F): recover F and L from it.
-    F, L = K.C, -K.B
-    A, B2, C2 = problem.A, problem.B2, problem.C2
-    return bool(max(np.linalg.eigvals(A + B2 @ F).real.max(),
-                    np.linalg.eigvals(A + L @ C2).real.max()) < 0)

@@ -300,7 +300,7 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
        ``stable_controller`` (the default) the design's K is that central controller's stable part
        (:func:`savgs_drake.linear.lti.stable_part`) whenever it has poles in the right half
        plane. It is checked the same way; if it is rejected, gamma grows by further 2 % steps
-       (gamma_max, the first one accepted, ends the search).
+       up to gamma_max (rejected there too: :class:`InfeasibleSynthesis`).
 
     Why the stable part: the quarter-car central controllers have two slow unstable poles (+0.07
     and +1.15 rad/s at the QA-SAVGS design) that only the loop's low-frequency gain holds; a 14 %
@@ -315,6 +315,9 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     from slycot import sb10ad
     from slycot.exceptions import SlycotError
 
+    if relax is not None and not (isinstance(relax, int | float) and math.isfinite(relax)
+                                  and relax >= 1.0):
+        raise ValueError(f"relax = {relax!r} is outside the allowed range [1, inf) (or None)")
     n, m, p = P.nstates, P.ninputs, P.noutputs
     what = f"{label} (P: {n} states, {m} inputs, {p} outputs, {nmeas} measurements, {ncon} controls)"
     iterations = 0
@@ -361,7 +364,7 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     if K is None:
         raise InfeasibleSynthesis(f"no verified H-infinity controller for {what}: from "
                                   f"{relax:g} x gamma_opt = {relax * gamma_opt:.6g} up to gamma_max "
-                                  f"{cl}")
+                                  f"= {gamma_max:g}; at gamma_max {cl}")
     return HinfSolution(K, gamma, gamma_opt, cl, iterations, dropped)
 
 

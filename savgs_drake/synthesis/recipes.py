@@ -82,7 +82,7 @@ def at_rest_corner(corner: str | Path | Corner = "rear") -> Corner:
     damper a linearisation at the trim sees; the full-car designs' synthesis plant, module
     docstring)."""
     params = corner if isinstance(corner, Corner) else load_corner(corner)
-    return with_damper_coefficient(params, params.damper.c0_Ns_per_m)
+    return design_corner(params, params.damper.c0_Ns_per_m)
 
 
 def design_linearisation(corner: str | Path | Corner = "rear", damper_Ns_per_m: float | None = None):

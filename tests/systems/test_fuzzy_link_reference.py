@@ -66,3 +66,10 @@ def test_the_reference_stays_in_range_and_bad_data_is_refused(tmp_path):
     bad.write_text(text.replace("body_large_wheel_small: 1.0", "body_large_wheel_small: 1.5"))
     with pytest.raises(ParameterError, match="rules.body_large_wheel_small"):
         load_fuzzy_blend(bad)
+
+
+def test_a_filter_too_fast_for_the_step_is_refused():
+    """Forward Euler at 1 ms: a deflection-rate filter at 400 Hz (h w = 2.5) would diverge."""
+    fast = dc.replace(load_fuzzy_blend(), rate_filter_hz=400.0)
+    with pytest.raises(ValueError, match="rate_filter_hz = 400.0 is too high"):
+        _system(fast)
