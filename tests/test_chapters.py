@@ -12,6 +12,9 @@ as on the full run.
 import json
 import re
 
+import numpy as np
+import pytest
+
 from savgs_drake.reporting.markdown import cell
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import Check, explain, recorded_misses, short_record
@@ -109,7 +112,7 @@ def test_chapter5_short(tmp_path, q1_designs, f_design):
     assert {"report.md", "report.html", "metrics.json", "fig5_7_acc_psd_road_C.png",
             "fig5_8_acc_psd_road_A.png", "fig5_9_pitch_roll_psd_road_C.png",
             "fig5_10_pitch_roll_psd_road_A.png", "fig5_11_road_A_time.png", "fig5_12_13_bump_left.png",
-            "fig5_14_envelope_road_C.png"} == names
+            "fig5_14_envelope_road_C.png", "fig5_frontier.png"} == names
     _met_or_explained(result, tmp_path)
     _tables_keep_their_columns(tmp_path)
     # The robustness table: both SAVGS schemes at every payload / damper point, each scored on
@@ -123,7 +126,12 @@ def test_chapter5_short(tmp_path, q1_designs, f_design):
         assert r["poles"]["stable"] and r["poles"]["max_abs_eigenvalue"] < 1.0, r["poles"]
         assert r["poles_at_rest"]["stable"], r["poles_at_rest"]
     page = (tmp_path / "report.html").read_text()  # one file: the figures inline, nothing fetched
-    assert page.count("data:image/png;base64,") == 7 and 'src="http' not in page
+    assert page.count("data:image/png;base64,") == 8 and 'src="http' not in page
+    # The full-car frontier: one point per scheme, road and seed, from the same runs.
+    pts = data["frontier"]["A"]["f-savgs"][0]
+    row = data["summary"]["A"][0]
+    assert pts["rci_pct"] == pytest.approx(np.mean(row["f-savgs_improvement_pct"]["rci"]))
+    assert pts["power_W"] == pytest.approx(np.mean(row["f-savgs"]["power_mean_W"]))
     assert "<h2>Robustness: payload and damper spread</h2>" in page
 
 

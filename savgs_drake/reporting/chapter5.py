@@ -6,6 +6,7 @@ seed Figs 5.7-5.14."""
 
 from savgs_drake import thesis
 from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.params import load_actuator, load_inner_loop
 from savgs_drake.reporting.figures import envelope_figure, psd_figure, time_figure
 from savgs_drake.reporting.figures import pyplot as _plt
@@ -18,7 +19,52 @@ from savgs_drake.systems.full_car_plant import CORNERS
 
 FIGURES = ("fig5_7_acc_psd_road_C.png", "fig5_8_acc_psd_road_A.png", "fig5_9_pitch_roll_psd_road_C.png",
            "fig5_10_pitch_roll_psd_road_A.png", "fig5_11_road_A_time.png", "fig5_12_13_bump_left.png",
-           "fig5_14_envelope_road_C.png")
+           "fig5_14_envelope_road_C.png", "fig5_frontier.png")
+
+
+def frontier_points(summary) -> dict:
+    """road -> scheme -> one point per seed: mean RCI improvement over the corners (%), mean rms
+    tyre-deflection improvement (RHI, %) and mean electrical power per actuator (W): comfort
+    against road holding against power (issue 22's full-car frontier)."""
+    out = {}
+    for road in ("A", "C"):
+        out[road] = {}
+        for scheme in SCHEMES[1:]:
+            out[road][scheme] = [{
+                "seed": row["seed"],
+                "rci_pct": float(sum(row[f"{scheme}_improvement_pct"]["rci"]) / len(CORNERS)),
+                "rhi_pct": float(sum(improvement_pct(p, a) for p, a in zip(
+                    row["passive"]["rhi_m"], row[scheme]["rhi_m"], strict=True)) / len(CORNERS)),
+                "power_W": float(sum(row[scheme]["power_mean_W"]) / len(CORNERS))}
+                for row in summary[road]]
+    return out
+
+
+def _frontier_figure(plt, points, path):
+    """RCI against RHI per road, each point's mean power written beside it; the thesis's F-SAVGS
+    mean RCI (Table 5.2; its rms tyre deflection is not printed) as a line."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, road in zip(axes, ("A", "C"), strict=True):
+        for k, (scheme, pts) in enumerate(points[road].items()):
+            ax.plot([p["rhi_pct"] for p in pts], [p["rci_pct"] for p in pts], "os"[k % 2],
+                    color=f"C{k}", label=f"{scheme} (each seed)")
+            for p in pts:
+                ax.annotate(f"{p['power_W']:.0f} W", (p["rhi_pct"], p["rci_pct"]), fontsize=7,
+                            xytext=(4, 2), textcoords="offset points")
+        t = THESIS_RCI[road]
+        rci = [improvement_pct(p, a) for p, a in zip(t["passive"], t["f-savgs"], strict=True)
+               if p is not None and a is not None]
+        ax.axhline(sum(rci) / len(rci), color="k", ls=":",
+                   label="thesis F-SAVGS, mean RCI (Table 5.2)")
+        ax.axvline(0.0, color="0.6", lw=0.8)
+        ax.set_title(f"road {road}")
+        ax.set_xlabel("RHI improvement, rms tyre deflection (%)")
+        ax.set_ylabel("RCI improvement, mean of the corners (%)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("full-car frontier: comfort, road holding and mean power per actuator")
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)
 
 
 def write_chapter5(out_dir, result: ChapterResult) -> dict:
@@ -44,12 +90,15 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
                 out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
     envelope_figure(plt, runs["C"]["f-savgs"][0], load_inner_loop("full_car").limits, load_actuator(),
                     out / "fig5_14_envelope_road_C.png")
+    frontier = frontier_points(summary)
+    _frontier_figure(plt, frontier, out / "fig5_frontier.png")
     rob = d["robustness"]
     design = d["designs"]["f-savgs"]
     refs = d["passive_references"]
     report = _report(summary, result.checks, design, d["seeds"], d["length_m"], refs)
     return write_report(out, "Chapter 5 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
                         {"design": design.as_json(), "summary": summary, "passive_references": refs,
+                         "frontier": frontier,
                          "robustness": None if rob is None else rob["rows"]}, result.checks)
 
 
