@@ -653,12 +653,13 @@ def _design(args):
         from savgs_drake.diagrams import schemes
         from savgs_drake.studies.designs import scheme_design
         from savgs_drake.synthesis.h2_design import H2Design
+        from savgs_drake.synthesis.h2_full_car import FullCarH2Design
         from savgs_drake.synthesis.hinf import HinfDesign
         from savgs_drake.synthesis.hinf_full_car import FullCarDesign
         from savgs_drake.synthesis.recipes import FeSavgsDesign
 
         scheme = schemes.get(_checked_scheme(args), args.car)
-        if scheme.design_type is H2Design:
+        if scheme.design_type in (H2Design, FullCarH2Design):
             return _h2_design(args, scheme)
         one_synthesis = (HinfDesign, FullCarDesign, FeSavgsDesign)
         if not (isinstance(scheme.design_type, type) and issubclass(scheme.design_type, one_synthesis)):
@@ -684,8 +685,8 @@ def _design(args):
 
 
 def _h2_design(args, scheme):
-    """``design --scheme h2-savgs``: the H2 design's norm, order and verification; ``--save``
-    writes its controller K_A..K_D."""
+    """``design --scheme h2-savgs`` (or ``f-h2-savgs``): the H2 design's norm, order and
+    verification; ``--save`` writes its controller K_A..K_D."""
     from savgs_drake.atomic import atomic_save_npz
     from savgs_drake.studies.designs import scheme_design
 
@@ -698,14 +699,13 @@ def _h2_design(args, scheme):
         atomic_save_npz(args.save, K_A=d.K.A, K_B=d.K.B, K_C=d.K.C, K_D=d.K.D,
                         n_measurements=d.n_measurements, n_controls=d.n_controls,
                         h2_norm=d.h2_norm)
+    linear = ("" if "linear_rci_improvement_pct" not in data else
+              f"; on the synthesis plant RCI {data['linear_rci_improvement_pct']:.1f} %, RHI "
+              f"{data['linear_rhi_improvement_pct']:.1f} % at "
+              f"{data['linear_link_rate_rms_rad_per_s']:.2f} rad/s rms")
     _print(args, data, f"{args.car} car, {scheme.name} ({scheme.weights_file}): H2 norm "
-                       f"{data['h2_norm']:.5g} (cost {data['cost']:.6g}, Riccati "
-                       f"{data['cost_riccati']:.6g}: {'verified' if data['verified'] else 'NOT verified'}), "
-                       f"controller order {data['order']}; on the synthesis plant RCI "
-                       f"{data['linear_rci_improvement_pct']:.1f} %, RHI "
-                       f"{data['linear_rhi_improvement_pct']:.1f} % at "
-                       f"{data['linear_link_rate_rms_rad_per_s']:.2f} rad/s rms; design "
-                       f"{got.key} ({got.source})"
+                       f"{data['h2_norm']:.5g} ({'verified' if data['verified'] else 'NOT verified'}), "
+                       f"controller order {data['order']}{linear}; design {got.key} ({got.source})"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
 
 

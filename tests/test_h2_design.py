@@ -87,3 +87,18 @@ def test_stable_part_and_margins_refuse_what_they_cannot_do():
     with pytest.raises(ValueError, match="relax = 0.5"):
         solve_hinf(control.ss([[-1.0]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 0.0], [0.0, 0.0]]),
                    1, 1, gamma_max=10.0, relax=0.5)
+
+
+def test_full_car_h2_design_is_verified_and_rolls_off():
+    """F-H2-SAVGS: a stable controller, a stable synthesis loop with a finite H2 norm (the torque
+    inputs left out, so D11 = 0), and the link-rate weight's roll-off: the controller's gain from
+    the body accelerations to the link rates falls above 100 Hz."""
+    from savgs_drake.synthesis.h2_full_car import TORQUE_INPUTS
+
+    d = design_for("f-h2-savgs", DesignRequest(car="full")).design
+    assert d.verified and d.as_json()["controller_unstable_poles"] == 0
+    nz = d.P.noutputs - d.n_measurements
+    nd = d.P.ninputs - d.n_controls
+    assert np.allclose(d.P.D[:nz, :nd], 0.0) and d.P.ninputs == 17 - len(TORQUE_INPUTS)
+    gain = [np.linalg.norm(d.K(2j * np.pi * f)[:, 4:], 2) for f in (10.0, 300.0)]
+    assert gain[1] < gain[0]

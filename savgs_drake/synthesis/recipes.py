@@ -44,6 +44,7 @@ from savgs_drake.linear.qecl import OUTPUT_NAMES as QECL_OUTPUTS
 from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
 from savgs_drake.synthesis.h2_design import design_h2, load_h2_weights
+from savgs_drake.synthesis.h2_full_car import design_full_car_h2, load_h2_full_car_weights
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
@@ -139,6 +140,14 @@ def full_car_design(weights: str | Path | None = None, *, fcl=None):
     (None: ``hinf_full_car.yaml``)."""
     fcl = design_fcl() if fcl is None else fcl
     return design_full_car(fcl, load_full_car_weights(weights or None))
+
+
+def full_car_h2_design(weights: str | Path | None = None, *, fcl=None):
+    """F-H2-SAVGS: the H2 design (:mod:`savgs_drake.synthesis.h2_full_car`) on F-SAVGS's synthesis
+    plant (``fcl``: :func:`design_fcl` when None) with the weights file ``weights`` (None:
+    ``h2_full_car.yaml``)."""
+    fcl = design_fcl() if fcl is None else fcl
+    return design_full_car_h2(fcl, load_h2_full_car_weights(weights or None))
 
 
 @dc.dataclass

@@ -1,0 +1,73 @@
+"""F-H2-SAVGS (issue 22): an H2 design on F-SAVGS's own generalised plant.
+
+The plant is :func:`savgs_drake.synthesis.hinf_full_car.generalised_plant` on the F-SAVGS synthesis
+plant (our FCL, dampers at their slope at rest), with the weights of ``h2_full_car.yaml``: the
+F-SAVGS set with a link-rate weight that rises from 10 to 300 Hz. The two torque disturbances are
+left out: their direct feedthrough to the pitch and roll accelerations would make D11 non-zero (an
+infinite H2 norm). The road heights (through their shaping filters) and the measurement noise stay.
+python-control's ``h2syn`` (slycot sb10hd) gives the controller; as F-SAVGS's, its measurement
+pre-weights are absorbed into the implemented ``K``.
+
+Verified (:attr:`FullCarH2Design.verified`): the synthesis loop F_l(P, K) is stable and its H2
+norm, measured by python-control's ``norm(..., 2)``, is finite and reported.
+"""
+
+import dataclasses as dc
+from pathlib import Path
+
+import control
+import numpy as np
+
+from savgs_drake.params import load_model_yaml
+from savgs_drake.synthesis.hinf_full_car import N_CORNERS, FullCarWeights, generalised_plant
+
+TORQUE_INPUTS = (4, 5)
+"""Inputs of the F-SAVGS generalised plant left out of the H2 problem (pitch and roll torques)."""
+N_MEASUREMENTS = 7
+
+
+def load_h2_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
+    """``h2_full_car.yaml`` unless ``path``."""
+    return load_model_yaml(FullCarWeights, path or None, "h2_full_car")
+
+
+@dc.dataclass
+class FullCarH2Design:
+    K_inf: control.StateSpace
+    """sb10hd's controller, input the pre-weighted measurements."""
+    K: control.StateSpace
+    """Implemented controller, SI, as F-SAVGS's: inputs [4 suspension deflections (m), heave (m/s^2),
+    pitch and roll (rad/s^2) accelerations] (deviations from trim), outputs 4 link rates (rad/s)."""
+    P: control.StateSpace
+    """The H2 problem's plant (F-SAVGS's without the torque inputs)."""
+    weights: FullCarWeights
+    h2_norm: float
+    stable: bool
+    n_measurements = N_MEASUREMENTS
+    n_controls = N_CORNERS
+
+    @property
+    def verified(self) -> bool:
+        return bool(self.stable and np.isfinite(self.h2_norm))
+
+    def as_json(self):
+        return {"h2_norm": self.h2_norm, "verified": self.verified, "order": self.K.nstates,
+                "generalised_plant_order": self.P.nstates,
+                "controller_unstable_poles": int(np.sum(self.K.poles().real >= 0))}
+
+
+def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None) -> FullCarH2Design:
+    """The H2 controller on ``fcl_height`` (the FCL in road-height form) with ``weights`` (default
+    ``h2_full_car.yaml``)."""
+    w = (weights or load_h2_full_car_weights()).validate()
+    P = generalised_plant(fcl_height, w)
+    keep = [k for k in range(P.ninputs) if k not in TORQUE_INPUTS]
+    Ph = control.ss(P.A, P.B[:, keep], P.C, P.D[:, keep])
+    K = control.h2syn(Ph, N_MEASUREMENTS, N_CORNERS)
+    loop = Ph.lft(K, nu=N_CORNERS, ny=N_MEASUREMENTS)
+    stable = bool(np.all(loop.poles().real < 0))
+    norm = float(control.norm(loop, 2)) if stable else float("inf")
+    pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
+                                                w.w_rot_meas.ss()]))
+    Ks = control.series(pre, K)
+    return FullCarH2Design(K, control.ss(Ks.A, Ks.B, Ks.C, Ks.D), Ph, w, norm, stable)
