@@ -741,8 +741,9 @@ def _closed_loop(args):
     data = closed_loop(args.car, scheme, **variation).as_json()
     text = ""
     if args.margins:
-        corners = ["corner"] if args.car == "quarter" else [
-            "front_left", "front_right", "rear_left", "rear_right"]
+        from savgs_drake.systems.full_car_plant import CORNERS
+
+        corners = ["corner"] if args.car == "quarter" else list(CORNERS)
         margins = loop_margins(open_loop(args.car, scheme, **variation), corners)
         data["loop_margins"] = [m.as_json() for m in margins]
         text = "\nloop margins (loop at a time; 'all': every loop at once):\n" + "\n".join(

@@ -3,10 +3,30 @@
 import numpy as np
 from pydrake.systems.primitives import Adder, ConstantVectorSource, MatrixGain, Multiplexer
 from savgs_drake.systems.attitude_pid import AttitudePid
-from savgs_drake.systems.hinf_controller import discrete_controller, link_angle_integrator
+from savgs_drake.systems.hinf_controller import (
+    discrete_controller,
+    link_angle_integrator,
+    make_hinf_link_reference,
+)
 from savgs_drake.systems.link_conversion import LinkConversion
 
 PID_MEASUREMENTS = ("body_pose", "body_rate", "body_acceleration")
+CORNER_MEASUREMENTS = ("sprung_acceleration_m_per_s2", "suspension_deflection_m")
+
+
+def add_corner_link_reference(rig, name, design):
+    """The quarter car's linear controller ``design.K`` (from :data:`CORNER_MEASUREMENTS`, deviations
+    from the trim) integrated with ``design.weights.link_washout_hz`` and saturated into the link
+    reference (:func:`make_hinf_link_reference`), added as ``name``; returns its output port."""
+    lo, hi = rig.reference_range_rad
+    ref = rig.add(name, make_hinf_link_reference(
+        design.K, time_step_s=rig.time_step_s,
+        trim_outputs=[0.0, rig.trim.outputs["suspension_deflection_m"]],
+        trim_angle_rad=rig.trim_angle_rad, angle_min_rad=lo, angle_max_rad=hi,
+        washout_hz=design.weights.link_washout_hz))
+    for m in CORNER_MEASUREMENTS:
+        rig.connect(rig.measurement(m), ref.GetInputPort(m))
+    return ref.GetOutputPort("link_angle_reference_rad")
 
 
 def add_conversion_and_references(rig, tables, *, washout_hz):

@@ -19,10 +19,17 @@ MEASUREMENTS = tuple(f"{c}_suspension_deflection_m" for c in CORNERS) + BODY
 
 
 def add(rig, design):
+    return add_controller(rig, design, "f_savgs_hinf")
+
+
+def add_controller(rig, design, name):
+    """The full-car controller ``design.K`` on :data:`MEASUREMENTS`, integrated with
+    ``design.weights.link_washout_hz`` and saturated into the four link references, added as
+    ``name``; returns the references' output port (F-SAVGS's and F-H2-SAVGS's wiring)."""
     lo, hi = rig.reference_range_rad
     trim = [rig.trim.outputs[n] if "suspension" in n else 0.0 for n in MEASUREMENTS]
     refs = rig.add("link_angle_references", Multiplexer(rig.n))
-    ref = rig.add("f_savgs_hinf", make_hinf_link_reference(
+    ref = rig.add(name, make_hinf_link_reference(
         design.K, time_step_s=rig.time_step_s, trim_outputs=trim, trim_angle_rad=rig.trim_angle_rad,
         angle_min_rad=lo, angle_max_rad=hi, washout_hz=design.weights.link_washout_hz,
         input_names=list(MEASUREMENTS),

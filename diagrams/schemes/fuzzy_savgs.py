@@ -8,11 +8,10 @@ rules the data of ``fuzzy_quarter_car.yaml`` (the "design": loaded, nothing synt
 """
 
 from savgs_drake.diagrams.schemes import Scheme
+from savgs_drake.diagrams.schemes._parts import CORNER_MEASUREMENTS as MEASUREMENTS
 from savgs_drake.systems.fuzzy_link_reference import FuzzyLinkReference
 
 from savgs_drake.params import FuzzyBlend, load_fuzzy_blend
-
-MEASUREMENTS = ("sprung_acceleration_m_per_s2", "suspension_deflection_m")
 
 
 def add(rig, design):

@@ -8,12 +8,11 @@ corner at 90 deg with its road-equivalent damper.
 """
 
 from savgs_drake.diagrams.schemes import Scheme
-from savgs_drake.systems.hinf_controller import make_hinf_link_reference
+from savgs_drake.diagrams.schemes._parts import CORNER_MEASUREMENTS as MEASUREMENTS
+from savgs_drake.diagrams.schemes._parts import add_corner_link_reference
 
 from savgs_drake.synthesis.hinf import HinfDesign
 from savgs_drake.synthesis.recipes import quarter_car_design
-
-MEASUREMENTS = ("sprung_acceleration_m_per_s2", "suspension_deflection_m")
 
 
 def design(request):
@@ -21,15 +20,7 @@ def design(request):
 
 
 def add(rig, design):
-    lo, hi = rig.reference_range_rad
-    ref = rig.add("qa_savgs_hinf", make_hinf_link_reference(
-        design.K, time_step_s=rig.time_step_s,
-        trim_outputs=[0.0, rig.trim.outputs["suspension_deflection_m"]],
-        trim_angle_rad=rig.trim_angle_rad, angle_min_rad=lo, angle_max_rad=hi,
-        washout_hz=design.weights.link_washout_hz))
-    for name in MEASUREMENTS:
-        rig.connect(rig.measurement(name), ref.GetInputPort(name))
-    return ref.GetOutputPort("link_angle_reference_rad")
+    return add_corner_link_reference(rig, "qa_savgs_hinf", design)
 
 
 SCHEME = Scheme(name="qa-savgs", cars=("quarter",), add=add, design=design, design_type=HinfDesign,

@@ -110,9 +110,15 @@ def _frontier_case(scale, seed, duration_s, passive, linearisation):
         run = run_case("qa-savgs", "random", seed=seed, duration_s=duration_s, design=design)
     except SimulationDiverged as err:
         return {"act3_scale": scale, "gamma": design.gamma, "diverged": str(err)}
-    m = run.metrics
     return {"act3_scale": scale, "gamma": design.gamma, "diverged": None,
-            "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
+            **_random_road_row(run, passive)}
+
+
+def _random_road_row(run, passive) -> dict:
+    """A random-road run's RCI and RHI improvements on the ``passive`` metrics of the same road,
+    its rms link rate, limits and link-angle range."""
+    m = run.metrics
+    return {"rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
             "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
             "link_rate_rms_rad_per_s": metrics.rms(run.signals["link_speed_rad_per_s"]),
             "limits_violated": m["limits_violated"],
@@ -123,13 +129,10 @@ def _beside_case(scheme, seed, duration_s, passive, design, linearisation):
     """``scheme`` on the random road of ``seed``, scored against that road's ``passive`` metrics,
     with the H2 bound at the rms link rate it measured (a dask-able case)."""
     run = run_case(scheme, "random", seed=seed, duration_s=duration_s, design=design)
-    m = run.metrics
-    rate = metrics.rms(run.signals["link_speed_rad_per_s"])
-    return {"seed": seed, "rci_improvement_pct": improvement_pct(passive["rci_m_per_s2"], m["rci_m_per_s2"]),
-            "rhi_improvement_pct": improvement_pct(passive["rhi_m"], m["rhi_m"]),
-            "link_rate_rms_rad_per_s": rate, "h2_bound_rci_pct": h2_at(rate, linearisation),
-            "power_mean_W": m["power_mean_W"], "limits_violated": m["limits_violated"],
-            "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]]}
+    row = _random_road_row(run, passive)
+    return {"seed": seed, **row,
+            "h2_bound_rci_pct": h2_at(row["link_rate_rms_rad_per_s"], linearisation),
+            "power_mean_W": run.metrics["power_mean_W"]}
 
 
 BESIDE = ("h2-savgs", "fuzzy-savgs")

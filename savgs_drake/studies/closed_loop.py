@@ -51,16 +51,19 @@ def closed_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", desig
     return ClosedLoop(car, scheme, step, linearise_diagram(diagram, context))
 
 
-def open_loop(car: str, scheme: str, **kwargs) -> control.StateSpace:
+def open_loop(car: str, scheme: str, *, damper_model: str = "nonlinear", design=None,
+              trim=None, payload_kg: float = 0.0, damper_scale: float = 1.0,
+              use_cache: bool = True) -> control.StateSpace:
     """The loop of an actuated ``scheme`` broken at the drives' link-angle references: the
     discrete H (step the plant's) from the drives' references to the scheme's, one row per corner
     (rad, deviations from the trim), so the loop closes as r_drive = r_scheme and its loop
     transfer is L = -H. Keywords as :func:`closed_loop`."""
     if not schemes.get(scheme, car).actuated:
         raise ValueError(f"scheme = {scheme!r} drives no links: it has no reference loop")
-    diagram, context, step, handles = _built(car, scheme, open_loop=True, **{
-        "damper_model": "nonlinear", "design": None, "trim": None, "payload_kg": 0.0,
-        "damper_scale": 1.0, "use_cache": True, **kwargs})
+    diagram, context, step, handles = _built(car, scheme, damper_model=damper_model, design=design,
+                                             trim=trim, payload_kg=payload_kg,
+                                             damper_scale=damper_scale, use_cache=use_cache,
+                                             open_loop=True)
     inp = diagram.GetInputPort(LOOP_INPUT)
     n = inp.size()
     inp.FixValue(context, np.full(n, np.radians(handles.trim.angle_deg)))

@@ -19,7 +19,12 @@ import control
 import numpy as np
 
 from savgs_drake.params import load_model_yaml
-from savgs_drake.synthesis.hinf_full_car import N_CORNERS, FullCarWeights, generalised_plant
+from savgs_drake.synthesis.hinf_full_car import (
+    N_CORNERS,
+    FullCarWeights,
+    generalised_plant,
+    implemented_controller,
+)
 
 TORQUE_INPUTS = (4, 5)
 """Inputs of the F-SAVGS generalised plant left out of the H2 problem (pitch and roll torques)."""
@@ -67,7 +72,4 @@ def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None) -> Ful
     loop = Ph.lft(K, nu=N_CORNERS, ny=N_MEASUREMENTS)
     stable = bool(np.all(loop.poles().real < 0))
     norm = float(control.norm(loop, 2)) if stable else float("inf")
-    pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
-                                                w.w_rot_meas.ss()]))
-    Ks = control.series(pre, K)
-    return FullCarH2Design(K, control.ss(Ks.A, Ks.B, Ks.C, Ks.D), Ph, w, norm, stable)
+    return FullCarH2Design(K, implemented_controller(K, w), Ph, w, norm, stable)

@@ -139,13 +139,19 @@ def generalised_plant(fcl_height, w: FullCarWeights):
     return control.ss(P.A, P.B, P.C, P.D)
 
 
+def implemented_controller(K_inf: control.StateSpace, w: FullCarWeights) -> control.StateSpace:
+    """The SI controller of a synthesis on :func:`generalised_plant`: ``K_inf`` after the
+    measurement pre-weights (w_sd on the four deflections, w_heave_meas and w_rot_meas)."""
+    pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
+                                                w.w_rot_meas.ss()]))
+    K = control.series(pre, K_inf)
+    return control.ss(K.A, K.B, K.C, K.D)
+
+
 def design_full_car(fcl_height, weights: FullCarWeights | None = None) -> FullCarDesign:
     w = (weights or load_full_car_weights()).validate()
     P = generalised_plant(fcl_height, w)
     sol = solve_hinf(P, nmeas=7, ncon=N_CORNERS, gamma_max=w.gamma_max, label="the full car (FCL)")
-    pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
-                                                w.w_rot_meas.ss()]))
-    K = control.series(pre, sol.K)
-    return FullCarDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, control.ss(K.A, K.B, K.C, K.D),
+    return FullCarDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, implemented_controller(sol.K, w),
                          P, w, sol.closed_loop, sol.iterations,
                          sol.unstable_poles_dropped)
