@@ -13,7 +13,16 @@ from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_table, table
 from savgs_drake.reporting.robustness import robustness_markdown
-from savgs_drake.studies.chapter5 import BODY, SCHEMES, THESIS_RCI, THESIS_TYRE_PEAK_CM_C
+from savgs_drake.studies.chapter5 import (
+    ACTIVE,
+    BESIDE,
+    BODY,
+    PREVIEW,
+    SCHEMES,
+    THESIS_RCI,
+    THESIS_SCHEMES,
+    THESIS_TYRE_PEAK_CM_C,
+)
 from savgs_drake.studies.results import ChapterResult
 from savgs_drake.systems.full_car_plant import CORNERS
 
@@ -29,7 +38,7 @@ def frontier_points(summary) -> dict:
     out = {}
     for road in ("A", "C"):
         out[road] = {}
-        for scheme in SCHEMES[1:]:
+        for scheme in ACTIVE:
             out[road][scheme] = [{
                 "seed": row["seed"],
                 "rci_pct": float(sum(row[f"{scheme}_improvement_pct"]["rci"]) / len(CORNERS)),
@@ -46,7 +55,7 @@ def _frontier_figure(plt, points, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, road in zip(axes, ("A", "C"), strict=True):
         for k, (scheme, pts) in enumerate(points[road].items()):
-            ax.plot([p["rhi_pct"] for p in pts], [p["rci_pct"] for p in pts], "os"[k % 2],
+            ax.plot([p["rhi_pct"] for p in pts], [p["rci_pct"] for p in pts], "osD^v"[k % 5],
                     color=f"C{k}", label=f"{scheme} (each seed)")
             for p in pts:
                 ax.annotate(f"{p['power_W']:.0f} W", (p["rhi_pct"], p["rci_pct"]), fontsize=7,
@@ -74,17 +83,17 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
     runs, summary, d = result.runs, result.summary, result.data
     acc_keys = [f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
     for road, fig_no in (("C", "5_7"), ("A", "5_8")):
-        psd_figure(plt, f"road {road}", runs[road], SCHEMES, acc_keys, [f"{c} acc." for c in CORNERS],
+        psd_figure(plt, f"road {road}", runs[road], THESIS_SCHEMES, acc_keys, [f"{c} acc." for c in CORNERS],
                    out / f"fig{fig_no}_acc_psd_road_{road}.png")
     rot = ["pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"]
     for road, fig_no in (("C", "5_9"), ("A", "5_10")):
-        psd_figure(plt, f"road {road}", runs[road], SCHEMES, rot, ["pitch acc.", "roll acc."],
+        psd_figure(plt, f"road {road}", runs[road], THESIS_SCHEMES, rot, ["pitch acc.", "roll acc."],
                    out / f"fig{fig_no}_pitch_roll_psd_road_{road}.png")
-    time_figure(plt, runs["A"], SCHEMES,
+    time_figure(plt, runs["A"], THESIS_SCHEMES,
                 ["rear_right_link_angle_rad", "rear_right_sprung_acceleration_m_per_s2", *rot],
                 ["RR link (deg)", "RR acc. (m/s^2)", "pitch acc.", "roll acc."],
                 out / "fig5_11_road_A_time.png", "road A, 5-10 s", window=(5.0, 10.0))
-    time_figure(plt, runs["bump-left"], SCHEMES,
+    time_figure(plt, runs["bump-left"], THESIS_SCHEMES,
                 ["rear_left_sprung_acceleration_m_per_s2", "rear_left_tyre_deflection_m", *rot],
                 ["RL acc. (m/s^2)", "RL tyre defl. (m)", "pitch acc.", "roll acc."],
                 out / "fig5_12_13_bump_left.png", "left-side bump, 20 km/h")
@@ -95,14 +104,49 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
     rob = d["robustness"]
     design = d["designs"]["f-savgs"]
     refs = d["passive_references"]
-    report = _report(summary, result.checks, design, d["seeds"], d["length_m"], refs)
+    report = _report(summary, result.checks, design, d["seeds"], d["length_m"], refs,
+                     d["designs"], d["preview_gain"])
     return write_report(out, "Chapter 5 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
                         {"design": design.as_json(), "summary": summary, "passive_references": refs,
-                         "frontier": frontier,
+                         "frontier": frontier, "preview_gain": d["preview_gain"],
+                         "beside_designs": {s: d["designs"][s].as_json() for s in BESIDE},
                          "robustness": None if rob is None else rob["rows"]}, result.checks)
 
 
-def _report(summary, res, design, seeds, length_m, refs):
+def _beside_markdown(summary, designs, gain) -> list:
+    """Our H2 designs beside the thesis's schemes (issue 22): per corner improvements, and the
+    preview's gain over the same design without preview."""
+    h2, pv = designs["f-h2-savgs"], designs[PREVIEW]
+    lines = ["## Ours beside: F-H2-SAVGS and F-H2-PREVIEW-SAVGS", "",
+             f"Both are H2 designs on F-SAVGS's synthesis plant (`h2_full_car.yaml`): F-H2-SAVGS "
+             f"(H2 norm {h2.h2_norm:.2f}, order {h2.K.nstates}) with four independent roads; "
+             f"F-H2-PREVIEW-SAVGS (H2 norm {pv.h2_norm:.2f}, order {pv.K.nstates}) with each rear "
+             f"road the front one {pv.preview_delay_s * 1e3:.1f} ms later (wheelbase / 100 km/h, a "
+             "Pade delay chain in the road model: `h2_preview_full_car.yaml`); on the bump its "
+             "design is redone at the bump's 20 km/h. Improvements over passive, per corner "
+             "(FL, FR, RL, RR):", ""]
+    rows = []
+    for road in ("A", "C", "bump-left"):
+        for row in summary[road]:
+            for s in BESIDE:
+                imp = row[f"{s}_improvement_pct"]
+                rows.append((road, row["seed"], s, ", ".join(f"{x:+.1f}" for x in imp["rci"]),
+                             ", ".join(f"{x:+.1f}" for x in imp["tyre_peak"]),
+                             f"{imp['rms_pitch']:+.1f} / {imp['rms_roll']:+.1f}",
+                             ", ".join(f"{x:.0f}" for x in row[s]["power_mean_W"])))
+    lines += table(("road", "seed", "scheme", "RCI % per corner", "tyre peak % per corner",
+                    "rms pitch / roll %", "mean power (W)"), rows)
+    lines += ["", "The preview's gain: F-H2-PREVIEW-SAVGS's improvement minus F-H2-SAVGS's "
+              "(points; positive is better):", ""]
+    lines += table(("road", "seed", "RCI per corner", "tyre peak per corner", "rms pitch / roll"),
+                   [(road, r["seed"], ", ".join(f"{x:+.1f}" for x in r["rci"]),
+                     ", ".join(f"{x:+.1f}" for x in r["tyre_peak"]),
+                     f"{r['rms_pitch']:+.1f} / {r['rms_roll']:+.1f}")
+                    for road, rows_ in gain.items() for r in rows_])
+    return lines + [""]
+
+
+def _report(summary, res, design, seeds, length_m, refs, designs, gain):
     lines = ["# Chapter 5 reproduced: full car, passive vs Q1-SAVGS vs F-SAVGS", "",
              f"F-SAVGS design on our FCL: gamma {design.gamma:.3f} (optimum {design.gamma_opt:.3f}), "
              f"controller order {design.K.nstates}. Roads: ISO 8608 (harmonic sum from 0.011 cycles/m, "
@@ -172,6 +216,7 @@ def _report(summary, res, design, seeds, length_m, refs):
             lines += ["", "Thesis road C tyre peaks (cm), Table 5.3: " + "; ".join(
                 f"{s} {', '.join(str(x) for x in v)}" for s, v in THESIS_TYRE_PEAK_CM_C.items())]
         lines.append("")
+    lines += _beside_markdown(summary, designs, gain)
     b = summary["bump-left"][0]
     lines += ["## Left-side bump", ""]
     bump_rows = []

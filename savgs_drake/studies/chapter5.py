@@ -1,4 +1,5 @@
-"""``savgs-drake reproduce chapter5``: full car, passive beside Q1-SAVGS and F-SAVGS (seed 5.4).
+"""``savgs-drake reproduce chapter5``: full car, passive beside Q1-SAVGS and F-SAVGS (seed 5.4),
+and our H2 designs beside them: F-H2-SAVGS and F-H2-PREVIEW-SAVGS (wheelbase preview, issue 22).
 
 ISO 8608 roads A and C at 100 km/h (1 km by default, several seeds) and the left-side bump at
 20 km/h (5 cm, 2 m); :func:`study_chapter5` returns the runs, their summary, the passive references,
@@ -13,6 +14,7 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.diagrams.full_car import FullCarRoadConfig
 from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_corner
 from savgs_drake.studies.damper_calibration import equivalent_coefficient
@@ -21,17 +23,30 @@ from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_BUMP_S, FULL_ROAD_M, ChapterResult, Check, explain, short_record
 from savgs_drake.studies.robustness import robustness_section
+from savgs_drake.synthesis.recipes import full_car_preview_design
 from savgs_drake.systems.full_car_plant import CORNERS
 
-SCHEMES = ("passive", "q1-savgs", "f-savgs")
+THESIS_SCHEMES = ("passive", "q1-savgs", "f-savgs")
+"""The thesis's schemes: the figures as seed Figs 5.7-5.14 and the robustness rows show these."""
+BESIDE = ("f-h2-savgs", "f-h2-preview-savgs")
+"""Ours, run on the same roads and seeds, in the tables and on the frontier (issue 22)."""
+SCHEMES = THESIS_SCHEMES + BESIDE
+ACTIVE = SCHEMES[1:]
+PREVIEW = "f-h2-preview-savgs"
 THESIS_RCI = thesis.CHAPTER5_RCI
 THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 
 
 def chapter5_designs() -> dict:
-    """The designs every chapter-5 case shares, computed once: Q1-SAVGS's two axle designs and
-    F-SAVGS's full-car design, by scheme."""
+    """The designs every chapter-5 random-road case shares, computed once, by scheme: Q1-SAVGS's
+    two axle designs, F-SAVGS's, F-H2-SAVGS's and the preview design (at the roads' 100 km/h)."""
     return {s: scheme_design(s, "full").design for s in SCHEMES}
+
+
+def bump_designs(designs: dict, speed_kmh: float) -> dict:
+    """``designs`` for the bump: the preview design's wheelbase delay is set for one speed, so
+    it is redone at the bump's ``speed_kmh`` (the others do not depend on the speed)."""
+    return {**designs, PREVIEW: full_car_preview_design(speed_kmh=speed_kmh)}
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S, *,
@@ -41,9 +56,10 @@ def run_chapter5(seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUM
     :func:`chapter5_designs` (computed when None)."""
     runner = runner or Runner()
     designs = designs or chapter5_designs()
+    bump = bump_designs(designs, FullCarRoadConfig(kind="bump-left").bump_speed_kmh)
     cases = [(road, seed, scheme, length_m, bump_duration_s, designs[scheme])
              for road in ("A", "C") for seed in seeds for scheme in SCHEMES]
-    cases += [("bump-left", 0, scheme, length_m, bump_duration_s, designs[scheme])
+    cases += [("bump-left", 0, scheme, length_m, bump_duration_s, bump[scheme])
               for scheme in SCHEMES]
     runner.log(f"{len(cases)} runs on {runner.where()}")
     results = runner.map(road_case, cases, desc="chapter 5")
@@ -59,7 +75,7 @@ def summarise(runs):
         rows = []
         for k, p in enumerate(by_scheme["passive"]):
             row = {"seed": p.config.road.seed, "passive": p.metrics}
-            for scheme in ("q1-savgs", "f-savgs"):
+            for scheme in ACTIVE:
                 a = by_scheme[scheme][k].metrics
                 row[scheme] = a
                 row[f"{scheme}_improvement_pct"] = {
@@ -114,10 +130,42 @@ def checks(summary, *, length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S) -> lis
                      f"{tb['rms_pitch']:.0f} %, {tb['rms_roll']:.0f} %)",
                      f"{b['rms_pitch']:.1f}%, {b['rms_roll']:.1f}%", b["rms_pitch"] > 0 and b["rms_roll"] > 0,
                      short_record(bump_duration_s, FULL_BUMP_S)))
+    res += preview_checks(summary, road)
     broken = [f"{r}/{s}" for r, rows in summary.items() for row in rows
-              for s in ("q1-savgs", "f-savgs") if row[s]["limits_violated"]]
+              for s in ACTIVE if row[s]["limits_violated"]]
     res.append(Check("no actuator limit broken", "none" if not broken else ", ".join(broken), not broken))
     return explain("chapter5", res)
+
+
+def preview_checks(summary, road_record) -> list:
+    """Issue 22's preview target on road A, seed by seed: the preview design's rear corners at
+    >= the thesis's F-SAVGS rear RCI with every tyre peak within 2 % of passive."""
+    rear = min(thesis.CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_A_PCT[2:])
+    res = []
+    for row in summary["A"]:
+        imp = row[f"{PREVIEW}_improvement_pct"]
+        rci, tyre = imp["rci"][2:], imp["tyre_peak"]
+        res.append(Check(f"road A seed {row['seed']}: F-H2-PREVIEW-SAVGS rear RCI >= {rear:.0f} % "
+                         "with tyre peaks not worse than passive by more than 2 %",
+                         f"rear {', '.join(f'{x:.1f}%' for x in rci)}; tyre peaks "
+                         f"{', '.join(f'{x:+.1f}%' for x in tyre)}",
+                         min(rci) >= rear and min(tyre) >= -2.0, road_record))
+    return res
+
+
+def preview_gain(summary) -> dict:
+    """road -> one row per seed: the preview design's improvement minus F-H2-SAVGS's (points;
+    the same design without preview), per corner for RCI and tyre peak, and for rms pitch and
+    roll (the bump)."""
+    out = {}
+    for road, rows in summary.items():
+        out[road] = []
+        for row in rows:
+            p, b = row[f"{PREVIEW}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
+            out[road].append({"seed": row["seed"], **{
+                k: [x - y for x, y in zip(p[k], b[k], strict=True)] for k in ("rci", "tyre_peak")},
+                **{k: p[k] - b[k] for k in ("rms_pitch", "rms_roll")}})
+    return out
 
 
 BODY = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2")
@@ -165,8 +213,8 @@ def study_chapter5(*, seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FUL
     res = checks(summary, length_m=length_m, bump_duration_s=bump_duration_s)
     rob = None
     if robustness:
-        rob = robustness_section(SCHEMES, designs, seeds=seeds, length_m=length_m, runner=runner)
+        rob = robustness_section(THESIS_SCHEMES, designs, seeds=seeds, length_m=length_m, runner=runner)
         res += explain("chapter5", rob["checks"])
     data = {"designs": designs, "passive_references": passive_references(runs), "robustness": rob,
-            "seeds": tuple(seeds), "length_m": length_m}
+            "seeds": tuple(seeds), "length_m": length_m, "preview_gain": preview_gain(summary)}
     return ChapterResult("chapter5", runs, summary, res, data)

@@ -27,7 +27,8 @@ from savgs_drake.synthesis.hinf_full_car import (
 )
 
 TORQUE_INPUTS = (4, 5)
-"""Inputs of the F-SAVGS generalised plant left out of the H2 problem (pitch and roll torques)."""
+"""Inputs of the F-SAVGS generalised plant left out of the H2 problem (pitch and roll torques),
+with its four independent roads (they follow a preview road model's inputs otherwise)."""
 N_MEASUREMENTS = 7
 
 
@@ -48,6 +49,11 @@ class FullCarH2Design:
     weights: FullCarWeights
     h2_norm: float
     stable: bool
+    preview_delay_s: float = 0.0
+    """The wheelbase delay its road model ties the rear roads to the front ones by (0: none,
+    four independent roads; :mod:`savgs_drake.synthesis.h2_preview`)."""
+    delay_sections: int = 0
+    """The Pade sections of that delay's chain (0: no preview)."""
     n_measurements = N_MEASUREMENTS
     n_controls = N_CORNERS
 
@@ -58,18 +64,24 @@ class FullCarH2Design:
     def as_json(self):
         return {"h2_norm": self.h2_norm, "verified": self.verified, "order": self.K.nstates,
                 "generalised_plant_order": self.P.nstates,
-                "controller_unstable_poles": int(np.sum(self.K.poles().real >= 0))}
+                "controller_unstable_poles": int(np.sum(self.K.poles().real >= 0)),
+                **({"preview_delay_s": self.preview_delay_s, "delay_sections": self.delay_sections}
+                   if self.preview_delay_s else {})}
 
 
-def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None) -> FullCarH2Design:
+def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None, *, road=None,
+                       preview_delay_s: float = 0.0) -> FullCarH2Design:
     """The H2 controller on ``fcl_height`` (the FCL in road-height form) with ``weights`` (default
-    ``h2_full_car.yaml``)."""
+    ``h2_full_car.yaml``); ``road``: the road model of
+    :func:`savgs_drake.synthesis.hinf_full_car.generalised_plant` (four independent roads when
+    None), tying the rear roads to the front ones by ``preview_delay_s`` in a preview design."""
     w = (weights or load_h2_full_car_weights()).validate()
-    P = generalised_plant(fcl_height, w)
-    keep = [k for k in range(P.ninputs) if k not in TORQUE_INPUTS]
+    P = generalised_plant(fcl_height, w, road)
+    n_road = N_CORNERS if road is None else road.ninputs
+    keep = [k for k in range(P.ninputs) if k not in (n_road, n_road + 1)]
     Ph = control.ss(P.A, P.B[:, keep], P.C, P.D[:, keep])
     K = control.h2syn(Ph, N_MEASUREMENTS, N_CORNERS)
     loop = Ph.lft(K, nu=N_CORNERS, ny=N_MEASUREMENTS)
     stable = bool(np.all(loop.poles().real < 0))
     norm = float(control.norm(loop, 2)) if stable else float("inf")
-    return FullCarH2Design(K, implemented_controller(K, w), Ph, w, norm, stable)
+    return FullCarH2Design(K, implemented_controller(K, w), Ph, w, norm, stable, preview_delay_s)

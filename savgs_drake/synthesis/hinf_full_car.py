@@ -99,21 +99,38 @@ def _named(zpk: Zpk, inp, out):
     return control.ss(s.A, s.B, s.C, s.D, inputs=[inp], outputs=[out])
 
 
-def generalised_plant(fcl_height, w: FullCarWeights):
-    """P with inputs [d1..d6, e1..e7, u1..u4] and outputs [z1..z15, y1..y7]; ``fcl_height`` is
-    :func:`savgs_drake.linear.full_car.linearise_full_car` with ``road_input="height"``."""
+def road_shaping(w: FullCarWeights) -> control.StateSpace:
+    """One road height from its unit white rate: scale / (s + 2 pi corner)."""
+    return control.ss(control.tf([w.road_rate_scale_m_per_s], [1.0, 2 * np.pi * w.road_corner_hz]))
+
+
+def independent_roads(w: FullCarWeights) -> control.StateSpace:
+    """The F-SAVGS road model: four independent shaped heights, one per corner."""
+    return control.append(*([road_shaping(w)] * N_CORNERS))
+
+
+def generalised_plant(fcl_height, w: FullCarWeights, road: control.StateSpace | None = None):
+    """P with inputs [d (road), d (torques), e1..e7, u1..u4] and outputs [z1..z15, y1..y7];
+    ``fcl_height`` is :func:`savgs_drake.linear.full_car.linearise_full_car` with
+    ``road_input="height"``. ``road`` maps the road disturbances (unit, white) to the four corner
+    heights in :data:`CORNERS` order; default :func:`independent_roads` (d1..d4), so d5, d6 are
+    the torques. A preview design's road model ties the rear heights to the front ones
+    (:mod:`savgs_drake.synthesis.h2_preview`)."""
+    road = independent_roads(w) if road is None else road
+    if road.noutputs != N_CORNERS:
+        raise ValueError(f"road: {road.noutputs} outputs; the road model must give {N_CORNERS} heights")
     G = control.ss(fcl_height.A, fcl_height.B, fcl_height.C, fcl_height.D)
     if w.link_washout_hz > 0:
         G = with_link_washout(G, w.link_washout_hz, count=N_CORNERS)
     for k in range(6, 6 + N_CORNERS):
         G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s, k=k)
-    scale = np.diag([1.0] * 4 + [w.torque_scale_Nm] * 2 + [1.0] * N_CORNERS)
-    road = control.ss(control.tf([w.road_rate_scale_m_per_s], [1.0, 2 * np.pi * w.road_corner_hz]))
     one = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]])
-    G = control.series(control.append(*([road] * 4 + [one] * (G.ninputs - 4))), G)
+    G = control.series(control.append(*([road] + [one] * (G.ninputs - N_CORNERS))), G)
+    n_d = road.ninputs + 2
+    scale = np.diag([1.0] * road.ninputs + [w.torque_scale_Nm] * 2 + [1.0] * N_CORNERS)
     outs = ([f"a{i}" for i in range(4)] + [f"t{i}" for i in range(4)] + [f"s{i}" for i in range(4)]
             + ["az", "ath", "aph"])
-    ins = [f"d{i}" for i in range(6)] + [f"u{i}" for i in range(N_CORNERS)]
+    ins = [f"d{i}" for i in range(n_d)] + [f"u{i}" for i in range(N_CORNERS)]
     Gn = control.ss(G.A, G.B @ scale, G.C, G.D @ scale, inputs=ins, outputs=outs)
     blocks = [Gn]
     z = []
@@ -133,7 +150,7 @@ def generalised_plant(fcl_height, w: FullCarWeights):
                        inputs=[f"e{i}" for i in range(7)], outputs=[f"n{i}" for i in range(7)])
     sums = [control.summing_junction([shaped[i], f"n{i}"], f"y{i}") for i in range(7)]
     P = control.interconnect(blocks + [noise] + sums,
-                             inplist=[f"d{i}" for i in range(6)] + [f"e{i}" for i in range(7)]
+                             inplist=[f"d{i}" for i in range(n_d)] + [f"e{i}" for i in range(7)]
                              + [f"u{i}" for i in range(N_CORNERS)],
                              outlist=z + [f"y{i}" for i in range(7)], check_unused=False)
     return control.ss(P.A, P.B, P.C, P.D)

@@ -10,7 +10,9 @@ weights) that never run a simulation.
   (:func:`at_rest_corner`, below); Q2-SAVGS (seed Table 3.7): the same weights on each axle's
   hand-derived QECL with the road-equivalent damper, 30 % above the optimal gamma
   (:data:`Q2_DESIGN_RELAXATION`);
-* F-SAVGS (seed 5.3): the design on our FCL, its dampers at their slope at rest; FE-SAVGS
+* F-SAVGS (seed 5.3): the design on our FCL, its dampers at their slope at rest; F-H2-SAVGS and
+  F-H2-PREVIEW-SAVGS (ours): H2 designs on the same plant, the second with the rear roads a
+  wheelbase behind the front ones; FE-SAVGS
   (seed 6.2): on the FECL, with each axle's alpha/beta conversion table; FE-PID-SAVGS (seed 7.1):
   its own FE design and the attitude PID's gains; PID-SAVGS: the gains alone.
 
@@ -45,6 +47,7 @@ from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
 from savgs_drake.synthesis.h2_design import design_h2, load_h2_weights
 from savgs_drake.synthesis.h2_full_car import design_full_car_h2, load_h2_full_car_weights
+from savgs_drake.synthesis.h2_preview import design_wheelbase_preview, load_preview_params
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
@@ -148,6 +151,19 @@ def full_car_h2_design(weights: str | Path | None = None, *, fcl=None):
     ``h2_full_car.yaml``)."""
     fcl = design_fcl() if fcl is None else fcl
     return design_full_car_h2(fcl, load_h2_full_car_weights(weights or None))
+
+
+def full_car_preview_design(params: str | Path | None = None, *, fcl=None,
+                            speed_kmh: float | None = None):
+    """F-H2-PREVIEW-SAVGS: the wheelbase-preview H2 design
+    (:mod:`savgs_drake.synthesis.h2_preview`) on F-SAVGS's synthesis plant (``fcl``:
+    :func:`design_fcl` when None) with the preview file ``params`` (None:
+    ``h2_preview_full_car.yaml``), for ``speed_kmh`` (None: the file's design speed)."""
+    fcl = design_fcl() if fcl is None else fcl
+    p = load_preview_params(params or None)
+    if speed_kmh is not None:
+        p = dc.replace(p, design_speed_kmh=float(speed_kmh))
+    return design_wheelbase_preview(fcl, p)
 
 
 @dc.dataclass

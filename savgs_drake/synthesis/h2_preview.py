@@ -1,0 +1,152 @@
+"""F-H2-PREVIEW-SAVGS (issue 22, ours): wheelbase preview by the augmented delay-chain H2 design.
+
+The rear wheels meet the front wheels' road a wheelbase later, tau = l / V (93.6 ms at 100 km/h
+on the GT car). The standard preview formulation puts that delay into the generalised plant's road
+model: per side, one white road rate d drives the front height through the road shaping filter of
+:func:`savgs_drake.synthesis.hinf_full_car.road_shaping`, and the rear height is that height through
+a delay chain::
+
+    d_left  --> shaping --+--> front_left height
+                          +--> [delay tau] --> rear_left height      (and the same on the right)
+
+Everything else is F-H2-SAVGS's problem (:func:`savgs_drake.synthesis.h2_full_car.design_full_car_h2`,
+the weights of ``h2_full_car.yaml``): the H2 controller's estimator reads the front corners'
+measurements, infers their road, and the delay chain (states of the controller) carries it to
+the rear corners' commands on time. No new sensor: only the speed.
+
+The delay chain is Pade sections of ``pade_order`` in series, each of tau / n, n as near
+``tau / section_s`` as gives a stable controller (ours; ``h2_preview_full_car.yaml``). The
+controller must be stable: on road C the link stops open the loop, and an unstable controller
+then winds up. Measured on our plant at 100 km/h (H2 norm of the synthesis loop, the
+controller's right-half-plane poles): one Pade section of order 3 or 6 gives an unstable
+controller (two and four poles at 13-28 Hz), which wound the links to their stops on every road
+(RCI -15 % on road A); four sections of order 2 (8 states a side, its phase within 1
+deg of the delay's to 8 Hz, 4.5 deg at 12 Hz) a
+stable one with the same norm (20.97 against 21.74 without preview), as do 5, 6 or 8 of order 1
+or 2. A chain of first-order lags is stable too, but it smooths the modelled rear road (norm
+13.5-16.9: a plant that is not ours). Long delays are harder: at 20 km/h (468 ms) most counts
+give an unstable controller and from ~16 sections sb10hd's Riccati solvers fail, so the count
+is searched outward from the nominal one (:func:`design_wheelbase_preview`).
+
+The design is for one speed (``design_speed_kmh``): at another speed the chain is mistimed.
+"""
+
+import dataclasses as dc
+from pathlib import Path
+
+import control
+import numpy as np
+from slycot.exceptions import SlycotError
+
+from savgs_drake.params import (
+    _check,
+    _positive,
+    _yaml_path,
+    load_model_yaml,
+    load_typed_yaml,
+    load_vehicle,
+    models_dir,
+)
+from savgs_drake.synthesis.h2_full_car import FullCarH2Design, design_full_car_h2
+from savgs_drake.synthesis.hinf_full_car import FullCarWeights, road_shaping
+
+SIDES = ("left", "right")
+
+
+@dc.dataclass
+class PreviewParams:
+    """The preview design's own parameters (``h2_preview_full_car.yaml``); the feedback weights
+    stay in their file (``weights``)."""
+
+    weights: str
+    """The H2 weights: a packaged file's name (``h2_full_car.yaml``) or a YAML path."""
+    design_speed_kmh: float
+    """The forward speed the wheelbase delay is set for."""
+    section_s: float
+    """The nominal length of one Pade section of the delay chain."""
+    pade_order: int
+    max_sections: int
+    """The search for a stable controller tries 1..max_sections sections."""
+
+    def validate(self):
+        _check("design_speed_kmh", self.design_speed_kmh, 1.0, 300.0)
+        _check("section_s", self.section_s, 1e-3, 1.0)
+        _check("pade_order", self.pade_order, 1, 4)
+        _check("max_sections", self.max_sections, 1, 32)
+        return self
+
+    def section_counts(self, delay_s: float) -> list:
+        """The section counts to try, nearest ``delay_s / section_s`` first (the larger on a tie)."""
+        nominal = min(max(1, round(delay_s / self.section_s)), self.max_sections)
+        return sorted(range(1, self.max_sections + 1), key=lambda n: (abs(n - nominal), -n))
+
+    def feedback_weights(self) -> FullCarWeights:
+        packaged = models_dir() / self.weights
+        if Path(self.weights).name == self.weights and packaged.is_file():
+            return load_typed_yaml(FullCarWeights, packaged)
+        return load_typed_yaml(FullCarWeights, _yaml_path(self.weights, "weights"))
+
+    def delay_s(self, wheelbase_m: float) -> float:
+        return wheelbase_m / (self.design_speed_kmh / 3.6)
+
+
+def load_preview_params(path: str | Path | None = None) -> PreviewParams:
+    """``h2_preview_full_car.yaml`` unless ``path``."""
+    return load_model_yaml(PreviewParams, path or None, "h2_preview_full_car")
+
+
+def delay_chain(delay_s: float, sections: int, order: int) -> control.StateSpace:
+    """e^(-s delay) as ``sections`` Pade approximants of ``order`` in series (unit DC gain)."""
+    num, den = control.pade(delay_s / sections, order)
+    section = control.ss(control.tf(num, den))
+    chain = section
+    for _ in range(sections - 1):
+        chain = control.series(chain, section)
+    return chain
+
+
+def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int) -> control.StateSpace:
+    """The preview road model: inputs [d_left, d_right] (unit white road rates), outputs the four
+    corner heights (front_left, front_right, rear_left, rear_right), each rear the front delayed
+    by ``delay_s`` (module docstring)."""
+    shaping, chain = road_shaping(w), delay_chain(delay_s, sections, order)
+    blocks = []
+    for side in SIDES:
+        blocks.append(control.ss(shaping.A, shaping.B, shaping.C, shaping.D,
+                                 inputs=[f"d_{side}"], outputs=[f"front_{side}"]))
+        blocks.append(control.ss(chain.A, chain.B, chain.C, chain.D,
+                                 inputs=[f"front_{side}"], outputs=[f"rear_{side}"]))
+    road = control.interconnect(blocks, inplist=[f"d_{s}" for s in SIDES],
+                                outlist=[f"{a}_{s}" for a in ("front", "rear") for s in SIDES])
+    return control.ss(road.A, road.B, road.C, road.D)
+
+
+class PreviewSynthesisError(ValueError):
+    """No delay chain of the allowed section counts gave a verified, stable preview controller."""
+
+
+def design_wheelbase_preview(fcl_height, params: PreviewParams | None = None, *,
+                             wheelbase_m: float | None = None) -> FullCarH2Design:
+    """The preview H2 design on ``fcl_height`` (F-SAVGS's synthesis plant) with ``params``
+    (default ``h2_preview_full_car.yaml``) and the vehicle's wheelbase (``vehicle_gt.yaml`` when
+    None): the first section count of :meth:`PreviewParams.section_counts` whose controller is
+    stable and whose synthesis loop verifies; :class:`PreviewSynthesisError` when none does."""
+    p = (params or load_preview_params()).validate()
+    w = p.feedback_weights().validate()
+    tau = p.delay_s(load_vehicle().wheelbase_m if wheelbase_m is None else wheelbase_m)
+    tried = []
+    for n in p.section_counts(tau):
+        road = wheelbase_road(w, tau, n, p.pade_order)
+        try:
+            d = design_full_car_h2(fcl_height, w, road=road, preview_delay_s=tau)
+        except SlycotError as err:  # the Riccati solvers fail on long, fine chains
+            tried.append(f"{n}: {type(err).__name__}")
+            continue
+        unstable = int(np.sum(d.K.poles().real >= 0))
+        if d.verified and unstable == 0:
+            return dc.replace(d, delay_sections=n)
+        tried.append(f"{n}: {unstable} unstable controller poles" if d.verified else f"{n}: not verified")
+    raise PreviewSynthesisError(
+        f"design_speed_kmh = {p.design_speed_kmh:g} (delay {tau * 1e3:.0f} ms): no stable preview "
+        f"controller with 1..{p.max_sections} Pade sections of order {p.pade_order} "
+        f"({'; '.join(tried[:6])}{'; ...' if len(tried) > 6 else ''})")

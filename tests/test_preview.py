@@ -1,0 +1,118 @@
+"""Wheelbase preview (F-H2-PREVIEW-SAVGS, issue 22): the delay chain, the road model, the design
+and what it does with the front corners' road."""
+
+import dataclasses as dc
+
+import control
+import numpy as np
+import pytest
+
+from savgs_drake.diagrams.schemes import DesignRequest, design_for
+from savgs_drake.params import ParameterError, load_vehicle
+from savgs_drake.synthesis.h2_preview import (
+    PreviewSynthesisError,
+    delay_chain,
+    design_wheelbase_preview,
+    load_preview_params,
+    wheelbase_road,
+)
+from savgs_drake.synthesis.hinf_full_car import generalised_plant
+
+TAU = load_vehicle().wheelbase_m / (100 / 3.6)
+
+
+@pytest.fixture(scope="module")
+def preview():
+    return design_for("f-h2-preview-savgs", DesignRequest(car="full")).design
+
+
+@pytest.fixture(scope="module")
+def no_preview():
+    return design_for("f-h2-savgs", DesignRequest(car="full")).design
+
+
+def test_delay_chain_is_an_all_pass_delay_where_the_body_and_wheels_move():
+    """Unit gain at every frequency (Pade: all-pass) and the phase of e^(-j w tau) to 1 deg up to
+    8 Hz and 5 deg at the wheel hop (12 Hz) for the shipped 4 sections of order 2; one section
+    of order 2 is off by tens of degrees there."""
+    chain, one = delay_chain(TAU, 4, 2), delay_chain(TAU, 1, 2)
+    f = np.array([0.5, 1.0, 2.0, 5.0, 8.0, 12.0])
+    h = np.array([complex(chain(2j * np.pi * x)) for x in f])
+    assert np.allclose(np.abs(h), 1.0, atol=1e-9)
+    exact = np.exp(-2j * np.pi * f * TAU)
+    err_deg = np.degrees(np.abs(np.angle(h / exact)))
+    assert err_deg[:-1].max() < 1.0 and err_deg[-1] < 5.0, err_deg
+    err_one = np.degrees(np.abs(np.angle(np.array([complex(one(2j * np.pi * x)) for x in f]) / exact)))
+    assert err_one[-1] > 30.0
+
+
+def test_road_model_ties_each_rear_road_to_its_front_road():
+    """Outputs FL, FR, RL, RR from [d_left, d_right]: a side's rear height is its front height
+    through the chain, and the sides do not mix."""
+    w = design_for("f-h2-savgs", DesignRequest(car="full")).design.weights
+    road, chain = wheelbase_road(w, TAU, 4, 2), delay_chain(TAU, 4, 2)
+    for f in (0.3, 3.0, 10.0):
+        H = road(2j * np.pi * f)
+        assert H[2, 0] / H[0, 0] == pytest.approx(complex(chain(2j * np.pi * f)), rel=1e-9)
+        assert H[3, 1] / H[1, 1] == pytest.approx(complex(chain(2j * np.pi * f)), rel=1e-9)
+        assert abs(H[1, 0]) == abs(H[0, 1]) == abs(H[3, 0]) == 0.0
+    with pytest.raises(ValueError, match="road: 2 outputs"):
+        generalised_plant(None, w, control.append(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]),
+                                                  control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])))
+
+
+def test_preview_design_is_verified_stable_and_meets_the_rear_road_on_time(preview, no_preview):
+    """A stable controller with a verified synthesis loop. On the synthesis loops, one road
+    impulse under the left wheels (the no-preview loop: its front-left input, and its rear-left
+    input a wheelbase later, exactly delayed): the preview design moves the rear-left link as the
+    rear wheel arrives (the 9 ms before), several times more than the design without preview
+    (which sees nothing yet), and the rear-left
+    corner's weighted acceleration over the next two wheelbase times is smaller."""
+    j = preview.as_json()
+    assert preview.verified and j["controller_unstable_poles"] == 0
+    assert j["preview_delay_s"] == pytest.approx(TAU) and j["delay_sections"] == 4
+    assert preview.P.ninputs == 2 + 7 + 4  # two road sides, seven noises, four link rates
+    t = np.linspace(0.0, 3 * TAU, 301)
+    shift = 100  # samples in one wheelbase time
+
+    def impulse(design, k):
+        loop = design.P.lft(design.K_inf, nu=4, ny=7)
+        one = control.ss(loop.A, loop.B[:, [k]], loop.C, loop.D[:, [k]])
+        return np.asarray(control.impulse_response(one, T=t).outputs).reshape(loop.noutputs, -1)
+
+    with_preview = impulse(preview, 0)
+    without = impulse(no_preview, 0)
+    without[:, shift:] += impulse(no_preview, 2)[:, :-shift]
+    rl_acc, rl_link = 2, 13  # weighted outputs: corner accelerations first, link rates last
+    before_arrival = slice(shift - 10, shift)  # the last 9 ms before the rear wheel meets it
+    assert (np.abs(with_preview[rl_link, before_arrival]).max()
+            > 3.0 * np.abs(without[rl_link, before_arrival]).max())
+    after = slice(shift, None)
+    assert (np.sqrt(np.mean(with_preview[rl_acc, after] ** 2))
+            < 0.9 * np.sqrt(np.mean(without[rl_acc, after] ** 2)))
+
+
+def test_preview_design_speed_sets_the_delay_and_the_search_finds_a_stable_controller():
+    """At 20 km/h (the bump) the delay is 5 x the roads', and the search settles on a count with
+    a stable controller; a chain that gives an unstable controller, with no other count
+    allowed, is one clear error naming the speed and what each count gave."""
+    from savgs_drake.synthesis.recipes import design_fcl, full_car_preview_design
+
+    fcl = design_fcl()
+    slow = full_car_preview_design(fcl=fcl, speed_kmh=20.0)
+    assert slow.preview_delay_s == pytest.approx(5 * TAU)
+    assert slow.verified and slow.as_json()["controller_unstable_poles"] == 0
+    # One section of order 3 at 100 km/h: two right-half-plane controller poles (13 Hz).
+    p = dc.replace(load_preview_params(), pade_order=3, max_sections=1)
+    with pytest.raises(PreviewSynthesisError, match=r"design_speed_kmh = 100 .*1: 2 unstable"):
+        design_wheelbase_preview(fcl, p)
+
+
+def test_preview_parameters_are_checked():
+    p = load_preview_params()
+    for key, bad in (("design_speed_kmh", 0.0), ("section_s", 0.0), ("pade_order", 9),
+                     ("max_sections", 0)):
+        with pytest.raises(ParameterError, match=key):
+            dc.replace(p, **{key: bad}).validate()
+    with pytest.raises(ParameterError, match="no_such.yaml"):
+        dc.replace(p, weights="no_such.yaml").feedback_weights()
