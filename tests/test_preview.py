@@ -47,15 +47,19 @@ def test_delay_chain_is_an_all_pass_delay_where_the_body_and_wheels_move():
 
 
 def test_road_model_ties_each_rear_road_to_its_front_road():
-    """Outputs FL, FR, RL, RR from [d_left, d_right]: a side's rear height is its front height
-    through the chain, and the sides do not mix."""
+    """Outputs FL, FR, RL, RR from [d_left, d_right, r_left, r_right]: a side's rear height is
+    its front height through the chain plus the residual road (0.5 x the same shaping), and the
+    sides do not mix."""
     w = design_for("f-h2-savgs", DesignRequest(car="full")).design.weights
-    road, chain = wheelbase_road(w, TAU, 4, 2), delay_chain(TAU, 4, 2)
+    road, chain = wheelbase_road(w, TAU, 4, 2, 0.5), delay_chain(TAU, 4, 2)
+    assert (road.ninputs, road.noutputs) == (4, 4)
     for f in (0.3, 3.0, 10.0):
         H = road(2j * np.pi * f)
         assert H[2, 0] / H[0, 0] == pytest.approx(complex(chain(2j * np.pi * f)), rel=1e-9)
         assert H[3, 1] / H[1, 1] == pytest.approx(complex(chain(2j * np.pi * f)), rel=1e-9)
-        assert abs(H[1, 0]) == abs(H[0, 1]) == abs(H[3, 0]) == 0.0
+        assert H[2, 2] == pytest.approx(0.5 * H[0, 0], rel=1e-9)
+        assert abs(H[1, 0]) == abs(H[0, 1]) == abs(H[3, 0]) == abs(H[0, 2]) == abs(H[2, 3]) == 0.0
+    assert wheelbase_road(w, TAU, 4, 2).ninputs == 2
     with pytest.raises(ValueError, match="road: 2 outputs"):
         generalised_plant(None, w, control.append(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]),
                                                   control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])))
@@ -71,7 +75,8 @@ def test_preview_design_is_verified_stable_and_meets_the_rear_road_on_time(previ
     j = preview.as_json()
     assert preview.verified and j["controller_unstable_poles"] == 0
     assert j["preview_delay_s"] == pytest.approx(TAU) and j["delay_sections"] == 4
-    assert preview.P.ninputs == 2 + 7 + 4  # two road sides, seven noises, four link rates
+    # Two road sides and their rear residuals, seven noises, four link rates.
+    assert preview.P.ninputs == 4 + 7 + 4
     t = np.linspace(0.0, 3 * TAU, 301)
     shift = 100  # samples in one wheelbase time
 
@@ -102,8 +107,9 @@ def test_preview_design_speed_sets_the_delay_and_the_search_finds_a_stable_contr
     slow = full_car_preview_design(fcl=fcl, speed_kmh=20.0)
     assert slow.preview_delay_s == pytest.approx(5 * TAU)
     assert slow.verified and slow.as_json()["controller_unstable_poles"] == 0
-    # One section of order 3 at 100 km/h: two right-half-plane controller poles (13 Hz).
-    p = dc.replace(load_preview_params(), pade_order=3, max_sections=1)
+    # One section of order 3 at 100 km/h, no rear residual: two right-half-plane controller
+    # poles (13 Hz).
+    p = dc.replace(load_preview_params(), pade_order=3, max_sections=1, rear_residual=0.0)
     with pytest.raises(PreviewSynthesisError, match=r"design_speed_kmh = 100 .*1: 2 unstable"):
         design_wheelbase_preview(fcl, p)
 
@@ -111,7 +117,7 @@ def test_preview_design_speed_sets_the_delay_and_the_search_finds_a_stable_contr
 def test_preview_parameters_are_checked():
     p = load_preview_params()
     for key, bad in (("design_speed_kmh", 0.0), ("section_s", 0.0), ("pade_order", 9),
-                     ("max_sections", 0)):
+                     ("max_sections", 0), ("rear_residual", 1.5)):
         with pytest.raises(ParameterError, match=key):
             dc.replace(p, **{key: bad}).validate()
     with pytest.raises(ParameterError, match="no_such.yaml"):

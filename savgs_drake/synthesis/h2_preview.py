@@ -7,7 +7,8 @@ model: per side, one white road rate d drives the front height through the road 
 a delay chain::
 
     d_left  --> shaping --+--> front_left height
-                          +--> [delay tau] --> rear_left height      (and the same on the right)
+                          +--> [delay tau] --(+)--> rear_left height   (and the same on the right)
+    r_left  --> rear_residual x shaping ------'
 
 Everything else is F-H2-SAVGS's problem (:func:`savgs_drake.synthesis.h2_full_car.design_full_car_h2`,
 the weights of ``h2_full_car.yaml``): the H2 controller's estimator reads the front corners'
@@ -27,6 +28,16 @@ or 2. A chain of first-order lags is stable too, but it smooths the modelled rea
 13.5-16.9: a plant that is not ours). Long delays are harder: at 20 km/h (468 ms) most counts
 give an unstable controller and from ~16 sections sb10hd's Riccati solvers fail, so the count
 is searched outward from the nominal one (:func:`design_wheelbase_preview`).
+
+Why the residual (``rear_residual``, 0.5): with the rear roads wholly the delayed front ones, the
+rear corners' estimator sees no process noise of its own and its poles lose their damping: the
+synthesis loop's least damped mode was 16.9 Hz at zeta 0.015 (0.020 in Drake's closed loop at
+rest), and on road C, where the links reach their stops, the rear corners scored 3-7 % RCI (19.5 %
+without preview). Letting each rear road differ from the delayed front one by 0.5 x an independent
+road (wheel paths are not one line, the chain is approximate, the speed drifts) gives zeta 0.07 in
+Drake's closed loop (0.3: 0.046), costs 9 % of H2 norm (22.9 against 21.0) and, on the roads
+(seed 0, 400 m), scored better on both: road A rear RCI 46.6 / 46.6 % (without residual 47.0 /
+46.3, without preview 43.7 / 43.0), rear RHI -2.9 / -2.3 %; road C rear 20.1 / 20.4 %.
 
 The design is for one speed (``design_speed_kmh``): at another speed the chain is mistimed.
 """
@@ -67,12 +78,16 @@ class PreviewParams:
     pade_order: int
     max_sections: int
     """The search for a stable controller tries 1..max_sections sections."""
+    rear_residual: float
+    """Each rear road is the delayed front one plus this fraction of an independent road (of the
+    same shaping): the estimator's allowance for what the delay does not carry."""
 
     def validate(self):
         _check("design_speed_kmh", self.design_speed_kmh, 1.0, 300.0)
         _check("section_s", self.section_s, 1e-3, 1.0)
         _check("pade_order", self.pade_order, 1, 4)
         _check("max_sections", self.max_sections, 1, 32)
+        _check("rear_residual", self.rear_residual, 0.0, 1.0)
         return self
 
     def section_counts(self, delay_s: float) -> list:
@@ -105,18 +120,28 @@ def delay_chain(delay_s: float, sections: int, order: int) -> control.StateSpace
     return chain
 
 
-def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int) -> control.StateSpace:
-    """The preview road model: inputs [d_left, d_right] (unit white road rates), outputs the four
-    corner heights (front_left, front_right, rear_left, rear_right), each rear the front delayed
-    by ``delay_s`` (module docstring)."""
+def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int,
+                   residual: float = 0.0) -> control.StateSpace:
+    """The preview road model: inputs [d_left, d_right] (unit white road rates) and, when
+    ``residual`` > 0, [r_left, r_right]; outputs the four corner heights (front_left,
+    front_right, rear_left, rear_right). Each rear height is its front one delayed by
+    ``delay_s`` plus ``residual`` x an independent shaped road (module docstring)."""
     shaping, chain = road_shaping(w), delay_chain(delay_s, sections, order)
-    blocks = []
+    blocks, inputs = [], [f"d_{s}" for s in SIDES]
     for side in SIDES:
         blocks.append(control.ss(shaping.A, shaping.B, shaping.C, shaping.D,
                                  inputs=[f"d_{side}"], outputs=[f"front_{side}"]))
         blocks.append(control.ss(chain.A, chain.B, chain.C, chain.D,
-                                 inputs=[f"front_{side}"], outputs=[f"rear_{side}"]))
-    road = control.interconnect(blocks, inplist=[f"d_{s}" for s in SIDES],
+                                 inputs=[f"front_{side}"], outputs=[f"delayed_{side}"]))
+        terms = [f"delayed_{side}"]
+        if residual > 0:
+            blocks.append(control.ss(shaping.A, shaping.B, residual * shaping.C, residual * shaping.D,
+                                     inputs=[f"r_{side}"], outputs=[f"residual_{side}"]))
+            terms.append(f"residual_{side}")
+        blocks.append(control.summing_junction(terms, f"rear_{side}"))
+    if residual > 0:
+        inputs += [f"r_{s}" for s in SIDES]
+    road = control.interconnect(blocks, inplist=inputs,
                                 outlist=[f"{a}_{s}" for a in ("front", "rear") for s in SIDES])
     return control.ss(road.A, road.B, road.C, road.D)
 
@@ -136,7 +161,7 @@ def design_wheelbase_preview(fcl_height, params: PreviewParams | None = None, *,
     tau = p.delay_s(load_vehicle().wheelbase_m if wheelbase_m is None else wheelbase_m)
     tried = []
     for n in p.section_counts(tau):
-        road = wheelbase_road(w, tau, n, p.pade_order)
+        road = wheelbase_road(w, tau, n, p.pade_order, p.rear_residual)
         try:
             d = design_full_car_h2(fcl_height, w, road=road, preview_delay_s=tau)
         except SlycotError as err:  # the Riccati solvers fail on long, fine chains

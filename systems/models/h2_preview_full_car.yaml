@@ -9,3 +9,4 @@ design_speed_kmh: 100.0       # the chapter-5 random roads' speed
 section_s: 0.0234
 pade_order: 2
 max_sections: 15              # from ~16 sections sb10hd's Riccati solvers fail (20 km/h)
+rear_residual: 0.5            # each rear road = the delayed front one + 0.5 x an independent road
