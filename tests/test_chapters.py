@@ -139,7 +139,7 @@ def test_chapter5_short(tmp_path, full_car_designs):
     gain = data["preview_gain"]
     assert [len(gain[r]) for r in ("A", "C", "bump-left")] == [1, 1, 1]
     a, p = row[f"{PREVIEW}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
-    assert gain["A"][0]["rci"] == pytest.approx([x - y for x, y in zip(a["rci"], p["rci"])])
+    assert gain["A"][0]["rci"] == pytest.approx([x - y for x, y in zip(a["rci"], p["rci"], strict=True)])
     assert data["beside_designs"][PREVIEW]["preview_delay_s"] == pytest.approx(2.6 / (100 / 3.6))
     assert any("F-H2-PREVIEW-SAVGS rear RCI" in c.name for c in result.checks)
     assert "## Ours beside: F-H2-SAVGS and F-H2-PREVIEW-SAVGS" in (tmp_path / "report.md").read_text()

@@ -6,8 +6,8 @@ import dataclasses as dc
 import control
 import numpy as np
 import pytest
-
 from savgs_drake.diagrams.schemes import DesignRequest, design_for
+
 from savgs_drake.params import ParameterError, load_vehicle
 from savgs_drake.synthesis.h2_preview import (
     PreviewSynthesisError,

@@ -51,7 +51,6 @@ from slycot.exceptions import SlycotError
 
 from savgs_drake.params import (
     _check,
-    _positive,
     _yaml_path,
     load_model_yaml,
     load_typed_yaml,
