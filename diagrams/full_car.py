@@ -444,7 +444,8 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
         _add_drives(builder, car, ch, config, params, handles, book)
     lo, hi = map(math.radians, params.inner.reference_range_deg())
     rig = Rig("full", builder, car, CORNERS, {c: ch.corner_params[c.split("_")[0]] for c in CORNERS},
-              trim, ch.time_step_s, (lo, hi), book, handles.parts, handles.sensors.port,
+              trim, ch.time_step_s, (lo, hi), params.inner.limits.link_speed_rad_per_s, book,
+              handles.parts, handles.sensors.port,
               link_rate_inputs=None if scheme.actuated else lambda port: _connect_link_rates(
                   builder, car, port))
     references = scheme.wire(rig, design)

@@ -282,7 +282,8 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
             builder.Connect(port, corner.GetInputPort("link_rate_rad_per_s"))
     lo, hi = map(math.radians, params.inner.reference_range_deg())
     rig = Rig("quarter", builder, corner, ("corner",), {"corner": corner_params}, trim,
-              handles.corner.time_step_s, (lo, hi), book, handles.parts,
+              handles.corner.time_step_s, (lo, hi), params.inner.limits.link_speed_rad_per_s,
+              book, handles.parts,
               corner.GetOutputPort, link_rate_inputs=rates,
               trim_angle_deg=corner_params.link.trim_angle_deg)
     references = scheme.wire(rig, design)

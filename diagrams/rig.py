@@ -36,6 +36,8 @@ class Rig:
     time_step_s: float
     reference_range_rad: tuple
     """(low, high) of the link-angle references the inner loop accepts (rad)."""
+    link_speed_limit_rad_per_s: float
+    """The inner loop's link-speed limit (its ``limits.link_speed_rad_per_s``)."""
     loggers: LogBook
     """Where the diagram's logs are gathered (:meth:`log`)."""
     parts: dict

@@ -651,16 +651,22 @@ def _design(args):
                              "(--plant ours --weights retuned)")
     if ours:
         from savgs_drake.diagrams import schemes
+        from savgs_drake.params import FuzzyBlend
         from savgs_drake.studies.designs import scheme_design
         from savgs_drake.synthesis.h2_design import H2Design
         from savgs_drake.synthesis.h2_full_car import FullCarH2Design
         from savgs_drake.synthesis.hinf import HinfDesign
         from savgs_drake.synthesis.hinf_full_car import FullCarDesign
+        from savgs_drake.synthesis.mpc_design import MpcDesign
         from savgs_drake.synthesis.recipes import FeSavgsDesign
 
         scheme = schemes.get(_checked_scheme(args), args.car)
         if scheme.design_type in (H2Design, FullCarH2Design):
             return _h2_design(args, scheme)
+        if scheme.design_type is MpcDesign:
+            return _mpc_design(args, scheme)
+        if scheme.design_type is FuzzyBlend:
+            return _fuzzy_design(args, scheme)
         one_synthesis = (HinfDesign, FullCarDesign, FeSavgsDesign)
         if not (isinstance(scheme.design_type, type) and issubclass(scheme.design_type, one_synthesis)):
             raise ParameterError(f"--scheme = {scheme.name!r}: its design is not one H-infinity "
@@ -707,6 +713,52 @@ def _h2_design(args, scheme):
                        f"{data['h2_norm']:.5g} ({'verified' if data['verified'] else 'NOT verified'}), "
                        f"controller order {data['order']}{linear}; design {got.key} ({got.source})"
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
+
+
+def _mpc_design(args, scheme):
+    """``design --scheme mpc-savgs``: the MPC's model order, horizon, QP size and verification
+    (its unconstrained law is H2-SAVGS's, whose H2 norm it prints); ``--save`` writes the law,
+    the estimator and the QP's matrices."""
+    from savgs_drake.atomic import atomic_save_npz
+    from savgs_drake.studies.designs import scheme_design
+
+    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    d = got.design
+    data = {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
+            **d.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
+            "design_key": got.key, "design_source": got.source}
+    if args.save is not None:
+        atomic_save_npz(args.save, A=d.A, B=d.B, L=d.L, C2=d.C2, D22=d.D22, F=d.F, H=d.H,
+                        angle_rows=d.angle_rows, angle_free=d.angle_free, rate_rows=d.rate_rows,
+                        rate_free=d.rate_free, command_rows=d.command_rows,
+                        command_free=d.command_free)
+    _print(args, data, f"{args.car} car, {scheme.name} ({scheme.weights_file}): model order "
+                       f"{data['order']}, horizon {data['horizon_blocks']} x "
+                       f"{1e3 * data['horizon_s'] / data['horizon_blocks']:g} ms, QP "
+                       f"{data['qp_variables']} variables x {data['qp_constraint_rows']} rows; "
+                       f"unconstrained: H2-SAVGS (H2 norm {data['h2_norm_unconstrained']:.5g}), "
+                       f"sampled loop {'stable (verified)' if data['verified'] else 'NOT stable'}"
+                       f"; design {got.key} ({got.source})"
+                       + (f"\nwritten to {args.save}" if args.save is not None else ""))
+
+
+def _fuzzy_design(args, scheme):
+    """``design --scheme fuzzy-savgs``: nothing is synthesised; the rules' data and the
+    controller's order (body speed, filtered deflection, link reference)."""
+    import dataclasses as dc
+
+    if args.save is not None:
+        raise ParameterError(f"--save = {str(args.save)!r}: {scheme.name} has no synthesised "
+                             f"controller to save (its rules are {scheme.weights_file})")
+    from savgs_drake.studies.designs import scheme_design
+
+    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    data = {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
+            "synthesised": False, "order": 3, **dc.asdict(got.design)}
+    _print(args, data, f"{args.car} car, {scheme.name} ({scheme.weights_file}): no synthesis (a "
+                       f"Sugeno blend, skyhook {data['skyhook_gain_rad_per_m']:g} / groundhook "
+                       f"{data['groundhook_gain_rad_per_m']:g} rad/s per m/s), controller order 3; "
+                       "its loop's stability: linearise --closed-loop")
 
 
 def _equivalent_model(args):

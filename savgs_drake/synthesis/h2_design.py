@@ -132,12 +132,18 @@ def design_h2(lin, weights: H2Weights | None = None, options: H2Options | None =
     and the command weighted by the weights' roll-off (``options``: the bound's, default
     :class:`H2Options`)."""
     w = (weights or load_h2_weights()).validate()
-    G = lin.ss()
-    if w.link_washout_hz > 0:
-        washed = with_link_washout(G, w.link_washout_hz)
-        G = control.ss(washed.A, washed.B, washed.C, washed.D, inputs=list(G.input_labels),
-                       outputs=list(G.output_labels))
-    problem = H2Problem(G, w.options(options))
+    problem = h2_problem(lin, w, options)
     point = problem.frontier_point(w.link_rate_budget_rad_per_s, w.rhi_floor_pct)
     return H2Design(point, w, problem.options)
+
+
+def h2_problem(lin, weights: H2Weights, options: H2Options | None = None) -> H2Problem:
+    """The H2 problem H2-SAVGS solves on ``lin``: the bound's, its plant's link angle washed out
+    at ``weights.link_washout_hz``, with the weights' roll-off, deflection weight and noise."""
+    G = lin.ss()
+    if weights.link_washout_hz > 0:
+        washed = with_link_washout(G, weights.link_washout_hz)
+        G = control.ss(washed.A, washed.B, washed.C, washed.D, inputs=list(G.input_labels),
+                       outputs=list(G.output_labels))
+    return H2Problem(G, weights.options(options))
 

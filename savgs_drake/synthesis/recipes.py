@@ -51,6 +51,7 @@ from savgs_drake.synthesis.h2_preview import design_wheelbase_preview, load_prev
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
+from savgs_drake.synthesis.mpc_design import design_mpc, load_mpc_params
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.full_car_plant import full_car_corner_params
 from savgs_drake.systems.link_conversion import ConversionTable
@@ -109,6 +110,13 @@ def h2_savgs_design(corner: str | Path | Corner = "rear", weights: str | Path | 
     :func:`design_linearisation` of ``corner`` with the weights file ``weights`` (None:
     ``h2_quarter_car.yaml``)."""
     return design_h2(design_linearisation(corner), load_h2_weights(weights or None))
+
+
+def mpc_savgs_design(corner: str | Path | Corner = "rear", params: str | Path | None = None):
+    """MPC-SAVGS: the constrained MPC (:mod:`savgs_drake.synthesis.mpc_design`) on
+    :func:`design_linearisation` of ``corner`` with the MPC file ``params`` (None:
+    ``mpc_quarter_car.yaml``), its model, cost and estimator H2-SAVGS's."""
+    return design_mpc(design_linearisation(corner), load_mpc_params(params or None))
 
 
 @dc.dataclass

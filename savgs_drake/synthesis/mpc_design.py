@@ -1,0 +1,203 @@
+"""MPC-SAVGS (issue 22, ours): constrained linear MPC on H2-SAVGS's synthesis model.
+
+The model, the cost and the estimator are H2-SAVGS's (:func:`savgs_drake.synthesis.h2_design.h2_problem`
+at its frontier point (rho, mu), ``h2_quarter_car.yaml``): the rear corner at 90 deg with its road
+equivalent damper, the inner-loop lag, the sampling delay, the washed-out link angle, the
+approach-1 road (an Ornstein-Uhlenbeck state: the road's forecast is its decay), the command
+roll-off weight. The QP is in the closed-loop paradigm: u = F x + c, F H2-SAVGS's state feedback
+and c the moves it optimises, so that with no constraint active c = 0 and the MPC *is* H2-SAVGS
+(the same estimator and law), and what it adds is the constraints:
+
+* the link angle over the horizon stays in the inner loop's reference range less
+  ``angle_margin_deg`` (a soft constraint: one slack, weighed ``slack_weight`` times the cost's
+  scale, so the QP is always feasible);
+* the link rate command and the modelled actual link rate within the inner loop's speed limit
+  (``inner_loop_chapter4.yaml``: 13 rad/s).
+
+Torque and electrical power are not in the QP: the linear model has no link torque state (the
+quasi-static torque, alpha x strut force, is the load, not the PMSM's) and power is bilinear; the
+inner loop enforces both, as for every other scheme.
+
+Horizon: ``horizon_blocks`` moves of ``block_s`` each (the plant step: one move per step), then
+c = 0, re-solved at every step from the estimate and warm-started
+(:class:`savgs_drake.systems.mpc_link_rate.MpcLinkRate`). The cost is the H2 cost of the moves'
+response alone, 0.5 C' H C (stage h (|C1 x|^2 + 2 x' C1' D12 u + |D12 u|^2), the integral by the
+rectangle rule, the tail under u = F x from a Lyapunov solve): the least-cost change of the H2
+plan that keeps the constraints. Its cross term with the state (zero if F were the optimum of the
+sampled cost; :attr:`MpcDesign.cross_gain` measures it) is left out on purpose: with it, the
+unconstrained optimum is the discrete LQR, not H2-SAVGS; measured at 1 ms, that LQR law is ~7 %
+softer and scored 25.1 % RCI on the chapter-4 road (seed 0) where H2-SAVGS scores 27.5 %.
+
+Condensed QP in C = [c_0 .. c_{N-1}]: 0.5 C' H C, with the predicted angles and actual link
+rates at every block's end and the commands u_k as rows (``*_free`` x0 + ``*_rows`` C); the
+System adds the two slacks (angle, link rate) and the bounds.
+"""
+
+import dataclasses as dc
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg as sla
+
+from savgs_drake.params import _check, _yaml_path, load_model_yaml, load_typed_yaml, models_dir
+from savgs_drake.synthesis.h2_design import H2Design, H2Weights, design_h2, h2_problem
+from savgs_drake.systems.hinf_controller import zoh
+
+ANGLE_ROW, RATE_ROW = 3, 4
+"""Rows of :attr:`savgs_drake.synthesis.h2_bound.H2Problem.Cp`: the modelled link angle and the
+actual link rate."""
+
+
+@dc.dataclass
+class MpcParams:
+    """``mpc_quarter_car.yaml``: the MPC's own choices; the model and cost are H2-SAVGS's."""
+
+    h2_weights: str
+    """H2-SAVGS's weights: a packaged file's name (``h2_quarter_car.yaml``) or a YAML path."""
+    block_s: float
+    """Length of one move of the horizon (the input is held over it)."""
+    horizon_blocks: int
+    angle_margin_deg: float
+    """The predicted link angle is kept this far inside the reference range."""
+    slack_weight: float
+    """Weight of the squared slacks (rad^2, (rad/s)^2) over the cost's scale (the passive cost)."""
+    solver_tolerance: float
+    """OSQP's absolute and relative tolerances."""
+
+    def validate(self):
+        _check("block_s", self.block_s, 1e-3, 0.1)
+        _check("horizon_blocks", self.horizon_blocks, 1, 200)
+        _check("angle_margin_deg", self.angle_margin_deg, 0.0, 45.0)
+        _check("slack_weight", self.slack_weight, 1.0, 1e12)
+        _check("solver_tolerance", self.solver_tolerance, 1e-9, 1e-2)
+        return self
+
+    def weights(self) -> H2Weights:
+        packaged = models_dir() / self.h2_weights
+        if Path(self.h2_weights).name == self.h2_weights and packaged.is_file():
+            return load_typed_yaml(H2Weights, packaged)
+        return load_typed_yaml(H2Weights, _yaml_path(self.h2_weights, "h2_weights"))
+
+
+def load_mpc_params(path: str | Path | None = None) -> MpcParams:
+    """``mpc_quarter_car.yaml`` unless ``path``."""
+    return load_model_yaml(MpcParams, path or None, "mpc_quarter_car")
+
+
+@dc.dataclass
+class MpcDesign:
+    """The MPC's model, estimator and condensed QP (module docstring); SI, deviations from the
+    trim. Estimator and plant model continuous (the System samples them at its step)."""
+
+    params: MpcParams
+    h2: H2Design
+    """H2-SAVGS's design on the same problem: its rho, mu, its state feedback and estimator."""
+    A: np.ndarray
+    B: np.ndarray
+    """Model x' = A x + B u (B2 of the H2 problem)."""
+    L: np.ndarray
+    C2: np.ndarray
+    D22: np.ndarray
+    """Estimator x' = A x + B u + L (C2 x + D22 u - y), y = [sprung acc., suspension defl.]."""
+    F: np.ndarray
+    """H2-SAVGS's state feedback: u = F x + c_0, c the QP's moves."""
+    H: np.ndarray
+    """The cost of the moves alone, 0.5 C' H C (the H2 cost of their response, module docstring)."""
+    angle_rows: np.ndarray
+    angle_free: np.ndarray
+    rate_rows: np.ndarray
+    rate_free: np.ndarray
+    command_rows: np.ndarray
+    command_free: np.ndarray
+    """Predicted angles = angle_free x0 + angle_rows C (one row per block end, the modelled link
+    angle and actual link rate), commands u_k likewise (one per move)."""
+    cross_gain: float
+    """|H^-1 G| / |F|: the size of the cost's cross term the QP leaves out, relative to the law
+    (0 if F were the optimum of the sampled cost)."""
+    cost_scale: float
+    """The passive car's E[acc^2] x block_s: the slacks' weights are ``slack_weight`` x this."""
+    verified: bool
+    """The sampled loop (plant and estimator at ``block_s``, u = F x) is stable."""
+    n_measurements = 2
+    n_controls = 1
+
+    @property
+    def n_states(self) -> int:
+        return self.A.shape[0]
+
+    def as_json(self):
+        p = self.params
+        return {"verified": self.verified, "order": self.n_states,
+                "h2_norm_unconstrained": self.h2.h2_norm, "rho": self.h2.frontier.point.rho,
+                "mu": self.h2.frontier.point.mu, "horizon_s": p.block_s * p.horizon_blocks,
+                "horizon_blocks": p.horizon_blocks, "qp_variables": self.H.shape[0] + 2,
+                "qp_constraint_rows": 5 * self.angle_rows.shape[0],
+                "cross_term_relative": self.cross_gain}
+
+
+def _predictions(Acl, Bd, F, N):
+    """x_k = Phi_k x0 + Gamma_k C (k = 0..N) and u_k = F x_k + c_k = Fx_k x0 + Cu_k C (k < N)
+    under u = F x + c."""
+    n, m = Bd.shape
+    Phi, Gam = [np.eye(n)], [np.zeros((n, N * m))]
+    for k in range(N):
+        g = Acl @ Gam[-1]
+        g[:, k * m:(k + 1) * m] += Bd
+        Phi.append(Acl @ Phi[-1])
+        Gam.append(g)
+    Ufree, Urows = [], []
+    for k in range(N):
+        E = np.zeros((m, N * m))
+        E[:, k * m:(k + 1) * m] = np.eye(m)
+        Ufree.append(F @ Phi[k])
+        Urows.append(F @ Gam[k] + E)
+    return Phi, Gam, Ufree, Urows
+
+
+def _sampled_loop_stable(A, B, C2, D22, L, F, h):
+    """Plant and estimator sampled at ``h`` (zero-order hold on u and y), u_k = F xhat_k."""
+    Ap, Bp = zoh(A, B, h)
+    Ao, Bo = zoh(A + L @ C2, np.hstack([B + L @ D22, -L]), h)
+    Bu, By = Bo[:, :1], Bo[:, 1:]
+    top = np.hstack([Ap, Bp @ F])
+    bottom = np.hstack([By @ C2, Ao + Bu @ F + By @ D22 @ F])
+    z = np.linalg.eigvals(np.vstack([top, bottom]))
+    return bool(np.max(np.abs(z)) < 1.0)
+
+
+def design_mpc(lin, params: MpcParams | None = None, h2: H2Design | None = None) -> MpcDesign:
+    """The MPC on ``lin`` (H2-SAVGS's synthesis plant) with ``params`` (default
+    ``mpc_quarter_car.yaml``); ``h2``: H2-SAVGS's design on it (computed when None)."""
+    p = (params or load_mpc_params()).validate()
+    w = p.weights().validate()
+    h2 = design_h2(lin, w) if h2 is None else h2
+    problem = h2_problem(lin, w)
+    C1, D12 = problem.performance(h2.frontier.point.rho, h2.frontier.point.mu)
+    A, B = problem.A, problem.B2
+    K = h2.K  # (A + B2 F + L C2 + L D22 F, -L, F, 0)
+    F, L = np.asarray(K.C), -np.asarray(K.B)
+    h, N = p.block_s, p.horizon_blocks
+    Ad, Bd = zoh(A, B, h)
+    Acl = Ad + Bd @ F
+    if np.max(np.abs(np.linalg.eigvals(Acl))) >= 1.0:
+        raise ValueError(f"block_s = {h!r}: H2-SAVGS's state feedback is not stable sampled at it")
+    Q, S, R = h * C1.T @ C1, h * C1.T @ D12, h * D12.T @ D12
+    # The cost-to-go beyond the horizon under u = F x.
+    P = sla.solve_discrete_lyapunov(Acl.T, Q + S @ F + F.T @ S.T + F.T @ R @ F)
+    Phi, Gam, Ufree, Urows = _predictions(Acl, Bd, F, N)
+    H = Gam[N].T @ P @ Gam[N]
+    G = Gam[N].T @ P @ Phi[N]
+    for k in range(N):
+        H += Gam[k].T @ Q @ Gam[k] + Gam[k].T @ S @ Urows[k] + Urows[k].T @ S.T @ Gam[k] \
+            + Urows[k].T @ R @ Urows[k]
+        G += Gam[k].T @ Q @ Phi[k] + Gam[k].T @ S @ Ufree[k] + Urows[k].T @ S.T @ Phi[k] \
+            + Urows[k].T @ R @ Ufree[k]
+    H = 0.5 * (H + H.T)
+    cross = float(np.linalg.norm(np.linalg.solve(H, G)[0]) / np.linalg.norm(F))
+    ca, cr = problem.Cp[ANGLE_ROW], problem.Cp[RATE_ROW]
+    stable = _sampled_loop_stable(A, B, problem.C2, problem.D22, L, F, h)
+    return MpcDesign(p, h2, A, B, L, problem.C2, problem.D22, F, 2.0 * H,
+                     np.array([ca @ g for g in Gam[1:]]), np.array([ca @ f for f in Phi[1:]]),
+                     np.array([cr @ g for g in Gam[1:]]), np.array([cr @ f for f in Phi[1:]]),
+                     np.vstack(Urows), np.vstack(Ufree), cross,
+                     float(problem.passive.acc_m_per_s2 ** 2 * h), stable)

@@ -1,0 +1,8 @@
+# MPC-SAVGS (issue 22, ours): constrained linear MPC on H2-SAVGS's model and cost
+# (savgs_drake/synthesis/mpc_design.py); the thesis has no MPC. SI units.
+h2_weights: h2_quarter_car.yaml   # the model, cost and estimator: H2-SAVGS's
+block_s: 0.001                    # one move of the horizon (input held): the plant step
+horizon_blocks: 50                # 50 ms
+angle_margin_deg: 5.0             # predicted link angle kept 5 deg inside the reference range
+slack_weight: 1.0e6               # squared angle slack (rad^2) over the passive cost's scale
+solver_tolerance: 1.0e-5          # OSQP eps_abs and eps_rel
