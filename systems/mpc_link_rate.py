@@ -15,8 +15,9 @@ estimate x (the design's model, deviations from the trim) and the command u it a
 updated at the step h: from x_k the QP of :class:`savgs_drake.synthesis.mpc_design.MpcDesign`
 gives the move c_0 and u_k = F x_k + c_0 (OSQP through Drake's ``MathematicalProgram``,
 warm-started from the last plan shifted by one step), then x_{k+1} = Ao x_k + Bu u_k + By y_k
-(the estimator sampled at h with a zero-order hold). Output ``link_rate_command_rad_per_s``: u; ``constraint_slack``: the QP's two
-slacks [angle rad, link rate rad/s], zero while no constraint would be broken.
+(the estimator sampled at h with a zero-order hold). Output ``link_rate_command_rad_per_s``: u;
+``constraint_slack``: the QP's two slacks [angle rad, link rate rad/s], zero while no constraint
+would be broken.
 
 Constraints, at every block's end of the horizon: the modelled link angle in
 [``angle_min_rad``, ``angle_max_rad``] (deviation from ``trim_angle_rad``) less the design's
