@@ -728,10 +728,9 @@ def _mpc_design(args, scheme):
             **d.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
             "design_key": got.key, "design_source": got.source}
     if args.save is not None:
-        atomic_save_npz(args.save, A=d.A, B=d.B, L=d.L, C2=d.C2, D22=d.D22, F=d.F, H=d.H,
-                        angle_rows=d.angle_rows, angle_free=d.angle_free, rate_rows=d.rate_rows,
-                        rate_free=d.rate_free, command_rows=d.command_rows,
-                        command_free=d.command_free)
+        atomic_save_npz(args.save, Az=d.Az, Bc=d.Bc, By=d.By, F=d.F, H=d.H,
+                        angle_rows=d.angle_rows, angle_free=d.angle_free,
+                        command_rows=d.command_rows, command_free=d.command_free)
     _print(args, data, f"{args.car} car, {scheme.name} ({scheme.weights_file}): model order "
                        f"{data['order']}, horizon {data['horizon_blocks']} x "
                        f"{1e3 * data['horizon_s'] / data['horizon_blocks']:g} ms, QP "

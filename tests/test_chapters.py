@@ -98,6 +98,10 @@ def test_chapter4_short(tmp_path, chapter4_setup):
     assert beside["h2-savgs"]["design"]["verified"] and beside["fuzzy-savgs"]["design"] is None
     assert all([r["seed"] for r in b["rows"]] == [0] for b in beside.values())
     assert "## H2-SAVGS: the bound's controller, run" in report and "## FUZZY-SAVGS" in report
+    # MPC-SAVGS beside them, and beside H2-SAVGS on the taller bumps, one row per height.
+    assert beside["mpc-savgs"]["design"]["verified"] and "## MPC-SAVGS" in report
+    assert [r["bump_height_m"] for r in data["limits"]] == [0.05, 0.08, 0.10]
+    assert any("cm bump: MPC-SAVGS beats H2-SAVGS" in c.name for c in result.checks)
 
 
 def test_chapter5_short(tmp_path, full_car_designs):

@@ -26,7 +26,8 @@ FIGURES = ("fig4_6_singular_values.png", "fig4_7_controller_bode.png", "fig_plan
 """The figures listed at the report's end (``fig_frontier.png`` is shown in its section)."""
 
 
-BESIDE_STYLE = {"h2-savgs": ("D", "C2", "H2-SAVGS"), "fuzzy-savgs": ("^", "C4", "FUZZY-SAVGS")}
+BESIDE_STYLE = {"h2-savgs": ("D", "C2", "H2-SAVGS"), "fuzzy-savgs": ("^", "C4", "FUZZY-SAVGS"),
+                "mpc-savgs": ("v", "C5", "MPC-SAVGS")}
 
 
 def _frontier_plot(plt, frontier, chosen, path, beside=None):
@@ -195,10 +196,10 @@ def write_chapter4(out_dir, result: ChapterResult) -> dict:
     fig.tight_layout()
     _save(fig, out / "fig4_16_envelope.png")
     report = _report_md(summary, result.checks, design, d["seeds"], frontier, chosen,
-                        d["damper_equivalents"], d.get("beside"))
+                        d["damper_equivalents"], d.get("beside"), d.get("limits"))
     return write_report(out, "Chapter 4 reproduced", report,
                         {"design": design.as_json(), "summary": summary, "frontier": frontier,
-                         "chosen": chosen, "beside": d.get("beside"),
+                         "chosen": chosen, "beside": d.get("beside"), "limits": d.get("limits"),
                          "damper_equivalents": d["damper_equivalents"]},
                         result.checks)
 
@@ -231,10 +232,46 @@ def _beside_section(beside) -> list:
               "`fuzzy-savgs` (`systems/fuzzy_link_reference.py`, `fuzzy_quarter_car.yaml`): four "
               "zero-order Sugeno rules on the estimated body and wheel speeds blend a skyhook and a "
               "groundhook link-rate law; nothing is synthesised. On the nonlinear corner:", ""]
-    return lines + _beside_table(beside["fuzzy-savgs"])
+    lines += _beside_table(beside["fuzzy-savgs"])
+    if "mpc-savgs" not in beside:
+        return lines
+    j = beside["mpc-savgs"]["design"]
+    lines += ["", "## MPC-SAVGS: H2-SAVGS with the link limits in a QP", "",
+              "`mpc-savgs` (`savgs_drake.synthesis.mpc_design`, `systems/mpc_link_reference.py`, "
+              "`mpc_quarter_car.yaml`) is H2-SAVGS's controller and reference integrator with a QP "
+              "at every step (OSQP through Drake's MathematicalProgram, warm-started) that changes "
+              "H2-SAVGS's plan only where it would take the link-angle reference within "
+              f"{j['horizon_s'] * 1e3:.0f} ms out of the inner loop's range less a margin, or a "
+              "command past the speed limit: QP "
+              f"{j['qp_variables']} variables x {j['qp_constraint_rows']} rows, "
+              f"{'verified' if j['verified'] else 'NOT verified'}. On the random roads, where the "
+              "limits hardly bind, it scores as H2-SAVGS:", ""]
+    return lines + _beside_table(beside["mpc-savgs"])
 
 
-def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, beside=None):
+def _limits_section(rows) -> list:
+    """MPC-SAVGS beside H2-SAVGS where the links reach their stops (issue 22)."""
+    if not rows:
+        return []
+    out = []
+    for r in rows:
+        for s in ("h2-savgs", "mpc-savgs"):
+            m = r[s]
+            out.append((f"{r['bump_height_m'] * 100:.0f}", s, f"{m['rci_improvement_pct']:+.1f}",
+                        f"{m['rhi_improvement_pct']:+.1f}", f"{m['peak_acc_improvement_pct']:+.1f}",
+                        "{:.0f}..{:.0f}".format(*m["link_angle_range_deg"]),
+                        f"{m['max_abs_torque_Nm']:.0f}", f"{m['power_mean_W']:.0f}",
+                        "BROKEN" if m["limits_violated"] else "ok"))
+    return ["", "## Where the link limits bind: MPC-SAVGS beside H2-SAVGS on taller bumps", "",
+            "The chapter's bump (2 m long, 20 km/h) at 5, 8 and 10 cm: H2-SAVGS's reference is "
+            "clamped at the range's ends and its links reach their stops; MPC-SAVGS sees the "
+            "range coming. Improvements over passive on the same bump:", ""] + table(
+        ("bump (cm)", "scheme", "RCI (%)", "RHI (%)", "peak acc. (%)", "link deg", "peak torque (N m)",
+         "mean P (W)", "limits"), out)
+
+
+def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, beside=None,
+               limits=None):
     c_lin = frontier["design_damper_Ns_per_m"]
     c_cal = load_corner("rear").damper.linear_Ns_per_m
     lines = ["# Chapter 4 reproduced: quarter car, passive vs QA-SAVGS", "",
@@ -323,6 +360,7 @@ def _report_md(summary, checks, design, seeds, frontier, chosen, equivalents, be
               "thesis text\").", "",
               "![frontier](fig_frontier.png)"]
     lines += _beside_section(beside)
+    lines += _limits_section(limits)
     lines += ["", "## Targets of the issue", ""] + checks_table(checks)
     lines += ["", "## Figures", ""] + [f"![{n}]({n})" for n in FIGURES]
     return "\n".join(lines) + "\n"

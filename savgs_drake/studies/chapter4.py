@@ -135,8 +135,53 @@ def _beside_case(scheme, seed, duration_s, passive, design, linearisation):
             "power_mean_W": run.metrics["power_mean_W"]}
 
 
-BESIDE = ("h2-savgs", "fuzzy-savgs")
+BESIDE = ("h2-savgs", "fuzzy-savgs", "mpc-savgs")
 """The schemes run beside QA-SAVGS on the random roads and placed on the frontier (issue 22)."""
+LIMIT_BUMPS_M = (0.05, 0.08, 0.10)
+"""Bump heights where H2-SAVGS's links reach their stops: MPC-SAVGS beside it (issue 22)."""
+LIMIT_SCHEMES = ("h2-savgs", "mpc-savgs")
+
+
+def beside_designs(setup: Chapter4Setup) -> dict:
+    """The designs of :data:`BESIDE`, by scheme (H2-SAVGS's from ``setup``)."""
+    return {"h2-savgs": setup.h2_design,
+            **{s: scheme_design(s, "quarter").design for s in BESIDE if s != "h2-savgs"}}
+
+
+def _limit_case(scheme, height_m, duration_s, design):
+    run = run_case(scheme, "bump", bump_height_m=height_m, duration_s=duration_s, design=design)
+    m = run.metrics
+    return {k: m[k] for k in ("rci_m_per_s2", "rhi_m", "max_abs_acc_m_per_s2", "link_angle_min_deg",
+                              "link_angle_max_deg", "max_abs_torque_Nm", "power_mean_W",
+                              "limits_violated")}
+
+
+def run_limits(designs, duration_s=None, *, runner: Runner | None = None) -> list:
+    """H2-SAVGS and MPC-SAVGS on the bumps of :data:`LIMIT_BUMPS_M` (the chapter's bump, taller),
+    where the links reach their stops: one row per height, each scheme's improvements on the
+    passive car's over the same bump, its link range and peak torque. ``duration_s``: the bump's
+    record (its default when None)."""
+    runner = runner or Runner()
+    cases = [(s, h, duration_s, designs.get(s)) for h in LIMIT_BUMPS_M
+             for s in ("passive",) + LIMIT_SCHEMES]
+    runner.log(f"[limits] {len(cases)} bump runs")
+    got = dict(zip([(s, h) for s, h, *_ in cases], runner.map(_limit_case, cases, desc="limits"),
+                   strict=True))
+    rows = []
+    for h in LIMIT_BUMPS_M:
+        p = got[("passive", h)]
+        row = {"bump_height_m": h}
+        for s in LIMIT_SCHEMES:
+            m = got[(s, h)]
+            row[s] = {"rci_improvement_pct": improvement_pct(p["rci_m_per_s2"], m["rci_m_per_s2"]),
+                      "rhi_improvement_pct": improvement_pct(p["rhi_m"], m["rhi_m"]),
+                      "peak_acc_improvement_pct": improvement_pct(p["max_abs_acc_m_per_s2"],
+                                                                  m["max_abs_acc_m_per_s2"]),
+                      "link_angle_range_deg": [m["link_angle_min_deg"], m["link_angle_max_deg"]],
+                      "max_abs_torque_Nm": m["max_abs_torque_Nm"], "power_mean_W": m["power_mean_W"],
+                      "limits_violated": m["limits_violated"]}
+        rows.append(row)
+    return rows
 
 
 def run_beside(runs, durations=None, *, runner: Runner | None = None,
@@ -147,8 +192,7 @@ def run_beside(runs, durations=None, *, runner: Runner | None = None,
     runner = runner or Runner()
     setup = setup or chapter4_setup()
     passive = runs["random"]["passive"]
-    designs = {"h2-savgs": setup.h2_design,
-               "fuzzy-savgs": scheme_design("fuzzy-savgs", "quarter").design}
+    designs = beside_designs(setup)
     cases = [(s, p.config.road.seed, (durations or {}).get("random"), p.metrics, designs[s],
               setup.linearisation) for s in BESIDE for p in passive]
     runner.log(f"[{', '.join(BESIDE)}] {len(cases)} random-road runs")
@@ -220,6 +264,29 @@ def summarise(runs):
 def _short(summary, case):
     """The short-record reason of a check on ``case`` (None on the case's full record)."""
     return short_record(min(r["passive"]["duration_s"] for r in summary[case]), DEFAULT_DURATIONS_S[case])
+
+
+def limit_checks(rows, short_reason=None) -> list:
+    """Issue 22's MPC target on the quarter car: where the links reach their stops (the taller
+    bumps), MPC-SAVGS beats H2-SAVGS in RCI and RHI, bump by bump (``short_reason``: the bump's
+    record is shorter than its default)."""
+    res = []
+    for r in rows:
+        h2, mpc = r["h2-savgs"], r["mpc-savgs"]
+        res.append(Check(
+            f"{r['bump_height_m'] * 100:.0f} cm bump: MPC-SAVGS beats H2-SAVGS in RCI and RHI "
+            "where the links reach their stops",
+            f"RCI {mpc['rci_improvement_pct']:.1f}% vs {h2['rci_improvement_pct']:.1f}%, RHI "
+            f"{mpc['rhi_improvement_pct']:.1f}% vs {h2['rhi_improvement_pct']:.1f}%; links "
+            "{:.0f}..{:.0f} vs {:.0f}..{:.0f} deg".format(*mpc["link_angle_range_deg"],
+                                                          *h2["link_angle_range_deg"]),
+            mpc["rci_improvement_pct"] > h2["rci_improvement_pct"]
+            and mpc["rhi_improvement_pct"] > h2["rhi_improvement_pct"], short_reason))
+        broken = [s for s in LIMIT_SCHEMES if r[s]["limits_violated"]]
+        if broken:
+            res.append(Check(f"{r['bump_height_m'] * 100:.0f} cm bump: no actuator limit broken",
+                             ", ".join(broken), False))
+    return res
 
 
 def checks(summary, chosen=None, h2=None) -> list:
@@ -302,7 +369,8 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     """Chapter 4: every case for both schemes, the frontier, H2-SAVGS on the random roads and the
     targets. ``setup``: the rear corner's :func:`chapter4_setup`, computed here when None.
     ``data``: ``design``, ``setup``, ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`),
-    ``beside`` (:func:`run_beside`: H2- and FUZZY-SAVGS) and ``damper_equivalents``."""
+    ``beside`` (:func:`run_beside`: H2-, FUZZY- and MPC-SAVGS), ``limits`` (:func:`run_limits`)
+    and ``damper_equivalents``."""
     runner = runner or Runner()
     runner.log("design: QA-SAVGS on the road-equivalent linearisation (from the design cache "
                "unless an input changed)")
@@ -314,7 +382,11 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
                             passive=runs["random"]["passive"][0].metrics, runner=runner, setup=setup)
     chosen = chosen_design(runs, summary, setup.linearisation)
     beside = run_beside(runs, durations, runner=runner, setup=setup)
+    limits = run_limits(beside_designs(setup), (durations or {}).get("bump"), runner=runner)
     data = {"design": setup.design, "setup": setup, "seeds": tuple(seeds), "frontier": frontier,
-            "chosen": chosen, "beside": beside, "damper_equivalents": damper_equivalents(runs)}
-    return ChapterResult("chapter4", runs, summary, checks(summary, chosen, beside["h2-savgs"]),
+            "chosen": chosen, "beside": beside, "limits": limits,
+            "damper_equivalents": damper_equivalents(runs)}
+    return ChapterResult("chapter4", runs, summary,
+                         checks(summary, chosen, beside["h2-savgs"])
+                         + explain("chapter4", limit_checks(limits, _short(summary, "bump"))),
                          data)

@@ -43,10 +43,6 @@ from savgs_drake.params import _check, _yaml_path, load_model_yaml, load_typed_y
 from savgs_drake.synthesis.h2_design import H2Design, H2Weights, design_h2, h2_problem
 from savgs_drake.systems.hinf_controller import zoh
 
-ANGLE_ROW, RATE_ROW = 3, 4
-"""Rows of :attr:`savgs_drake.synthesis.h2_bound.H2Problem.Cp`: the modelled link angle and the
-actual link rate."""
-
 
 @dc.dataclass
 class MpcParams:
@@ -58,9 +54,12 @@ class MpcParams:
     """Length of one move of the horizon (the input is held over it)."""
     horizon_blocks: int
     angle_margin_deg: float
-    """The predicted link angle is kept this far inside the reference range."""
+    """The predicted link-angle reference is kept this far inside the reference range."""
+    angle_stride: int
+    """The reference is constrained at every ``angle_stride``-th move of the horizon (it moves
+    slowly: fewer rows, a faster QP)."""
     slack_weight: float
-    """Weight of the squared slacks (rad^2, (rad/s)^2) over the cost's scale (the passive cost)."""
+    """Weight of the squared angle slack (rad^2) over the cost's scale (the passive cost)."""
     solver_tolerance: float
     """OSQP's absolute and relative tolerances."""
 
@@ -68,6 +67,7 @@ class MpcParams:
         _check("block_s", self.block_s, 1e-3, 0.1)
         _check("horizon_blocks", self.horizon_blocks, 1, 200)
         _check("angle_margin_deg", self.angle_margin_deg, 0.0, 45.0)
+        _check("angle_stride", self.angle_stride, 1, self.horizon_blocks)
         _check("slack_weight", self.slack_weight, 1.0, 1e12)
         _check("solver_tolerance", self.solver_tolerance, 1e-9, 1e-2)
         return self
@@ -87,57 +87,54 @@ def load_mpc_params(path: str | Path | None = None) -> MpcParams:
 @dc.dataclass
 class MpcDesign:
     """The MPC's model, estimator and condensed QP (module docstring); SI, deviations from the
-    trim. Estimator and plant model continuous (the System samples them at its step)."""
+    trim, all sampled at ``params.block_s`` (the plant step)."""
 
     params: MpcParams
     h2: H2Design
     """H2-SAVGS's design on the same problem: its rho, mu, its state feedback and estimator."""
-    A: np.ndarray
-    B: np.ndarray
-    """Model x' = A x + B u (B2 of the H2 problem)."""
-    L: np.ndarray
-    C2: np.ndarray
-    D22: np.ndarray
-    """Estimator x' = A x + B u + L (C2 x + D22 u - y), y = [sprung acc., suspension defl.]."""
+    Az: np.ndarray
+    Bc: np.ndarray
+    By: np.ndarray
+    """The controller's state z = [estimate x, link-angle reference r]:
+    z_{k+1} = Az z_k + Bc c_k + By y_k, y = [sprung acc., suspension defl.]; with c = 0 it is
+    H2-SAVGS's discrete controller and integrator, matrix for matrix."""
     F: np.ndarray
-    """H2-SAVGS's state feedback: u = F x + c_0, c the QP's moves."""
+    """u_k = F x_k + c_k: H2-SAVGS's state feedback and the QP's move."""
     H: np.ndarray
-    """The cost of the moves alone, 0.5 C' H C (the H2 cost of their response, module docstring)."""
+    """The cost of the moves alone, 0.5 C' H C (the H2 cost of their response)."""
     angle_rows: np.ndarray
     angle_free: np.ndarray
-    rate_rows: np.ndarray
-    rate_free: np.ndarray
     command_rows: np.ndarray
     command_free: np.ndarray
-    """Predicted angles = angle_free x0 + angle_rows C (one row per block end, the modelled link
-    angle and actual link rate), commands u_k likewise (one per move)."""
+    """Predicted references = angle_free z0 + angle_rows C (every ``angle_stride``-th move), the
+    commands u_k = command_free z0 + command_rows C (every move)."""
     cross_gain: float
     """|H^-1 G| / |F|: the size of the cost's cross term the QP leaves out, relative to the law
     (0 if F were the optimum of the sampled cost)."""
     cost_scale: float
-    """The passive car's E[acc^2] x block_s: the slacks' weights are ``slack_weight`` x this."""
+    """The passive car's E[acc^2] x block_s: the slack's weight is ``slack_weight`` x this."""
     verified: bool
-    """The sampled loop (plant and estimator at ``block_s``, u = F x) is stable."""
+    """The sampled loop (plant, estimator and integrator at ``block_s``, c = 0) is stable."""
     n_measurements = 2
     n_controls = 1
 
     @property
     def n_states(self) -> int:
-        return self.A.shape[0]
+        return self.Az.shape[0]
 
     def as_json(self):
         p = self.params
         return {"verified": self.verified, "order": self.n_states,
                 "h2_norm_unconstrained": self.h2.h2_norm, "rho": self.h2.frontier.point.rho,
                 "mu": self.h2.frontier.point.mu, "horizon_s": p.block_s * p.horizon_blocks,
-                "horizon_blocks": p.horizon_blocks, "qp_variables": self.H.shape[0] + 2,
-                "qp_constraint_rows": 5 * self.angle_rows.shape[0],
+                "horizon_blocks": p.horizon_blocks, "qp_variables": self.H.shape[0] + 1,
+                "qp_constraint_rows": 2 * self.angle_rows.shape[0] + self.command_rows.shape[0],
                 "cross_term_relative": self.cross_gain}
 
 
-def _predictions(Acl, Bd, F, N):
-    """x_k = Phi_k x0 + Gamma_k C (k = 0..N) and u_k = F x_k + c_k = Fx_k x0 + Cu_k C (k < N)
-    under u = F x + c."""
+def _predictions(Acl, Bd, Fz, N):
+    """z_k = Phi_k z0 + Gamma_k C (k = 0..N) and u_k = Fz z_k + c_k = Ufree_k z0 + Urows_k C
+    (k < N) under u = F x + c."""
     n, m = Bd.shape
     Phi, Gam = [np.eye(n)], [np.zeros((n, N * m))]
     for k in range(N):
@@ -149,20 +146,9 @@ def _predictions(Acl, Bd, F, N):
     for k in range(N):
         E = np.zeros((m, N * m))
         E[:, k * m:(k + 1) * m] = np.eye(m)
-        Ufree.append(F @ Phi[k])
-        Urows.append(F @ Gam[k] + E)
+        Ufree.append(Fz @ Phi[k])
+        Urows.append(Fz @ Gam[k] + E)
     return Phi, Gam, Ufree, Urows
-
-
-def _sampled_loop_stable(A, B, C2, D22, L, F, h):
-    """Plant and estimator sampled at ``h`` (zero-order hold on u and y), u_k = F xhat_k."""
-    Ap, Bp = zoh(A, B, h)
-    Ao, Bo = zoh(A + L @ C2, np.hstack([B + L @ D22, -L]), h)
-    Bu, By = Bo[:, :1], Bo[:, 1:]
-    top = np.hstack([Ap, Bp @ F])
-    bottom = np.hstack([By @ C2, Ao + Bu @ F + By @ D22 @ F])
-    z = np.linalg.eigvals(np.vstack([top, bottom]))
-    return bool(np.max(np.abs(z)) < 1.0)
 
 
 def design_mpc(lin, params: MpcParams | None = None, h2: H2Design | None = None) -> MpcDesign:
@@ -176,15 +162,25 @@ def design_mpc(lin, params: MpcParams | None = None, h2: H2Design | None = None)
     A, B = problem.A, problem.B2
     K = h2.K  # (A + B2 F + L C2 + L D22 F, -L, F, 0)
     F, L = np.asarray(K.C), -np.asarray(K.B)
-    h, N = p.block_s, p.horizon_blocks
-    Ad, Bd = zoh(A, B, h)
-    Acl = Ad + Bd @ F
-    if np.max(np.abs(np.linalg.eigvals(Acl))) >= 1.0:
+    n, h, N = A.shape[0], p.block_s, p.horizon_blocks
+    leak = -2 * np.pi * w.link_washout_hz
+    # The controller: H2-SAVGS's observer with u = F x + c and the reference integrator, as
+    # make_hinf_link_reference builds it (zero-order hold on c and y).
+    Ac = np.block([[np.asarray(K.A), np.zeros((n, 1))], [F, np.array([[leak]])]])
+    Az, Bz = zoh(Ac, np.block([[B + L @ problem.D22, -L], [np.ones((1, 1)), np.zeros((1, 2))]]), h)
+    # The prediction: the model in closed loop with u = F x + c (the estimate follows it), and r.
+    Ap = np.block([[A + B @ F, np.zeros((n, 1))], [F, np.array([[leak]])]])
+    Acl, Bd = zoh(Ap, np.vstack([B, [[1.0]]]), h)
+    if np.max(np.abs(np.linalg.eigvals(Acl[:n, :n]))) >= 1.0:
         raise ValueError(f"block_s = {h!r}: H2-SAVGS's state feedback is not stable sampled at it")
-    Q, S, R = h * C1.T @ C1, h * C1.T @ D12, h * D12.T @ D12
-    # The cost-to-go beyond the horizon under u = F x.
-    P = sla.solve_discrete_lyapunov(Acl.T, Q + S @ F + F.T @ S.T + F.T @ R @ F)
-    Phi, Gam, Ufree, Urows = _predictions(Acl, Bd, F, N)
+    Fz = np.hstack([F, [[0.0]]])
+    Q = np.zeros((n + 1, n + 1))
+    Q[:n, :n] = h * C1.T @ C1
+    S = np.vstack([h * C1.T @ D12, [[0.0]]])
+    R = h * D12.T @ D12
+    # The cost-to-go beyond the horizon under u = F x (r carries no cost; its leak is stable).
+    P = sla.solve_discrete_lyapunov(Acl.T, Q + S @ Fz + Fz.T @ S.T + Fz.T @ R @ Fz)
+    Phi, Gam, Ufree, Urows = _predictions(Acl, Bd, Fz, N)
     H = Gam[N].T @ P @ Gam[N]
     G = Gam[N].T @ P @ Phi[N]
     for k in range(N):
@@ -193,11 +189,16 @@ def design_mpc(lin, params: MpcParams | None = None, h2: H2Design | None = None)
         G += Gam[k].T @ Q @ Phi[k] + Gam[k].T @ S @ Ufree[k] + Urows[k].T @ S.T @ Phi[k] \
             + Urows[k].T @ R @ Ufree[k]
     H = 0.5 * (H + H.T)
-    cross = float(np.linalg.norm(np.linalg.solve(H, G)[0]) / np.linalg.norm(F))
-    ca, cr = problem.Cp[ANGLE_ROW], problem.Cp[RATE_ROW]
-    stable = _sampled_loop_stable(A, B, problem.C2, problem.D22, L, F, h)
-    return MpcDesign(p, h2, A, B, L, problem.C2, problem.D22, F, 2.0 * H,
-                     np.array([ca @ g for g in Gam[1:]]), np.array([ca @ f for f in Phi[1:]]),
-                     np.array([cr @ g for g in Gam[1:]]), np.array([cr @ f for f in Phi[1:]]),
+    cross = float(np.linalg.norm(np.linalg.solve(H, G)[0, :n]) / np.linalg.norm(F))
+    steps = range(p.angle_stride, N + 1, p.angle_stride)
+    er = np.zeros(n + 1)
+    er[n] = 1.0
+    # The sampled loop with c = 0: the plant (zero-order hold) and the controller.
+    Ag, Bg = zoh(A, B, h)
+    C2, D22 = problem.C2, problem.D22
+    loop = np.block([[Ag, Bg @ Fz], [Bz[:, 1:] @ C2, Az + Bz[:, 1:] @ D22 @ Fz]])
+    stable = bool(np.max(np.abs(np.linalg.eigvals(loop))) < 1.0)
+    return MpcDesign(p, h2, Az, Bz[:, :1], Bz[:, 1:], F, 2.0 * H,
+                     np.array([er @ Gam[k] for k in steps]), np.array([er @ Phi[k] for k in steps]),
                      np.vstack(Urows), np.vstack(Ufree), cross,
                      float(problem.passive.acc_m_per_s2 ** 2 * h), stable)

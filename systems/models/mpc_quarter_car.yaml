@@ -3,6 +3,7 @@
 h2_weights: h2_quarter_car.yaml   # the model, cost and estimator: H2-SAVGS's
 block_s: 0.001                    # one move of the horizon (input held): the plant step
 horizon_blocks: 50                # 50 ms
-angle_margin_deg: 5.0             # predicted link angle kept 5 deg inside the reference range
-slack_weight: 1.0e6               # squared angle slack (rad^2) over the passive cost's scale
+angle_margin_deg: 5.0             # predicted link-angle reference kept 5 deg inside the range
+angle_stride: 5                   # the reference constrained every 5th move (10 rows)
+slack_weight: 1.0e6               # squared angle slack (rad^2) over the passive cost scale
 solver_tolerance: 1.0e-5          # OSQP eps_abs and eps_rel
