@@ -99,9 +99,12 @@ def MpcLinkReference_(T):
             self._s = prog.NewContinuousVariables(1, "slack")
             H = np.zeros((N + 1, N + 1))
             H[:N, :N] = d.H
-            H[N, N] = 2.0 * d.params.slack_weight * d.cost_scale
+            w = d.params.slack_weight * d.cost_scale
+            H[N, N] = 2.0 * w
+            b = np.zeros(N + 1)
+            b[N] = w  # a linear term too: the penalty is exact, no slack while one is not needed
             x = np.concatenate([self._c, self._s])
-            prog.AddQuadraticCost(H, np.zeros(N + 1), x, is_convex=True)
+            prog.AddQuadraticCost(H, b, x, is_convex=True)
             # reference rows - s <= upper;  reference rows + s >= lower.
             ones = np.ones((d.angle_rows.shape[0], 1))
             self._up = prog.AddLinearConstraint(np.hstack([d.angle_rows, -ones]),
