@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
-
 from savgs_drake.diagrams.schemes import DesignRequest, design_for
+from savgs_drake.systems.mpc_link_reference import MpcLinkReference
+
 from savgs_drake.params import ParameterError
 from savgs_drake.studies.chapter4 import run_case
 from savgs_drake.studies.closed_loop import closed_loop
 from savgs_drake.synthesis.mpc_design import load_mpc_params
-from savgs_drake.systems.mpc_link_reference import MpcLinkReference
 
 TRIM = math.radians(90.0)
 LO, HI = math.radians(10.0), math.radians(170.0)
