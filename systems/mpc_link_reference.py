@@ -23,8 +23,9 @@ discrete controller and reference integrator, matrix for matrix. Output
 Constraints over the horizon: the reference r within the range less the design's margin (soft:
 the slack, weighed heavily, keeps the QP feasible) and every command within
 +-``link_rate_max_rad_per_s`` (hard). When H2-SAVGS's own plan (c = 0: matrix products) keeps
-them, it is the QP's solution and no solver runs; otherwise OSQP (Drake's ``MathematicalProgram``,
-warm-started from the last plan shifted by one move) solves it, counted in :attr:`qp_steps`. A
+them, it is the QP's solution and no solver runs; otherwise the design's solver (Drake's
+``MathematicalProgram``; OSQP warm-started from the last plan shifted by one move, or Clarabel)
+solves it, counted in :attr:`qp_steps`. A
 QP the solver does not solve is not used: the shifted last plan is applied and counted in
 :attr:`failures`. :attr:`solve_times_s` keeps each solve's wall time (the benchmark reads them;
 they never reach a log, which stays the same on every machine).
@@ -37,7 +38,7 @@ import math
 import time
 
 import numpy as np
-from pydrake.solvers import MathematicalProgram, OsqpSolver, SolverOptions
+from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from savgs_drake.systems._scalar import SCALARS, sclip
@@ -97,9 +98,11 @@ def MpcLinkReference_(T):
             prog = self._prog = MathematicalProgram()
             self._c = prog.NewContinuousVariables(N, "c")
             self._s = prog.NewContinuousVariables(1, "slack")
+            # Scaled so that one move's cost is ~1 (H's mean diagonal): OSQP converges on it.
+            scale = 1.0 / float(np.mean(np.diag(d.H)))
             H = np.zeros((N + 1, N + 1))
-            H[:N, :N] = d.H
-            w = d.params.slack_weight * d.cost_scale
+            H[:N, :N] = scale * d.H
+            w = d.params.slack_weight
             H[N, N] = 2.0 * w
             b = np.zeros(N + 1)
             b[N] = w  # a linear term too: the penalty is exact, no slack while one is not needed
@@ -114,10 +117,15 @@ def MpcLinkReference_(T):
             self._commands = prog.AddLinearConstraint(d.command_rows, np.full(N, -rate_max),
                                                       np.full(N, rate_max), self._c)
             prog.AddBoundingBoxConstraint(0.0, np.inf, self._s)
-            self._solver = OsqpSolver()
             self._options = SolverOptions()
-            for key, value in (("eps_abs", d.params.solver_tolerance),
-                               ("eps_rel", d.params.solver_tolerance), ("verbose", 0)):
+            tol = d.params.solver_tolerance
+            if d.params.solver == "osqp":
+                self._solver, self._warm = OsqpSolver(), True
+                settings = (("eps_abs", tol), ("eps_rel", tol), ("verbose", 0), ("max_iter", 20000))
+            else:
+                self._solver, self._warm = ClarabelSolver(), False
+                settings = (("tol_gap_abs", tol), ("tol_gap_rel", tol), ("tol_feas", tol))
+            for key, value in settings:
                 self._options.SetOption(self._solver.id(), key, value)
 
         def _state(self, context):
@@ -146,7 +154,7 @@ def MpcLinkReference_(T):
             self._commands.evaluator().UpdateUpperBound(self._rate_max - u)
             guess = np.concatenate([plan[1:N], [0.0], plan[N:]])
             start = time.perf_counter()
-            result = self._solver.Solve(self._prog, guess, self._options)
+            result = self._solver.Solve(self._prog, guess if self._warm else None, self._options)
             self.solve_times_s.append(time.perf_counter() - start)
             if result.is_success():
                 return result.GetSolution(np.concatenate([self._c, self._s]))

@@ -28,6 +28,11 @@ sampled cost; :attr:`MpcDesign.cross_gain` measures it) is left out on purpose: 
 unconstrained optimum is the discrete LQR, not H2-SAVGS; measured at 1 ms, that LQR law is ~7 %
 softer and scored 25.1 % RCI on the chapter-4 road (seed 0) where H2-SAVGS scores 27.5 %.
 
+The solver (``solver``): Clarabel (interior point, cold start) by default. OSQP, warm-started from
+the last plan shifted by one move, was measured slower with the stiff exact slack penalty this
+needs (``benchmarks/bench_mpc.py``, 10 cm bump: 8.5 ms mean, 171 ms worst, one iteration-limit
+failure in 692 solves, against Clarabel's 3.7 ms mean, 5.5 ms worst, none).
+
 Condensed QP in C = [c_0 .. c_{N-1}]: 0.5 C' H C, with the predicted angles and actual link
 rates at every block's end and the commands u_k as rows (``*_free`` x0 + ``*_rows`` C); the
 System adds the two slacks (angle, link rate) and the bounds.
@@ -39,9 +44,18 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg as sla
 
-from savgs_drake.params import _check, _yaml_path, load_model_yaml, load_typed_yaml, models_dir
+from savgs_drake.params import (
+    ParameterError,
+    _check,
+    _yaml_path,
+    load_model_yaml,
+    load_typed_yaml,
+    models_dir,
+)
 from savgs_drake.synthesis.h2_design import H2Design, H2Weights, design_h2, h2_problem
 from savgs_drake.systems.hinf_controller import zoh
+
+SOLVERS = ("osqp", "clarabel")
 
 
 @dc.dataclass
@@ -59,16 +73,22 @@ class MpcParams:
     """The reference is constrained at every ``angle_stride``-th move of the horizon (it moves
     slowly: fewer rows, a faster QP)."""
     slack_weight: float
-    """Weight of the squared angle slack (rad^2) over the cost's scale (the passive cost)."""
+    """Weight of the angle slack, squared (per rad^2) and linear (per rad), in units of one
+    move's cost (the QP is scaled so that H's mean diagonal is 1)."""
+    solver: str
+    """``osqp`` (first order, warm-started from the last plan) or ``clarabel`` (interior point,
+    cold: slower on average, bounded in the worst case; both ship with Drake)."""
     solver_tolerance: float
-    """OSQP's absolute and relative tolerances."""
+    """The solver's absolute and relative tolerances."""
 
     def validate(self):
         _check("block_s", self.block_s, 1e-3, 0.1)
         _check("horizon_blocks", self.horizon_blocks, 1, 200)
         _check("angle_margin_deg", self.angle_margin_deg, 0.0, 45.0)
         _check("angle_stride", self.angle_stride, 1, self.horizon_blocks)
-        _check("slack_weight", self.slack_weight, 1.0, 1e12)
+        _check("slack_weight", self.slack_weight, 1.0, 1e8)
+        if self.solver not in SOLVERS:
+            raise ParameterError(f"solver = {self.solver!r} is not one of {list(SOLVERS)}")
         _check("solver_tolerance", self.solver_tolerance, 1e-9, 1e-2)
         return self
 
@@ -111,8 +131,6 @@ class MpcDesign:
     cross_gain: float
     """|H^-1 G| / |F|: the size of the cost's cross term the QP leaves out, relative to the law
     (0 if F were the optimum of the sampled cost)."""
-    cost_scale: float
-    """The passive car's E[acc^2] x block_s: the slack's weight is ``slack_weight`` x this."""
     verified: bool
     """The sampled loop (plant, estimator and integrator at ``block_s``, c = 0) is stable."""
     n_measurements = 2
@@ -200,5 +218,4 @@ def design_mpc(lin, params: MpcParams | None = None, h2: H2Design | None = None)
     stable = bool(np.max(np.abs(np.linalg.eigvals(loop))) < 1.0)
     return MpcDesign(p, h2, Az, Bz[:, :1], Bz[:, 1:], F, 2.0 * H,
                      np.array([er @ Gam[k] for k in steps]), np.array([er @ Phi[k] for k in steps]),
-                     np.vstack(Urows), np.vstack(Ufree), cross,
-                     float(problem.passive.acc_m_per_s2 ** 2 * h), stable)
+                     np.vstack(Urows), np.vstack(Ufree), cross, stable)

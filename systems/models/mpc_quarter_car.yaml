@@ -5,5 +5,6 @@ block_s: 0.001                    # one move of the horizon (input held): the pl
 horizon_blocks: 50                # 50 ms
 angle_margin_deg: 5.0             # predicted link-angle reference kept 5 deg inside the range
 angle_stride: 5                   # the reference constrained every 5th move (10 rows)
-slack_weight: 1.0e6               # squared angle slack (rad^2) over the passive cost scale
-solver_tolerance: 1.0e-5          # OSQP eps_abs and eps_rel
+slack_weight: 1.0e5               # angle slack (per rad^2 and per rad) over one move's cost
+solver: clarabel                  # interior point, cold; osqp (warm-started) measured slower: bench_mpc.py
+solver_tolerance: 1.0e-5          # the solver's absolute and relative tolerances
