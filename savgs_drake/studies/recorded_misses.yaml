@@ -41,6 +41,14 @@ chapter4:
       than the linear design, so the bound is read further out (README, chapter 4)
 
 chapter5:
+  - check: 'F-H2-PREVIEW-SAVGS rear RCI >= 41 % with tyre peaks'
+    reason: >-
+      the rear RCI is met on every seed (44-48 %); the tyre peaks are the miss: the front corners,
+      which no preview reaches, keep F-H2-SAVGS's trade (peaks 6-32 % over passive on road A, its
+      weights' W_t inert as F-SAVGS's), and at the rear the preview improved every peak, by 3-23
+      points over the same design without it, but RL stays 8-10 % over passive (RR up to 3 %);
+      the H2 design buys the corners' comfort in the wheel-hop band (README, chapter 5,
+      F-H2-PREVIEW-SAVGS)
   - check: '^road A seed \d+: F-SAVGS RCI improvement >= thesis per corner'
     reason: >-
       gamma is set by the corner-acceleration invariant point at wheel hop (10.4 Hz), which no
