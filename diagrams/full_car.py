@@ -139,6 +139,11 @@ class FullCarRoadConfig:
             return self.bump_duration_s
         return self.length_m / (self.speed_kmh / 3.6)
 
+    @property
+    def forward_speed_kmh(self) -> float:
+        """The car's speed over this road (the bump's own speed on ``bump-left``)."""
+        return self.bump_speed_kmh if self.kind == "bump-left" else self.speed_kmh
+
 
 @dc.dataclass
 class FullCarConfig:

@@ -122,3 +122,18 @@ def test_preview_parameters_are_checked():
             dc.replace(p, **{key: bad}).validate()
     with pytest.raises(ParameterError, match="no_such.yaml"):
         dc.replace(p, weights="no_such.yaml").feedback_weights()
+
+
+def test_a_run_gets_the_preview_design_of_its_own_speed():
+    """The preview scheme is speed-dependent: a run at 60 km/h gets a design whose delay is the
+    wheelbase at 60 km/h, and on the bump at the bump's own speed; F-H2-SAVGS's design is the
+    same at every speed (one cache key)."""
+    from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+    from savgs_drake.studies.designs import prepare_full_car, scheme_design
+
+    cfg = FullCarConfig(scheme="f-h2-preview-savgs", road=FullCarRoadConfig(kind="A", speed_kmh=60.0))
+    assert prepare_full_car(cfg).design.preview_delay_s == pytest.approx(TAU * 100 / 60)
+    bump = dc.replace(cfg, road=FullCarRoadConfig(kind="bump-left"))
+    assert prepare_full_car(bump).design.preview_delay_s == pytest.approx(TAU * 100 / 20)
+    keys = {scheme_design("f-h2-savgs", "full", speed_kmh=v).key for v in (20.0, 60.0, None)}
+    assert len(keys) == 1

@@ -46,9 +46,15 @@ class DesignRequest:
     car: str = "full"
     corner: str = "rear"
     weights: str = ""
+    speed_kmh: float | None = None
+    """The forward speed, for a scheme whose design depends on it (:attr:`Scheme.speed_dependent`,
+    e.g. a wheelbase preview); None for the others (and their own default speed)."""
 
     def options(self) -> dict:
-        return {"car": self.car, "corner": str(self.corner), "weights": str(self.weights)}
+        out = {"car": self.car, "corner": str(self.corner), "weights": str(self.weights)}
+        if self.speed_kmh is not None:
+            out["speed_kmh"] = float(self.speed_kmh)
+        return out
 
 
 @dc.dataclass(frozen=True)
@@ -72,6 +78,9 @@ class Scheme:
     weights_file: str = ""
     """The packaged weights file (in ``systems/models``) its design uses when the request names
     none ('' = no weights); ``savgs-drake design`` reports it."""
+    speed_dependent: bool = False
+    """Its design depends on the forward speed: a simulation asks for it at the road's speed
+    (:attr:`DesignRequest.speed_kmh`)."""
 
     def fits(self, car: str) -> bool:
         return car in self.cars

@@ -239,7 +239,7 @@ def _beside_section(beside) -> list:
     lines += ["", "## MPC-SAVGS: H2-SAVGS with the link limits in a QP", "",
               "`mpc-savgs` (`savgs_drake.synthesis.mpc_design`, `systems/mpc_link_reference.py`, "
               "`mpc_quarter_car.yaml`) is H2-SAVGS's controller and reference integrator with a QP "
-              "at every step (OSQP through Drake's MathematicalProgram, warm-started) that changes "
+              f"at every step ({j['solver']} through Drake's MathematicalProgram) that changes "
               "H2-SAVGS's plan only where it would take the link-angle reference within "
               f"{j['horizon_s'] * 1e3:.0f} ms out of the inner loop's range less a margin, or a "
               "command past the speed limit: QP "

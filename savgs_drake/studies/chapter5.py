@@ -23,7 +23,6 @@ from savgs_drake.studies.full_car import road_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_BUMP_S, FULL_ROAD_M, ChapterResult, Check, explain, short_record
 from savgs_drake.studies.robustness import robustness_section
-from savgs_drake.synthesis.recipes import full_car_preview_design
 from savgs_drake.systems.full_car_plant import CORNERS
 
 THESIS_SCHEMES = ("passive", "q1-savgs", "f-savgs")
@@ -46,7 +45,7 @@ def chapter5_designs() -> dict:
 def bump_designs(designs: dict, speed_kmh: float) -> dict:
     """``designs`` for the bump: the preview design's wheelbase delay is set for one speed, so
     it is redone at the bump's ``speed_kmh`` (the others do not depend on the speed)."""
-    return {**designs, PREVIEW: full_car_preview_design(speed_kmh=speed_kmh)}
+    return {**designs, PREVIEW: scheme_design(PREVIEW, "full", speed_kmh=speed_kmh).design}
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S, *,

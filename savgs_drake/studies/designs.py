@@ -15,10 +15,14 @@ from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
 
 
 def scheme_design(scheme: str, car: str, *, weights: str = "", corner: str = "rear",
-                  use_cache: bool = True):
-    """The design of ``scheme`` on ``car`` (:class:`savgs_drake.synthesis.cache.CachedDesign`)."""
+                  speed_kmh: float | None = None, use_cache: bool = True):
+    """The design of ``scheme`` on ``car`` (:class:`savgs_drake.synthesis.cache.CachedDesign`);
+    ``speed_kmh``: the forward speed, for a speed-dependent scheme (ignored by the others)."""
+    if not schemes.get(scheme).speed_dependent:
+        speed_kmh = None
     return schemes.design_for(scheme, schemes.DesignRequest(car=car, corner=str(corner),
-                                                            weights=str(weights or "")),
+                                                            weights=str(weights or ""),
+                                                            speed_kmh=speed_kmh),
                               use_cache=use_cache)
 
 
@@ -51,4 +55,4 @@ def prepare_full_car(config: FullCarConfig, *, front=None, rear=None, design=Non
     tr = trim or trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
                                **params.plant_kwargs())
     return _with_design(params, tr, design, config.scheme, "full", use_cache,
-                        weights=config.hinf_weights)
+                        weights=config.hinf_weights, speed_kmh=config.road.forward_speed_kmh)

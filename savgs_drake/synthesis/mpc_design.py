@@ -145,7 +145,8 @@ class MpcDesign:
         return {"verified": self.verified, "order": self.n_states,
                 "h2_norm_unconstrained": self.h2.h2_norm, "rho": self.h2.frontier.point.rho,
                 "mu": self.h2.frontier.point.mu, "horizon_s": p.block_s * p.horizon_blocks,
-                "horizon_blocks": p.horizon_blocks, "qp_variables": self.H.shape[0] + 1,
+                "horizon_blocks": p.horizon_blocks, "solver": p.solver,
+                "qp_variables": self.H.shape[0] + 1,
                 "qp_constraint_rows": 2 * self.angle_rows.shape[0] + self.command_rows.shape[0],
                 "cross_term_relative": self.cross_gain}
 
