@@ -15,7 +15,7 @@ def test_every_module_of_the_package_is_one_registered_scheme():
     shipped = [n for n in schemes.names() if schemes.get(n).add.__module__.startswith(schemes.__name__)]
     assert modules == sorted(n.replace("-", "_") for n in shipped)  # one module each, named after it
     # shipped first (by module name), then any plug-in
-    assert schemes.names("quarter")[:4] == ["fuzzy-savgs", "h2-savgs", "passive", "qa-savgs"]
+    assert schemes.names("quarter")[:5] == ["fuzzy-savgs", "h2-savgs", "mpc-savgs", "passive", "qa-savgs"]
     assert {"passive", "q1-savgs", "q2-savgs", "f-savgs", "fe-savgs", "pid-savgs",
             "fe-pid-savgs"} <= set(schemes.names("full"))
     for name in schemes.names():
