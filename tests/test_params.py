@@ -18,10 +18,10 @@ from savgs_drake.params import (
 from savgs_drake.synthesis.h2_design import load_h2_weights
 from savgs_drake.synthesis.h2_full_car import load_h2_full_car_weights
 from savgs_drake.synthesis.h2_preview import load_preview_params
-from savgs_drake.synthesis.mpc_design import load_mpc_params
 from savgs_drake.synthesis.hinf import load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import load_full_car_weights
+from savgs_drake.synthesis.mpc_design import load_mpc_params
 
 LOADERS = {  # every packaged model file and the loader that reads it
     "corner_front": load_corner,

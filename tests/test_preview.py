@@ -129,6 +129,7 @@ def test_a_run_gets_the_preview_design_of_its_own_speed():
     wheelbase at 60 km/h, and on the bump at the bump's own speed; F-H2-SAVGS's design is the
     same at every speed (one cache key)."""
     from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+
     from savgs_drake.studies.designs import prepare_full_car, scheme_design
 
     cfg = FullCarConfig(scheme="f-h2-preview-savgs", road=FullCarRoadConfig(kind="A", speed_kmh=60.0))
