@@ -66,6 +66,7 @@ from savgs_drake.params import (
     load_actuator,
     load_corner,
     load_inner_loop,
+    load_road_sensor,
     load_single_track,
     load_vehicle,
     varied_corner,
@@ -92,8 +93,12 @@ PORT_ENTRIES = {
     "body_acceleration": list(BODY_SIGNALS), "body_pose": list(POSE_SIGNALS),
     "body_rate": list(RATE_SIGNALS),
     "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
+    **{p: [p] for p in ("road_height_ahead_left_m", "road_height_ahead_right_m")},
 }
 """The measurements (car output ports) the controllers read, and the signal of each entry."""
+ROAD_SENSOR_PORTS = ("road_height_ahead_left_m", "road_height_ahead_right_m")
+"""The look-ahead road sensor's readings (``road_sensor.yaml``), one per side: not car outputs,
+a source the builder adds when a scheme reads them (:func:`road_ahead_profiles`)."""
 
 
 def measured_signals(scheme: str) -> list:
@@ -344,6 +349,37 @@ def road_profiles(road: FullCarRoadConfig, wheelbase_m: float):
     return t, np.array(z), None
 
 
+def road_ahead_profiles(road: FullCarRoadConfig, sensor):
+    """Sample times and what the look-ahead sensor (a :class:`savgs_drake.params.RoadSensor`)
+    reports on each side (rows left, right): the road ``look_ahead_m`` ahead of the front wheels,
+    ``latency_s`` late (zero until the first reading arrives), plus its noise, seeded by the road's
+    seed and the sensor's ``noise_seed`` (the same bytes on every machine)."""
+    t = knots(road.duration_s)
+    z = np.zeros((2, len(t)))
+    if road.kind == "bump-left":
+        v = road.bump_speed_kmh / 3.6
+        start = road.start_s - sensor.look_ahead_m / v + sensor.latency_s
+        z[0] = smoothed_bump(t, road.bump_height_m, road.bump_width_m, v, start)[0]
+    elif road.kind != "flat":
+        v = road.speed_kmh / 3.6
+        x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0, road.seed)
+        at = v * (t - sensor.latency_s) + sensor.look_ahead_m
+        z = np.array([np.interp(at, x, track) for track in (left, right)])
+        z[:, t < sensor.latency_s] = 0.0
+    rng = np.random.default_rng(road.seed + sensor.noise_seed)
+    return t, z + rng.normal(0.0, sensor.noise_rms_m, size=z.shape)
+
+
+def _add_road_sensor(builder, road: FullCarRoadConfig, sensor, book: LogBook) -> dict:
+    """The look-ahead sensor's two readings as output ports, by :data:`ROAD_SENSOR_PORTS` name."""
+    source = builder.AddNamedSystem("road_sensor", road_source(*road_ahead_profiles(road, sensor)))
+    port = source.GetOutputPort("road_height_m")
+    book.add("road_height_ahead_m", port, list(ROAD_SENSOR_PORTS))
+    split = builder.AddNamedSystem("road_sensor_sides", Demultiplexer(2, 1))
+    builder.Connect(port, split.get_input_port())
+    return {name: split.get_output_port(k) for k, name in enumerate(ROAD_SENSOR_PORTS)}
+
+
 class Sensors:
     """The car's measurements as the controllers read them: a port named in ``PORT_ENTRIES``
     passes through a :class:`SensorLoss` for each ``sensor-loss`` fault on one of its entries
@@ -354,10 +390,12 @@ class Sensors:
         self.builder, self.car, self.h = builder, car, time_step_s
         self.losses = [f for f in faults if f.kind == "sensor-loss"]
         self.read, self.reported = {}, {}
+        self.sources = {}
+        """Measurements that are not car outputs (the road sensor's), by name."""
 
     def port(self, name):
         if name not in self.read:
-            held = reported = self.car.GetOutputPort(name)
+            held = reported = self.sources.get(name) or self.car.GetOutputPort(name)
             for k, f in enumerate(self.losses):
                 if f.target in PORT_ENTRIES[name]:
                     loss = self.builder.AddNamedSystem(f"sensor_loss_{k}_{name}", SensorLoss(
@@ -434,6 +472,11 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     book = LogBook(builder)
     handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
     _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, book, road)
+    if set(ROAD_SENSOR_PORTS) & set(scheme.measurements):
+        if road is not None:
+            raise ValueError(f"road = {road!r}: scheme {scheme.name!r} reads the look-ahead road "
+                             "sensor, which reads the config's road; give road = None")
+        handles.sensors.sources = _add_road_sensor(builder, config.road, load_road_sensor(), book)
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
     handles.manoeuvre = params.manoeuvre
     if handles.manoeuvre is None:

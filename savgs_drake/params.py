@@ -763,6 +763,40 @@ def load_fuzzy_blend(path: str | Path | None = None) -> FuzzyBlend:
 
 
 @dc.dataclass
+class RoadSensor:
+    """A look-ahead road sensor on the car's nose (``road_sensor.yaml``; ours): one per side, it
+    measures the road height ``look_ahead_m`` ahead of the front wheels' contact, the reading
+    ``latency_s`` old when it arrives, with white noise of ``noise_rms_m`` per sample."""
+
+    look_ahead_m: float
+    latency_s: float
+    noise_rms_m: float
+    noise_seed: int
+    """Added to the road's seed for the noise (the same road, the same noise, every machine)."""
+
+    def validate(self) -> "RoadSensor":
+        _check("look_ahead_m", self.look_ahead_m, 0.1, 30.0)
+        _check("latency_s", self.latency_s, 0.0, 0.5)
+        _check("noise_rms_m", self.noise_rms_m, 0.0, 0.05, low_open=True)
+        _check("noise_seed", self.noise_seed, 0, 2**31 - 1)
+        return self
+
+    def ahead_s(self, speed_m_per_s: float) -> float:
+        """How long before the front wheels the sensor reads a point, its latency taken off;
+        ValueError unless positive (the reading arrives before the wheel gets there)."""
+        lead = self.look_ahead_m / speed_m_per_s - self.latency_s
+        if not lead > 0:
+            raise ValueError(f"look_ahead_m = {self.look_ahead_m!r} at {speed_m_per_s * 3.6:g} km/h "
+                             f"is read {self.latency_s!r} s late: the wheel is there first")
+        return lead
+
+
+def load_road_sensor(path: str | Path | None = None) -> RoadSensor:
+    """``road_sensor.yaml`` unless ``path``."""
+    return load_model_yaml(RoadSensor, path, "road_sensor")
+
+
+@dc.dataclass
 class SingleTrackParams:
     """The tyres and steering of the single-track model (``single_track.yaml``; ours, the thesis's
     AutoSim vehicle publishes neither)."""

@@ -106,7 +106,7 @@ def test_chapter4_short(tmp_path, chapter4_setup):
 
 def test_chapter5_short(tmp_path, full_car_designs):
     from savgs_drake.reporting.chapter5 import write_chapter5
-    from savgs_drake.studies.chapter5 import PREVIEW, study_chapter5
+    from savgs_drake.studies.chapter5 import PREVIEWS, study_chapter5
     from savgs_drake.studies.robustness import BOX
 
     result = study_chapter5(seeds=(0,), length_m=30.0, bump_duration_s=1.5, runner=QUIET,
@@ -139,14 +139,15 @@ def test_chapter5_short(tmp_path, full_car_designs):
     assert "<h2>Robustness: payload and damper spread</h2>" in page
     # Ours beside the thesis's schemes: the H2 designs on the frontier and in the report, the
     # preview's gain over the same design without preview on both roads and the bump.
-    assert set(data["frontier"]["A"]) == {"q1-savgs", "f-savgs", "f-h2-savgs", PREVIEW}
-    gain = data["preview_gain"]
-    assert [len(gain[r]) for r in ("A", "C", "bump-left")] == [1, 1, 1]
-    a, p = row[f"{PREVIEW}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
-    assert gain["A"][0]["rci"] == pytest.approx([x - y for x, y in zip(a["rci"], p["rci"], strict=True)])
-    assert data["beside_designs"][PREVIEW]["preview_delay_s"] == pytest.approx(2.6 / (100 / 3.6))
-    assert any("F-H2-PREVIEW-SAVGS rear RCI" in c.name for c in result.checks)
-    assert "## Ours beside: F-H2-SAVGS and F-H2-PREVIEW-SAVGS" in (tmp_path / "report.md").read_text()
+    assert set(data["frontier"]["A"]) == {"q1-savgs", "f-savgs", "f-h2-savgs", *PREVIEWS}
+    for scheme in PREVIEWS:
+        gain = data["preview_gain"][scheme]
+        assert [len(gain[r]) for r in ("A", "C", "bump-left")] == [1, 1, 1]
+        a, p = row[f"{scheme}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
+        assert gain["A"][0]["rci"] == pytest.approx([x - y for x, y in zip(a["rci"], p["rci"], strict=True)])
+        assert data["beside_designs"][scheme]["preview_delay_s"] == pytest.approx(2.6 / (100 / 3.6))
+        assert any(f"{scheme.upper()} rear RCI" in c.name for c in result.checks)
+    assert "## Ours beside: F-H2-SAVGS and the preview designs" in (tmp_path / "report.md").read_text()
 
 
 def test_chapter6_short(tmp_path, f_design, fe_design):

@@ -11,6 +11,7 @@ from savgs_drake.params import (
     load_corner_from_string,
     load_fuzzy_blend,
     load_inner_loop,
+    load_road_sensor,
     load_single_track,
     load_vehicle,
     models_dir,
@@ -45,6 +46,7 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "h2_full_car": load_h2_full_car_weights,
     "h2_preview_full_car": load_preview_params,
     "mpc_quarter_car": load_mpc_params,
+    "road_sensor": load_road_sensor,
 }
 
 

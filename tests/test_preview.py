@@ -138,3 +138,51 @@ def test_a_run_gets_the_preview_design_of_its_own_speed():
     assert prepare_full_car(bump).design.preview_delay_s == pytest.approx(TAU * 100 / 20)
     keys = {scheme_design("f-h2-savgs", "full", speed_kmh=v).key for v in (20.0, 60.0, None)}
     assert len(keys) == 1
+
+
+def test_the_road_sensor_reads_the_front_wheels_road_ahead_with_its_latency_and_noise():
+    """On road A the reading at t is the front wheels' road look-ahead / V - latency later, plus
+    noise of the stated rms; nothing before the first reading arrives; the same bytes for the
+    same road; on the left bump only the left reading moves, before the wheel meets it."""
+    from savgs_drake.diagrams.full_car import FullCarRoadConfig, road_ahead_profiles, road_profiles
+
+    from savgs_drake.params import load_road_sensor
+
+    sensor = load_road_sensor()
+    road = FullCarRoadConfig(kind="A", length_m=100.0, seed=3)
+    t, sensed = road_ahead_profiles(road, sensor)
+    tw, wheels, _ = road_profiles(road, load_vehicle().wheelbase_m)
+    lead = sensor.ahead_s(road.speed_kmh / 3.6)
+    ok = (t >= sensor.latency_s) & (t + lead <= tw[-1])
+    for side, wheel in ((0, 0), (1, 1)):  # left, right: front_left, front_right
+        truth = np.interp(t[ok] + lead, tw, wheels[wheel])
+        error = sensed[side, ok] - truth
+        assert np.std(error) == pytest.approx(sensor.noise_rms_m, rel=0.05)
+        assert abs(np.mean(error)) < 3 * sensor.noise_rms_m / np.sqrt(ok.sum())
+    assert np.abs(sensed[:, t < sensor.latency_s]).max() < 6 * sensor.noise_rms_m
+    assert np.array_equal(sensed, road_ahead_profiles(road, sensor)[1])
+    _, bump = road_ahead_profiles(FullCarRoadConfig(kind="bump-left"), dc.replace(sensor, noise_rms_m=1e-9))
+    tb, wb, _ = road_profiles(FullCarRoadConfig(kind="bump-left"), load_vehicle().wheelbase_m)
+    assert np.abs(bump[1]).max() < 1e-8 and bump[0].max() == pytest.approx(wb[0].max(), rel=1e-6)
+    assert tb[np.argmax(bump[0])] < tb[np.argmax(wb[0])]
+    with pytest.raises(ValueError, match="the wheel is there first"):
+        dc.replace(sensor, latency_s=0.2).ahead_s(100 / 3.6)
+
+
+def test_look_ahead_design_reads_the_sensor_and_is_stable():
+    """Nine measurements (F-SAVGS's seven, the two sensed heights), a stable controller and a
+    verified loop whose H2 norm is below the wheelbase preview's (it knows the front roads too);
+    in its road model the front height is the sensed one, look-ahead / V - latency later."""
+    from savgs_drake.params import load_road_sensor
+    from savgs_drake.synthesis.h2_preview import look_ahead_road
+
+    la = design_for("f-h2-sensor-preview-savgs", DesignRequest(car="full")).design
+    wb = design_for("f-h2-preview-savgs", DesignRequest(car="full")).design
+    assert la.verified and la.n_measurements == 9 and la.as_json()["controller_unstable_poles"] == 0
+    assert la.h2_norm < wb.h2_norm
+    sensor, p = load_road_sensor(), load_preview_params()
+    road = look_ahead_road(la.weights, sensor, 100 / 3.6, load_vehicle().wheelbase_m, p)
+    lead = sensor.ahead_s(100 / 3.6)
+    for f in (0.5, 2.0, 5.0):
+        H = road(2j * np.pi * f)
+        assert H[0, 0] / H[4, 0] == pytest.approx(np.exp(-2j * np.pi * f * lead), abs=0.02)

@@ -22,19 +22,20 @@ def add(rig, design):
     return add_controller(rig, design, "f_savgs_hinf")
 
 
-def add_controller(rig, design, name):
-    """The full-car controller ``design.K`` on :data:`MEASUREMENTS`, integrated with
+def add_controller(rig, design, name, measurements=MEASUREMENTS):
+    """The full-car controller ``design.K`` on ``measurements`` (deviations from the trim: a
+    suspension deflection's trim value, zero for the rest), integrated with
     ``design.weights.link_washout_hz`` and saturated into the four link references, added as
-    ``name``; returns the references' output port (F-SAVGS's and F-H2-SAVGS's wiring)."""
+    ``name``; returns the references' output port (F-SAVGS's and the H2 designs' wiring)."""
     lo, hi = rig.reference_range_rad
-    trim = [rig.trim.outputs[n] if "suspension" in n else 0.0 for n in MEASUREMENTS]
+    trim = [rig.trim.outputs[n] if "suspension" in n else 0.0 for n in measurements]
     refs = rig.add("link_angle_references", Multiplexer(rig.n))
     ref = rig.add(name, make_hinf_link_reference(
         design.K, time_step_s=rig.time_step_s, trim_outputs=trim, trim_angle_rad=rig.trim_angle_rad,
         angle_min_rad=lo, angle_max_rad=hi, washout_hz=design.weights.link_washout_hz,
-        input_names=list(MEASUREMENTS),
+        input_names=list(measurements),
         output_names=[f"{c}_link_angle_reference_rad" for c in rig.corners]))
-    for name in MEASUREMENTS:
+    for name in measurements:
         rig.connect(rig.measurement(name), ref.GetInputPort(name))
     for k, c in enumerate(rig.corners):
         rig.connect(ref.GetOutputPort(f"{c}_link_angle_reference_rad"), refs.get_input_port(k))

@@ -17,7 +17,7 @@ from savgs_drake.studies.chapter5 import (
     ACTIVE,
     BESIDE,
     BODY,
-    PREVIEW,
+    PREVIEWS,
     SCHEMES,
     THESIS_RCI,
     THESIS_SCHEMES,
@@ -114,17 +114,19 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
 
 
 def _beside_markdown(summary, designs, gain) -> list:
-    """Our H2 designs beside the thesis's schemes (issue 22): per corner improvements, and the
+    """Our H2 designs beside the thesis's schemes (issue 22): per corner improvements, and each
     preview's gain over the same design without preview."""
-    h2, pv = designs["f-h2-savgs"], designs[PREVIEW]
-    lines = ["## Ours beside: F-H2-SAVGS and F-H2-PREVIEW-SAVGS", "",
-             f"Both are H2 designs on F-SAVGS's synthesis plant (`h2_full_car.yaml`): F-H2-SAVGS "
+    h2, pv, la = (designs[s] for s in BESIDE)
+    lines = ["## Ours beside: F-H2-SAVGS and the preview designs", "",
+             f"All are H2 designs on F-SAVGS's synthesis plant (`h2_full_car.yaml`): F-H2-SAVGS "
              f"(H2 norm {h2.h2_norm:.2f}, order {h2.K.nstates}) with four independent roads; "
              f"F-H2-PREVIEW-SAVGS (H2 norm {pv.h2_norm:.2f}, order {pv.K.nstates}) with each rear "
              f"road the front one {pv.preview_delay_s * 1e3:.1f} ms later (wheelbase / 100 km/h, a "
-             "Pade delay chain in the road model: `h2_preview_full_car.yaml`); on the bump its "
-             "design is redone at the bump's 20 km/h. Improvements over passive, per corner "
-             "(FL, FR, RL, RR):", ""]
+             "Pade delay chain in the road model: `h2_preview_full_car.yaml`); "
+             f"F-H2-SENSOR-PREVIEW-SAVGS (H2 norm {la.h2_norm:.2f}, order {la.K.nstates}) with a "
+             "look-ahead road sensor as two more measurements (`road_sensor.yaml`). On the bump "
+             "the preview designs are redone at the bump's 20 km/h. Improvements over passive, "
+             "per corner (FL, FR, RL, RR):", ""]
     rows = []
     for road in ("A", "C", "bump-left"):
         for row in summary[road]:
@@ -136,13 +138,14 @@ def _beside_markdown(summary, designs, gain) -> list:
                              ", ".join(f"{x:.0f}" for x in row[s]["power_mean_W"])))
     lines += table(("road", "seed", "scheme", "RCI % per corner", "tyre peak % per corner",
                     "rms pitch / roll %", "mean power (W)"), rows)
-    lines += ["", "The preview's gain: F-H2-PREVIEW-SAVGS's improvement minus F-H2-SAVGS's "
-              "(points; positive is better):", ""]
-    lines += table(("road", "seed", "RCI per corner", "tyre peak per corner", "rms pitch / roll"),
-                   [(road, r["seed"], ", ".join(f"{x:+.1f}" for x in r["rci"]),
+    lines += ["", "The previews' gain: each one's improvement minus F-H2-SAVGS's (points; "
+              "positive is better):", ""]
+    lines += table(("scheme", "road", "seed", "RCI per corner", "tyre peak per corner",
+                    "rms pitch / roll"),
+                   [(s, road, r["seed"], ", ".join(f"{x:+.1f}" for x in r["rci"]),
                      ", ".join(f"{x:+.1f}" for x in r["tyre_peak"]),
                      f"{r['rms_pitch']:+.1f} / {r['rms_roll']:+.1f}")
-                    for road, rows_ in gain.items() for r in rows_])
+                    for s in PREVIEWS for road, rows_ in gain[s].items() for r in rows_])
     return lines + [""]
 
 

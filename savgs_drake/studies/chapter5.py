@@ -1,5 +1,6 @@
 """``savgs-drake reproduce chapter5``: full car, passive beside Q1-SAVGS and F-SAVGS (seed 5.4),
-and our H2 designs beside them: F-H2-SAVGS and F-H2-PREVIEW-SAVGS (wheelbase preview, issue 22).
+and our H2 designs beside them: F-H2-SAVGS, F-H2-PREVIEW-SAVGS (wheelbase preview) and
+F-H2-SENSOR-PREVIEW-SAVGS (a look-ahead road sensor; issue 22).
 
 ISO 8608 roads A and C at 100 km/h (1 km by default, several seeds) and the left-side bump at
 20 km/h (5 cm, 2 m); :func:`study_chapter5` returns the runs, their summary, the passive references,
@@ -14,6 +15,7 @@ import numpy as np
 from savgs_drake import thesis
 from savgs_drake.analysis import metrics as mt
 from savgs_drake.analysis.metrics import improvement_pct
+from savgs_drake.diagrams import schemes
 from savgs_drake.diagrams.full_car import FullCarRoadConfig
 from savgs_drake.linear.seven_dof import body_response, seven_dof
 from savgs_drake.params import load_corner
@@ -27,11 +29,12 @@ from savgs_drake.systems.full_car_plant import CORNERS
 
 THESIS_SCHEMES = ("passive", "q1-savgs", "f-savgs")
 """The thesis's schemes: the figures as seed Figs 5.7-5.14 and the robustness rows show these."""
-BESIDE = ("f-h2-savgs", "f-h2-preview-savgs")
+BESIDE = ("f-h2-savgs", "f-h2-preview-savgs", "f-h2-sensor-preview-savgs")
 """Ours, run on the same roads and seeds, in the tables and on the frontier (issue 22)."""
 SCHEMES = THESIS_SCHEMES + BESIDE
 ACTIVE = SCHEMES[1:]
-PREVIEW = "f-h2-preview-savgs"
+PREVIEWS = BESIDE[1:]
+"""The preview designs, each scored against F-H2-SAVGS (the same design without preview)."""
 THESIS_RCI = thesis.CHAPTER5_RCI
 THESIS_TYRE_PEAK_CM_C = thesis.CHAPTER5_TYRE_PEAK_CM_C
 
@@ -43,9 +46,10 @@ def chapter5_designs() -> dict:
 
 
 def bump_designs(designs: dict, speed_kmh: float) -> dict:
-    """``designs`` for the bump: the preview design's wheelbase delay is set for one speed, so
-    it is redone at the bump's ``speed_kmh`` (the others do not depend on the speed)."""
-    return {**designs, PREVIEW: scheme_design(PREVIEW, "full", speed_kmh=speed_kmh).design}
+    """``designs`` for the bump: a preview design's delays are set for one speed, so each
+    speed-dependent scheme's is redone at the bump's ``speed_kmh``."""
+    return {s: scheme_design(s, "full", speed_kmh=speed_kmh).design
+            if s != "passive" and schemes.get(s).speed_dependent else d for s, d in designs.items()}
 
 
 def run_chapter5(seeds=(0, 1, 2), length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S, *,
@@ -137,33 +141,36 @@ def checks(summary, *, length_m=FULL_ROAD_M, bump_duration_s=FULL_BUMP_S) -> lis
 
 
 def preview_checks(summary, road_record) -> list:
-    """Issue 22's preview target on road A, seed by seed: the preview design's rear corners at
+    """Issue 22's preview target on road A, seed by seed and preview design: the rear corners at
     >= the thesis's F-SAVGS rear RCI with every tyre peak within 2 % of passive."""
     rear = min(thesis.CHAPTER5_F_SAVGS_RCI_IMPROVEMENT_A_PCT[2:])
     res = []
-    for row in summary["A"]:
-        imp = row[f"{PREVIEW}_improvement_pct"]
-        rci, tyre = imp["rci"][2:], imp["tyre_peak"]
-        res.append(Check(f"road A seed {row['seed']}: F-H2-PREVIEW-SAVGS rear RCI >= {rear:.0f} % "
-                         "with tyre peaks not worse than passive by more than 2 %",
-                         f"rear {', '.join(f'{x:.1f}%' for x in rci)}; tyre peaks "
-                         f"{', '.join(f'{x:+.1f}%' for x in tyre)}",
-                         min(rci) >= rear and min(tyre) >= -2.0, road_record))
+    for scheme in PREVIEWS:
+        for row in summary["A"]:
+            imp = row[f"{scheme}_improvement_pct"]
+            rci, tyre = imp["rci"][2:], imp["tyre_peak"]
+            res.append(Check(f"road A seed {row['seed']}: {scheme.upper()} rear RCI >= {rear:.0f} % "
+                             "with tyre peaks not worse than passive by more than 2 %",
+                             f"rear {', '.join(f'{x:.1f}%' for x in rci)}; tyre peaks "
+                             f"{', '.join(f'{x:+.1f}%' for x in tyre)}",
+                             min(rci) >= rear and min(tyre) >= -2.0, road_record))
     return res
 
 
 def preview_gain(summary) -> dict:
-    """road -> one row per seed: the preview design's improvement minus F-H2-SAVGS's (points;
+    """preview scheme -> road -> one row per seed: its improvement minus F-H2-SAVGS's (points;
     the same design without preview), per corner for RCI and tyre peak, and for rms pitch and
     roll (the bump)."""
     out = {}
-    for road, rows in summary.items():
-        out[road] = []
-        for row in rows:
-            p, b = row[f"{PREVIEW}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
-            out[road].append({"seed": row["seed"], **{
-                k: [x - y for x, y in zip(p[k], b[k], strict=True)] for k in ("rci", "tyre_peak")},
-                **{k: p[k] - b[k] for k in ("rms_pitch", "rms_roll")}})
+    for scheme in PREVIEWS:
+        out[scheme] = {}
+        for road, rows in summary.items():
+            out[scheme][road] = []
+            for row in rows:
+                p, b = row[f"{scheme}_improvement_pct"], row["f-h2-savgs_improvement_pct"]
+                out[scheme][road].append({"seed": row["seed"], **{
+                    k: [x - y for x, y in zip(p[k], b[k], strict=True)] for k in ("rci", "tyre_peak")},
+                    **{k: p[k] - b[k] for k in ("rms_pitch", "rms_roll")}})
     return out
 
 

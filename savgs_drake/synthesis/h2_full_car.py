@@ -54,8 +54,12 @@ class FullCarH2Design:
     four independent roads; :mod:`savgs_drake.synthesis.h2_preview`)."""
     delay_sections: int = 0
     """The Pade sections of that delay's chain (0: no preview)."""
-    n_measurements = N_MEASUREMENTS
     n_controls = N_CORNERS
+
+    @property
+    def n_measurements(self) -> int:
+        """F-SAVGS's seven, and a road sensor's after them."""
+        return self.K.ninputs
 
     @property
     def verified(self) -> bool:
@@ -70,18 +74,21 @@ class FullCarH2Design:
 
 
 def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None, *, road=None,
-                       preview_delay_s: float = 0.0) -> FullCarH2Design:
+                       preview_delay_s: float = 0.0,
+                       road_measurement_noise: float = 0.0) -> FullCarH2Design:
     """The H2 controller on ``fcl_height`` (the FCL in road-height form) with ``weights`` (default
     ``h2_full_car.yaml``); ``road``: the road model of
     :func:`savgs_drake.synthesis.hinf_full_car.generalised_plant` (four independent roads when
-    None), tying the rear roads to the front ones by ``preview_delay_s`` in a preview design."""
+    None), tying the rear roads to the front ones by ``preview_delay_s`` in a preview design, its
+    outputs after the four heights a road sensor's measurements (``road_measurement_noise``)."""
     w = (weights or load_h2_full_car_weights()).validate()
-    P = generalised_plant(fcl_height, w, road)
+    P = generalised_plant(fcl_height, w, road, road_measurement_noise)
     n_road = N_CORNERS if road is None else road.ninputs
+    ny = N_MEASUREMENTS + (0 if road is None else road.noutputs - N_CORNERS)
     keep = [k for k in range(P.ninputs) if k not in (n_road, n_road + 1)]
     Ph = control.ss(P.A, P.B[:, keep], P.C, P.D[:, keep])
-    K = control.h2syn(Ph, N_MEASUREMENTS, N_CORNERS)
-    loop = Ph.lft(K, nu=N_CORNERS, ny=N_MEASUREMENTS)
+    K = control.h2syn(Ph, ny, N_CORNERS)
+    loop = Ph.lft(K, nu=N_CORNERS, ny=ny)
     stable = bool(np.all(loop.poles().real < 0))
     norm = float(control.norm(loop, 2)) if stable else float("inf")
     return FullCarH2Design(K, implemented_controller(K, w), Ph, w, norm, stable, preview_delay_s)

@@ -43,6 +43,7 @@ The design is for one speed (``design_speed_kmh``): at another speed the chain i
 """
 
 import dataclasses as dc
+import math
 from pathlib import Path
 
 import control
@@ -50,15 +51,18 @@ import numpy as np
 from slycot.exceptions import SlycotError
 
 from savgs_drake.params import (
+    RoadSensor,
     _check,
     _yaml_path,
     load_model_yaml,
+    load_road_sensor,
     load_typed_yaml,
     load_vehicle,
     models_dir,
 )
 from savgs_drake.synthesis.h2_full_car import FullCarH2Design, design_full_car_h2
 from savgs_drake.synthesis.hinf_full_car import FullCarWeights, road_shaping
+from savgs_drake.systems.road_sources import SOURCE_STEP_S
 
 SIDES = ("left", "right")
 
@@ -143,6 +147,67 @@ def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int,
     road = control.interconnect(blocks, inplist=inputs,
                                 outlist=[f"{a}_{s}" for a in ("front", "rear") for s in SIDES])
     return control.ss(road.A, road.B, road.C, road.D)
+
+
+def look_ahead_road(w: FullCarWeights, sensor: RoadSensor, speed_m_per_s: float,
+                    wheelbase_m: float, params: PreviewParams) -> control.StateSpace:
+    """The look-ahead preview's road model: per side one white road rate d drives the height s at
+    the point the sensor reads now, ``look_ahead_m`` ahead of the front wheel; the sensor reports
+    it ``latency_s`` late, the front wheel meets it look_ahead / V later and the rear one a
+    wheelbase / V after that (plus the rear residual). Inputs [d_left, d_right, r_left, r_right],
+    outputs [front_left, front_right, rear_left, rear_right, sensed_left, sensed_right] (each a
+    chain of Pade sections of about ``section_s``)."""
+    shaping = road_shaping(w)
+
+    def chain(delay_s):
+        n = max(1, round(delay_s / params.section_s))
+        return delay_chain(delay_s, n, params.pade_order)
+
+    to_front = chain(sensor.look_ahead_m / speed_m_per_s)
+    to_rear = chain(wheelbase_m / speed_m_per_s)
+    late = chain(sensor.latency_s) if sensor.latency_s > 0 else None
+    blocks = []
+    for side in SIDES:
+        blocks.append(_named(shaping, f"d_{side}", f"ahead_{side}"))
+        blocks.append(_named(to_front, f"ahead_{side}", f"front_{side}"))
+        blocks.append(_named(to_rear, f"front_{side}", f"delayed_{side}"))
+        blocks.append(_named(params.rear_residual * shaping, f"r_{side}", f"residual_{side}"))
+        blocks.append(control.summing_junction([f"delayed_{side}", f"residual_{side}"], f"rear_{side}"))
+        blocks.append(_named(late, f"ahead_{side}", f"sensed_{side}") if late is not None
+                      else control.summing_junction([f"ahead_{side}"], f"sensed_{side}"))
+    road = control.interconnect(
+        blocks, inplist=[f"{k}_{s}" for k in ("d", "r") for s in SIDES],
+        outlist=[f"{a}_{s}" for a in ("front", "rear", "sensed") for s in SIDES])
+    return control.ss(road.A, road.B, road.C, road.D)
+
+
+def _named(sys, inp, out):
+    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=[inp], outputs=[out])
+
+
+def design_look_ahead_preview(fcl_height, params: PreviewParams | None = None,
+                              sensor: RoadSensor | None = None, *,
+                              wheelbase_m: float | None = None) -> FullCarH2Design:
+    """The look-ahead preview H2 design (:func:`look_ahead_road`) on ``fcl_height`` with the
+    preview file ``params`` (its speed, sections, residual; default ``h2_preview_full_car.yaml``)
+    and ``sensor`` (default ``road_sensor.yaml``): F-SAVGS's seven measurements and, after them,
+    the two sensed heights (white noise of the sensor's rms per source sample).
+    :class:`PreviewSynthesisError` unless its controller is stable and its loop verifies."""
+    p = (params or load_preview_params()).validate()
+    s = (sensor or load_road_sensor()).validate()
+    w = p.feedback_weights().validate()
+    v = p.design_speed_kmh / 3.6
+    s.ahead_s(v)  # the reading must arrive before the wheel does
+    wb = load_vehicle().wheelbase_m if wheelbase_m is None else wheelbase_m
+    road = look_ahead_road(w, s, v, wb, p)
+    d = design_full_car_h2(fcl_height, w, road=road, preview_delay_s=wb / v,
+                           road_measurement_noise=s.noise_rms_m * math.sqrt(SOURCE_STEP_S))
+    unstable = int(np.sum(d.K.poles().real >= 0))
+    if not d.verified or unstable:
+        raise PreviewSynthesisError(
+            f"look_ahead_m = {s.look_ahead_m:g} at design_speed_kmh = {p.design_speed_kmh:g}: the "
+            f"look-ahead controller has {unstable} unstable poles (verified: {d.verified})")
+    return d
 
 
 class PreviewSynthesisError(ValueError):

@@ -109,27 +109,48 @@ def independent_roads(w: FullCarWeights) -> control.StateSpace:
     return control.append(*([road_shaping(w)] * N_CORNERS))
 
 
-def generalised_plant(fcl_height, w: FullCarWeights, road: control.StateSpace | None = None):
-    """P with inputs [d (road), d (torques), e1..e7, u1..u4] and outputs [z1..z15, y1..y7];
-    ``fcl_height`` is :func:`savgs_drake.linear.full_car.linearise_full_car` with
-    ``road_input="height"``. ``road`` maps the road disturbances (unit, white) to the four corner
-    heights in :data:`CORNERS` order; default :func:`independent_roads` (d1..d4), so d5, d6 are
-    the torques. A preview design's road model ties the rear heights to the front ones
-    (:mod:`savgs_drake.synthesis.h2_preview`)."""
+def _passed(n):
+    """n channels straight through (a static identity)."""
+    return control.ss(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n))
+
+
+def generalised_plant(fcl_height, w: FullCarWeights, road: control.StateSpace | None = None,
+                      road_measurement_noise: float = 0.0):
+    """P with inputs [d (road), d (torques), e1..e7 (e8.. with road measurements), u1..u4] and
+    outputs [z1..z15, y1..y7 (y8..)]; ``fcl_height`` is
+    :func:`savgs_drake.linear.full_car.linearise_full_car` with ``road_input="height"``. ``road``
+    maps the road disturbances (unit, white) to the four corner heights in :data:`CORNERS` order
+    and, in further outputs, what a road sensor measures (each one more measurement, with white
+    noise of intensity ``road_measurement_noise`` ^ 2); default :func:`independent_roads`
+    (d1..d4), so d5, d6 are the torques. A preview design's road model ties the rear heights to
+    the front ones, or all four to a sensor's (:mod:`savgs_drake.synthesis.h2_preview`)."""
     road = independent_roads(w) if road is None else road
-    if road.noutputs != N_CORNERS:
+    n_sensed = road.noutputs - N_CORNERS
+    if n_sensed < 0:
         raise ValueError(f"road: {road.noutputs} outputs; the road model must give {N_CORNERS} heights")
+    if n_sensed and not road_measurement_noise > 0:
+        raise ValueError(f"road_measurement_noise = {road_measurement_noise!r}: a road model with "
+                         "measured outputs needs their noise (> 0)")
     G = control.ss(fcl_height.A, fcl_height.B, fcl_height.C, fcl_height.D)
     if w.link_washout_hz > 0:
         G = with_link_washout(G, w.link_washout_hz, count=N_CORNERS)
     for k in range(6, 6 + N_CORNERS):
         G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s, k=k)
     one = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]])
-    G = control.series(control.append(*([road] + [one] * (G.ninputs - N_CORNERS))), G)
+    rest = G.ninputs - N_CORNERS  # the torques and the link rates
+    if n_sensed:
+        # The sensed outputs pass G by: its inputs become [heights, torques, u, sensed], which
+        # the road block's [heights, sensed, torques, u] are reordered into.
+        G = control.append(G, _passed(n_sensed))
+        order = (list(range(N_CORNERS)) + list(range(N_CORNERS + n_sensed, G.ninputs))
+                 + list(range(N_CORNERS, N_CORNERS + n_sensed)))
+        G = control.series(control.ss(np.zeros((0, 0)), np.zeros((0, G.ninputs)),
+                                      np.zeros((G.ninputs, 0)), np.eye(G.ninputs)[order]), G)
+    G = control.series(control.append(*([road] + [one] * rest)), G)
     n_d = road.ninputs + 2
     scale = np.diag([1.0] * road.ninputs + [w.torque_scale_Nm] * 2 + [1.0] * N_CORNERS)
     outs = ([f"a{i}" for i in range(4)] + [f"t{i}" for i in range(4)] + [f"s{i}" for i in range(4)]
-            + ["az", "ath", "aph"])
+            + ["az", "ath", "aph"] + [f"p{i}" for i in range(n_sensed)])
     ins = [f"d{i}" for i in range(n_d)] + [f"u{i}" for i in range(N_CORNERS)]
     Gn = control.ss(G.A, G.B @ scale, G.C, G.D @ scale, inputs=ins, outputs=outs)
     blocks = [Gn]
@@ -144,23 +165,26 @@ def generalised_plant(fcl_height, w: FullCarWeights, road: control.StateSpace | 
                _named(w.w_rot_meas, "ath", "yth"), _named(w.w_rot_meas, "aph", "yph")]
     z = ([f"za{i}" for i in range(4)] + [f"zt{i}" for i in range(4)] + ["zaz", "zth", "zph"]
          + [f"zu{i}" for i in range(4)])
-    shaped = [f"ys{i}" for i in range(4)] + ["yaz", "yth", "yph"]
-    eps = w.measurement_noise
-    noise = control.ss(np.zeros((0, 0)), np.zeros((0, 7)), np.zeros((7, 0)), eps * np.eye(7),
-                       inputs=[f"e{i}" for i in range(7)], outputs=[f"n{i}" for i in range(7)])
-    sums = [control.summing_junction([shaped[i], f"n{i}"], f"y{i}") for i in range(7)]
+    shaped = [f"ys{i}" for i in range(4)] + ["yaz", "yth", "yph"] + [f"p{i}" for i in range(n_sensed)]
+    ny = len(shaped)
+    eps = np.diag([w.measurement_noise] * 7 + [road_measurement_noise] * n_sensed)
+    noise = control.ss(np.zeros((0, 0)), np.zeros((0, ny)), np.zeros((ny, 0)), eps,
+                       inputs=[f"e{i}" for i in range(ny)], outputs=[f"n{i}" for i in range(ny)])
+    sums = [control.summing_junction([shaped[i], f"n{i}"], f"y{i}") for i in range(ny)]
     P = control.interconnect(blocks + [noise] + sums,
-                             inplist=[f"d{i}" for i in range(n_d)] + [f"e{i}" for i in range(7)]
+                             inplist=[f"d{i}" for i in range(n_d)] + [f"e{i}" for i in range(ny)]
                              + [f"u{i}" for i in range(N_CORNERS)],
-                             outlist=z + [f"y{i}" for i in range(7)], check_unused=False)
+                             outlist=z + [f"y{i}" for i in range(ny)], check_unused=False)
     return control.ss(P.A, P.B, P.C, P.D)
 
 
 def implemented_controller(K_inf: control.StateSpace, w: FullCarWeights) -> control.StateSpace:
     """The SI controller of a synthesis on :func:`generalised_plant`: ``K_inf`` after the
-    measurement pre-weights (w_sd on the four deflections, w_heave_meas and w_rot_meas)."""
+    measurement pre-weights (w_sd on the four deflections, w_heave_meas and w_rot_meas; a road
+    sensor's measurements, after them, enter as they are)."""
     pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
-                                                w.w_rot_meas.ss()]))
+                                                w.w_rot_meas.ss()]
+                           + ([_passed(K_inf.ninputs - 7)] if K_inf.ninputs > 7 else [])))
     K = control.series(pre, K_inf)
     return control.ss(K.A, K.B, K.C, K.D)
 

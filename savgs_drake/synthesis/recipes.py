@@ -47,7 +47,11 @@ from savgs_drake.linear.qecl import qecl
 from savgs_drake.params import AttitudePid, Corner, load_attitude_pid, load_corner, load_vehicle, models_dir
 from savgs_drake.synthesis.h2_design import design_h2, load_h2_weights
 from savgs_drake.synthesis.h2_full_car import design_full_car_h2, load_h2_full_car_weights
-from savgs_drake.synthesis.h2_preview import design_wheelbase_preview, load_preview_params
+from savgs_drake.synthesis.h2_preview import (
+    design_look_ahead_preview,
+    design_wheelbase_preview,
+    load_preview_params,
+)
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
 from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
@@ -172,6 +176,19 @@ def full_car_preview_design(params: str | Path | None = None, *, fcl=None,
     if speed_kmh is not None:
         p = dc.replace(p, design_speed_kmh=float(speed_kmh))
     return design_wheelbase_preview(fcl, p)
+
+
+def full_car_look_ahead_design(params: str | Path | None = None, *, fcl=None,
+                               speed_kmh: float | None = None):
+    """F-H2-SENSOR-PREVIEW-SAVGS: the look-ahead preview H2 design
+    (:func:`savgs_drake.synthesis.h2_preview.design_look_ahead_preview`) on F-SAVGS's synthesis
+    plant with the preview file ``params`` (None: ``h2_preview_full_car.yaml``) and the car's
+    ``road_sensor.yaml``, for ``speed_kmh`` (None: the file's design speed)."""
+    fcl = design_fcl() if fcl is None else fcl
+    p = load_preview_params(params or None)
+    if speed_kmh is not None:
+        p = dc.replace(p, design_speed_kmh=float(speed_kmh))
+    return design_look_ahead_preview(fcl, p)
 
 
 @dc.dataclass
