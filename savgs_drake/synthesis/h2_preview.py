@@ -123,6 +123,22 @@ def delay_chain(delay_s: float, sections: int, order: int) -> control.StateSpace
     return chain
 
 
+def _named(sys, inp, out):
+    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=[inp], outputs=[out])
+
+
+def _rear(side, shaping, chain, residual):
+    """One side's rear height: its front height through ``chain``, plus ``residual`` x an
+    independent shaped road (input ``r_<side>``) when ``residual`` > 0."""
+    blocks = [_named(chain, f"front_{side}", f"delayed_{side}")]
+    terms = [f"delayed_{side}"]
+    if residual > 0:
+        scaled = control.ss(shaping.A, shaping.B, residual * shaping.C, residual * shaping.D)
+        blocks.append(_named(scaled, f"r_{side}", f"residual_{side}"))
+        terms.append(f"residual_{side}")
+    return blocks + [control.summing_junction(terms, f"rear_{side}")]
+
+
 def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int,
                    residual: float = 0.0) -> control.StateSpace:
     """The preview road model: inputs [d_left, d_right] (unit white road rates) and, when
@@ -130,20 +146,11 @@ def wheelbase_road(w: FullCarWeights, delay_s: float, sections: int, order: int,
     front_right, rear_left, rear_right). Each rear height is its front one delayed by
     ``delay_s`` plus ``residual`` x an independent shaped road (module docstring)."""
     shaping, chain = road_shaping(w), delay_chain(delay_s, sections, order)
-    blocks, inputs = [], [f"d_{s}" for s in SIDES]
+    blocks = []
     for side in SIDES:
-        blocks.append(control.ss(shaping.A, shaping.B, shaping.C, shaping.D,
-                                 inputs=[f"d_{side}"], outputs=[f"front_{side}"]))
-        blocks.append(control.ss(chain.A, chain.B, chain.C, chain.D,
-                                 inputs=[f"front_{side}"], outputs=[f"delayed_{side}"]))
-        terms = [f"delayed_{side}"]
-        if residual > 0:
-            blocks.append(control.ss(shaping.A, shaping.B, residual * shaping.C, residual * shaping.D,
-                                     inputs=[f"r_{side}"], outputs=[f"residual_{side}"]))
-            terms.append(f"residual_{side}")
-        blocks.append(control.summing_junction(terms, f"rear_{side}"))
-    if residual > 0:
-        inputs += [f"r_{s}" for s in SIDES]
+        blocks.append(_named(shaping, f"d_{side}", f"front_{side}"))
+        blocks += _rear(side, shaping, chain, residual)
+    inputs = [f"{k}_{s}" for k in (("d", "r") if residual > 0 else ("d",)) for s in SIDES]
     road = control.interconnect(blocks, inplist=inputs,
                                 outlist=[f"{a}_{s}" for a in ("front", "rear") for s in SIDES])
     return control.ss(road.A, road.B, road.C, road.D)
@@ -170,19 +177,13 @@ def look_ahead_road(w: FullCarWeights, sensor: RoadSensor, speed_m_per_s: float,
     for side in SIDES:
         blocks.append(_named(shaping, f"d_{side}", f"ahead_{side}"))
         blocks.append(_named(to_front, f"ahead_{side}", f"front_{side}"))
-        blocks.append(_named(to_rear, f"front_{side}", f"delayed_{side}"))
-        blocks.append(_named(params.rear_residual * shaping, f"r_{side}", f"residual_{side}"))
-        blocks.append(control.summing_junction([f"delayed_{side}", f"residual_{side}"], f"rear_{side}"))
+        blocks += _rear(side, shaping, to_rear, params.rear_residual)
         blocks.append(_named(late, f"ahead_{side}", f"sensed_{side}") if late is not None
                       else control.summing_junction([f"ahead_{side}"], f"sensed_{side}"))
+    inputs = [f"{k}_{s}" for k in (("d", "r") if params.rear_residual > 0 else ("d",)) for s in SIDES]
     road = control.interconnect(
-        blocks, inplist=[f"{k}_{s}" for k in ("d", "r") for s in SIDES],
-        outlist=[f"{a}_{s}" for a in ("front", "rear", "sensed") for s in SIDES])
+        blocks, inplist=inputs, outlist=[f"{a}_{s}" for a in ("front", "rear", "sensed") for s in SIDES])
     return control.ss(road.A, road.B, road.C, road.D)
-
-
-def _named(sys, inp, out):
-    return control.ss(sys.A, sys.B, sys.C, sys.D, inputs=[inp], outputs=[out])
 
 
 def design_look_ahead_preview(fcl_height, params: PreviewParams | None = None,
