@@ -1,6 +1,6 @@
 """Benchmark: what MPC-SAVGS's QP costs (issue 22), beside H2-SAVGS in the same run.
 
-For each case (the chapter-4 random road, seed 0, 10 s; the 10 cm bump, where the links reach
+For each case (the chapter-4 random road, seed 0, 30 s; the 10 cm bump, where the links reach
 their stops, 4 s), the quarter car is simulated with H2-SAVGS and with MPC-SAVGS (the design
 from the cache) with each of its QP solvers (OSQP warm-started, Clarabel), each ``--repeats``
 times; reported: simulated seconds per wall second (the best
@@ -53,9 +53,10 @@ def _run(scheme, kind, kwargs, design=None):
 def measure(repeats: int) -> dict:
     out = {"repeats": repeats}
     mpc = design_for("mpc-savgs", DesignRequest(car="quarter")).design
-    variants = {"h2-savgs": ("h2-savgs", None), "mpc-savgs_osqp": ("mpc-savgs", mpc),
-                "mpc-savgs_clarabel": ("mpc-savgs", dc.replace(
-                    mpc, params=dc.replace(mpc.params, solver="clarabel")))}
+    variants = {"h2-savgs": ("h2-savgs", None)}
+    for solver in ("clarabel", "osqp"):
+        variants[f"mpc-savgs_{solver}"] = ("mpc-savgs", dc.replace(
+            mpc, params=dc.replace(mpc.params, solver=solver)))
     for name, (kind, kwargs) in CASES.items():
         for label, (scheme, design) in variants.items():
             runs = [_run(scheme, kind, kwargs, design) for _ in range(repeats)]

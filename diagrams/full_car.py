@@ -86,6 +86,9 @@ BODY_SIGNALS = ("heave_acceleration_m_per_s2", "pitch_acceleration_rad_per_s2",
 POSE_SIGNALS = ("heave_m", "pitch_angle_rad", "roll_angle_rad")
 """The logged body pose (absolute; the trim's is in ``Trim.outputs``)."""
 RATE_SIGNALS = ("heave_rate_m_per_s", "pitch_rate_rad_per_s", "roll_rate_rad_per_s")
+ROAD_SENSOR_PORTS = ("road_height_ahead_left_m", "road_height_ahead_right_m")
+"""The look-ahead road sensor's readings (``road_sensor.yaml``), one per side: not car outputs,
+a source the builder adds when a scheme reads them (:func:`road_ahead_profiles`)."""
 PORT_ENTRIES = {
     **{f"{c}_{s}": [f"{c}_{s}"] for c in CORNERS
        for s in ("sprung_acceleration_m_per_s2", "suspension_deflection_m")},
@@ -93,12 +96,10 @@ PORT_ENTRIES = {
     "body_acceleration": list(BODY_SIGNALS), "body_pose": list(POSE_SIGNALS),
     "body_rate": list(RATE_SIGNALS),
     "suspension_deflection_rate_m_per_s": [f"{c}_suspension_deflection_rate_m_per_s" for c in CORNERS],
-    **{p: [p] for p in ("road_height_ahead_left_m", "road_height_ahead_right_m")},
+    **{p: [p] for p in ROAD_SENSOR_PORTS},
 }
-"""The measurements (car output ports) the controllers read, and the signal of each entry."""
-ROAD_SENSOR_PORTS = ("road_height_ahead_left_m", "road_height_ahead_right_m")
-"""The look-ahead road sensor's readings (``road_sensor.yaml``), one per side: not car outputs,
-a source the builder adds when a scheme reads them (:func:`road_ahead_profiles`)."""
+"""The measurements (car output ports and the road sensor) the controllers read, and the
+signal of each entry."""
 
 
 def measured_signals(scheme: str) -> list:
@@ -362,10 +363,13 @@ def road_ahead_profiles(road: FullCarRoadConfig, sensor):
         z[0] = smoothed_bump(t, road.bump_height_m, road.bump_width_m, v, start)[0]
     elif road.kind != "flat":
         v = road.speed_kmh / 3.6
-        x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0, road.seed)
+        # The same tracks as the wheels' (a longer record keeps its first metres bit for bit),
+        # long enough for the sensor's last reading.
+        x, left, right = iso8608_tracks(road.kind, road.length_m + 1.0 + sensor.look_ahead_m,
+                                        road.seed)
         at = v * (t - sensor.latency_s) + sensor.look_ahead_m
         z = np.array([np.interp(at, x, track) for track in (left, right)])
-        z[:, t < sensor.latency_s] = 0.0
+    z[:, t < sensor.latency_s] = 0.0
     rng = np.random.default_rng(road.seed + sensor.noise_seed)
     return t, z + rng.normal(0.0, sensor.noise_rms_m, size=z.shape)
 

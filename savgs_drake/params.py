@@ -523,6 +523,15 @@ def _yaml_path(path, what="path") -> Path:
     return Path(path)
 
 
+def load_packaged_or_path(schema, name: str, key: str):
+    """``name``: a packaged file's name (in ``systems/models``, e.g. ``h2_full_car.yaml``) or a
+    YAML path; ParameterError naming ``key`` otherwise."""
+    packaged = models_dir() / name
+    if Path(name).name == name and packaged.is_file():
+        return load_typed_yaml(schema, packaged)
+    return load_typed_yaml(schema, _yaml_path(name, key))
+
+
 def load_model_yaml(schema, name_or_path, stem):
     """The packaged ``stem``.yaml when ``name_or_path`` is None, else that YAML file."""
     if name_or_path is None:

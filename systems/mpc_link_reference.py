@@ -94,6 +94,9 @@ def MpcLinkReference_(T):
             N = self._N
             margin = math.radians(d.params.angle_margin_deg)
             self._angle_bounds = (lo - trim + margin, hi - trim - margin)
+            if not self._angle_bounds[0] < 0.0 < self._angle_bounds[1]:
+                raise ValueError(f"angle_margin_deg = {d.params.angle_margin_deg!r} leaves no room "
+                                 f"around the trim in [{lo!r}, {hi!r}] rad")
             self._rate_max = rate_max
             prog = self._prog = MathematicalProgram()
             self._c = prog.NewContinuousVariables(N, "c")

@@ -89,6 +89,11 @@ def test_bad_inputs_are_named(mpc):
     with pytest.raises(ValueError, match="time_step_s = 0.002"):
         MpcLinkReference(mpc, time_step_s=0.002, trim_deflection_m=0.0, trim_angle_rad=TRIM,
                          angle_min_rad=LO, angle_max_rad=HI, link_rate_max_rad_per_s=RATE_MAX)
+    wide = dc.replace(mpc, params=dc.replace(mpc.params, angle_margin_deg=45.0))
+    with pytest.raises(ValueError, match="angle_margin_deg = 45.0 leaves no room"):
+        MpcLinkReference(wide, time_step_s=0.001, trim_deflection_m=0.0, trim_angle_rad=TRIM,
+                         angle_min_rad=math.radians(60.0), angle_max_rad=math.radians(120.0),
+                         link_rate_max_rad_per_s=RATE_MAX)
     with pytest.raises(ValueError, match="trim_angle_rad"):
         MpcLinkReference(mpc, time_step_s=0.001, trim_deflection_m=0.0, trim_angle_rad=3.5,
                          angle_min_rad=LO, angle_max_rad=HI, link_rate_max_rad_per_s=RATE_MAX)

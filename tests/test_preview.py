@@ -151,9 +151,12 @@ def test_the_road_sensor_reads_the_front_wheels_road_ahead_with_its_latency_and_
     sensor = load_road_sensor()
     road = FullCarRoadConfig(kind="A", length_m=100.0, seed=3)
     t, sensed = road_ahead_profiles(road, sensor)
-    tw, wheels, _ = road_profiles(road, load_vehicle().wheelbase_m)
+    # The wheels' road of a longer record (the same road, its first metres bit for bit) holds
+    # what the sensor reads at the end of this one.
+    longer = dc.replace(road, length_m=road.length_m + 2 * sensor.look_ahead_m)
+    tw, wheels, _ = road_profiles(longer, load_vehicle().wheelbase_m)
     lead = sensor.ahead_s(road.speed_kmh / 3.6)
-    ok = (t >= sensor.latency_s) & (t + lead <= tw[-1])
+    ok = t >= sensor.latency_s
     for side, wheel in ((0, 0), (1, 1)):  # left, right: front_left, front_right
         truth = np.interp(t[ok] + lead, tw, wheels[wheel])
         error = sensed[side, ok] - truth

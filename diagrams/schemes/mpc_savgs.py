@@ -2,9 +2,9 @@
 
 The MPC (:class:`savgs_drake.systems.mpc_link_reference.MpcLinkReference`) is H2-SAVGS's
 controller and reference integrator (from the sprung acceleration and the suspension deflection)
-with a QP at every step that changes H2-SAVGS's plan only where it would take the link-angle
-reference out of the inner loop's range less a margin or a command past the inner loop's speed
-limit (``mpc_quarter_car.yaml``, :mod:`savgs_drake.synthesis.mpc_design`).
+with a QP, at the steps where H2-SAVGS's plan would take the link-angle reference out of the
+inner loop's range less a margin or a command past the inner loop's speed limit, that changes
+that plan least (``mpc_quarter_car.yaml``, :mod:`savgs_drake.synthesis.mpc_design`).
 """
 
 from savgs_drake.diagrams.schemes import Scheme
@@ -32,5 +32,5 @@ SCHEME = Scheme(name="mpc-savgs", cars=("quarter",), add=add,
                 design=lambda request: mpc_savgs_design(request.corner, request.weights or None),
                 design_type=MpcDesign, weights_file="mpc_quarter_car.yaml",
                 measurements=MEASUREMENTS,
-                summary="constrained linear MPC on H2-SAVGS's model and cost (link angle and rate "
-                        "limits in the QP, OSQP)")
+                summary="constrained linear MPC on H2-SAVGS's model and cost (the link-angle range "
+                        "and speed limit in a QP)")

@@ -239,10 +239,10 @@ def _beside_section(beside) -> list:
     lines += ["", "## MPC-SAVGS: H2-SAVGS with the link limits in a QP", "",
               "`mpc-savgs` (`savgs_drake.synthesis.mpc_design`, `systems/mpc_link_reference.py`, "
               "`mpc_quarter_car.yaml`) is H2-SAVGS's controller and reference integrator with a QP "
-              f"at every step ({j['solver']} through Drake's MathematicalProgram) that changes "
-              "H2-SAVGS's plan only where it would take the link-angle reference within "
+              f"({j['solver']} through Drake's MathematicalProgram), solved at the steps where "
+              "H2-SAVGS's plan would take the link-angle reference within "
               f"{j['horizon_s'] * 1e3:.0f} ms out of the inner loop's range less a margin, or a "
-              "command past the speed limit: QP "
+              "command past the speed limit, and changing that plan least: QP "
               f"{j['qp_variables']} variables x {j['qp_constraint_rows']} rows, "
               f"{'verified' if j['verified'] else 'NOT verified'}. On the random roads, where the "
               "limits hardly bind, it scores as H2-SAVGS:", ""]

@@ -53,7 +53,8 @@ class FullCarH2Design:
     """The wheelbase delay its road model ties the rear roads to the front ones by (0: none,
     four independent roads; :mod:`savgs_drake.synthesis.h2_preview`)."""
     delay_sections: int = 0
-    """The Pade sections of that delay's chain (0: no preview)."""
+    """The Pade sections of that delay's chain (0: no preview; a look-ahead design's own chains
+    to the front wheels and for the latency are not counted)."""
     n_controls = N_CORNERS
 
     @property

@@ -53,12 +53,10 @@ from slycot.exceptions import SlycotError
 from savgs_drake.params import (
     RoadSensor,
     _check,
-    _yaml_path,
     load_model_yaml,
+    load_packaged_or_path,
     load_road_sensor,
-    load_typed_yaml,
     load_vehicle,
-    models_dir,
 )
 from savgs_drake.synthesis.h2_full_car import FullCarH2Design, design_full_car_h2
 from savgs_drake.synthesis.hinf_full_car import FullCarWeights, road_shaping
@@ -99,10 +97,7 @@ class PreviewParams:
         return sorted(range(1, self.max_sections + 1), key=lambda n: (abs(n - nominal), -n))
 
     def feedback_weights(self) -> FullCarWeights:
-        packaged = models_dir() / self.weights
-        if Path(self.weights).name == self.weights and packaged.is_file():
-            return load_typed_yaml(FullCarWeights, packaged)
-        return load_typed_yaml(FullCarWeights, _yaml_path(self.weights, "weights"))
+        return load_packaged_or_path(FullCarWeights, self.weights, "weights")
 
     def delay_s(self, wheelbase_m: float) -> float:
         return wheelbase_m / (self.design_speed_kmh / 3.6)
@@ -167,7 +162,7 @@ def look_ahead_road(w: FullCarWeights, sensor: RoadSensor, speed_m_per_s: float,
     shaping = road_shaping(w)
 
     def chain(delay_s):
-        n = max(1, round(delay_s / params.section_s))
+        n = min(max(1, round(delay_s / params.section_s)), params.max_sections)
         return delay_chain(delay_s, n, params.pade_order)
 
     to_front = chain(sensor.look_ahead_m / speed_m_per_s)
@@ -201,14 +196,18 @@ def design_look_ahead_preview(fcl_height, params: PreviewParams | None = None,
     s.ahead_s(v)  # the reading must arrive before the wheel does
     wb = load_vehicle().wheelbase_m if wheelbase_m is None else wheelbase_m
     road = look_ahead_road(w, s, v, wb, p)
-    d = design_full_car_h2(fcl_height, w, road=road, preview_delay_s=wb / v,
-                           road_measurement_noise=s.noise_rms_m * math.sqrt(SOURCE_STEP_S))
+    where = f"look_ahead_m = {s.look_ahead_m:g} at design_speed_kmh = {p.design_speed_kmh:g}"
+    try:
+        d = design_full_car_h2(fcl_height, w, road=road, preview_delay_s=wb / v,
+                               road_measurement_noise=s.noise_rms_m * math.sqrt(SOURCE_STEP_S))
+    except SlycotError as err:
+        raise PreviewSynthesisError(f"{where}: the look-ahead synthesis failed "
+                                    f"({type(err).__name__})") from err
     unstable = int(np.sum(d.K.poles().real >= 0))
     if not d.verified or unstable:
-        raise PreviewSynthesisError(
-            f"look_ahead_m = {s.look_ahead_m:g} at design_speed_kmh = {p.design_speed_kmh:g}: the "
-            f"look-ahead controller has {unstable} unstable poles (verified: {d.verified})")
-    return d
+        raise PreviewSynthesisError(f"{where}: the look-ahead controller has {unstable} unstable "
+                                    f"poles (verified: {d.verified})")
+    return dc.replace(d, delay_sections=min(max(1, round(wb / v / p.section_s)), p.max_sections))
 
 
 class PreviewSynthesisError(ValueError):

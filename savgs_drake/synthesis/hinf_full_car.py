@@ -24,6 +24,8 @@ from savgs_drake.synthesis.hinf import (
 )
 
 N_CORNERS = 4
+N_CAR_MEASUREMENTS = 7
+"""F-SAVGS's measurements: four suspension deflections, heave, pitch and roll accelerations."""
 
 
 @dc.dataclass
@@ -184,7 +186,8 @@ def implemented_controller(K_inf: control.StateSpace, w: FullCarWeights) -> cont
     sensor's measurements, after them, enter as they are)."""
     pre = control.append(*([w.w_sd.ss()] * 4 + [w.w_heave_meas.ss(), w.w_rot_meas.ss(),
                                                 w.w_rot_meas.ss()]
-                           + ([_passed(K_inf.ninputs - 7)] if K_inf.ninputs > 7 else [])))
+                           + ([_passed(K_inf.ninputs - N_CAR_MEASUREMENTS)]
+                              if K_inf.ninputs > N_CAR_MEASUREMENTS else [])))
     K = control.series(pre, K_inf)
     return control.ss(K.A, K.B, K.C, K.D)
 

@@ -8,19 +8,22 @@ roll-off weight. The QP is in the closed-loop paradigm: u = F x + c, F H2-SAVGS'
 and c the moves it optimises, so that with no constraint active c = 0 and the MPC *is* H2-SAVGS
 (the same estimator and law), and what it adds is the constraints:
 
-* the link angle over the horizon stays in the inner loop's reference range less
-  ``angle_margin_deg`` (a soft constraint: one slack, weighed ``slack_weight`` times the cost's
-  scale, so the QP is always feasible);
-* the link rate command and the modelled actual link rate within the inner loop's speed limit
-  (``inner_loop_chapter4.yaml``: 13 rad/s).
+* the link-angle reference over the horizon (every ``angle_stride``-th move) stays in the inner
+  loop's reference range less ``angle_margin_deg``: a soft constraint, one slack with an exact
+  penalty (``slack_weight``), so the QP is always feasible. The reference is a state the
+  controller knows (its own integrator), not an estimate: constrained on the estimated link
+  angle, the real one still reached 169 deg;
+* every command within the inner loop's speed limit (``inner_loop_chapter4.yaml``: 13 rad/s),
+  hard.
 
 Torque and electrical power are not in the QP: the linear model has no link torque state (the
 quasi-static torque, alpha x strut force, is the load, not the PMSM's) and power is bilinear; the
 inner loop enforces both, as for every other scheme.
 
 Horizon: ``horizon_blocks`` moves of ``block_s`` each (the plant step: one move per step), then
-c = 0, re-solved at every step from the estimate and warm-started
-(:class:`savgs_drake.systems.mpc_link_rate.MpcLinkRate`). The cost is the H2 cost of the moves'
+c = 0. At every step :class:`savgs_drake.systems.mpc_link_reference.MpcLinkReference` checks
+H2-SAVGS's own plan (c = 0) against the constraints and solves the QP only when it breaks one.
+The cost is the H2 cost of the moves'
 response alone, 0.5 C' H C (stage h (|C1 x|^2 + 2 x' C1' D12 u + |D12 u|^2), the integral by the
 rectangle rule, the tail under u = F x from a Lyapunov solve): the least-cost change of the H2
 plan that keeps the constraints. Its cross term with the state (zero if F were the optimum of the
@@ -33,9 +36,9 @@ the last plan shifted by one move, was measured slower with the stiff exact slac
 needs (``benchmarks/bench_mpc.py``, 10 cm bump: 8.5 ms mean, 171 ms worst, one iteration-limit
 failure in 692 solves, against Clarabel's 3.7 ms mean, 5.5 ms worst, none).
 
-Condensed QP in C = [c_0 .. c_{N-1}]: 0.5 C' H C, with the predicted angles and actual link
-rates at every block's end and the commands u_k as rows (``*_free`` x0 + ``*_rows`` C); the
-System adds the two slacks (angle, link rate) and the bounds.
+Condensed QP in C = [c_0 .. c_{N-1}]: 0.5 C' H C, with the predicted references (every
+``angle_stride``-th move's end) and the commands u_k as rows (``*_free`` z0 + ``*_rows`` C); the
+System adds the angle slack and the bounds.
 """
 
 import dataclasses as dc
@@ -44,14 +47,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg as sla
 
-from savgs_drake.params import (
-    ParameterError,
-    _check,
-    _yaml_path,
-    load_model_yaml,
-    load_typed_yaml,
-    models_dir,
-)
+from savgs_drake.params import ParameterError, _check, load_model_yaml, load_packaged_or_path
 from savgs_drake.synthesis.h2_design import H2Design, H2Weights, design_h2, h2_problem
 from savgs_drake.systems.hinf_controller import zoh
 
@@ -77,7 +73,8 @@ class MpcParams:
     move's cost (the QP is scaled so that H's mean diagonal is 1)."""
     solver: str
     """``osqp`` (first order, warm-started from the last plan) or ``clarabel`` (interior point,
-    cold: slower on average, bounded in the worst case; both ship with Drake)."""
+    cold; measured faster here and bounded in the worst case: module docstring; both ship with
+    Drake)."""
     solver_tolerance: float
     """The solver's absolute and relative tolerances."""
 
@@ -93,10 +90,12 @@ class MpcParams:
         return self
 
     def weights(self) -> H2Weights:
-        packaged = models_dir() / self.h2_weights
-        if Path(self.h2_weights).name == self.h2_weights and packaged.is_file():
-            return load_typed_yaml(H2Weights, packaged)
-        return load_typed_yaml(H2Weights, _yaml_path(self.h2_weights, "h2_weights"))
+        w = load_packaged_or_path(H2Weights, self.h2_weights, "h2_weights")
+        if not w.link_washout_hz > 0:
+            raise ParameterError(f"h2_weights = {self.h2_weights!r}: link_washout_hz = "
+                                 f"{w.link_washout_hz!r}; the MPC needs a washout > 0 (without "
+                                 "one its reference's cost-to-go does not decay)")
+        return w
 
 
 def load_mpc_params(path: str | Path | None = None) -> MpcParams:

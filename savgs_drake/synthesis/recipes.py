@@ -171,11 +171,14 @@ def full_car_preview_design(params: str | Path | None = None, *, fcl=None,
     (:mod:`savgs_drake.synthesis.h2_preview`) on F-SAVGS's synthesis plant (``fcl``:
     :func:`design_fcl` when None) with the preview file ``params`` (None:
     ``h2_preview_full_car.yaml``), for ``speed_kmh`` (None: the file's design speed)."""
-    fcl = design_fcl() if fcl is None else fcl
+    return design_wheelbase_preview(design_fcl() if fcl is None else fcl,
+                                    _preview_params(params, speed_kmh))
+
+
+def _preview_params(params, speed_kmh):
+    """The preview file ``params`` (None: the packaged one) at ``speed_kmh`` (None: its own)."""
     p = load_preview_params(params or None)
-    if speed_kmh is not None:
-        p = dc.replace(p, design_speed_kmh=float(speed_kmh))
-    return design_wheelbase_preview(fcl, p)
+    return p if speed_kmh is None else dc.replace(p, design_speed_kmh=float(speed_kmh))
 
 
 def full_car_look_ahead_design(params: str | Path | None = None, *, fcl=None,
@@ -184,11 +187,8 @@ def full_car_look_ahead_design(params: str | Path | None = None, *, fcl=None,
     (:func:`savgs_drake.synthesis.h2_preview.design_look_ahead_preview`) on F-SAVGS's synthesis
     plant with the preview file ``params`` (None: ``h2_preview_full_car.yaml``) and the car's
     ``road_sensor.yaml``, for ``speed_kmh`` (None: the file's design speed)."""
-    fcl = design_fcl() if fcl is None else fcl
-    p = load_preview_params(params or None)
-    if speed_kmh is not None:
-        p = dc.replace(p, design_speed_kmh=float(speed_kmh))
-    return design_look_ahead_preview(fcl, p)
+    return design_look_ahead_preview(design_fcl() if fcl is None else fcl,
+                                     _preview_params(params, speed_kmh))
 
 
 @dc.dataclass
