@@ -41,6 +41,14 @@ chapter4:
       than the linear design, so the bound is read further out (README, chapter 4)
 
 chapter5:
+  - check: 'F-H2-SENSOR-PREVIEW-SAVGS rear RCI >= 41 % with tyre peaks'
+    reason: >-
+      the rear RCI is met on every seed (42-47 %) and the mean rms tyre deflection is passive's
+      (-1.3..+1.3 %); the peaks miss at single corners (front left 13-15 % over passive on seeds
+      0 and 1, front right 17 % on seed 2, rear left 4 % on seed 0), though the sensor improved
+      every road-A peak by 10-31 points over the same design without preview: the H2 cost weighs
+      rms values, not the single wheel-hop events the peaks are (README, chapter 5,
+      F-H2-SENSOR-PREVIEW-SAVGS)
   - check: 'F-H2-PREVIEW-SAVGS rear RCI >= 41 % with tyre peaks'
     reason: >-
       the rear RCI is met on every seed (44-48 %); the tyre peaks are the miss: the front corners,
