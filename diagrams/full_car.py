@@ -354,9 +354,13 @@ def road_ahead_profiles(road: FullCarRoadConfig, sensor):
     """Sample times and what the look-ahead sensor (a :class:`savgs_drake.params.RoadSensor`)
     reports on each side (rows left, right): the road ``look_ahead_m`` ahead of the front wheels,
     ``latency_s`` late (zero until the first reading arrives), plus its noise, seeded by the road's
-    seed and the sensor's ``noise_seed`` (the same bytes on every machine)."""
+    seed and the sensor's ``noise_seed`` (the same bytes on every machine). On the ``flat`` road
+    (the trim held, for the closed-loop linearisation) it reads zero, noise and all: the noise is
+    a disturbance, not part of the equilibrium."""
     t = knots(road.duration_s)
     z = np.zeros((2, len(t)))
+    if road.kind == "flat":
+        return t[[0, -1]], z[:, [0, -1]]
     if road.kind == "bump-left":
         v = road.bump_speed_kmh / 3.6
         start = road.start_s - sensor.look_ahead_m / v + sensor.latency_s

@@ -164,6 +164,8 @@ def test_the_road_sensor_reads_the_front_wheels_road_ahead_with_its_latency_and_
         assert abs(np.mean(error)) < 3 * sensor.noise_rms_m / np.sqrt(ok.sum())
     assert np.abs(sensed[:, t < sensor.latency_s]).max() < 6 * sensor.noise_rms_m
     assert np.array_equal(sensed, road_ahead_profiles(road, sensor)[1])
+    # The flat road (the trim, for linearisation) reads zero: its noise is no equilibrium.
+    assert not road_ahead_profiles(FullCarRoadConfig(kind="flat"), sensor)[1].any()
     _, bump = road_ahead_profiles(FullCarRoadConfig(kind="bump-left"), dc.replace(sensor, noise_rms_m=1e-9))
     tb, wb, _ = road_profiles(FullCarRoadConfig(kind="bump-left"), load_vehicle().wheelbase_m)
     assert np.abs(bump[1]).max() < 1e-8 and bump[0].max() == pytest.approx(wb[0].max(), rel=1e-6)
