@@ -690,17 +690,25 @@ def _design(args):
                        + (f"\nwritten to {args.save}" if args.save is not None else ""))
 
 
+def _scheme_design_data(args, scheme):
+    """The scheme's design through the cache and what ``design`` prints of it: (the
+    :class:`~savgs_drake.synthesis.cache.CachedDesign`, its JSON with the car, scheme, weights
+    file, synthesis time and cache key)."""
+    from savgs_drake.studies.designs import scheme_design
+
+    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    return got, {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
+                 **got.design.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
+                 "design_key": got.key, "design_source": got.source}
+
+
 def _h2_design(args, scheme):
     """``design --scheme h2-savgs`` (or ``f-h2-savgs``): the H2 design's norm, order and
     verification; ``--save`` writes its controller K_A..K_D."""
     from savgs_drake.atomic import atomic_save_npz
-    from savgs_drake.studies.designs import scheme_design
 
-    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    got, data = _scheme_design_data(args, scheme)
     d = got.design
-    data = {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
-            **d.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
-            "design_key": got.key, "design_source": got.source}
     if args.save is not None:
         atomic_save_npz(args.save, K_A=d.K.A, K_B=d.K.B, K_C=d.K.C, K_D=d.K.D,
                         n_measurements=d.n_measurements, n_controls=d.n_controls,
@@ -720,13 +728,9 @@ def _mpc_design(args, scheme):
     (its unconstrained law is H2-SAVGS's, whose H2 norm it prints); ``--save`` writes the law,
     the estimator and the QP's matrices."""
     from savgs_drake.atomic import atomic_save_npz
-    from savgs_drake.studies.designs import scheme_design
 
-    got = scheme_design(scheme.name, args.car, use_cache=not args.no_cache)
+    got, data = _scheme_design_data(args, scheme)
     d = got.design
-    data = {"car": args.car, "scheme": scheme.name, "weights_file": scheme.weights_file,
-            **d.as_json(), "synthesis_time_s": float(round(got.seconds, 3)),
-            "design_key": got.key, "design_source": got.source}
     if args.save is not None:
         atomic_save_npz(args.save, Az=d.Az, Bc=d.Bc, By=d.By, F=d.F, H=d.H,
                         angle_rows=d.angle_rows, angle_free=d.angle_free,

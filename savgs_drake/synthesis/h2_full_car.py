@@ -20,6 +20,7 @@ import numpy as np
 
 from savgs_drake.params import load_model_yaml
 from savgs_drake.synthesis.hinf_full_car import (
+    N_CAR_MEASUREMENTS,
     N_CORNERS,
     FullCarWeights,
     generalised_plant,
@@ -29,7 +30,6 @@ from savgs_drake.synthesis.hinf_full_car import (
 TORQUE_INPUTS = (4, 5)
 """Inputs of the F-SAVGS generalised plant left out of the H2 problem (pitch and roll torques),
 with its four independent roads (they follow a preview road model's inputs otherwise)."""
-N_MEASUREMENTS = 7
 
 
 def load_h2_full_car_weights(path: str | Path | None = None) -> FullCarWeights:
@@ -85,7 +85,7 @@ def design_full_car_h2(fcl_height, weights: FullCarWeights | None = None, *, roa
     w = (weights or load_h2_full_car_weights()).validate()
     P = generalised_plant(fcl_height, w, road, road_measurement_noise)
     n_road = N_CORNERS if road is None else road.ninputs
-    ny = N_MEASUREMENTS + (0 if road is None else road.noutputs - N_CORNERS)
+    ny = N_CAR_MEASUREMENTS + (0 if road is None else road.noutputs - N_CORNERS)
     keep = [k for k in range(P.ninputs) if k not in (n_road, n_road + 1)]
     Ph = control.ss(P.A, P.B[:, keep], P.C, P.D[:, keep])
     K = control.h2syn(Ph, ny, N_CORNERS)

@@ -91,9 +91,14 @@ class PreviewParams:
         _check("rear_residual", self.rear_residual, 0.0, 1.0)
         return self
 
+    def sections(self, delay_s: float) -> int:
+        """The nominal section count of a ``delay_s`` chain: delay / ``section_s``, 1 to
+        ``max_sections``."""
+        return min(max(1, round(delay_s / self.section_s)), self.max_sections)
+
     def section_counts(self, delay_s: float) -> list:
-        """The section counts to try, nearest ``delay_s / section_s`` first (the larger on a tie)."""
-        nominal = min(max(1, round(delay_s / self.section_s)), self.max_sections)
+        """The section counts to try, nearest :meth:`sections` first (the larger on a tie)."""
+        nominal = self.sections(delay_s)
         return sorted(range(1, self.max_sections + 1), key=lambda n: (abs(n - nominal), -n))
 
     def feedback_weights(self) -> FullCarWeights:
@@ -162,8 +167,7 @@ def look_ahead_road(w: FullCarWeights, sensor: RoadSensor, speed_m_per_s: float,
     shaping = road_shaping(w)
 
     def chain(delay_s):
-        n = min(max(1, round(delay_s / params.section_s)), params.max_sections)
-        return delay_chain(delay_s, n, params.pade_order)
+        return delay_chain(delay_s, params.sections(delay_s), params.pade_order)
 
     to_front = chain(sensor.look_ahead_m / speed_m_per_s)
     to_rear = chain(wheelbase_m / speed_m_per_s)
@@ -207,7 +211,7 @@ def design_look_ahead_preview(fcl_height, params: PreviewParams | None = None,
     if not d.verified or unstable:
         raise PreviewSynthesisError(f"{where}: the look-ahead controller has {unstable} unstable "
                                     f"poles (verified: {d.verified})")
-    return dc.replace(d, delay_sections=min(max(1, round(wb / v / p.section_s)), p.max_sections))
+    return dc.replace(d, delay_sections=p.sections(wb / v))
 
 
 class PreviewSynthesisError(ValueError):

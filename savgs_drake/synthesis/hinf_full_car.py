@@ -87,7 +87,7 @@ class FullCarDesign:
     iterations: int
     unstable_poles_dropped: int = 0
     """Right-half-plane poles of the central controller left out (:func:`hinf.solve_hinf`)."""
-    n_measurements = 7
+    n_measurements = N_CAR_MEASUREMENTS
     n_controls = N_CORNERS
 
     def as_json(self):
@@ -169,7 +169,7 @@ def generalised_plant(fcl_height, w: FullCarWeights, road: control.StateSpace | 
          + [f"zu{i}" for i in range(4)])
     shaped = [f"ys{i}" for i in range(4)] + ["yaz", "yth", "yph"] + [f"p{i}" for i in range(n_sensed)]
     ny = len(shaped)
-    eps = np.diag([w.measurement_noise] * 7 + [road_measurement_noise] * n_sensed)
+    eps = np.diag([w.measurement_noise] * N_CAR_MEASUREMENTS + [road_measurement_noise] * n_sensed)
     noise = control.ss(np.zeros((0, 0)), np.zeros((0, ny)), np.zeros((ny, 0)), eps,
                        inputs=[f"e{i}" for i in range(ny)], outputs=[f"n{i}" for i in range(ny)])
     sums = [control.summing_junction([shaped[i], f"n{i}"], f"y{i}") for i in range(ny)]
