@@ -825,3 +825,187 @@ class SingleTrackParams:
 
 def load_single_track(path: str | Path | None = None) -> SingleTrackParams:
     return load_model_yaml(SingleTrackParams, path, "single_track")
+
+
+@dc.dataclass
+class MagicFormulaTyre:
+    """Magic Formula coefficients of one tyre (``tyre_mf_205_60r15.yaml``: Pacejka 2012, Appendix
+    3), named as in a .tir file in lower case; the subset
+    :mod:`savgs_drake.systems.magic_formula_tyres` evaluates (zero inclination, nominal pressure,
+    every scaling factor 1)."""
+
+    nominal_load_N: float
+    reference_speed_m_per_s: float
+    pcx1: float
+    pdx1: float
+    pdx2: float
+    pex1: float
+    pex2: float
+    pex3: float
+    pex4: float
+    pkx1: float
+    pkx2: float
+    pkx3: float
+    phx1: float
+    phx2: float
+    pvx1: float
+    pvx2: float
+    rbx1: float
+    rbx2: float
+    rcx1: float
+    rex1: float
+    rex2: float
+    rhx1: float
+    pcy1: float
+    pdy1: float
+    pdy2: float
+    pey1: float
+    pey2: float
+    pey3: float
+    pky1: float
+    pky2: float
+    pky4: float
+    phy1: float
+    phy2: float
+    pvy1: float
+    pvy2: float
+    rby1: float
+    rby2: float
+    rby3: float
+    rcy1: float
+    rey1: float
+    rey2: float
+    rhy1: float
+    rhy2: float
+    rvy1: float
+    rvy2: float
+    rvy4: float
+    rvy5: float
+    rvy6: float
+    qsy1: float
+    qsy3: float
+    qsy4: float
+    longitudinal_stiffness_N_per_m: float
+    lateral_stiffness_N_per_m: float
+    pcfx1: float
+    pcfy1: float
+
+    def validate(self) -> "MagicFormulaTyre":
+        _positive("nominal_load_N", self.nominal_load_N, 1e6)
+        _positive("reference_speed_m_per_s", self.reference_speed_m_per_s, 1e3)
+        _positive("pdx1", self.pdx1, 5.0)
+        _positive("pdy1", self.pdy1, 5.0)
+        _positive("pkx1", self.pkx1, 1e3)
+        _check("pky1", self.pky1, -1e3, 0.0, high_open=True)  # ISO: Kya < 0
+        _positive("pky2", self.pky2, 1e2)
+        for key in ("pcx1", "pcy1"):
+            _check(key, getattr(self, key), 0.5, 2.0)
+        _positive("longitudinal_stiffness_N_per_m", self.longitudinal_stiffness_N_per_m, 1e8)
+        _positive("lateral_stiffness_N_per_m", self.lateral_stiffness_N_per_m, 1e8)
+        return self
+
+
+@dc.dataclass
+class Wheel:
+    mass_kg: float
+    """The wheel and tyre (spinning), taken out of the corner's unsprung mass."""
+    spin_inertia_kg_m2: float
+    rolling_radius_loss: float
+    """R_e = R - this x the tyre's deflection."""
+
+    def validate(self) -> "Wheel":
+        _positive("wheel.mass_kg", self.mass_kg, 200.0)
+        _positive("wheel.spin_inertia_kg_m2", self.spin_inertia_kg_m2, 50.0)
+        _check("wheel.rolling_radius_loss", self.rolling_radius_loss, 0.0, 1.0)
+        return self
+
+
+@dc.dataclass
+class Steering:
+    ratio: float
+    """Steering-wheel angle / road-wheel angle at the straight ahead."""
+    ackermann_fraction: float
+    """0: both wheels at the same angle; 1: full Ackermann (the inner wheel on the turn's radius)."""
+    stiffness_Nm_per_rad: float
+    """Each front wheel's rack-and-column compliance about its kingpin."""
+    damping_Nms_per_rad: float
+    max_road_wheel_angle_deg: float
+
+    def validate(self) -> "Steering":
+        _check("steering.ratio", self.ratio, 1.0, 50.0)
+        _check("steering.ackermann_fraction", self.ackermann_fraction, 0.0, 1.0)
+        _positive("steering.stiffness_Nm_per_rad", self.stiffness_Nm_per_rad, 1e6)
+        _check("steering.damping_Nms_per_rad", self.damping_Nms_per_rad, 0.0, 1e4)
+        _check("steering.max_road_wheel_angle_deg", self.max_road_wheel_angle_deg, 1.0, 60.0)
+        return self
+
+
+@dc.dataclass
+class Powertrain:
+    max_power_W: float
+    max_wheel_torque_Nm: float
+    """Both driven (rear) wheels together."""
+
+    def validate(self) -> "Powertrain":
+        _positive("powertrain.max_power_W", self.max_power_W, 5e6)
+        _positive("powertrain.max_wheel_torque_Nm", self.max_wheel_torque_Nm, 5e4)
+        return self
+
+
+@dc.dataclass
+class Brakes:
+    front_fraction: float
+    max_torque_Nm: float
+    """All four wheels together."""
+    speed_knee_rad_per_s: float
+    """The brake torque is x tanh(wheel speed / this): it opposes the spin, smoothly at a stop."""
+
+    def validate(self) -> "Brakes":
+        _check("brakes.front_fraction", self.front_fraction, 0.0, 1.0)
+        _positive("brakes.max_torque_Nm", self.max_torque_Nm, 1e5)
+        _positive("brakes.speed_knee_rad_per_s", self.speed_knee_rad_per_s, 100.0)
+        return self
+
+
+@dc.dataclass
+class Aerodynamics:
+    air_density_kg_per_m3: float
+    drag_area_m2: float
+    lift_area_front_m2: float
+    lift_area_rear_m2: float
+    centre_of_pressure_height_m: float
+
+    def validate(self) -> "Aerodynamics":
+        _check("aerodynamics.air_density_kg_per_m3", self.air_density_kg_per_m3, 0.0, 2.0)
+        _check("aerodynamics.drag_area_m2", self.drag_area_m2, 0.0, 5.0)
+        _check("aerodynamics.lift_area_front_m2", self.lift_area_front_m2, -5.0, 5.0)
+        _check("aerodynamics.lift_area_rear_m2", self.lift_area_rear_m2, -5.0, 5.0)
+        _check("aerodynamics.centre_of_pressure_height_m", self.centre_of_pressure_height_m, 0.0, 2.0)
+        return self
+
+
+@dc.dataclass
+class VehicleDynamics:
+    """The GT as a vehicle (``vehicle_dynamics.yaml``; ours): what the ride model (``Vehicle``
+    and the corners) leaves out."""
+
+    tyre_file: str
+    wheel: Wheel
+    steering: Steering
+    powertrain: Powertrain
+    brakes: Brakes
+    aerodynamics: Aerodynamics
+
+    def validate(self) -> "VehicleDynamics":
+        for part in (self.wheel, self.steering, self.powertrain, self.brakes, self.aerodynamics):
+            part.validate()
+        return self
+
+    def tyre(self) -> MagicFormulaTyre:
+        """The Magic Formula tyre ``tyre_file`` names (packaged, or a path)."""
+        return load_packaged_or_path(MagicFormulaTyre, self.tyre_file, "tyre_file")
+
+
+def load_vehicle_dynamics(path: str | Path | None = None) -> VehicleDynamics:
+    """``vehicle_dynamics.yaml`` unless ``path``."""
+    return load_model_yaml(VehicleDynamics, path, "vehicle_dynamics")

@@ -135,11 +135,12 @@ class FullCarHandles:
         return corner.split("_")[0]
 
 
-def render_body_sdf(vehicle: Vehicle) -> str:
-    """The body SDF. Its visual block (viewers only) spans the wheelbase plus 0.8 m overhangs and
+def render_body_sdf(vehicle: Vehicle, template: str = "gt_body.sdf") -> str:
+    """The body SDF (``template``: the full car's heave / pitch / roll chain, or the vehicle's
+    ``gt_vehicle_body.sdf``). Its visual block (viewers only) spans the wheelbase plus 0.8 m overhangs and
     the wider track plus 0.1 m, 0.5 m tall, centred between the axles 0.1 m above the centre of
     mass."""
-    template = Template((models_dir() / "gt_body.sdf").read_text())
+    template = Template((models_dir() / template).read_text())
     a = vehicle.wheelbase_m * (1.0 - vehicle.front_weight_fraction)  # CM to the front axle
     b = vehicle.wheelbase_m - a
     width = max(vehicle.track_front_m, vehicle.track_rear_m) + 0.1

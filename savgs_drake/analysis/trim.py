@@ -231,21 +231,25 @@ def holding_torque_setter(diagram: Diagram, handles: CornerHandles):
 
 
 def supported_weight_N(handles) -> float:
-    """Total weight on the four tyres: body plus every corner's unsprung mass, linkage and mount."""
+    """Total weight on the four tyres: body plus every corner's unsprung mass, linkage and mount
+    (every body the heave joint moves; the vehicle's ground-plane carriers below it are held by
+    their own joints)."""
     plant = handles.plant
-    ctx = plant.CreateDefaultContext()
-    return float(plant.CalcTotalMass(ctx) * GRAVITY_M_PER_S2)
+    moved = plant.GetBodiesKinematicallyAffectedBy([plant.GetJointByName("heave").index()])
+    return float(sum(plant.get_body(b).default_mass() for b in moved) * GRAVITY_M_PER_S2)
 
 
 def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
                   damper_model: str = "linear", tol: float = 1e-8, max_iter: int = 25,
-                  **plant_kwargs) -> Trim:
+                  make_plant=make_full_car_plant, model: str = "full_car", **plant_kwargs) -> Trim:
     """Static equilibrium of the full car with every link at ``link_angle_deg`` (0..180): the fixed
     point of Drake's discrete update, by Newton on body heave/pitch/roll, the corners' wishbone and
-    hub angles and the four link holding torques."""
+    hub angles and the four link holding torques. ``make_plant``: the car's builder (the
+    full car's, or :func:`savgs_drake.systems.vehicle_plant.make_vehicle_plant` with ``model``
+    "vehicle": at rest, its other joints at zero, its inputs zero)."""
     if not 0.0 <= link_angle_deg <= 180.0:
         raise ValueError(f"link_angle_deg = {link_angle_deg!r} is outside the allowed range [0, 180]")
-    diagram, h = make_full_car_plant(link_drive=link_drive, damper_model=damper_model, **plant_kwargs)
+    diagram, h = make_plant(link_drive=link_drive, damper_model=damper_model, **plant_kwargs)
     context = diagram.CreateDefaultContext()
     zero_inputs(diagram, context)
     plant = h.plant
@@ -288,7 +292,7 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
     outputs = force_outputs(h.forces, context, CORNERS)
     pose = diagram.GetOutputPort("body_pose").Eval(context)
     outputs.update(heave_m=float(pose[0]), pitch_rad=float(pose[1]), roll_rad=float(pose[2]))
-    return _balanced(Trim(model="full_car", angle_deg=float(link_angle_deg), link_drive=h.link_drive,
+    return _balanced(Trim(model=model, angle_deg=float(link_angle_deg), link_drive=h.link_drive,
                 damper_model=h.damper_model, loop_closure=h.loop_closure,
                 state=plant.GetPositionsAndVelocities(pc).copy(),
                 link_torque_Nm={c: float(t) for c, t in zip(CORNERS, x[n:], strict=True)},
