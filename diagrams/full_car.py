@@ -26,6 +26,7 @@ The builder only builds: the parameters, the trim and the design come from the c
 
 import dataclasses as dc
 import math
+import typing
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
@@ -175,6 +176,9 @@ class FullCarConfig:
     """Build the fault supervisor (:mod:`savgs_drake.systems.fault_supervisor`) even without
     faults; it always is with them."""
 
+    MANOEUVRES: typing.ClassVar[tuple] = MANOEUVRES
+    """The manoeuvres this car runs."""
+
     @property
     def supervised(self) -> bool:
         return schemes.get(self.scheme, "full").actuated and bool(self.faults or self.supervise)
@@ -185,8 +189,9 @@ class FullCarConfig:
         check_variation(self.payload_kg, self.damper_scale)
         self._validate_faults()
         if self.manoeuvre:
-            if self.manoeuvre not in MANOEUVRES:
-                raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of {list(MANOEUVRES)}")
+            if self.manoeuvre not in self.MANOEUVRES:
+                raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of "
+                                     f"{list(self.MANOEUVRES)}")
             if self.road.kind != "flat":
                 raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
@@ -449,42 +454,9 @@ def _add_road(builder, car, road_config: FullCarRoadConfig, wheelbase_m: float, 
     book.add("road_height_m", ports[0], [f"{c}_road_height_m" for c in CORNERS])
 
 
-def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None,
-                          open_loop: bool = False):
-    """Build ``config``'s scheme on the full car and nothing else, from ``prepared``
-    (:class:`Prepared`: the :class:`FullCarParams`, the car's trim at 90 deg with the config's
-    damper model, and the scheme's design; :func:`savgs_drake.studies.designs.prepare_full_car`
-    makes it). ``road``: None (the config's road), any Drake System with the four wheels' road
-    heights and rates as its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs (or its
-    first two), or ``"exported"`` (those two become the diagram's input ports). ``meshcat``: a
-    ``pydrake.geometry.Meshcat`` to draw the car on (a ``MeshcatVisualizer``, off by default).
-    ``open_loop``: an actuated scheme's references and the drives' are exported instead of
-    connected (:func:`savgs_drake.diagrams.rig.connect_references`; not with faults). Returns
-    ``(diagram, handles)``; call ``handles.start(context)`` before simulating."""
-    config.validate()
-    if open_loop and config.supervised:
-        raise ValueError("open_loop = True breaks the loop the fault supervisor sits in: build "
-                         "it without faults")
-    scheme = schemes.get(config.scheme, "full")
-    params, trim, design = prepared.params, prepared.trim, prepared.design
-    if not isinstance(params, FullCarParams):
-        raise TypeError(f"prepared.params = {type(params).__name__}: a FullCarParams "
-                        "(FullCarParams.load(config)) is needed")
-    trim.check_matches("full_car", config.damper_model, 90.0, params.loop_closure)
-    scheme.check_design(design)
-    builder = DiagramBuilder()
-    car, ch = make_full_car_plant(link_drive="torque" if scheme.actuated else "velocity",
-                                  damper_model=config.damper_model, **params.plant_kwargs())
-    builder.AddSystem(car)
-    handles = FullCarDiagramHandles(config, car, ch, {}, trim=trim, design=design)
-    book = LogBook(builder)
-    handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
-    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, book, road)
-    if set(ROAD_SENSOR_PORTS) & set(scheme.measurements):
-        if road is not None:
-            raise ValueError(f"road = {road!r}: scheme {scheme.name!r} reads the look-ahead road "
-                             "sensor, which reads the config's road; give road = None")
-        handles.sensors.sources = _add_road_sensor(builder, config.road, load_road_sensor(), book)
+def _add_manoeuvre_loads(builder, car, handles, params, book):
+    """The full car's load inputs: the manoeuvre's D'Alembert accelerations (zero on a road) and
+    zero pitch and roll torques."""
     loads = ["pitch_torque_Nm", "roll_torque_Nm"]
     handles.manoeuvre = params.manoeuvre
     if handles.manoeuvre is None:
@@ -496,6 +468,62 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     for name in loads:
         zero = builder.AddNamedSystem(f"{name}_source", ConstantVectorSource([0.0]))
         builder.Connect(zero.get_output_port(), car.GetInputPort(name))
+
+
+@dc.dataclass(frozen=True)
+class CarBuild:
+    """What differs between the cars :func:`make_full_car_diagram` builds: the trim's model name,
+    the plant's builder, the handles' class and what loads the plant besides the road and the
+    scheme (``add_loads(builder, car, handles, params, book)``)."""
+
+    model: str
+    make_plant: object
+    handles: type
+    add_loads: object
+
+
+FULL_CAR = CarBuild("full_car", make_full_car_plant, FullCarDiagramHandles, _add_manoeuvre_loads)
+
+
+def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=None, meshcat=None,
+                          open_loop: bool = False, build: CarBuild = FULL_CAR):
+    """Build ``config``'s scheme on the full car and nothing else, from ``prepared``
+    (:class:`Prepared`: the :class:`FullCarParams`, the car's trim at 90 deg with the config's
+    damper model, and the scheme's design; :func:`savgs_drake.studies.designs.prepare_full_car`
+    makes it). ``road``: None (the config's road), any Drake System with the four wheels' road
+    heights and rates as its ``road_height_m`` and ``road_height_rate_m_per_s`` outputs (or its
+    first two), or ``"exported"`` (those two become the diagram's input ports). ``meshcat``: a
+    ``pydrake.geometry.Meshcat`` to draw the car on (a ``MeshcatVisualizer``, off by default).
+    ``open_loop``: an actuated scheme's references and the drives' are exported instead of
+    connected (:func:`savgs_drake.diagrams.rig.connect_references`; not with faults).
+    ``build``: the car (:data:`FULL_CAR`, or the vehicle's,
+    :data:`savgs_drake.diagrams.vehicle.VEHICLE`). Returns ``(diagram, handles)``; call
+    ``handles.start(context)`` before simulating."""
+    config.validate()
+    if open_loop and config.supervised:
+        raise ValueError("open_loop = True breaks the loop the fault supervisor sits in: build "
+                         "it without faults")
+    scheme = schemes.get(config.scheme, "full")
+    params, trim, design = prepared.params, prepared.trim, prepared.design
+    if not isinstance(params, FullCarParams):
+        raise TypeError(f"prepared.params = {type(params).__name__}: a FullCarParams "
+                        "(FullCarParams.load(config)) is needed")
+    trim.check_matches(build.model, config.damper_model, 90.0, params.loop_closure)
+    scheme.check_design(design)
+    builder = DiagramBuilder()
+    car, ch = build.make_plant(link_drive="torque" if scheme.actuated else "velocity",
+                               damper_model=config.damper_model, **params.plant_kwargs())
+    builder.AddSystem(car)
+    handles = build.handles(config, car, ch, {}, trim=trim, design=design)
+    book = LogBook(builder)
+    handles.sensors = Sensors(builder, car, config.faults, ch.time_step_s)
+    _add_road(builder, car, config.road, ch.vehicle.wheelbase_m, book, road)
+    if set(ROAD_SENSOR_PORTS) & set(scheme.measurements):
+        if road is not None:
+            raise ValueError(f"road = {road!r}: scheme {scheme.name!r} reads the look-ahead road "
+                             "sensor, which reads the config's road; give road = None")
+        handles.sensors.sources = _add_road_sensor(builder, config.road, load_road_sensor(), book)
+    build.add_loads(builder, car, handles, params, book)
     if scheme.actuated:
         _add_drives(builder, car, ch, config, params, handles, book)
     lo, hi = map(math.radians, params.inner.reference_range_deg())

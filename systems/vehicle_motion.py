@@ -9,6 +9,8 @@
     output_ports:
     - vehicle_motion: [x m, y m, yaw rad, forward speed m/s, lateral speed m/s, yaw rate rad/s,
       longitudinal acceleration m/s^2, lateral acceleration m/s^2]
+    - vehicle_kinematics: its first six (the state's alone: what a controller may read without
+      an algebraic loop through the accelerations)
 
 The body's x, y and yaw joints (``gt_vehicle_body.sdf``) carry the centre of mass's ground-plane
 motion (the pitch and roll joints turn about it); speeds and accelerations are turned into the
@@ -40,9 +42,21 @@ def VehicleMotion_(T):
             self._state = self.DeclareVectorInputPort("state", nq + nv)
             self._acc = self.DeclareVectorInputPort("generalized_acceleration", nv)
             self.DeclareVectorOutputPort("vehicle_motion", len(SIGNALS), self._calc)
+            self.DeclareVectorOutputPort(
+                "vehicle_kinematics", 6, self._calc_kinematics,
+                prerequisites_of_calc={self.input_port_ticket(self._state.get_index())})
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
+
+        def _calc_kinematics(self, context, output):
+            x_q, y_q, yaw_q, x_v, y_v, yaw_v, nq, _ = self._args
+            s = self._state.Eval(context)
+            yaw = s[yaw_q]
+            c, sn = self._m.cos(yaw), self._m.sin(yaw)
+            xd, yd = s[nq + x_v], s[nq + y_v]
+            output.SetFromVector(np.array([s[x_q], s[y_q], yaw, xd * c + yd * sn,
+                                           -xd * sn + yd * c, s[nq + yaw_v]]))
 
         def _calc(self, context, output):
             x_q, y_q, yaw_q, x_v, y_v, yaw_v, nq, _ = self._args

@@ -17,7 +17,8 @@ Magic Formula tyres.
       <corner>_longitudinal_slip, <corner>_slip_angle_rad  (x4), and each as a 4-vector
     - vehicle_motion: [x m, y m, yaw rad, forward speed m/s, lateral speed m/s, yaw rate rad/s,
       longitudinal acceleration m/s^2, lateral acceleration m/s^2] (ground plane, in the heading
-      frame; accelerations of the body's centre of mass)
+      frame; accelerations of the body's centre of mass), and ``vehicle_kinematics``, its first
+      six (no feedthrough: what a driver reads)
     - steer_angle_rad (2: front left, front right, about the kingpins), wheel_speed_rad_per_s (4)
 
 The full car (the ride model) carries every horizontal reaction in its body's constraint; here
@@ -306,5 +307,6 @@ def _export_vehicle_outputs(builder, plant, handles):
     builder.Connect(plant.get_state_output_port(), motion.GetInputPort("state"))
     builder.Connect(plant.get_generalized_acceleration_output_port(),
                     motion.GetInputPort("generalized_acceleration"))
-    builder.ExportOutput(motion.get_output_port(), "vehicle_motion")
+    for port in ("vehicle_motion", "vehicle_kinematics"):
+        builder.ExportOutput(motion.GetOutputPort(port), port)
     handles.motion = motion

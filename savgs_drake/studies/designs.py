@@ -45,6 +45,21 @@ def prepare_quarter_car(config: QuarterCarConfig, *, design=None, trim=None,
                         corner=config.corner, weights=config.hinf_weights)
 
 
+def prepare_vehicle(config, *, design=None, trim=None, use_cache: bool = True) -> Prepared:
+    """The vehicle's :class:`Prepared` (``config``: a
+    :class:`savgs_drake.diagrams.vehicle.VehicleConfig`): its :class:`VehicleParams`, its trim
+    at rest at 90 deg and the scheme's full-car design (the designs are the FCL's)."""
+    from savgs_drake.diagrams.vehicle import VehicleParams
+    from savgs_drake.systems.vehicle_plant import make_vehicle_plant
+
+    params = VehicleParams.load(config)
+    tr = trim or trim_full_car(90.0, link_drive="velocity", damper_model=config.damper_model,
+                               make_plant=make_vehicle_plant, model="vehicle",
+                               **params.plant_kwargs())
+    return _with_design(params, tr, design, config.scheme, "full", use_cache,
+                        weights=config.hinf_weights, speed_kmh=config.road.forward_speed_kmh)
+
+
 def prepare_full_car(config: FullCarConfig, *, front=None, rear=None, design=None, trim=None,
                      use_cache: bool = True, loop_closure: str = DEFAULT_LOOP_CLOSURE) -> Prepared:
     """``config``'s :class:`Prepared`: the :class:`FullCarParams` (``front``, ``rear``: corner
