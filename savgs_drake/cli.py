@@ -255,14 +255,17 @@ def _parser(with_schemes: bool = True):
                      help="write the torque-speed envelope plot here (.png, .svg or .pdf)")
     act.add_argument("--json", action="store_true")
     sim = sub.add_parser("simulate", help="simulate one scheme on one road and score it")
-    sim.add_argument("--car", choices=["quarter", "full"], default="quarter")
+    sim.add_argument("--car", choices=["quarter", "full", "vehicle"], default="quarter",
+                     help="quarter, full (the ride model) or vehicle (6-DOF body on Magic Formula "
+                          "tyres, steered and driven by a virtual driver; the full car's schemes)")
     sim.add_argument("--scheme", choices=names(), default=None, help=listed())
     sim.add_argument("--road", default=None,
                      help="quarter: sine | bump | random (default) | force-sine | force-random; "
                           "full: ISO 8608 class A..H (default A) | bump-left")
     sim.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
-                                             "brake-in-turn"], default=None,
-                     help="full car: a manoeuvre on the flat road instead of --road")
+                                             "brake-in-turn", "lane-change"], default=None,
+                     help="full car, vehicle: a manoeuvre on the flat road instead of --road "
+                          "(lane-change: ISO 3888-2, the vehicle only)")
     sim.add_argument("--lateral-acceleration-m-per-s2", type=_ranged(
         "--lateral-acceleration-m-per-s2", float, -10, 10), default=None,
                      help="steady-cornering, step-steer: the target a_y, 0.5 <= |a_y| <= 10 (default 5)")
@@ -826,7 +829,7 @@ def _checked_scheme(args, full_default="f-savgs"):
     from savgs_drake.diagrams import schemes
 
     scheme = args.scheme or ("qa-savgs" if args.car == "quarter" else full_default)
-    allowed = schemes.names(args.car)
+    allowed = schemes.names("full" if args.car == "vehicle" else args.car)
     if scheme not in allowed:
         raise ParameterError(f"--scheme = {scheme!r} is not one of {allowed} for --car {args.car}")
     return scheme
@@ -936,7 +939,9 @@ def _sweep(args):
 
 
 def _simulate(args):
-    if args.car == "full":
+    if args.car == "full" and args.manoeuvre == "lane-change":
+        raise ParameterError("--manoeuvre = 'lane-change' needs a car that steers: --car vehicle")
+    if args.car in ("full", "vehicle"):
         _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                       "roads) or the manoeuvre's own")
     scheme, road = _scheme_and_road(args)
@@ -969,14 +974,21 @@ def _simulate(args):
     from savgs_drake.studies.designs import prepare_full_car
     from savgs_drake.studies.full_car import simulate_full_car
 
+    config_class, prepare, simulate = FullCarConfig, prepare_full_car, simulate_full_car
+    if args.car == "vehicle":
+        from savgs_drake.diagrams.vehicle import VehicleConfig
+        from savgs_drake.studies.designs import prepare_vehicle
+        from savgs_drake.studies.vehicle import simulate_vehicle
+
+        config_class, prepare, simulate = VehicleConfig, prepare_vehicle, simulate_vehicle
     road_cfg = FullCarRoadConfig(kind=road, seed=args.seed or 0)
     if args.speed_kmh is not None:
         road_cfg.speed_kmh = args.speed_kmh
     if args.length_m is not None:
         road_cfg.length_m = args.length_m
-    cfg = FullCarConfig(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "",
-                        payload_kg=args.payload_kg, damper_scale=args.damper_scale,
-                        faults=tuple(args.fault or ()), supervise=args.supervise)
+    cfg = config_class(scheme=scheme, road=road_cfg, manoeuvre=args.manoeuvre or "",
+                       payload_kg=args.payload_kg, damper_scale=args.damper_scale,
+                       faults=tuple(args.fault or ()), supervise=args.supervise)
     from savgs_drake.diagrams import schemes
 
     if args.supervise and not schemes.get(scheme, "full").actuated:
@@ -985,8 +997,8 @@ def _simulate(args):
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
     cfg.validate()
     cfg.road.check_scored()
-    prepared = prepare_full_car(cfg, use_cache=not args.no_cache)
-    return simulate_full_car(cfg, prepared), prepared
+    prepared = prepare(cfg, use_cache=not args.no_cache)
+    return simulate(cfg, prepared), prepared
 
 
 _COMMANDS = {

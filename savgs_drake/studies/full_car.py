@@ -23,12 +23,17 @@ class FullCarRun:
     metrics: dict
 
 
-def simulate_full_car(config, prepared: Prepared, *, road=None) -> FullCarRun:
+def simulate_full_car(config, prepared: Prepared, *, road=None, make_diagram=None,
+                      manoeuvre_figures=None) -> FullCarRun:
     """Simulate a full-car scheme from the trim and compute the chapter-5 metrics. ``prepared``:
     the parameters, the car's trim and the scheme's design
     (:func:`savgs_drake.studies.designs.prepare_full_car` makes it); ``road``: another road System
-    (:func:`make_full_car_diagram`)."""
-    diagram, handles = make_full_car_diagram(config, prepared, road=road)
+    (:func:`make_full_car_diagram`). ``make_diagram`` and ``manoeuvre_figures`` (the car's
+    builder and its manoeuvre metrics, ``(manoeuvre, time_s, signals, trim) -> dict``): the full
+    car's by default, the vehicle's for :func:`savgs_drake.studies.vehicle.simulate_vehicle`."""
+    make_diagram = make_diagram or make_full_car_diagram
+    manoeuvre_figures = manoeuvre_figures or manoeuvre_metrics
+    diagram, handles = make_diagram(config, prepared, road=road)
     trim = prepared.trim
     context = diagram.CreateDefaultContext()
     handles.start(context)
@@ -44,7 +49,7 @@ def simulate_full_car(config, prepared: Prepared, *, road=None) -> FullCarRun:
         m["faults"] = [str(f) for f in config.faults]
         m.update(supervisor_report(handles.supervisor, context, CORNERS, handles.sensors.signals()))
     if handles.manoeuvre is not None:
-        m.update(manoeuvre_metrics(handles.manoeuvre, t, sig, trim))
+        m.update(manoeuvre_figures(handles.manoeuvre, t, sig, trim))
     m.update(mt.full_car_ride_metrics(t, sig, CORNERS))
     if handles.drives is None:
         m.update(power_mean_W=[0.0] * 4, power_peak_W=[0.0] * 4, limits_violated=False,

@@ -1,0 +1,115 @@
+"""Run a scheme on the vehicle and score it (``simulate --car vehicle``): the full car's ride
+metrics and the vehicle's handling figures."""
+
+import math
+
+import numpy as np
+
+from savgs_drake.diagrams.vehicle import make_vehicle_diagram
+from savgs_drake.params import GRAVITY_M_PER_S2, load_vehicle
+from savgs_drake.studies.full_car import FullCarRun, _peak, simulate_full_car
+from savgs_drake.systems.manoeuvre_sources import RADIUS_M
+
+RESPONSE_LEVEL = 0.9
+"""ISO 7401's response time: from 50 % of the steering-wheel step to this share of the steady
+yaw rate."""
+STEADY_WINDOW_S = 1.0
+
+
+def simulate_vehicle(config, prepared) -> FullCarRun:
+    """:func:`simulate_full_car` on the vehicle (``prepared``:
+    :func:`savgs_drake.studies.designs.prepare_vehicle`)."""
+    return simulate_full_car(config, prepared, make_diagram=make_vehicle_diagram,
+                             manoeuvre_figures=vehicle_manoeuvre_metrics)
+
+
+def lane_excursion_m(manoeuvre, signals, width_m) -> float:
+    """How far the body (the centre of mass's path +- half the width ``width_m``) leaves the
+    lanes of an ISO 3888-2 course at worst, m (<= 0: every gate passed)."""
+    x, y = signals["x_m"], signals["y_m"]
+    worst = -math.inf
+    for x0, x1, centre, width in manoeuvre.lanes:
+        inside = (x >= x0) & (x <= x1)
+        if inside.any():
+            worst = max(worst, float(np.max(np.abs(y[inside] - centre) + width_m / 2 - width / 2)))
+    return worst
+
+
+def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
+    """The handling figures of a vehicle manoeuvre (SI but angles in deg; roll and pitch from
+    the trim's pose, signed in Drake's axes: roll positive left side up, pitch nose down):
+
+    * every manoeuvre: ``yaw_rate_peak_rad_per_s``, ``sideslip_peak_deg`` (atan(v / u) of the
+      centre of mass), the measured ``lateral_acceleration_peak_m_per_s2`` and
+      ``longitudinal_acceleration_peak_m_per_s2``;
+    * a steady window (steady cornering, brake in a turn before braking):
+      ``roll_angle_steady_deg``, ``lateral_acceleration_steady_m_per_s2``; steady cornering also
+      ``understeer_gradient_deg_per_g``: (delta - L / R) / (a_y / g), delta the steering-wheel
+      angle over the ratio, R the radius driven (the centre of mass's);
+    * step steer: ``roll_angle_peak_deg``, ``lateral_acceleration_steady_m_per_s2`` (its last
+      second) and ``yaw_rate_response_time_s`` (ISO 7401);
+    * ``pitch_angle_peak_deg`` (accelerating), ``pitch_angle_peak_braking_deg`` (braking);
+    * lane change: ``lane_excursion_m`` (<= 0: every gate passed) and ``gates_passed``.
+    """
+    sig, t = signals, time_s
+    roll = np.degrees(sig["roll_angle_rad"] - trim.outputs["roll_rad"])
+    pitch = np.degrees(sig["pitch_angle_rad"] - trim.outputs["pitch_rad"])
+    u, v, r = sig["forward_speed_m_per_s"], sig["lateral_speed_m_per_s"], sig["yaw_rate_rad_per_s"]
+    ay, ax = sig["lateral_acceleration_m_per_s2"], sig["longitudinal_acceleration_m_per_s2"]
+    w = dict(manoeuvre.windows_s)
+    if manoeuvre.kind == "step-steer":
+        w["steady"] = (t[-1] - STEADY_WINDOW_S, t[-1])
+
+    def within(name):
+        lo, hi = w[name]
+        return (t >= lo) & (t <= hi)
+
+    moving = u > 1.0
+    out = {"manoeuvre": manoeuvre.kind, "yaw_rate_peak_rad_per_s": _peak(r),
+           "sideslip_peak_deg": _peak(np.degrees(np.arctan2(v[moving], u[moving]))) if moving.any()
+           else 0.0,
+           "lateral_acceleration_peak_m_per_s2": _peak(ay),
+           "longitudinal_acceleration_peak_m_per_s2": _peak(ax)}
+    if "steady" in w:
+        out["roll_angle_steady_deg"] = float(np.mean(roll[within("steady")]))
+        out["lateral_acceleration_steady_m_per_s2"] = float(np.mean(ay[within("steady")]))
+    if manoeuvre.kind == "steady-cornering":
+        steady = within("steady")
+        radius = float(np.mean(np.hypot(sig["x_m"][steady], np.abs(sig["y_m"][steady]) - RADIUS_M)))
+        delta = float(np.mean(sig["steering_wheel_angle_rad"][steady])) / manoeuvre.plan.steering_ratio
+        a_g = out["lateral_acceleration_steady_m_per_s2"] / GRAVITY_M_PER_S2
+        out["radius_driven_m"] = radius
+        out["understeer_gradient_deg_per_g"] = math.degrees(
+            abs(delta) - manoeuvre.plan.wheelbase_m / radius) / abs(a_g)
+    if manoeuvre.kind == "step-steer":
+        out["roll_angle_peak_deg"] = _peak(roll[within("transient")])
+        out["yaw_rate_response_time_s"] = yaw_rate_response_time_s(
+            t, sig["steering_wheel_angle_rad"], r)
+    if "acceleration" in w:
+        out["pitch_angle_peak_deg"] = _peak(pitch[within("acceleration")])
+    if "braking" in w:
+        out["pitch_angle_peak_braking_deg"] = _peak(pitch[within("braking")])
+        if manoeuvre.kind == "brake-in-turn":
+            out["roll_angle_peak_braking_deg"] = _peak(roll[within("braking")])
+    if manoeuvre.lanes:
+        vehicle = load_vehicle()
+        from savgs_drake.systems.corner_plant import TYRE_WIDTH_M
+        out["lane_excursion_m"] = lane_excursion_m(manoeuvre, sig,
+                                                   vehicle.track_front_m + TYRE_WIDTH_M)
+        out["gates_passed"] = bool(out["lane_excursion_m"] <= 0.0)
+    return out
+
+
+def yaw_rate_response_time_s(time_s, steering, yaw_rate):
+    """ISO 7401: from the instant the steering wheel is at half its final angle to the yaw rate's
+    first reaching ``RESPONSE_LEVEL`` of its steady value (the last second's mean); None if it
+    never does."""
+    final = float(np.mean(steering[time_s >= time_s[-1] - STEADY_WINDOW_S]))
+    steady = float(np.mean(yaw_rate[time_s >= time_s[-1] - STEADY_WINDOW_S]))
+    if final == 0 or steady == 0:
+        return None
+    half = np.nonzero(steering / final >= 0.5)[0]
+    reached = np.nonzero(yaw_rate / steady >= RESPONSE_LEVEL)[0]
+    if not len(half) or not len(reached):
+        return None
+    return float(time_s[reached[0]] - time_s[half[0]])
