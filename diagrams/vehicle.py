@@ -67,7 +67,7 @@ class VehicleParams(FullCarParams):
     dynamics: VehicleDynamics = None
 
     @classmethod
-    def load(cls, config: VehicleConfig, **kwargs) -> "VehicleParams":
+    def load(cls, config: VehicleConfig, **kwargs) -> VehicleParams:
         if not isinstance(config, VehicleConfig):
             raise TypeError(f"config = {type(config).__name__}: a VehicleConfig is needed")
         base = FullCarParams.load(config, **kwargs)

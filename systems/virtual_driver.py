@@ -33,7 +33,6 @@ import dataclasses as dc
 import math
 
 import numpy as np
-import pydrake.math
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from savgs_drake.systems._scalar import SCALARS, value_of

@@ -1,0 +1,95 @@
+"""The vehicle (6-DOF body on Magic Formula tyres, driven by its virtual driver) against the
+physics it must keep: rest, the full car's static loads, the linear single-track model in the
+linear range, the force balance in a turn, and the full car's ride."""
+
+import math
+
+import numpy as np
+import pytest
+from savgs_drake.analysis.trim import trim_full_car
+from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
+from savgs_drake.diagrams.vehicle import VehicleConfig
+from savgs_drake.studies.designs import prepare_full_car, prepare_vehicle
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.vehicle import simulate_vehicle
+from savgs_drake.systems.full_car_plant import CORNERS
+from savgs_drake.systems.vehicle_manoeuvres import linear_single_track
+from savgs_drake.systems.vehicle_plant import make_vehicle_plant
+
+from savgs_drake.params import load_vehicle, load_vehicle_dynamics
+
+
+def test_vehicle_rests_on_the_full_cars_tyre_loads():
+    """At rest the vehicle's trim is the full car's: the same heave, pitch and tyre loads (the
+    wheels' mass moved off the hubs, not lost), and every generalised acceleration zero."""
+    vehicle = trim_full_car(make_plant=make_vehicle_plant, model="vehicle")
+    car = trim_full_car()
+    for c in CORNERS:
+        assert vehicle.tyre_force_N[c] == pytest.approx(car.tyre_force_N[c], rel=1e-9)
+    assert vehicle.outputs["heave_m"] == pytest.approx(car.outputs["heave_m"], abs=1e-9)
+    assert vehicle.outputs["pitch_rad"] == pytest.approx(car.outputs["pitch_rad"], abs=1e-9)
+    assert vehicle.acceleration_residual < 1e-6
+
+
+@pytest.fixture(scope="module")
+def step_steer_2():
+    cfg = VehicleConfig(scheme="passive", manoeuvre="step-steer",
+                        road=FullCarRoadConfig(kind="flat"), lateral_acceleration_m_per_s2=2.0)
+    return simulate_vehicle(cfg, prepare_vehicle(cfg))
+
+
+def test_linear_range_agrees_with_the_single_track_model(step_steer_2):
+    """In the linear range (a_y = 2 m/s^2 at 100 km/h) the steady a_y and yaw rate for the
+    steering held are within 10 % of the single-track model built from the vehicle (axle
+    cornering stiffnesses from the Magic Formula's slope at the static loads); the lateral tyre
+    forces carry m a_y within 1 %."""
+    s, t = step_steer_2.signals, step_steer_2.time_s
+    last = t > t[-1] - 1.0
+    model = linear_single_track(load_vehicle(), load_vehicle_dynamics())
+    u = float(np.mean(s["forward_speed_m_per_s"][last]))
+    delta = float(np.mean(s["steering_wheel_angle_rad"][last])) / model.steering_ratio
+    ay_linear = delta / (model.a_m + model.b_m) * u**2 / (1 + u**2 * model.understeer_gradient_rad_per_m_per_s2()
+                                                          / (model.a_m + model.b_m))
+    ay = float(np.mean(s["lateral_acceleration_m_per_s2"][last]))
+    r = float(np.mean(s["yaw_rate_rad_per_s"][last]))
+    assert ay == pytest.approx(ay_linear, rel=0.10)
+    assert r == pytest.approx(ay_linear / u, rel=0.10)
+    lateral = sum(s[f"{c}_tyre_lateral_force_N"][last] for c in CORNERS)
+    assert float(np.mean(lateral)) == pytest.approx(model.mass_kg * ay, rel=0.01)
+
+
+def test_step_steer_figures(step_steer_2):
+    """Left turn: the body rolls left side up, the yaw rate answers within a second (ISO 7401's
+    90 % time), the car slips outwards at the centre of mass (negative sideslip)."""
+    m = step_steer_2.metrics
+    assert m["roll_angle_steady_deg"] > 0
+    assert 0.05 < m["yaw_rate_response_time_s"] < 1.0
+    assert m["sideslip_peak_deg"] < 0
+    assert m["yaw_rate_peak_rad_per_s"] > 0
+
+
+def test_ride_on_road_a_is_the_full_cars():
+    """Straight on ISO road A at 100 km/h (the same corners, the same seed), the passive vehicle's
+    heave, pitch and roll (angles and accelerations, rms) are within 5 % of the full car's."""
+    runs = {}
+    for car, config, prepare, simulate in (
+            ("full", FullCarConfig, prepare_full_car, simulate_full_car),
+            ("vehicle", VehicleConfig, prepare_vehicle, simulate_vehicle)):
+        cfg = config(scheme="passive", road=FullCarRoadConfig(kind="A", seed=0, length_m=150.0))
+        runs[car] = simulate(cfg, prepare(cfg))
+    for key in ("heave_m", "pitch_angle_rad", "roll_angle_rad", "heave_acceleration_m_per_s2",
+                "pitch_acceleration_rad_per_s2", "roll_acceleration_rad_per_s2"):
+        a, b = (np.std(runs[c].signals[key][runs[c].time_s > 0.5]) for c in ("full", "vehicle"))
+        assert b == pytest.approx(a, rel=0.05), key
+
+
+def test_a_left_turn_on_the_circle_holds_its_radius():
+    """ISO 4138 constant radius at 5 m/s^2: the driver holds the 100 m circle (within 2 %), the
+    steady a_y is the target's within 5 %, and the car understeers (positive gradient)."""
+    cfg = VehicleConfig(scheme="passive", manoeuvre="steady-cornering",
+                        road=FullCarRoadConfig(kind="flat"), lateral_acceleration_m_per_s2=5.0)
+    m = simulate_vehicle(cfg, prepare_vehicle(cfg)).metrics
+    assert m["radius_driven_m"] == pytest.approx(100.0, rel=0.02)
+    assert m["lateral_acceleration_steady_m_per_s2"] == pytest.approx(5.0, rel=0.05)
+    assert m["understeer_gradient_deg_per_g"] > 0
+    assert math.isfinite(m["roll_angle_steady_deg"]) and m["roll_angle_steady_deg"] > 0
