@@ -6,17 +6,17 @@ import math
 
 import numpy as np
 import pytest
-from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.diagrams.vehicle import VehicleConfig
-from savgs_drake.studies.designs import prepare_full_car, prepare_vehicle
-from savgs_drake.studies.full_car import simulate_full_car
-from savgs_drake.studies.vehicle import simulate_vehicle
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.vehicle_manoeuvres import linear_single_track
 from savgs_drake.systems.vehicle_plant import make_vehicle_plant
 
+from savgs_drake.analysis.trim import trim_full_car
 from savgs_drake.params import load_vehicle, load_vehicle_dynamics
+from savgs_drake.studies.designs import prepare_full_car, prepare_vehicle
+from savgs_drake.studies.full_car import simulate_full_car
+from savgs_drake.studies.vehicle import simulate_vehicle
 
 
 def test_vehicle_rests_on_the_full_cars_tyre_loads():
@@ -48,8 +48,8 @@ def test_linear_range_agrees_with_the_single_track_model(step_steer_2):
     model = linear_single_track(load_vehicle(), load_vehicle_dynamics())
     u = float(np.mean(s["forward_speed_m_per_s"][last]))
     delta = float(np.mean(s["steering_wheel_angle_rad"][last])) / model.steering_ratio
-    ay_linear = delta / (model.a_m + model.b_m) * u**2 / (1 + u**2 * model.understeer_gradient_rad_per_m_per_s2()
-                                                          / (model.a_m + model.b_m))
+    # The model's steady state: delta = (L / u^2 + K) a_y.
+    ay_linear = delta / ((model.a_m + model.b_m) / u**2 + model.understeer_gradient_rad_per_m_per_s2())
     ay = float(np.mean(s["lateral_acceleration_m_per_s2"][last]))
     r = float(np.mean(s["yaw_rate_rad_per_s"][last]))
     assert ay == pytest.approx(ay_linear, rel=0.10)
