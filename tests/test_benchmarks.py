@@ -46,3 +46,10 @@ def test_systems_benchmark_times_every_python_system():
     for key in ("suspension_forces_us", "link_drives_us", "inner_loop_law_x4_us",
                 "link_conversion_us", "attitude_pid_us"):
         assert out[key] > 0.0, key
+
+
+def test_vehicle_benchmark_reports_both_cars_and_their_ratio():
+    out = _load("bench_vehicle").run(length_m=10.0, repeats=1, schemes=("passive",))
+    assert out["vehicle_passive_sim_s_per_wall_s"] > 0.0
+    assert out["vehicle_over_full_car_wall_time_passive"] == pytest.approx(
+        out["full_car_passive_sim_s_per_wall_s"] / out["vehicle_passive_sim_s_per_wall_s"])
