@@ -1009,3 +1009,8 @@ class VehicleDynamics:
 def load_vehicle_dynamics(path: str | Path | None = None) -> VehicleDynamics:
     """``vehicle_dynamics.yaml`` unless ``path``."""
     return load_model_yaml(VehicleDynamics, path, "vehicle_dynamics")
+
+
+def load_magic_formula_tyre(path: str | Path | None = None) -> MagicFormulaTyre:
+    """``tyre_mf_205_60r15.yaml`` unless ``path``."""
+    return load_model_yaml(MagicFormulaTyre, path, "tyre_mf_205_60r15")

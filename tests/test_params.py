@@ -11,9 +11,11 @@ from savgs_drake.params import (
     load_corner_from_string,
     load_fuzzy_blend,
     load_inner_loop,
+    load_magic_formula_tyre,
     load_road_sensor,
     load_single_track,
     load_vehicle,
+    load_vehicle_dynamics,
     models_dir,
 )
 from savgs_drake.synthesis.h2_design import load_h2_weights
@@ -47,6 +49,8 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "h2_preview_full_car": load_preview_params,
     "mpc_quarter_car": load_mpc_params,
     "road_sensor": load_road_sensor,
+    "vehicle_dynamics": load_vehicle_dynamics,
+    "tyre_mf_205_60r15": load_magic_formula_tyre,
 }
 
 
