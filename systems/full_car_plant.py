@@ -151,6 +151,94 @@ def render_body_sdf(vehicle: Vehicle, template: str = "gt_body.sdf") -> str:
         shell_width=repr(width), shell_height=repr(0.5))
 
 
+@dc.dataclass
+class CarStart:
+    """A car's plant as :func:`start_car` leaves it: the body parsed, nothing else yet."""
+
+    vehicle: Vehicle
+    params: dict
+    """Per axle, the corners with the full car's loads (:func:`full_car_corner_params`)."""
+    loaded: Vehicle
+    """``vehicle`` with the payload."""
+    layout: dict
+    builder: object
+    plant: object
+    scene_graph: object
+    parser: object
+    body: object
+
+
+def start_car(vehicle, front, rear, *, link_drive, damper_model, time_step_s, payload_kg,
+              body_template: str = "gt_body.sdf") -> CarStart:
+    """The arguments checked and a discrete SAP plant with the body of ``body_template`` parsed
+    (the full car's and the vehicle's builders start alike)."""
+    if link_drive not in LINK_DRIVES:
+        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
+    if damper_model not in DAMPER_MODELS:
+        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
+    vehicle = (vehicle or load_vehicle()).validate()
+    params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
+    loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
+    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
+    parser = Parser(plant)
+    parser.AddModelsFromString(render_body_sdf(loaded, body_template), "sdf")
+    return CarStart(vehicle, params, loaded, corner_layout(vehicle), builder, plant, scene_graph,
+                    parser, plant.GetBodyByName("body"))
+
+
+def add_corner(car: CarStart, name: str, p: Corner, *, link_drive: str, loop_closure: str,
+               sdf_params: Corner | None = None):
+    """Corner ``name`` (parameters ``p``; its SDF rendered from ``sdf_params``, ``p`` unless
+    given) welded to the body with its chassis frame S on the ground below the wheel centre, y
+    outward (turned 180 deg about the vertical on the right). Returns its model instance."""
+    plant = car.plant
+    (inst,) = car.parser.AddModelsFromString(render_sdf(
+        sdf_params or p, link_drive=link_drive, mounted=True, model_name=name,
+        loop_closure=loop_closure), "sdf")
+    add_loop_closure(plant, inst, p, loop_closure)
+    x, y = car.layout[name]
+    R = RotationMatrix() if y > 0 else RotationMatrix.MakeZRotation(math.pi)
+    plant.WeldFrames(car.body.body_frame(), plant.GetBodyByName("chassis", inst).body_frame(),
+                     RigidTransform(R, [x, y, -car.vehicle.cm_height_m]))
+    return inst
+
+
+def add_suspension(car: CarStart, instances, geometry, damper_model, body_joints, corner_joints):
+    """After ``Finalize``: ``(q_index, v_index, forces)``, the position and velocity index of
+    each of ``body_joints`` and of each corner's ``corner_joints`` it has (as ``corner/joint``),
+    and the four corners' :class:`SuspensionForces` on the plant's state."""
+    plant, vehicle = car.plant, car.vehicle
+    q_index = {j: plant.GetJointByName(j).position_start() for j in body_joints}
+    v_index = {j: plant.GetJointByName(j).velocity_start() for j in body_joints}
+    for name in CORNERS:
+        for j in corner_joints:
+            if not plant.HasJointNamed(j, instances[name]):
+                continue  # the upper wishbone with the bushing loop closure, a rear steer
+            joint = plant.GetJointByName(j, instances[name])
+            q_index[f"{name}/{j}"] = joint.position_start()
+            v_index[f"{name}/{j}"] = joint.velocity_start()
+    free = {axle: spring_free_length(rigid_corner_plant(p), CornerGeometry.from_params(p), p)[0]
+            for axle, p in car.params.items()}
+    linkages = []
+    for name in CORNERS:
+        x, y = car.layout[name]
+        mount = Mount(heave_q=q_index["heave"], heave_v=v_index["heave"],
+                      pitch_q=q_index["pitch"], pitch_v=v_index["pitch"],
+                      roll_q=q_index["roll"], roll_v=v_index["roll"],
+                      p_BS=(x, y, -vehicle.cm_height_m), mirror=1.0 if y > 0 else -1.0,
+                      body_height_m=vehicle.cm_height_m)
+        axle = name.split("_")[0]
+        linkages.append(corner_linkage(plant, instances[name], car.params[axle], geometry[name],
+                                       free[axle], damper_model, mount))
+    forces = car.builder.AddNamedSystem("suspension_forces", SuspensionForces(
+        linkages, plant.num_positions(), plant.num_velocities()))
+    car.builder.Connect(plant.get_state_output_port(), forces.GetInputPort("state"))
+    return q_index, v_index, forces
+
+
 def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corner = None, *,
                         link_drive: str = "torque", damper_model: str = "linear",
                         time_step_s: float = DEFAULT_TIME_STEP_S,
@@ -160,63 +248,19 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     (:func:`savgs_drake.systems.corner_plant.render_sdf`). ``payload_kg``: extra mass at the sprung
     centre of mass that the springs were not set for (their free lengths stay ``vehicle``'s, so
     the car sits lower; the D'Alembert loads of manoeuvres carry it)."""
-    if link_drive not in LINK_DRIVES:
-        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
-    if damper_model not in DAMPER_MODELS:
-        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
-    vehicle = (vehicle or load_vehicle()).validate()
-    params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
-    loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
-    layout = corner_layout(vehicle)
-    builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
-    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
-    parser = Parser(plant)
-    parser.AddModelsFromString(render_body_sdf(loaded), "sdf")
-    body = plant.GetBodyByName("body")
+    car = start_car(vehicle, front, rear, link_drive=link_drive, damper_model=damper_model,
+                    time_step_s=time_step_s, payload_kg=payload_kg)
+    vehicle, params, loaded, layout = car.vehicle, car.params, car.loaded, car.layout
+    builder, plant, scene_graph = car.builder, car.plant, car.scene_graph
     instances, geometry = {}, {}
     for name in CORNERS:
         p = params[name.split("_")[0]]
-        (inst,) = parser.AddModelsFromString(render_sdf(
-            p, link_drive=link_drive, mounted=True, model_name=name, loop_closure=loop_closure), "sdf")
-        add_loop_closure(plant, inst, p, loop_closure)
-        instances[name] = inst
+        instances[name] = add_corner(car, name, p, link_drive=link_drive, loop_closure=loop_closure)
         geometry[name] = CornerGeometry.from_params(p)
-        x, y = layout[name]
-        # Corner frame S: on the ground below the wheel centre, y outward (turned 180 deg on the right).
-        R = RotationMatrix() if y > 0 else RotationMatrix.MakeZRotation(math.pi)
-        X_BS = RigidTransform(R, [x, y, -vehicle.cm_height_m])
-        plant.WeldFrames(body.body_frame(), plant.GetBodyByName("chassis", inst).body_frame(), X_BS)
     plant.SetUseSampledOutputPorts(False)
     plant.Finalize()
-
-    free = {axle: spring_free_length(rigid_corner_plant(params[axle]), CornerGeometry.from_params(
-        params[axle]), params[axle])[0] for axle in params}
-    q_index = {j: plant.GetJointByName(j).position_start() for j in BODY_JOINTS}
-    v_index = {j: plant.GetJointByName(j).velocity_start() for j in BODY_JOINTS}
-    for name in CORNERS:
-        for j in CORNER_JOINTS:
-            if not plant.HasJointNamed(j, instances[name]):
-                continue  # the upper wishbone with the bushing loop closure
-            joint = plant.GetJointByName(j, instances[name])
-            q_index[f"{name}/{j}"] = joint.position_start()
-            v_index[f"{name}/{j}"] = joint.velocity_start()
-    linkages = []
-    for name in CORNERS:
-        x, y = layout[name]
-        mount = Mount(heave_q=q_index["heave"], heave_v=v_index["heave"],
-                      pitch_q=q_index["pitch"], pitch_v=v_index["pitch"],
-                      roll_q=q_index["roll"], roll_v=v_index["roll"],
-                      p_BS=(x, y, -vehicle.cm_height_m), mirror=1.0 if y > 0 else -1.0,
-                      body_height_m=vehicle.cm_height_m)
-        axle = name.split("_")[0]
-        linkages.append(corner_linkage(plant, instances[name], params[axle], geometry[name],
-                                       free[axle], damper_model, mount))
-    forces = builder.AddNamedSystem("suspension_forces", SuspensionForces(
-        linkages, plant.num_positions(), plant.num_velocities()))
-    builder.Connect(plant.get_state_output_port(), forces.GetInputPort("state"))
-
+    q_index, v_index, forces = add_suspension(car, instances, geometry, damper_model, BODY_JOINTS,
+                                              CORNER_JOINTS)
     nq, nv = plant.num_positions(), plant.num_velocities()
     handles = FullCarHandles(vehicle, params, plant, layout, instances, geometry, forces,
                              link_drive, damper_model, time_step_s, loop_closure, q_index, v_index)

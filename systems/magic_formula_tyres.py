@@ -181,17 +181,17 @@ def _phi(a, o):
 @dc.dataclass(frozen=True)
 class TyreMount:
     """Where one tyre sits in the plant: the spinning wheel's and its carrier's body indices,
-    the axle in the carrier frame pointing to the vehicle's left, the wheel's radius and spin
-    inertia, and its rolling-radius loss."""
+    its side, the wheel's radius and spin inertia, and its rolling-radius loss. The axle is the
+    carrier frame's y axis (the corner's outward one)."""
 
     wheel_body: int
     carrier_body: int
-    axle_left_in_carrier: tuple
+    side: float
+    """+1 on the left, -1 on the right: the axle to the vehicle's left is side x the carrier's y,
+    and a right-hand tyre is the data set's mirrored (as MF-Tyre's TYRESIDE)."""
     radius_m: float
     spin_inertia_kg_m2: float
     rolling_radius_loss: float
-    side: float = 1.0
-    """+1 on the left, -1 on the right (the tyre mirrored, as MF-Tyre's TYRESIDE)."""
 
 
 @TemplateSystem.define("MagicFormulaTyres_", T_list=SCALARS)
@@ -238,8 +238,7 @@ def MagicFormulaTyres_(T):
                 X_C = poses[m.carrier_body]
                 V_C, V_W = velocities[m.carrier_body], velocities[m.wheel_body]
                 R = X_C.rotation().matrix().tolist()
-                ay_ = m.axle_left_in_carrier[1]  # the axle is the carrier's +-y axis
-                axle = (R[0][1] * ay_, R[1][1] * ay_, R[2][1] * ay_)
+                axle = (R[0][1] * m.side, R[1][1] * m.side, R[2][1] * m.side)
                 # Heading: horizontal, normal to the axle (axle x up); left: up x heading.
                 hx, hy = axle[1], -axle[0]
                 norm = sqrt(hx * hx + hy * hy)

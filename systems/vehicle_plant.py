@@ -47,26 +47,12 @@ from __future__ import annotations
 
 import copy
 import dataclasses as dc
-import math
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import RevoluteJoint, SpatialInertia, UnitInertia
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import FixedOffsetFrame, RevoluteJoint, SpatialInertia, UnitInertia
 from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain
-from savgs_drake.systems.corner_plant import (
-    DEFAULT_LOOP_CLOSURE,
-    DEFAULT_TIME_STEP_S,
-    LINK_DRIVES,
-    CornerGeometry,
-    add_loop_closure,
-    corner_linkage,
-    render_sdf,
-    rigid_corner_plant,
-    spring_free_length,
-)
+from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, DEFAULT_TIME_STEP_S, CornerGeometry
 from savgs_drake.systems.full_car_plant import (
     BODY_JOINTS,
     CORNER_JOINTS,
@@ -74,25 +60,20 @@ from savgs_drake.systems.full_car_plant import (
     FullCarHandles,
     _add_link_inputs,
     _export_outputs,
-    corner_layout,
-    full_car_corner_params,
-    render_body_sdf,
+    add_corner,
+    add_suspension,
+    start_car,
 )
 from savgs_drake.systems.magic_formula_tyres import SIGNALS as TYRE_SIGNALS
 from savgs_drake.systems.magic_formula_tyres import MagicFormulaTyres, TyreMount
-from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces
 from savgs_drake.systems.vehicle_loads import VehicleLayout, VehicleLoads
 from savgs_drake.systems.vehicle_motion import VehicleMotion
 
 from savgs_drake.params import (
-    GRAVITY_M_PER_S2,
     Corner,
     Vehicle,
     VehicleDynamics,
-    load_corner,
-    load_vehicle,
     load_vehicle_dynamics,
-    varied_vehicle,
 )
 
 PLANAR_JOINTS = ("x", "y", "yaw")
@@ -136,39 +117,22 @@ def make_vehicle_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corn
     """Build the vehicle. Returns ``(diagram, handles)`` (:class:`VehicleHandles`). Defaults as
     :func:`make_full_car_plant`'s, and ``vehicle_dynamics.yaml``; ``friction`` scales the tyres'
     friction coefficients (the road's grip; 1 = the tyre as measured)."""
-    if link_drive not in LINK_DRIVES:
-        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
-    if damper_model not in DAMPER_MODELS:
-        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
-    vehicle = (vehicle or load_vehicle()).validate()
     dynamics = (dynamics or load_vehicle_dynamics()).validate()
     tyre = dynamics.tyre()
-    params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
-    loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
-    layout = corner_layout(vehicle)
-    builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="sap"), builder)
-    plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
-    parser = Parser(plant)
-    parser.AddModelsFromString(render_body_sdf(loaded, "gt_vehicle_body.sdf"), "sdf")
-    body = plant.GetBodyByName("body")
+    car = start_car(vehicle, front, rear, link_drive=link_drive, damper_model=damper_model,
+                    time_step_s=time_step_s, payload_kg=payload_kg,
+                    body_template="gt_vehicle_body.sdf")
+    vehicle, params, builder, plant = car.vehicle, car.params, car.builder, car.plant
     wheel = dynamics.wheel
     instances, geometry, steer, spin, carriers, wheels = {}, {}, [], [], {}, {}
     for name in CORNERS:
         axle = name.split("_")[0]
         p = params[axle]
         removed = wheel.mass_kg + (KNUCKLE_MASS_KG if axle == "front" else 0.0)
-        (inst,) = parser.AddModelsFromString(render_sdf(
-            _hub_params(p, removed), link_drive=link_drive, mounted=True, model_name=name,
-            loop_closure=loop_closure), "sdf")
-        add_loop_closure(plant, inst, p, loop_closure)
-        instances[name] = inst
+        inst = instances[name] = add_corner(car, name, p, link_drive=link_drive,
+                                            loop_closure=loop_closure,
+                                            sdf_params=_hub_params(p, removed))
         g = geometry[name] = CornerGeometry.from_params(p)
-        x, y = layout[name]
-        R = RotationMatrix() if y > 0 else RotationMatrix.MakeZRotation(math.pi)
-        plant.WeldFrames(body.body_frame(), plant.GetBodyByName("chassis", inst).body_frame(),
-                         RigidTransform(R, [x, y, -vehicle.cm_height_m]))
         hub = plant.GetBodyByName("hub", inst)
         radius = p.tyre.radius_m
         carrier = hub
@@ -177,75 +141,51 @@ def make_vehicle_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corn
             knuckle = plant.AddRigidBody("knuckle", inst, _disc(KNUCKLE_MASS_KG, radius))
             kingpin = (g.D - g.B) / np.linalg.norm(g.D - g.B)
             joint = plant.AddJoint(RevoluteJoint(
-                "steer", plant.AddFrame(_fixed(hub, at_H, "kingpin")), knuckle.body_frame(),
-                kingpin))
+                "steer", plant.AddFrame(FixedOffsetFrame("kingpin", hub.body_frame(), at_H)),
+                knuckle.body_frame(), kingpin))
             steer.append(joint)
             carrier = knuckle
             parent = knuckle.body_frame()
         else:
-            parent = plant.AddFrame(_fixed(hub, at_H, "axle"))
+            parent = plant.AddFrame(FixedOffsetFrame("axle", hub.body_frame(), at_H))
         w = plant.AddRigidBody("wheel", inst, _disc(wheel.mass_kg, radius, wheel.spin_inertia_kg_m2))
-        left = np.array([0.0, 1.0 if y > 0 else -1.0, 0.0])  # the vehicle's left, in frame S
+        left = np.array([0.0, _side(car.layout, name), 0.0])  # the vehicle's left, in frame S
         spin.append(plant.AddJoint(RevoluteJoint("wheel_spin", parent, w.body_frame(), left)))
         carriers[name], wheels[name] = carrier, w
     plant.SetUseSampledOutputPorts(False)
     plant.Finalize()
-
-    free = {axle: spring_free_length(rigid_corner_plant(params[axle]), CornerGeometry.from_params(
-        params[axle]), params[axle])[0] for axle in params}
-    joints = PLANAR_JOINTS + BODY_JOINTS
-    q_index = {j: plant.GetJointByName(j).position_start() for j in joints}
-    v_index = {j: plant.GetJointByName(j).velocity_start() for j in joints}
-    for name in CORNERS:
-        for j in CORNER_JOINTS + ("steer", "wheel_spin"):
-            if plant.HasJointNamed(j, instances[name]):
-                joint = plant.GetJointByName(j, instances[name])
-                q_index[f"{name}/{j}"] = joint.position_start()
-                v_index[f"{name}/{j}"] = joint.velocity_start()
-    linkages = []
-    for name in CORNERS:
-        x, y = layout[name]
-        mount = Mount(heave_q=q_index["heave"], heave_v=v_index["heave"],
-                      pitch_q=q_index["pitch"], pitch_v=v_index["pitch"],
-                      roll_q=q_index["roll"], roll_v=v_index["roll"],
-                      p_BS=(x, y, -vehicle.cm_height_m), mirror=1.0 if y > 0 else -1.0,
-                      body_height_m=vehicle.cm_height_m)
-        axle = name.split("_")[0]
-        linkages.append(corner_linkage(plant, instances[name], params[axle], geometry[name],
-                                       free[axle], damper_model, mount))
+    q_index, v_index, forces = add_suspension(car, instances, geometry, damper_model,
+                                              PLANAR_JOINTS + BODY_JOINTS,
+                                              CORNER_JOINTS + ("steer", "wheel_spin"))
     nq, nv = plant.num_positions(), plant.num_velocities()
-    forces = builder.AddNamedSystem("suspension_forces", SuspensionForces(linkages, nq, nv))
-    builder.Connect(plant.get_state_output_port(), forces.GetInputPort("state"))
-    handles = VehicleHandles(vehicle, params, plant, layout, instances, geometry, forces,
+    handles = VehicleHandles(vehicle, params, plant, car.layout, instances, geometry, forces,
                              link_drive, damper_model, time_step_s, loop_closure, q_index, v_index,
                              dynamics=dynamics, steer_joints=tuple(steer), spin_joints=tuple(spin))
     _add_tyres(builder, plant, handles, tyre, carriers, wheels, friction)
-    _add_loads(builder, plant, handles, loaded)
+    _add_loads(builder, plant, handles, car.loaded)
     _add_link_inputs(builder, plant, params, handles)
     _export_outputs(builder, plant, handles, nq, nv)
     _export_vehicle_outputs(builder, plant, handles)
-    builder.ExportOutput(scene_graph.get_query_output_port(), "geometry_query")
+    builder.ExportOutput(car.scene_graph.get_query_output_port(), "geometry_query")
     diagram = builder.Build()
     diagram.set_name("savgs_vehicle")
     return diagram, handles
 
 
-def _fixed(body, X, name):
-    from pydrake.multibody.tree import FixedOffsetFrame
-    return FixedOffsetFrame(name, body.body_frame(), X)
+def _side(layout, name) -> float:
+    """+1 for a left corner, -1 for a right one."""
+    return 1.0 if layout[name][1] > 0 else -1.0
 
 
 def _add_tyres(builder, plant, handles, tyre, carriers, wheels, friction):
     mounts = []
     for name in CORNERS:
         p = handles.corner_params[name.split("_")[0]]
-        y = handles.layout[name][1]
         mounts.append(TyreMount(
             wheel_body=int(wheels[name].index()), carrier_body=int(carriers[name].index()),
-            axle_left_in_carrier=(0.0, 1.0 if y > 0 else -1.0, 0.0), radius_m=p.tyre.radius_m,
+            side=_side(handles.layout, name), radius_m=p.tyre.radius_m,
             spin_inertia_kg_m2=handles.dynamics.wheel.spin_inertia_kg_m2,
-            rolling_radius_loss=handles.dynamics.wheel.rolling_radius_loss,
-            side=1.0 if y > 0 else -1.0))
+            rolling_radius_loss=handles.dynamics.wheel.rolling_radius_loss))
     tyres = builder.AddNamedSystem("tyres", MagicFormulaTyres(tyre, mounts, handles.time_step_s,
                                                               friction))
     builder.Connect(plant.get_body_poses_output_port(), tyres.GetInputPort("body_poses"))
