@@ -33,13 +33,16 @@ def value_of(x):
     return float(x.value()) if hasattr(x, "value") else float(x)
 
 
-def declare_cached(system, description, fn):
+def declare_cached(system, description, fn, *, time: bool = False):
     """A cache entry holding ``fn(context)`` (any Python object), recomputed only when an input or
-    the state changes: several output ports and events can share one computation."""
+    the state changes (and the time, with ``time``): several output ports and events can share
+    one computation."""
 
     def calc(context, abstract_value):
         abstract_value.set_value(fn(context))
 
+    tickets = {system.all_input_ports_ticket(), system.all_state_ticket()}
+    if time:
+        tickets.add(system.time_ticket())
     return system.DeclareCacheEntry(
-        description, ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=calc),
-        {system.all_input_ports_ticket(), system.all_state_ticket()})
+        description, ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=calc), tickets)

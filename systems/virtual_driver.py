@@ -10,7 +10,8 @@
     - drive_torque_Nm       (request, both rear wheels)
     - brake_torque_Nm       (request, all four wheels)
 
-Discrete state (one step h): the speed error's integral and the steering wheel's held angle.
+Discrete state (one step h): the speed error's integral and the steering wheel's last angle
+(what it is held at).
 
 * **Speed:** the wheel torque m_e R (a_ref + k_p e + k_i int e), e = U_ref - u, with the plan's
   reference speed U_ref(t) and acceleration a_ref(t) (feed-forward), m_e the vehicle's mass with
@@ -35,7 +36,7 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, value_of
+from savgs_drake.systems._scalar import SCALARS, declare_cached, value_of
 
 
 @dc.dataclass(frozen=True)
@@ -74,8 +75,8 @@ class DriverPlan:
     def steering_at(self, t: float) -> float:
         return float(np.interp(t, self.time_s, self.steering_wheel_angle_rad))
 
-    def pursuit_steer(self, x, y, yaw, u) -> tuple:
-        """(road-wheel angle of pure pursuit, lateral distance from the path) at the pose (values)."""
+    def pursuit_steer(self, x, y, yaw, u) -> float:
+        """The road-wheel angle of pure pursuit at the pose (values)."""
         path = self.path_xy
         d2 = (path[:, 0] - x) ** 2 + (path[:, 1] - y) ** 2
         i = int(np.argmin(d2))
@@ -86,11 +87,7 @@ class DriverPlan:
         dx, dy = path[j, 0] - x, path[j, 1] - y
         eta = math.atan2(dy, dx) - yaw
         dist = math.hypot(dx, dy)
-        # Signed offset: positive with the path to the car's left.
-        ni = min(i + 1, len(path) - 1)
-        tx, ty = path[ni, 0] - path[max(ni - 1, 0), 0], path[ni, 1] - path[max(ni - 1, 0), 1]
-        offset = ((x - path[i, 0]) * -ty + (y - path[i, 1]) * tx) / max(math.hypot(tx, ty), 1e-9)
-        return math.atan2(2 * self.wheelbase_m * math.sin(eta), max(dist, 1e-3)), -offset
+        return math.atan2(2 * self.wheelbase_m * math.sin(eta), max(dist, 1e-3))
 
 
 @TemplateSystem.define("VirtualDriver_", T_list=SCALARS)
@@ -101,57 +98,52 @@ def VirtualDriver_(T):
             self._args = (plan, float(time_step_s))
             self.plan, self.h = plan, float(time_step_s)
             self._motion = self.DeclareVectorInputPort("vehicle_kinematics", 6)
-            # [speed error integral, held steering-wheel angle]
+            # [speed error integral, last (held) steering-wheel angle]
             self.DeclareDiscreteState(BasicVector_[T](np.zeros(2)))
             self.DeclarePeriodicDiscreteUpdateEvent(self.h, 0.0, self._update)
-            self.DeclareVectorOutputPort("steering_wheel_angle_rad", 1, self._calc_steer)
-            self.DeclareVectorOutputPort("drive_torque_Nm", 1, self._calc_drive)
-            self.DeclareVectorOutputPort("brake_torque_Nm", 1, self._calc_brake)
+            # One evaluation per step for the three outputs and the update (the path search and
+            # the references' interpolation are the costly part).
+            self._cache = declare_cached(self, "driver commands", self._commands, time=True)
+            for k, name in enumerate(("steering_wheel_angle_rad", "drive_torque_Nm",
+                                      "brake_torque_Nm")):
+                self.DeclareVectorOutputPort(name, 1, self._output(k))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
 
-        def _wheel_torque(self, context):
+        def _commands(self, context):
+            """(steering-wheel angle, drive request, brake request, wheel torque, speed error)."""
             p = self.plan
             t = context.get_time()
-            u = self._motion.Eval(context)[3]
-            integral = context.get_discrete_state(0).value()[0]
-            e = float(np.interp(t, p.time_s, p.speed_m_per_s)) - u
+            m = self._motion.Eval(context)
+            integral, held = context.get_discrete_state(0).value()
+            e = float(np.interp(t, p.time_s, p.speed_m_per_s)) - m[3]
             a = float(np.interp(t, p.time_s, p.acceleration_m_per_s2))
             torque = p.mass_kg * p.rolling_radius_m * (
                 a + p.speed_gain_per_s * e + p.speed_integral_gain_per_s2 * integral)
-            return torque, e
-
-        def _steer(self, context):
-            p, t = self.plan, context.get_time()
             if t >= p.hold_steering_from_s:
-                return context.get_discrete_state(0).value()[1]
-            if p.path_xy is None:
-                return p.steering_at(t) + 0.0 * self._motion.Eval(context)[0]
-            m = self._motion.Eval(context)
-            delta, _ = p.pursuit_steer(*(value_of(m[k]) for k in (0, 1, 2, 3)))
-            return p.steering_ratio * delta + 0.0 * m[0]
+                steer = held
+            elif p.path_xy is None:
+                steer = p.steering_at(t) + 0.0 * m[0]
+            else:
+                steer = p.steering_ratio * p.pursuit_steer(*(value_of(m[k]) for k in range(4))) \
+                    + 0.0 * m[0]
+            zero = 0.0 * torque
+            return (steer, torque if torque > 0 else zero, -torque if torque < 0 else zero,
+                    torque, e)
 
         def _update(self, context, state):
-            torque, e = self._wheel_torque(context)
+            steer, _, _, torque, e = self._cache.Eval(context)
             integral = context.get_discrete_state(0).value()[0]
             saturated = (torque > self.plan.max_drive_torque_Nm and e > 0) or \
                 (-torque > self.plan.max_brake_torque_Nm and e < 0)
-            steer = self._steer(context)
-            held = steer if context.get_time() < self.plan.hold_steering_from_s else \
-                context.get_discrete_state(0).value()[1]
-            state.set_value(0, np.array([integral if saturated else integral + self.h * e, held]))
+            # The steering wheel's angle is kept every step: once held, it is the held one.
+            state.set_value(0, np.array([integral if saturated else integral + self.h * e, steer]))
 
-        def _calc_steer(self, context, output):
-            output.SetFromVector(np.array([self._steer(context)]))
-
-        def _calc_drive(self, context, output):
-            torque, _ = self._wheel_torque(context)
-            output.SetFromVector(np.array([torque if torque > 0 else 0.0 * torque]))
-
-        def _calc_brake(self, context, output):
-            torque, _ = self._wheel_torque(context)
-            output.SetFromVector(np.array([-torque if torque < 0 else 0.0 * torque]))
+        def _output(self, k):
+            def calc(context, output):
+                output.SetFromVector(np.array([self._cache.Eval(context)[k]]))
+            return calc
 
     return Impl
 
