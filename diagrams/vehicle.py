@@ -82,10 +82,6 @@ class VehicleParams(FullCarParams):
 class VehicleDiagramHandles(FullCarDiagramHandles):
     driver: object = None
 
-    @property
-    def duration_s(self) -> float:
-        return self.manoeuvre.duration_s
-
     def start(self, context):
         """The trim (at rest), then moving: the body at the manoeuvre's start, at its initial
         speed along +x, every wheel rolling at it (its static rolling radius)."""

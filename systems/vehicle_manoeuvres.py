@@ -33,7 +33,13 @@ from savgs_drake.systems.manoeuvre_sources import (
 from savgs_drake.systems.single_track import SingleTrackModel
 from savgs_drake.systems.virtual_driver import DriverPlan
 
-from savgs_drake.params import GRAVITY_M_PER_S2, Vehicle, VehicleDynamics, load_corner
+from savgs_drake.params import (
+    GRAVITY_M_PER_S2,
+    SingleTrackParams,
+    Vehicle,
+    VehicleDynamics,
+    load_corner,
+)
 
 VEHICLE_MANOEUVRES = MANOEUVRES + ("lane-change",)
 LANE_CHANGE_SPEED_M_PER_S = 80.0 / 3.6
@@ -53,15 +59,7 @@ def linear_single_track(vehicle: Vehicle, dynamics: VehicleDynamics) -> SingleTr
     ratio of ``dynamics``."""
     tyre = dynamics.tyre()
     front, rear = (2 * -slip_stiffness(tyre, fz)[1] for fz in static_tyre_loads_N(vehicle))
-    base = SingleTrackModel.of(vehicle, _Stiffness(front, rear, dynamics.steering.ratio))
-    return base
-
-
-@dc.dataclass
-class _Stiffness:
-    cornering_stiffness_front_N_per_rad: float
-    cornering_stiffness_rear_N_per_rad: float
-    steering_ratio: float
+    return SingleTrackModel.of(vehicle, SingleTrackParams(front, rear, dynamics.steering.ratio))
 
 
 @dc.dataclass(frozen=True)
@@ -77,6 +75,8 @@ class VehicleManoeuvre:
     """(x_start, x_end, y_centre, width) of each ISO 3888-2 section, m."""
     start_x_m: float = 0.0
     """Where the centre of mass starts, on the x axis (heading +x)."""
+    vehicle_width_m: float = 0.0
+    """The width the lanes are sized for (:func:`vehicle_width_m`; lane change only)."""
 
     @property
     def duration_s(self) -> float:
@@ -98,11 +98,16 @@ def _straight_path(length, lead=20.0):
     return np.column_stack([x, np.zeros_like(x)])
 
 
+def vehicle_width_m(vehicle: Vehicle) -> float:
+    """The GT's width over its front tyres: the front track plus one tyre's width."""
+    return vehicle.track_front_m + TYRE_WIDTH_M
+
+
 def lane_change_lanes(vehicle: Vehicle) -> tuple:
     """ISO 3888-2's five sections for a vehicle of width w: (x_start, x_end, y_centre, width).
     Lane 1 is 1.1 w + 0.25 wide, lane 3 w + 1 wide with its right edge 1 m left of lane 1's left
     edge, lane 5 1.3 w + 0.25 (at least 3 m), lanes 1 and 5 on one line."""
-    w = vehicle.track_front_m + TYRE_WIDTH_M
+    w = vehicle_width_m(vehicle)
     w1, w3, w5 = 1.1 * w + 0.25, w + 1.0, max(1.3 * w + 0.25, 3.0)
     y3 = w1 / 2 + 1.0 + w3 / 2
     return ((0.0, 12.0, 0.0, w1), (25.5, 36.5, y3, w3), (49.0, 61.0, 0.0, w5))
@@ -150,7 +155,8 @@ def vehicle_manoeuvre(kind: str, vehicle: Vehicle, dynamics: VehicleDynamics, *,
         T = (path[-1, 0] - 10.0 - path[0, 0]) / U
         t = np.array([0.0, T])
         plan = DriverPlan(t, np.full(2, U), np.zeros(2), path_xy=path, **common)
-        return VehicleManoeuvre(kind, plan, U, {"course": (0.0, T)}, lanes, start_x_m=-20.0)
+        return VehicleManoeuvre(kind, plan, U, {"course": (0.0, T)}, lanes, start_x_m=-20.0,
+                                vehicle_width_m=vehicle_width_m(vehicle))
     if kind not in MANOEUVRES:
         raise ValueError(f"manoeuvre = {kind!r} is not one of {list(VEHICLE_MANOEUVRES)}")
     model = linear_single_track(vehicle, dynamics)

@@ -49,24 +49,24 @@ def VehicleMotion_(T):
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
 
-        def _calc_kinematics(self, context, output):
+        def _ground(self, context):
+            """The state's six entries, and the heading's (cos, sin)."""
             x_q, y_q, yaw_q, x_v, y_v, yaw_v, nq, _ = self._args
             s = self._state.Eval(context)
             yaw = s[yaw_q]
             c, sn = self._m.cos(yaw), self._m.sin(yaw)
             xd, yd = s[nq + x_v], s[nq + y_v]
-            output.SetFromVector(np.array([s[x_q], s[y_q], yaw, xd * c + yd * sn,
-                                           -xd * sn + yd * c, s[nq + yaw_v]]))
+            return [s[x_q], s[y_q], yaw, xd * c + yd * sn, -xd * sn + yd * c, s[nq + yaw_v]], c, sn
+
+        def _calc_kinematics(self, context, output):
+            output.SetFromVector(np.array(self._ground(context)[0]))
 
         def _calc(self, context, output):
-            x_q, y_q, yaw_q, x_v, y_v, yaw_v, nq, _ = self._args
-            s, a = self._state.Eval(context), self._acc.Eval(context)
-            yaw = s[yaw_q]
-            c, sn = self._m.cos(yaw), self._m.sin(yaw)
-            xd, yd, ax, ay = s[nq + x_v], s[nq + y_v], a[x_v], a[y_v]
-            output.SetFromVector(np.array([
-                s[x_q], s[y_q], yaw, xd * c + yd * sn, -xd * sn + yd * c, s[nq + yaw_v],
-                ax * c + ay * sn, -ax * sn + ay * c]))
+            x_v, y_v = self._args[3], self._args[4]
+            ground, c, sn = self._ground(context)
+            a = self._acc.Eval(context)
+            ax, ay = a[x_v], a[y_v]
+            output.SetFromVector(np.array(ground + [ax * c + ay * sn, -ax * sn + ay * c]))
 
     return Impl
 

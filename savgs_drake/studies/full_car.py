@@ -74,38 +74,44 @@ def _peak(x):
     return float(x[np.argmax(np.abs(x))])
 
 
-def manoeuvre_metrics(profile, time_s, signals, trim) -> dict:
-    """The attitude figures of a manoeuvre (seed 7.2.3-7.2.5), in deg from the trim's pose, signed
-    in Drake's axes (pitch positive nose down, roll positive left side up): ``roll_angle_steady_deg``
-    (mean over the steady window: steady cornering, brake-in-turn before braking),
-    ``roll_angle_peak_deg`` (step steer), ``pitch_angle_peak_deg`` (while accelerating) and
-    ``pitch_angle_peak_braking_deg`` (while braking: accel-brake, brake-in-turn);
-    ``pitch_angle_peak_after_stop_deg`` (accel-brake, at rest after the stop); ``manoeuvre`` and
-    the profile's peak accelerations."""
+def attitude_figures(kind, windows, time_s, signals, trim) -> dict:
+    """The body's attitude over a manoeuvre's named ``windows`` (seed 7.2.3-7.2.5), in deg from
+    the trim's pose, signed in Drake's axes (pitch positive nose down, roll positive left side
+    up): ``roll_angle_steady_deg`` (mean over ``steady``), ``roll_angle_peak_deg`` (step steer,
+    over ``transient``), ``pitch_angle_peak_deg`` (over ``acceleration``),
+    ``pitch_angle_peak_braking_deg`` (over ``braking``; in a turn ``roll_angle_peak_braking_deg``
+    too) and ``pitch_angle_peak_after_stop_deg`` (over ``after_stop``)."""
     pitch = np.degrees(signals["pitch_angle_rad"] - trim.outputs["pitch_rad"])
     roll = np.degrees(signals["roll_angle_rad"] - trim.outputs["roll_rad"])
-    w = profile.windows_s
 
     def within(name):
-        lo, hi = w[name]
+        lo, hi = windows[name]
         return (time_s >= lo) & (time_s <= hi)
 
-    out = {"manoeuvre": profile.kind,
-           "lateral_acceleration_peak_m_per_s2": _peak(profile.lateral_acceleration_m_per_s2),
-           "longitudinal_acceleration_peak_m_per_s2": _peak(profile.longitudinal_acceleration_m_per_s2)}
-    if "steady" in w:
+    out = {}
+    if "steady" in windows:
         out["roll_angle_steady_deg"] = float(np.mean(roll[within("steady")]))
-    if profile.kind == "step-steer":
+    if kind == "step-steer":
         out["roll_angle_peak_deg"] = _peak(roll[within("transient")])
-    if "acceleration" in w:
+    if "acceleration" in windows:
         out["pitch_angle_peak_deg"] = _peak(pitch[within("acceleration")])
-    if "braking" in w:
+    if "braking" in windows:
         out["pitch_angle_peak_braking_deg"] = _peak(pitch[within("braking")])
-        if profile.kind == "brake-in-turn":
+        if kind == "brake-in-turn":
             out["roll_angle_peak_braking_deg"] = _peak(roll[within("braking")])
-    if "after_stop" in w:
+    if "after_stop" in windows:
         out["pitch_angle_peak_after_stop_deg"] = _peak(pitch[within("after_stop")])
     return out
+
+
+def manoeuvre_metrics(profile, time_s, signals, trim) -> dict:
+    """The full car's figures of a manoeuvre: ``manoeuvre``, the profile's peak accelerations
+    and the :func:`attitude_figures` of its windows."""
+    return {"manoeuvre": profile.kind,
+            "lateral_acceleration_peak_m_per_s2": _peak(profile.lateral_acceleration_m_per_s2),
+            "longitudinal_acceleration_peak_m_per_s2":
+                _peak(profile.longitudinal_acceleration_m_per_s2),
+            **attitude_figures(profile.kind, profile.windows_s, time_s, signals, trim)}
 
 
 def manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None) -> FullCarRun:

@@ -6,8 +6,8 @@ import math
 import numpy as np
 
 from savgs_drake.diagrams.vehicle import make_vehicle_diagram
-from savgs_drake.params import GRAVITY_M_PER_S2, load_vehicle
-from savgs_drake.studies.full_car import FullCarRun, _peak, simulate_full_car
+from savgs_drake.params import GRAVITY_M_PER_S2
+from savgs_drake.studies.full_car import FullCarRun, _peak, attitude_figures, simulate_full_car
 from savgs_drake.systems.manoeuvre_sources import RADIUS_M
 
 RESPONSE_LEVEL = 0.9
@@ -23,10 +23,11 @@ def simulate_vehicle(config, prepared) -> FullCarRun:
                              manoeuvre_figures=vehicle_manoeuvre_metrics)
 
 
-def lane_excursion_m(manoeuvre, signals, width_m) -> float:
-    """How far the body (the centre of mass's path +- half the width ``width_m``) leaves the
-    lanes of an ISO 3888-2 course at worst, m (<= 0: every gate passed)."""
+def lane_excursion_m(manoeuvre, signals) -> float:
+    """How far the body (the centre of mass's path +- half the width the lanes were sized for)
+    leaves the lanes of an ISO 3888-2 course at worst, m (<= 0: every gate passed)."""
     x, y = signals["x_m"], signals["y_m"]
+    width_m = manoeuvre.vehicle_width_m
     worst = -math.inf
     for x0, x1, centre, width in manoeuvre.lanes:
         inside = (x >= x0) & (x <= x1)
@@ -48,12 +49,11 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
       angle over the ratio, R the radius driven (the centre of mass's);
     * step steer: ``roll_angle_peak_deg``, ``lateral_acceleration_steady_m_per_s2`` (its last
       second) and ``yaw_rate_response_time_s`` (ISO 7401);
-    * ``pitch_angle_peak_deg`` (accelerating), ``pitch_angle_peak_braking_deg`` (braking);
+    * the full car's :func:`attitude_figures` of the windows (the pitch peaks accelerating,
+      braking and after the stop);
     * lane change: ``lane_excursion_m`` (<= 0: every gate passed) and ``gates_passed``.
     """
     sig, t = signals, time_s
-    roll = np.degrees(sig["roll_angle_rad"] - trim.outputs["roll_rad"])
-    pitch = np.degrees(sig["pitch_angle_rad"] - trim.outputs["pitch_rad"])
     u, v, r = sig["forward_speed_m_per_s"], sig["lateral_speed_m_per_s"], sig["yaw_rate_rad_per_s"]
     ay, ax = sig["lateral_acceleration_m_per_s2"], sig["longitudinal_acceleration_m_per_s2"]
     w = dict(manoeuvre.windows_s)
@@ -69,9 +69,9 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
            "sideslip_peak_deg": _peak(np.degrees(np.arctan2(v[moving], u[moving]))) if moving.any()
            else 0.0,
            "lateral_acceleration_peak_m_per_s2": _peak(ay),
-           "longitudinal_acceleration_peak_m_per_s2": _peak(ax)}
+           "longitudinal_acceleration_peak_m_per_s2": _peak(ax),
+           **attitude_figures(manoeuvre.kind, w, t, sig, trim)}
     if "steady" in w:
-        out["roll_angle_steady_deg"] = float(np.mean(roll[within("steady")]))
         out["lateral_acceleration_steady_m_per_s2"] = float(np.mean(ay[within("steady")]))
     if manoeuvre.kind == "steady-cornering":
         steady = within("steady")
@@ -82,20 +82,10 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
         out["understeer_gradient_deg_per_g"] = math.degrees(
             abs(delta) - manoeuvre.plan.wheelbase_m / radius) / abs(a_g)
     if manoeuvre.kind == "step-steer":
-        out["roll_angle_peak_deg"] = _peak(roll[within("transient")])
         out["yaw_rate_response_time_s"] = yaw_rate_response_time_s(
             t, sig["steering_wheel_angle_rad"], r)
-    if "acceleration" in w:
-        out["pitch_angle_peak_deg"] = _peak(pitch[within("acceleration")])
-    if "braking" in w:
-        out["pitch_angle_peak_braking_deg"] = _peak(pitch[within("braking")])
-        if manoeuvre.kind == "brake-in-turn":
-            out["roll_angle_peak_braking_deg"] = _peak(roll[within("braking")])
     if manoeuvre.lanes:
-        vehicle = load_vehicle()
-        from savgs_drake.systems.corner_plant import TYRE_WIDTH_M
-        out["lane_excursion_m"] = lane_excursion_m(manoeuvre, sig,
-                                                   vehicle.track_front_m + TYRE_WIDTH_M)
+        out["lane_excursion_m"] = lane_excursion_m(manoeuvre, sig)
         out["gates_passed"] = bool(out["lane_excursion_m"] <= 0.0)
     return out
 
