@@ -46,3 +46,15 @@ def declare_cached(system, description, fn, *, time: bool = False):
         tickets.add(system.time_ticket())
     return system.DeclareCacheEntry(
         description, ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=calc), tickets)
+
+
+def cached_part(cache, k, row=None):
+    """An output port's calc copying entry ``k`` (row ``row`` of it, if given) of the value
+    ``cache`` (a :func:`declare_cached` entry) holds: one computation, many ports."""
+    if row is None:
+        def calc(context, output):
+            output.SetFromVector(cache.Eval(context)[k])
+    else:
+        def calc(context, output):
+            output.SetFromVector(cache.Eval(context)[k][row])
+    return calc

@@ -59,7 +59,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce_
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, declare_cached
+from savgs_drake.systems._scalar import SCALARS, cached_part, declare_cached
 
 from savgs_drake.params import MagicFormulaTyre
 
@@ -219,8 +219,9 @@ def MagicFormulaTyres_(T):
                 "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce_[T]()]),
                 self._calc_spatial)
             for k, name in enumerate(SIGNALS):
-                self.DeclareVectorOutputPort(name, n, self._calc_row(k))
-            self.DeclareVectorOutputPort("tyre_signals", len(SIGNALS) * n, self._calc_signals)
+                self.DeclareVectorOutputPort(name, n, cached_part(self._cache, 1, k))
+            self.DeclareVectorOutputPort("tyre_signals", len(SIGNALS) * n,
+                                         cached_part(self._cache, 2))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -326,14 +327,6 @@ def MagicFormulaTyres_(T):
 
         def _calc_spatial(self, context, output):
             output.set_value(self._cache.Eval(context)[0])
-
-        def _calc_row(self, k):
-            def calc(context, output):
-                output.SetFromVector(self._cache.Eval(context)[1][k])
-            return calc
-
-        def _calc_signals(self, context, output):
-            output.SetFromVector(self._cache.Eval(context)[2])
 
     return Impl
 

@@ -57,7 +57,7 @@ import pydrake.math
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import Demultiplexer
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, declare_cached
+from savgs_drake.systems._scalar import SCALARS, cached_part, declare_cached
 
 from savgs_drake.params import Corner, Damper
 
@@ -150,10 +150,11 @@ def SuspensionForces_(T):
                             self.DeclareVectorInputPort("road_height_rate_m_per_s", n))
             self._k = [self._constants(c) for c in self.corners]
             self._cache = declare_cached(self, "corner forces", self._calc_all)
-            self.DeclareVectorOutputPort("generalized_force", self._nv, self._calc_generalized)
+            self.DeclareVectorOutputPort("generalized_force", self._nv, cached_part(self._cache, 0))
             for k, name in enumerate(SIGNALS):
-                self.DeclareVectorOutputPort(name, n, self._calc_row(k))
-            self.DeclareVectorOutputPort("corner_signals", len(SIGNALS) * n, self._calc_signals)
+                self.DeclareVectorOutputPort(name, n, cached_part(self._cache, 1, k))
+            self.DeclareVectorOutputPort("corner_signals", len(SIGNALS) * n,
+                                         cached_part(self._cache, 2))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -253,17 +254,6 @@ def SuspensionForces_(T):
             # Every output's vector, built once: the port callbacks only copy.
             signals = np.ascontiguousarray(np.array(rows).T)
             return np.array(Q), signals, signals.reshape(-1)
-
-        def _calc_generalized(self, context, output):
-            output.SetFromVector(self._cache.Eval(context)[0])
-
-        def _calc_row(self, k):
-            def calc(context, output):
-                output.SetFromVector(self._cache.Eval(context)[1][k])
-            return calc
-
-        def _calc_signals(self, context, output):
-            output.SetFromVector(self._cache.Eval(context)[2])
 
     return Impl
 

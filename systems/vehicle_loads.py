@@ -41,7 +41,7 @@ import numpy as np
 import pydrake.math
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
-from savgs_drake.systems._scalar import SCALARS, declare_cached, sclip
+from savgs_drake.systems._scalar import SCALARS, cached_part, declare_cached, sclip
 
 from savgs_drake.params import VehicleDynamics
 
@@ -90,9 +90,10 @@ def VehicleLoads_(T):
                             self.DeclareVectorInputPort("drive_torque_Nm", 1),
                             self.DeclareVectorInputPort("brake_torque_Nm", 1))
             self._cache = declare_cached(self, "vehicle loads", self._calc_all)
-            self.DeclareVectorOutputPort("generalized_force", layout.nv, self._output(0))
-            self.DeclareVectorOutputPort("wheel_torque_Nm", 4, self._output(1))
-            self.DeclareVectorOutputPort("road_wheel_angle_reference_rad", 2, self._output(2))
+            self.DeclareVectorOutputPort("generalized_force", layout.nv, cached_part(self._cache, 0))
+            self.DeclareVectorOutputPort("wheel_torque_Nm", 4, cached_part(self._cache, 1))
+            self.DeclareVectorOutputPort("road_wheel_angle_reference_rad", 2,
+                                         cached_part(self._cache, 2))
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, *other._args, converter=converter)
@@ -142,11 +143,6 @@ def VehicleLoads_(T):
             Q[L.pitch_v] += -drag * (a.centre_of_pressure_height_m - L.cm_height_m) \
                 - lift_f * L.cm_to_front_m + lift_r * L.cm_to_rear_m
             return np.array(Q), np.array(torques), np.array(list(refs))
-
-        def _output(self, k):
-            def calc(context, output):
-                output.SetFromVector(self._cache.Eval(context)[k])
-            return calc
 
     return Impl
 
