@@ -266,7 +266,7 @@ def MagicFormulaTyres_(T):
 
         def _forces(self, context, rows):
             """(F_x, F_y, kappa', alpha', My) per tyre from the state and the loads."""
-            s = context.get_discrete_state(0).value()
+            s = context.get_discrete_state(0).CopyToVector()
             n, o, p = len(self.mounts), self._ops, self.tyre
             out = []
             for k in range(n):
@@ -308,7 +308,7 @@ def MagicFormulaTyres_(T):
             applied, _, _, rows, forces = self._cache.Eval(context)
             n, o, p, h = len(self.mounts), self._ops, self.tyre, self.h
             torque = self._inputs[4].Eval(context)
-            s = context.get_discrete_state(0).value()
+            s = context.get_discrete_state(0).CopyToVector()
             new = []
             for k, m in enumerate(self.mounts):
                 _, _, _, v_cx, v_cy, spin, r_e, loaded, fz, _ = rows[k]

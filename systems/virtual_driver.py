@@ -114,9 +114,9 @@ def VirtualDriver_(T):
         def _commands(self, context):
             """(steering-wheel angle, drive request, brake request, wheel torque, speed error)."""
             p = self.plan
-            t = context.get_time()
+            t = value_of(context.get_time())  # the references are functions of time alone
             m = self._motion.Eval(context)
-            integral, held = context.get_discrete_state(0).value()
+            integral, held = context.get_discrete_state(0).CopyToVector()
             e = float(np.interp(t, p.time_s, p.speed_m_per_s)) - m[3]
             a = float(np.interp(t, p.time_s, p.acceleration_m_per_s2))
             torque = p.mass_kg * p.rolling_radius_m * (
@@ -134,7 +134,7 @@ def VirtualDriver_(T):
 
         def _update(self, context, state):
             steer, _, _, torque, e = self._cache.Eval(context)
-            integral = context.get_discrete_state(0).value()[0]
+            integral = context.get_discrete_state(0).CopyToVector()[0]
             saturated = (torque > self.plan.max_drive_torque_Nm and e > 0) or \
                 (-torque > self.plan.max_brake_torque_Nm and e < 0)
             # The steering wheel's angle is kept every step: once held, it is the held one.

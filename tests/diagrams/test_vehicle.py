@@ -93,3 +93,38 @@ def test_a_left_turn_on_the_circle_holds_its_radius():
     assert m["lateral_acceleration_steady_m_per_s2"] == pytest.approx(5.0, rel=0.05)
     assert m["understeer_gradient_deg_per_g"] > 0
     assert math.isfinite(m["roll_angle_steady_deg"]) and m["roll_angle_steady_deg"] > 0
+
+
+def test_the_vehicle_and_its_driver_convert_to_autodiff():
+    """Every System of the vehicle converts to AutoDiffXd: one step's update of the tyres'
+    relaxed slip angles, differentiated with respect to the body's lateral speed at 100 km/h, is
+    dtan(alpha') / dv = h / sigma_alpha x its low-speed weight > 0 on each tyre (the slip grows
+    with the speed it relaxes towards), and the driver's commands evaluate."""
+    from pydrake.autodiffutils import AutoDiffXd
+    from savgs_drake.systems.virtual_driver import DriverPlan, VirtualDriver
+
+    diagram, h = make_vehicle_plant(link_drive="velocity")
+    tr = trim_full_car(make_plant=make_vehicle_plant, model="vehicle")
+    ad = diagram.ToAutoDiffXd()
+    context = ad.CreateDefaultContext()
+    for i in range(ad.num_input_ports()):
+        ad.get_input_port(i).FixValue(context, np.zeros(ad.get_input_port(i).size()))
+    nq = h.plant.num_positions()
+    x = tr.state.copy()
+    x[nq + h.v_index["x"]] = 100 / 3.6
+    for c in CORNERS:
+        x[nq + h.v_index[f"{c}/wheel_spin"]] = 100 / 3.6 / 0.341
+    lateral = nq + h.v_index["y"]
+    plant = ad.GetSubsystemByName(h.plant.get_name())
+    seeded = np.array([AutoDiffXd(v, [1.0 if i == lateral else 0.0]) for i, v in enumerate(x)])
+    plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), seeded)
+    tyres = ad.GetSubsystemByName("tyres")
+    update = tyres.EvalUniquePeriodicDiscreteUpdate(tyres.GetMyContextFromRoot(context))
+    slip = update.get_vector(0).CopyToVector()[4:]
+    assert all(a.derivatives()[0] > 0 for a in slip)
+    driver = VirtualDriver(DriverPlan(np.array([0.0, 1.0]), np.full(2, 10.0), np.zeros(2),
+                                      path_xy=np.column_stack([np.arange(0, 50, 0.5),
+                                                               np.zeros(100)])), 1e-3).ToAutoDiffXd()
+    dc = driver.CreateDefaultContext()
+    driver.get_input_port(0).FixValue(dc, np.zeros(6))
+    assert driver.GetOutputPort("drive_torque_Nm").Eval(dc)[0].value() > 0  # at rest, 10 m/s asked
