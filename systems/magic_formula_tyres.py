@@ -305,7 +305,7 @@ def MagicFormulaTyres_(T):
             return applied, signals, signals.reshape(-1), rows, forces
 
         def _update(self, context, discrete_state):
-            applied, _, _, rows, forces = self._cache.Eval(context)
+            _, _, _, rows, forces = self._cache.Eval(context)
             n, o, p, h = len(self.mounts), self._ops, self.tyre, self.h
             torque = self._inputs[4].Eval(context)
             s = context.get_discrete_state(0).CopyToVector()
