@@ -31,7 +31,12 @@ from savgs_drake.diagrams.full_car import (
 )
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.magic_formula_tyres import SIGNALS as TYRE_SIGNALS
-from savgs_drake.systems.vehicle_manoeuvres import VEHICLE_MANOEUVRES, vehicle_manoeuvre
+from savgs_drake.systems.manoeuvre_sources import BRAKE_IN_TURN_LATERAL_M_PER_S2
+from savgs_drake.systems.vehicle_manoeuvres import (
+    LANE_CHANGE_SPEED_KMH,
+    VEHICLE_MANOEUVRES,
+    vehicle_manoeuvre,
+)
 from savgs_drake.systems.vehicle_motion import SIGNALS as MOTION_SIGNALS
 from savgs_drake.systems.vehicle_plant import make_vehicle_plant
 from savgs_drake.systems.virtual_driver import VirtualDriver
@@ -47,6 +52,10 @@ class VehicleConfig(FullCarConfig):
     add the lane change."""
 
     MANOEUVRES = VEHICLE_MANOEUVRES
+    lane_change_speed_kmh: float = LANE_CHANGE_SPEED_KMH
+    """The lane change's entry speed (ISO 3888-2's result is the highest one passed)."""
+    brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2
+    """The lateral acceleration the brake in a turn brakes from (the thesis's 7 m/s^2)."""
 
     def manoeuvre_profile(self):
         """The :class:`VehicleManoeuvre` of ``manoeuvre``, or on a road the straight run at the
@@ -57,7 +66,9 @@ class VehicleConfig(FullCarConfig):
                                      speed_kmh=self.road.forward_speed_kmh,
                                      duration_s=self.road.duration_s)
         return vehicle_manoeuvre(self.manoeuvre, load_vehicle(), dynamics,
-                                 lateral_acceleration_m_per_s2=self.lateral_acceleration_m_per_s2)
+                                 lateral_acceleration_m_per_s2=self.lateral_acceleration_m_per_s2,
+                                 brake_in_turn_lateral_m_per_s2=self.brake_in_turn_lateral_m_per_s2,
+                                 speed_kmh=self.lane_change_speed_kmh)
 
 
 @dc.dataclass

@@ -135,11 +135,16 @@ class FullCarHandles:
         return corner.split("_")[0]
 
 
+BODY_OVERHANG_M = 0.8
+"""The body's length beyond each axle, ours (the GT's drawings give none): its visual block and the
+footprint the lane change's cones are checked against."""
+
+
 def render_body_sdf(vehicle: Vehicle, template: str = "gt_body.sdf") -> str:
     """The body SDF (``template``: the full car's heave / pitch / roll chain, or the vehicle's
-    ``gt_vehicle_body.sdf``). Its visual block (viewers only) spans the wheelbase plus 0.8 m overhangs and
-    the wider track plus 0.1 m, 0.5 m tall, centred between the axles 0.1 m above the centre of
-    mass."""
+    ``gt_vehicle_body.sdf``). Its visual block (viewers only) spans the wheelbase plus
+    ``BODY_OVERHANG_M`` at each end and the wider track plus 0.1 m, 0.5 m tall, centred between the
+    axles 0.1 m above the centre of mass."""
     template = Template((models_dir() / template).read_text())
     a = vehicle.wheelbase_m * (1.0 - vehicle.front_weight_fraction)  # CM to the front axle
     b = vehicle.wheelbase_m - a
@@ -147,7 +152,8 @@ def render_body_sdf(vehicle: Vehicle, template: str = "gt_body.sdf") -> str:
     return template.substitute(
         mass=repr(vehicle.sprung_mass_kg), ixx=repr(vehicle.Ixx_kg_m2), iyy=repr(vehicle.Iyy_kg_m2),
         izz=repr(vehicle.Izz_kg_m2), cm_height=repr(vehicle.cm_height_m),
-        shell_x=repr((a - b) / 2), shell_z=repr(0.1), shell_length=repr(vehicle.wheelbase_m + 1.6),
+        shell_x=repr((a - b) / 2), shell_z=repr(0.1),
+        shell_length=repr(vehicle.wheelbase_m + 2 * BODY_OVERHANG_M),
         shell_width=repr(width), shell_height=repr(0.5))
 
 

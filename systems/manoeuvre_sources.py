@@ -99,9 +99,12 @@ def _simulate_single_track(model: SingleTrackModel, t, steer, speed):
 
 
 def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
-                      lateral_acceleration_m_per_s2: float = 5.0) -> ManoeuvreProfile:
+                      lateral_acceleration_m_per_s2: float = 5.0,
+                      brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2,
+                      ) -> ManoeuvreProfile:
     """The manoeuvre ``kind`` of the module docstring (``lateral_acceleration_m_per_s2``: the
-    target of ``steady-cornering`` and ``step-steer``, 0.5-10 m/s^2; positive: a left turn)."""
+    target of ``steady-cornering`` and ``step-steer``, 0.5-10 m/s^2; positive: a left turn;
+    ``brake_in_turn_lateral_m_per_s2`` the lateral acceleration ``brake-in-turn`` brakes from)."""
     if kind not in MANOEUVRES:
         raise ValueError(f"manoeuvre = {kind!r} is not one of {list(MANOEUVRES)}")
     ay_target = float(lateral_acceleration_m_per_s2)
@@ -140,7 +143,10 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
                                 {"acceleration": (START_S, t_acc_end), "braking": (t_brake, t_stop),
                                  "after_stop": (t_stop, t[-1])})
     else:  # brake-in-turn
-        U0 = math.sqrt(BRAKE_IN_TURN_LATERAL_M_PER_S2 * RADIUS_M)
+        if not 0.5 <= brake_in_turn_lateral_m_per_s2 <= 10.0:
+            raise ValueError(f"brake_in_turn_lateral_m_per_s2 = {brake_in_turn_lateral_m_per_s2!r} "
+                             "is outside the allowed range 0.5..10")
+        U0 = math.sqrt(brake_in_turn_lateral_m_per_s2 * RADIUS_M)
         t_brake = 4.5
         t_end = (t_brake + (U0 - BRAKE_IN_TURN_END_SPEED_M_PER_S) / BRAKE_IN_TURN_DECELERATION_M_PER_S2
                  + JERK_RAMP_S)
@@ -150,7 +156,7 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
               + _ramp(t, t_end - JERK_RAMP_S, t_end, 0.0, d))
         speed = _speed_from_acceleration(t, ax, U0)
         steer = _ramp(t, START_S, START_S + 1.0, 0.0,
-                      model.steady_steer_rad(BRAKE_IN_TURN_LATERAL_M_PER_S2, U0))
+                      model.steady_steer_rad(brake_in_turn_lateral_m_per_s2, U0))
         windows = {"steady": (t_brake - 1.0, t_brake), "braking": (t_brake, t_end)}
     ax = np.gradient(speed, h)
     ay, r = _simulate_single_track(model, t, steer, speed)

@@ -18,12 +18,20 @@ Discrete state (one step h): the speed error's integral and the steering wheel's
   its wheels' spin inertia (m + sum I_w / R^2); a positive torque is asked of the powertrain, a
   negative one of the brakes. The integral stops while a request is beyond its actuator's limit
   (anti-windup).
-* **Steering:** the plan's steering-wheel angle in time (open loop: ISO 7401's step), or pure
-  pursuit of the plan's path (a polyline for the centre of mass): the point a look-ahead
-  distance L_d = max(L_min, t_p u) along the path from the nearest one, at angle eta from the
-  heading, gives the road-wheel angle atan(2 L sin(eta) / L_d) (L the wheelbase), times the
-  steering ratio. From ``hold_steering_from_s`` on (ISO 7975's brake in a turn) the steering
-  wheel is held where it was.
+* **Steering:** the plan's steering-wheel angle in time (open loop: ISO 7401's step), or the
+  plan's path followed (a polyline for the centre of mass, with its arc length s, heading
+  psi_p(s) and curvature kappa(s)): the road-wheel angle
+
+      delta = (L + K_us u^2) kappa(s* + u t_p) - (L / u^2) (w^2 e_y + 2 zeta w u e_psi),
+
+  times the steering ratio: the curvature a preview time t_p ahead fed forward through the
+  steady-state single-track gain (L the wheelbase, K_us the understeer gradient in rad per
+  m/s^2), and the lateral error e_y (the centre of mass's offset from its projection s* on the
+  path, left positive) and course error e_psi (the velocity's heading, yaw + sideslip, less
+  psi_p(s*)) brought to zero as a second-order system of natural frequency w and damping zeta
+  on the kinematic model (e_y'' = u^2 (delta / L - kappa)); the steering wheel stays within its
+  lock and turns at most at the driver's rate. From ``hold_steering_from_s`` on
+  (ISO 7975's brake in a turn) the steering wheel is held where it was.
 
 Double and AutoDiffXd (the path search runs on values).
 """
@@ -31,6 +39,7 @@ Double and AutoDiffXd (the path search runs on values).
 from __future__ import annotations
 
 import dataclasses as dc
+import functools
 import math
 
 import numpy as np
@@ -51,8 +60,18 @@ class DriverPlan:
     path_xy: np.ndarray | None = None
     """(N, 2) polyline for the centre of mass, points ~0.5 m apart (None: open loop)."""
     hold_steering_from_s: float = math.inf
-    look_ahead_time_s: float = 0.6
-    min_look_ahead_m: float = 6.0
+    preview_time_s: float = 0.15
+    """t_p: how far ahead, in time, the path's curvature is fed forward (the vehicle's lag)."""
+    path_frequency_rad_per_s: float = 2.0
+    """w: the lateral error's closed-loop natural frequency."""
+    path_damping: float = 1.0
+    """zeta: its damping ratio."""
+    understeer_rad_per_m_per_s2: float = 0.0
+    """K_us: the feed-forward's understeer gradient (the single-track model's)."""
+    max_steering_wheel_angle_rad: float = math.radians(540.0)
+    """The steering wheel's lock, either way (following a path)."""
+    max_steering_wheel_rate_rad_per_s: float = math.radians(600.0)
+    """The fastest the driver turns the wheel (following a path): a skilled test driver's."""
     speed_gain_per_s: float = 2.0
     speed_integral_gain_per_s2: float = 1.0
     mass_kg: float = 1600.0
@@ -63,11 +82,6 @@ class DriverPlan:
     max_drive_torque_Nm: float = math.inf
     max_brake_torque_Nm: float = math.inf
 
-    def __post_init__(self):
-        if (self.steering_wheel_angle_rad is None) == (self.path_xy is None):
-            raise ValueError("a DriverPlan steers open loop or along a path: give exactly one of "
-                             "steering_wheel_angle_rad and path_xy")
-
     @property
     def duration_s(self) -> float:
         return float(self.time_s[-1])
@@ -75,19 +89,38 @@ class DriverPlan:
     def steering_at(self, t: float) -> float:
         return float(np.interp(t, self.time_s, self.steering_wheel_angle_rad))
 
-    def pursuit_steer(self, x, y, yaw, u) -> float:
-        """The road-wheel angle of pure pursuit at the pose (values)."""
-        path = self.path_xy
-        d2 = (path[:, 0] - x) ** 2 + (path[:, 1] - y) ** 2
-        i = int(np.argmin(d2))
-        look = max(self.min_look_ahead_m, self.look_ahead_time_s * u)
-        seg = np.hypot(np.diff(path[i:, 0]), np.diff(path[i:, 1]))
-        j = i + int(np.searchsorted(np.cumsum(seg), look))
-        j = min(j, len(path) - 1)
-        dx, dy = path[j, 0] - x, path[j, 1] - y
-        eta = math.atan2(dy, dx) - yaw
-        dist = math.hypot(dx, dy)
-        return math.atan2(2 * self.wheelbase_m * math.sin(eta), max(dist, 1e-3))
+    def __post_init__(self):
+        if (self.steering_wheel_angle_rad is None) == (self.path_xy is None):
+            raise ValueError("a DriverPlan steers open loop or along a path: give exactly one of "
+                             "steering_wheel_angle_rad and path_xy")
+
+    @functools.cached_property
+    def _path(self):
+        """Per segment: start, unit direction; the vertices' arc length; heading and curvature at
+        the vertices."""
+        seg = np.diff(self.path_xy, axis=0)
+        length = np.hypot(seg[:, 0], seg[:, 1])
+        s = np.concatenate([[0.0], np.cumsum(length)])
+        heading = np.interp(s, (s[:-1] + s[1:]) / 2, np.unwrap(np.arctan2(seg[:, 1], seg[:, 0])))
+        return self.path_xy[:-1], seg / length[:, None], s, heading, np.gradient(heading, s)
+
+    def path_steer(self, x, y, yaw, u, v) -> float:
+        """The road-wheel angle that follows the path, from the pose and velocity (values)."""
+        start, direction, s, heading, curvature = self._path
+        rel = np.array([x, y]) - start
+        along = np.clip(np.einsum("ij,ij->i", rel, direction), 0.0, np.diff(s))
+        gap = rel - along[:, None] * direction
+        i = int(np.argmin(np.einsum("ij,ij->i", gap, gap)))
+        e_y = direction[i, 0] * rel[i, 1] - direction[i, 1] * rel[i, 0]
+        here = s[i] + along[i]
+        e_psi = yaw + math.atan2(v, max(u, 0.1)) - float(np.interp(here, s, heading))
+        e_psi = (e_psi + math.pi) % (2 * math.pi) - math.pi
+        u = max(u, 1.0)
+        kappa = float(np.interp(here + u * self.preview_time_s, s, curvature))
+        w, zeta = self.path_frequency_rad_per_s, self.path_damping
+        L = self.wheelbase_m
+        return (L + self.understeer_rad_per_m_per_s2 * u**2) * kappa \
+            - L / u**2 * (w**2 * e_y + 2 * zeta * w * u * e_psi)
 
 
 @TemplateSystem.define("VirtualDriver_", T_list=SCALARS)
@@ -126,8 +159,13 @@ def VirtualDriver_(T):
             elif p.path_xy is None:
                 steer = p.steering_at(t) + 0.0 * m[0]
             else:
-                steer = p.steering_ratio * p.pursuit_steer(*(value_of(m[k]) for k in range(4))) \
-                    + 0.0 * m[0]
+                # A driver's hands: the steering wheel within its lock, moved at most at the
+                # driver's rate from where it was last step.
+                rate = p.max_steering_wheel_rate_rad_per_s * self.h
+                steer = float(np.clip(p.steering_ratio * p.path_steer(
+                    *(value_of(m[k]) for k in range(5))), max(value_of(held) - rate,
+                                                             -p.max_steering_wheel_angle_rad),
+                    min(value_of(held) + rate, p.max_steering_wheel_angle_rad))) + 0.0 * m[0]
             zero = 0.0 * torque
             return (steer, torque if torque > 0 else zero, -torque if torque < 0 else zero,
                     torque, e)

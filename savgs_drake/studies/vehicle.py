@@ -8,7 +8,6 @@ import numpy as np
 from savgs_drake.diagrams.vehicle import make_vehicle_diagram
 from savgs_drake.params import GRAVITY_M_PER_S2
 from savgs_drake.studies.full_car import FullCarRun, _peak, attitude_figures, simulate_full_car
-from savgs_drake.systems.manoeuvre_sources import RADIUS_M
 
 RESPONSE_LEVEL = 0.9
 """ISO 7401's response time: from 50 % of the steering-wheel step to this share of the steady
@@ -24,15 +23,25 @@ def simulate_vehicle(config, prepared) -> FullCarRun:
 
 
 def lane_excursion_m(manoeuvre, signals) -> float:
-    """How far the body (the centre of mass's path +- half the width the lanes were sized for)
-    leaves the lanes of an ISO 3888-2 course at worst, m (<= 0: every gate passed)."""
-    x, y = signals["x_m"], signals["y_m"]
-    width_m = manoeuvre.vehicle_width_m
+    """How far the body's footprint (:class:`Footprint`, the rectangle at the logged x, y and yaw)
+    leaves the lanes of an ISO 3888-2 course at worst, m (<= 0: every cone passed). In each lane,
+    at every step, the part of the rectangle between the lane's ends must lie within its edges:
+    its extreme y is at a corner inside the lane's x range or where an edge crosses an end."""
+    corners = manoeuvre.footprint.corners(signals["x_m"], signals["y_m"], signals["yaw_rad"])
+    px, py = corners[..., 0], corners[..., 1]
+    qx, qy = np.roll(px, -1, axis=1), np.roll(py, -1, axis=1)
     worst = -math.inf
     for x0, x1, centre, width in manoeuvre.lanes:
-        inside = (x >= x0) & (x <= x1)
-        if inside.any():
-            worst = max(worst, float(np.max(np.abs(y[inside] - centre) + width_m / 2 - width / 2)))
+        candidates = [np.where((px >= x0) & (px <= x1), py, np.nan)]
+        for end in (x0, x1):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                f = (end - px) / (qx - px)
+            candidates.append(np.where((f >= 0) & (f <= 1), py + f * (qy - py), np.nan))
+        ys = np.concatenate(candidates, axis=1)
+        if np.isfinite(ys).any():
+            out = np.maximum(np.nanmax(ys, axis=1, initial=-np.inf) - (centre + width / 2),
+                             (centre - width / 2) - np.nanmin(ys, axis=1, initial=np.inf))
+            worst = max(worst, float(np.max(out)))
     return worst
 
 
@@ -75,7 +84,8 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
         out["lateral_acceleration_steady_m_per_s2"] = float(np.mean(ay[within("steady")]))
     if manoeuvre.kind == "steady-cornering":
         steady = within("steady")
-        radius = float(np.mean(np.hypot(sig["x_m"][steady], np.abs(sig["y_m"][steady]) - RADIUS_M)))
+        cx, cy = manoeuvre.circle_centre_xy
+        radius = float(np.mean(np.hypot(sig["x_m"][steady] - cx, sig["y_m"][steady] - cy)))
         delta = float(np.mean(sig["steering_wheel_angle_rad"][steady])) / manoeuvre.plan.steering_ratio
         a_g = out["lateral_acceleration_steady_m_per_s2"] / GRAVITY_M_PER_S2
         out["radius_driven_m"] = radius

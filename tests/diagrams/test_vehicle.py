@@ -128,3 +128,39 @@ def test_the_vehicle_and_its_driver_convert_to_autodiff():
     dc = driver.CreateDefaultContext()
     driver.get_input_port(0).FixValue(dc, np.zeros(6))
     assert driver.GetOutputPort("drive_torque_Nm").Eval(dc)[0].value() > 0  # at rest, 10 m/s asked
+
+
+def test_the_lane_change_path_keeps_the_body_inside_its_lanes():
+    """The planned path, driven exactly (yaw along it), keeps the body's rectangle at least most
+    of the planner's margin inside every lane by the exact footprint check; the same path shifted
+    sideways by more than the lane's slack leaves them (the check can fail)."""
+    import dataclasses as dc
+
+    from savgs_drake.systems.vehicle_manoeuvres import LANE_MARGIN_M, lane_change_path, vehicle_manoeuvre
+
+    from savgs_drake.studies.vehicle import lane_excursion_m
+
+    vehicle, dynamics = load_vehicle(), load_vehicle_dynamics()
+    path, kappa = lane_change_path(vehicle, dynamics, 50 / 3.6)
+    yaw = np.arctan(np.gradient(path[:, 1], path[:, 0]))
+    man = vehicle_manoeuvre("lane-change", vehicle, dynamics, speed_kmh=50)
+    driven = {"x_m": path[:, 0], "y_m": path[:, 1], "yaw_rad": yaw}
+    assert lane_excursion_m(man, driven) < -0.8 * LANE_MARGIN_M
+    lane1 = man.lanes[0]
+    slack = (lane1[3] - man.footprint.width_m) / 2
+    shifted = dict(driven, y_m=path[:, 1] - (slack + 0.05))
+    assert lane_excursion_m(dc.replace(man, lanes=(lane1,)), shifted) > 0.0
+    # The bound the path sits on: the peak curvature times U^2 is the peak a_y it asks for.
+    assert 0.02 < kappa < 0.035
+
+
+def test_the_driver_passes_the_lane_change_at_50_kmh():
+    """ISO 3888-2 at 50 km/h, passive: every lane passed by the body's footprint, the speed held
+    within 3 %, and no actuator limit broken."""
+    cfg = VehicleConfig(scheme="passive", manoeuvre="lane-change",
+                        road=FullCarRoadConfig(kind="flat"), lane_change_speed_kmh=50.0)
+    run = simulate_vehicle(cfg, prepare_vehicle(cfg))
+    assert run.metrics["gates_passed"], run.metrics["lane_excursion_m"]
+    u = run.signals["forward_speed_m_per_s"]
+    assert np.max(np.abs(u / (50 / 3.6) - 1)) < 0.03
+    assert not run.metrics["limits_violated"]
