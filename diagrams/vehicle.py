@@ -6,7 +6,8 @@ plant and its virtual driver.
     name: Vehicle
     input_ports: (as the full car's)
     output_ports: (logged) the full car's, and the vehicle's motion (``vehicle_motion``), each
-                  tyre's longitudinal and lateral force, the front steer angles and the driver's
+                  tyre's longitudinal and lateral force, the front steer angles, the wheels'
+                  spin speeds and the driver's
                   steering-wheel angle, drive and brake torques
 
 Every full-car scheme runs on it unchanged: the vehicle plant
@@ -130,6 +131,8 @@ def _add_driver(builder, car, handles, params, book):
         book.add(s, car.GetOutputPort(s), [f"{c}_{s}" for c in CORNERS])
     book.add("steer_angle_rad", car.GetOutputPort("steer_angle_rad"),
              [f"{c}_steer_angle_rad" for c in CORNERS[:2]])
+    book.add("wheel_speed_rad_per_s", car.GetOutputPort("wheel_speed_rad_per_s"),
+             [f"{c}_wheel_speed_rad_per_s" for c in CORNERS])
 
 
 VEHICLE = CarBuild("vehicle", make_vehicle_plant, VehicleDiagramHandles, _add_driver)

@@ -303,7 +303,10 @@ def _parser(with_schemes: bool = True):
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
     rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7"])
     rep.add_argument("--out", type=_output_folder("--out"), default=None,
-                     help="output folder (default out/<chapter>)")
+                     help="output folder (default out/<chapter>, out/chapter7-vehicle)")
+    rep.add_argument("--car", choices=["full", "vehicle"], default="full",
+                     help="chapter7: today's car or the vehicle (6-DOF on Magic Formula tyres, its "
+                          "manoeuvres beside today's car's)")
     rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
                      help="random-road seeds (default 0 1 2)")
     rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
@@ -489,7 +492,12 @@ def _cmd_simulate(args):
 
 
 def _cmd_reproduce(args):
-    args.out = args.out or Path("out") / args.chapter
+    if args.car == "vehicle" and args.chapter != "chapter7":
+        raise ParameterError(f"--car = 'vehicle' does not apply to {args.chapter}: only chapter7 "
+                             "runs on the vehicle")
+    if args.car == "vehicle" and not args.no_robustness:
+        args.no_robustness = True  # the payload and damper rows are the full car's
+    args.out = args.out or Path("out") / (args.chapter + ("-vehicle" if args.car == "vehicle" else ""))
     from savgs_drake.studies.parallel import Runner, default_workers
 
     runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
@@ -550,6 +558,13 @@ def _reproduce(chapter, out, args, runner):
         result = study_chapter4(seeds=seeds, runner=runner)
         runner.log(f"figures and report into {args.out}")
         return write_chapter4(out, result)
+    if args.car == "vehicle":
+        from savgs_drake.reporting.chapter7_vehicle import write_chapter7_vehicle
+        from savgs_drake.studies.chapter7_vehicle import study_chapter7_vehicle
+
+        result = study_chapter7_vehicle(seeds=seeds, length_m=args.length_m, runner=runner)
+        runner.log(f"report into {args.out}")
+        return write_chapter7_vehicle(out, result)
     from savgs_drake.reporting import chapter5 as report5
     from savgs_drake.reporting import chapter6 as report6
     from savgs_drake.reporting import chapter7 as report7

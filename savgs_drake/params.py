@@ -959,9 +959,18 @@ class Brakes:
     """All four wheels together."""
     speed_knee_rad_per_s: float
     """The brake torque is x tanh(wheel speed / this): it opposes the spin, smoothly at a stop."""
+    abs_slip_on: float
+    """Anti-lock: the braking slip from which a wheel's torque is released."""
+    abs_slip_band: float
+    """... and over which it is released entirely."""
+    abs_min_speed_m_per_s: float
+    """Anti-lock off below this forward speed."""
 
     def validate(self) -> "Brakes":
         _check("brakes.front_fraction", self.front_fraction, 0.0, 1.0)
+        _check("brakes.abs_slip_on", self.abs_slip_on, 0.0, 1.0)
+        _positive("brakes.abs_slip_band", self.abs_slip_band, 1.0)
+        _check("brakes.abs_min_speed_m_per_s", self.abs_min_speed_m_per_s, 0.0, 50.0)
         _positive("brakes.max_torque_Nm", self.max_torque_Nm, 1e5)
         _positive("brakes.speed_knee_rad_per_s", self.speed_knee_rad_per_s, 100.0)
         return self

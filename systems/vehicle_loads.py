@@ -25,6 +25,10 @@ step; ``vehicle_dynamics.yaml`` holds their numbers):
   mean speed, split equally between the rear wheels (an open differential).
 * **Brakes:** the request limited to [0, max], split front / rear by ``front_fraction`` and
   equally left / right, each opposing its wheel's spin: T tanh(Omega / knee) (smooth at a stop).
+  An ideal anti-lock system keeps each wheel from locking: with the wheel's braking slip
+  s = 1 - Omega R / u (R its unloaded radius, u the body's forward speed), its torque is scaled
+  by clip(1 - (s - s_on) / band, 0, 1), so a wheel settles where its brake torque meets its
+  tyre's force below the slip of peak grip; off below ``abs_min_speed_m_per_s``.
 * **Aerodynamics:** drag 1/2 rho Cd A U^2 against the heading at the centre of pressure's height,
   lift 1/2 rho Cl A U^2 at each axle (U the body's forward speed; still air), as the generalised
   forces of those forces on the body's x, y, heave and pitch joints (small pitch and roll).
@@ -67,6 +71,8 @@ class VehicleLayout:
     cm_to_front_m: float
     cm_to_rear_m: float
     cm_height_m: float
+    rolling_radius_m: tuple = (0.341,) * 4
+    """The wheels' unloaded radii, corner order: the anti-lock system's slip estimate."""
 
 
 def ackermann_angles(delta, fraction, wheelbase_m, track_m, o=math):
@@ -121,17 +127,22 @@ def VehicleLoads_(T):
             brake = sclip(self._inputs[3].Eval(context)[0], 0.0, p.brakes.max_torque_Nm)
             share = (p.brakes.front_fraction / 2, p.brakes.front_fraction / 2,
                      (1 - p.brakes.front_fraction) / 2, (1 - p.brakes.front_fraction) / 2)
+            b = p.brakes
+            yaw = q[L.yaw_q]
+            c, s = m.cos(yaw), m.sin(yaw)
+            u = v[L.x_v] * c + v[L.y_v] * s
             torques = []
             for k in range(4):
+                release = 1.0
+                if u > b.abs_min_speed_m_per_s:
+                    slip = 1.0 - spins[k] * L.rolling_radius_m[k] / u
+                    release = sclip(1.0 - (slip - b.abs_slip_on) / b.abs_slip_band, 0.0, 1.0)
                 t = (drive / 2 if k >= 2 else zero) \
-                    - brake * share[k] * m.tanh(spins[k] / p.brakes.speed_knee_rad_per_s)
+                    - brake * share[k] * release * m.tanh(spins[k] / b.speed_knee_rad_per_s)
                 torques.append(t)
                 Q[L.spin_v[k]] += t
             # Aerodynamics on the body (still air).
             a = p.aerodynamics
-            yaw = q[L.yaw_q]
-            c, s = m.cos(yaw), m.sin(yaw)
-            u = v[L.x_v] * c + v[L.y_v] * s
             pressure = 0.5 * a.air_density_kg_per_m3 * u * (u if u >= 0 else -u)
             drag = a.drag_area_m2 * pressure
             lift_f, lift_r = a.lift_area_front_m2 * pressure, a.lift_area_rear_m2 * pressure

@@ -207,7 +207,8 @@ def _add_loads(builder, plant, handles, vehicle):
         steer_v=tuple(vi[f"{c}/steer"] for c in CORNERS[:2]),
         spin_v=tuple(vi[f"{c}/wheel_spin"] for c in CORNERS), wheelbase_m=vehicle.wheelbase_m,
         track_front_m=vehicle.track_front_m, cm_to_front_m=a, cm_to_rear_m=vehicle.wheelbase_m - a,
-        cm_height_m=vehicle.cm_height_m)
+        cm_height_m=vehicle.cm_height_m,
+        rolling_radius_m=tuple(handles.corner_params[c.split("_")[0]].tyre.radius_m for c in CORNERS))
     loads = builder.AddNamedSystem("vehicle_loads", VehicleLoads(handles.dynamics, layout))
     builder.Connect(plant.get_state_output_port(), loads.GetInputPort("state"))
     for name in ("steering_wheel_angle_rad", "drive_torque_Nm", "brake_torque_Nm"):

@@ -13,6 +13,9 @@ RESPONSE_LEVEL = 0.9
 """ISO 7401's response time: from 50 % of the steering-wheel step to this share of the steady
 yaw rate."""
 STEADY_WINDOW_S = 1.0
+SPUN_SIDESLIP_DEG = 15.0
+"""A sideslip beyond this, ours, is a lost car: the run's figures describe a spin, not the
+manoeuvre, and are not judged."""
 
 
 def simulate_vehicle(config, prepared) -> FullCarRun:
@@ -20,6 +23,33 @@ def simulate_vehicle(config, prepared) -> FullCarRun:
     :func:`savgs_drake.studies.designs.prepare_vehicle`)."""
     return simulate_full_car(config, prepared, make_diagram=make_vehicle_diagram,
                              manoeuvre_figures=vehicle_manoeuvre_metrics)
+
+
+def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None):
+    """One vehicle manoeuvre on the flat road (chapter 7 on the vehicle; plain arguments, for
+    dask workers): ``lateral_acceleration_m_per_s2`` is the target of steady cornering and step
+    steer, the a_y brake-in-turn brakes from (0: the thesis's 7 m/s^2), and ignored otherwise."""
+    from savgs_drake.diagrams.full_car import FullCarRoadConfig
+    from savgs_drake.diagrams.vehicle import VehicleConfig
+    from savgs_drake.studies.designs import prepare_vehicle
+
+    ay = lateral_acceleration_m_per_s2
+    cfg = VehicleConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre=manoeuvre)
+    if manoeuvre == "brake-in-turn" and ay:
+        cfg.brake_in_turn_lateral_m_per_s2 = ay
+    elif manoeuvre in ("steady-cornering", "step-steer"):
+        cfg.lateral_acceleration_m_per_s2 = ay
+    return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
+
+
+def vehicle_road_case(road, seed, scheme, length_m, design=None):
+    """One vehicle run straight on ISO road ``road`` (``seed``, ``length_m`` at 100 km/h)."""
+    from savgs_drake.diagrams.full_car import FullCarRoadConfig
+    from savgs_drake.diagrams.vehicle import VehicleConfig
+    from savgs_drake.studies.designs import prepare_vehicle
+
+    cfg = VehicleConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed, length_m=length_m))
+    return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
 
 
 def lane_excursion_m(manoeuvre, signals) -> float:
@@ -60,7 +90,8 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
       second) and ``yaw_rate_response_time_s`` (ISO 7401);
     * the full car's :func:`attitude_figures` of the windows (the pitch peaks accelerating,
       braking and after the stop);
-    * lane change: ``lane_excursion_m`` (<= 0: every gate passed) and ``gates_passed``.
+    * lane change: ``lane_excursion_m`` (<= 0: every gate passed) and ``gates_passed``;
+    * ``spun``: the sideslip's peak beyond ``SPUN_SIDESLIP_DEG``.
     """
     sig, t = signals, time_s
     u, v, r = sig["forward_speed_m_per_s"], sig["lateral_speed_m_per_s"], sig["yaw_rate_rad_per_s"]
@@ -80,6 +111,7 @@ def vehicle_manoeuvre_metrics(manoeuvre, time_s, signals, trim) -> dict:
            "lateral_acceleration_peak_m_per_s2": _peak(ay),
            "longitudinal_acceleration_peak_m_per_s2": _peak(ax),
            **attitude_figures(manoeuvre.kind, w, t, sig, trim)}
+    out["spun"] = bool(abs(out["sideslip_peak_deg"]) > SPUN_SIDESLIP_DEG)
     if "steady" in w:
         out["lateral_acceleration_steady_m_per_s2"] = float(np.mean(ay[within("steady")]))
     if manoeuvre.kind == "steady-cornering":

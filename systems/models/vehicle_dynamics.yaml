@@ -19,6 +19,9 @@ brakes:
   front_fraction: 0.68          # of the brake torque; ideal at 0.8 g with the GT's CM: 0.70
   max_torque_Nm: 12000.0        # all four wheels together
   speed_knee_rad_per_s: 0.5     # brake torque x tanh(wheel speed / knee): smooth at a stop
+  abs_slip_on: 0.08             # anti-lock, ours: release from 8 % braking slip (the MF set's
+  abs_slip_band: 0.04           #   Fx peaks near 10-12 %), fully released at 12 %
+  abs_min_speed_m_per_s: 2.0    # off below ~7 km/h, as real systems are
 aerodynamics:
   air_density_kg_per_m3: 1.2
   drag_area_m2: 0.62            # Cd A: 0.31 x 2.0 m^2

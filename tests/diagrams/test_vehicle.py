@@ -2,7 +2,6 @@
 physics it must keep: rest, the full car's static loads, the linear single-track model in the
 linear range, the force balance in a turn, and the full car's ride."""
 
-import math
 
 import numpy as np
 import pytest
@@ -83,16 +82,40 @@ def test_ride_on_road_a_is_the_full_cars():
         assert b == pytest.approx(a, rel=0.05), key
 
 
-def test_a_left_turn_on_the_circle_holds_its_radius():
-    """ISO 4138 constant radius at 5 m/s^2: the driver holds the 100 m circle (within 2 %), the
-    steady a_y is the target's within 5 %, and the car understeers (positive gradient)."""
+@pytest.fixture(scope="module")
+def circle_5():
     cfg = VehicleConfig(scheme="passive", manoeuvre="steady-cornering",
                         road=FullCarRoadConfig(kind="flat"), lateral_acceleration_m_per_s2=5.0)
-    m = simulate_vehicle(cfg, prepare_vehicle(cfg)).metrics
+    return simulate_vehicle(cfg, prepare_vehicle(cfg)).metrics
+
+
+def test_a_left_turn_on_the_circle_holds_its_radius(circle_5):
+    """ISO 4138 constant radius at 5 m/s^2: the driver holds the 100 m circle (within 2 %), the
+    steady a_y is the target's within 5 %, and the car understeers (positive gradient)."""
+    m = circle_5
     assert m["radius_driven_m"] == pytest.approx(100.0, rel=0.02)
     assert m["lateral_acceleration_steady_m_per_s2"] == pytest.approx(5.0, rel=0.05)
     assert m["understeer_gradient_deg_per_g"] > 0
-    assert math.isfinite(m["roll_angle_steady_deg"]) and m["roll_angle_steady_deg"] > 0
+    assert not m["spun"]
+
+
+def test_the_roll_gradients_are_the_hardpoints_and_today_s_cars(circle_5):
+    """The vehicle's steady roll per a_y on the circle is the roll-centre prediction from the
+    hardpoints' kinematics and K_phi with the corner terms within 5 % (the issue asks 10 %), and
+    today's car's its own (arm h_CM, no roll centre) within 5 %: the two cars differ as the
+    prediction says they do."""
+    from savgs_drake.analysis.roll_centre import roll_prediction
+
+    pred = roll_prediction()
+    vehicle = circle_5["roll_angle_steady_deg"] / circle_5["lateral_acceleration_steady_m_per_s2"]
+    assert vehicle == pytest.approx(pred.roll_gradient_deg_per_m_per_s2, rel=0.05)
+    cfg = FullCarConfig(scheme="passive", manoeuvre="steady-cornering",
+                        road=FullCarRoadConfig(kind="flat"), lateral_acceleration_m_per_s2=5.0)
+    m = simulate_full_car(cfg, prepare_full_car(cfg)).metrics
+    car = m["roll_angle_steady_deg"] / 5.0
+    assert car == pytest.approx(pred.full_car_roll_gradient_deg_per_m_per_s2, rel=0.05)
+    assert vehicle / car == pytest.approx(
+        pred.roll_gradient_deg_per_m_per_s2 / pred.full_car_roll_gradient_deg_per_m_per_s2, rel=0.05)
 
 
 def test_the_vehicle_and_its_driver_convert_to_autodiff():
