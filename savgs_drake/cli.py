@@ -320,12 +320,14 @@ def _parser(with_schemes: bool = True):
     rep.add_argument("--json", action="store_true")
     an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
                         "write one HTML file that replays it offline in a browser")
-    an.add_argument("--car", choices=["quarter", "full"], default="full")
+    an.add_argument("--car", choices=["quarter", "full", "vehicle"], default="full",
+                    help="vehicle: it drives the manoeuvre over the ground (path, cones, steer)")
     an.add_argument("--scheme", default=None, help=listed())
     an.add_argument("--road", default=None, help="as simulate (full default A, quarter random)")
     an.add_argument("--manoeuvre", choices=["steady-cornering", "step-steer", "accel-brake",
-                                            "brake-in-turn"], default=None,
-                    help="full car: a manoeuvre on the flat road instead of --road")
+                                            "brake-in-turn", "lane-change"], default=None,
+                    help="full car, vehicle: a manoeuvre on the flat road instead of --road "
+                         "(lane-change: the vehicle only)")
     an.add_argument("--seed", type=_seed, default=None, help="random roads: the seed (default 0)")
     an.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
                     help="full car, ISO roads: road length (default 200)")
@@ -887,13 +889,18 @@ def _animate(args):
         prepared = prepare_quarter_car(cfg, use_cache=not args.no_cache)
     else:
         from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
-        from savgs_drake.studies.designs import prepare_full_car
+        from savgs_drake.diagrams.vehicle import VehicleConfig
+        from savgs_drake.studies.designs import prepare_full_car, prepare_vehicle
 
-        cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
+        if args.car == "full" and args.manoeuvre == "lane-change":
+            raise ParameterError("--manoeuvre = 'lane-change' needs a car that steers: --car vehicle")
+        config_class, prepare = (VehicleConfig, prepare_vehicle) if args.car == "vehicle" else (
+            FullCarConfig, prepare_full_car)
+        cfg = config_class(scheme=scheme, road=FullCarRoadConfig(
             kind=road, seed=args.seed or 0, length_m=args.length_m or 200.0),
             manoeuvre=args.manoeuvre or "")
         cfg.validate()
-        prepared = prepare_full_car(cfg, use_cache=not args.no_cache)
+        prepared = prepare(cfg, use_cache=not args.no_cache)
     out = animate(cfg, args.out, prepared, duration_s=args.duration, live=args.live)
     print(f"{args.car} car, {scheme}: {out['frames']} frames over {out['duration_s']:g} s "
           f"written to {out['out']}" + (f" (live at {out['live_url']})" if args.live else ""))

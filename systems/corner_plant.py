@@ -149,10 +149,12 @@ def _rod(name: str, p, q, radius: float, colour: str) -> str:
     return _visual(name, shape, float(mid[1]), float(mid[2]), roll, colour)
 
 
-def corner_visuals(params: Corner, g: CornerGeometry, *, mounted: bool) -> dict:
+def corner_visuals(params: Corner, g: CornerGeometry, *, mounted: bool,
+                   tyre_on_hub: bool = True) -> dict:
     """The SDF ``<visual>`` elements of each body, sized from the hardpoints (viewers only): the
-    quarter car's chassis block, the wishbones, the upright and the tyre on the hub, the link and
-    the strut as a damper body on the lower wishbone and a rod on the link (both aimed along the
+    quarter car's chassis block, the wishbones, the upright and the tyre on the hub (unless
+    ``tyre_on_hub`` is False: the vehicle's tyre turns on its own wheel body), the link and the
+    strut as a damper body on the lower wishbone and a rod on the link (both aimed along the
     strut at the trim angle, so they telescope)."""
     trim = math.radians(params.link.trim_angle_deg)
     f_trim = g.link_tip(trim)
@@ -172,7 +174,8 @@ def corner_visuals(params: Corner, g: CornerGeometry, *, mounted: bool) -> dict:
                                  + _rod("damper_body", g.E, g.E + (f_trim - g.E) * 0.55, 0.03, "damper"),
         "upper_wishbone_visual": _rod("arm", g.C, g.D, 0.012, "wishbone"),
         "hub_visual": _rod("upright", g.B, g.D, 0.02, "hub")
-                      + _visual("tyre", tyre, float(g.H[1]), float(g.H[2]), math.pi / 2, "tyre"),
+                      + (_visual("tyre", tyre, float(g.H[1]), float(g.H[2]), math.pi / 2, "tyre")
+                         if tyre_on_hub else ""),
         "link_visual": _rod("link", g.G, g.F0, 0.014, "link")
                        + _rod("strut_rod", g.F0, g.F0 + d_link / np.linalg.norm(d_link) * half * 1.1,
                               0.011, "rod"),
@@ -197,12 +200,13 @@ def _lumped(masses):
 
 
 def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = False,
-               model_name: str | None = None, loop_closure: str = "ball") -> str:
+               model_name: str | None = None, loop_closure: str = "ball",
+               tyre_on_hub: bool = True) -> str:
     """The corner SDF text: the template filled with this corner's numbers. ``mounted``: no heave
     slider, the chassis link is a light mount for welding to a car body. ``loop_closure``:
     ``ball`` (upper wishbone body and a ball constraint at D) or ``bushing`` (no upper wishbone
     body: its mass lumped half at C on the chassis, half at D on the hub; the caller adds the C-D
-    spring-damper, :func:`add_loop_closure`)."""
+    spring-damper, :func:`add_loop_closure`). ``tyre_on_hub``: as :func:`corner_visuals`."""
     if loop_closure not in LOOP_CLOSURES:
         raise ValueError(f"loop_closure = {loop_closure!r} is not one of {list(LOOP_CLOSURES)}")
     g = CornerGeometry.from_params(params)
@@ -239,7 +243,7 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
         p = getattr(g, name)
         values[f"{name}_y"], values[f"{name}_z"] = p[1], p[2]
     values = {k: v if isinstance(v, str) else repr(float(v)) for k, v in values.items()}
-    values.update(corner_visuals(params, g, mounted=mounted))
+    values.update(corner_visuals(params, g, mounted=mounted, tyre_on_hub=tyre_on_hub))
     fragment = ""
     if loop_closure == "ball":
         fragment = Template((models_dir() / "savgs_corner_upper_wishbone.sdf.in").read_text())

@@ -196,14 +196,15 @@ def start_car(vehicle, front, rear, *, link_drive, damper_model, time_step_s, pa
 
 
 def add_corner(car: CarStart, name: str, p: Corner, *, link_drive: str, loop_closure: str,
-               sdf_params: Corner | None = None):
+               sdf_params: Corner | None = None, tyre_on_hub: bool = True):
     """Corner ``name`` (parameters ``p``; its SDF rendered from ``sdf_params``, ``p`` unless
-    given) welded to the body with its chassis frame S on the ground below the wheel centre, y
-    outward (turned 180 deg about the vertical on the right). Returns its model instance."""
+    given; ``tyre_on_hub`` as :func:`render_sdf`) welded to the body with its chassis frame S on
+    the ground below the wheel centre, y outward (turned 180 deg about the vertical on the
+    right). Returns its model instance."""
     plant = car.plant
     (inst,) = car.parser.AddModelsFromString(render_sdf(
         sdf_params or p, link_drive=link_drive, mounted=True, model_name=name,
-        loop_closure=loop_closure), "sdf")
+        loop_closure=loop_closure, tyre_on_hub=tyre_on_hub), "sdf")
     add_loop_closure(plant, inst, p, loop_closure)
     x, y = car.layout[name]
     R = RotationMatrix() if y > 0 else RotationMatrix.MakeZRotation(math.pi)

@@ -47,12 +47,19 @@ from __future__ import annotations
 
 import copy
 import dataclasses as dc
+import math
 
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.geometry import Box, Cylinder
+from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.tree import FixedOffsetFrame, RevoluteJoint, SpatialInertia, UnitInertia
 from pydrake.systems.primitives import Adder, Demultiplexer, MatrixGain
-from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, DEFAULT_TIME_STEP_S, CornerGeometry
+from savgs_drake.systems.corner_plant import (
+    DEFAULT_LOOP_CLOSURE,
+    DEFAULT_TIME_STEP_S,
+    TYRE_WIDTH_M,
+    CornerGeometry,
+)
 from savgs_drake.systems.full_car_plant import (
     BODY_JOINTS,
     CORNER_JOINTS,
@@ -131,7 +138,7 @@ def make_vehicle_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corn
         removed = wheel.mass_kg + (KNUCKLE_MASS_KG if axle == "front" else 0.0)
         inst = instances[name] = add_corner(car, name, p, link_drive=link_drive,
                                             loop_closure=loop_closure,
-                                            sdf_params=_hub_params(p, removed))
+                                            sdf_params=_hub_params(p, removed), tyre_on_hub=False)
         g = geometry[name] = CornerGeometry.from_params(p)
         hub = plant.GetBodyByName("hub", inst)
         radius = p.tyre.radius_m
@@ -149,6 +156,7 @@ def make_vehicle_plant(vehicle: Vehicle = None, front: Corner = None, rear: Corn
         else:
             parent = plant.AddFrame(FixedOffsetFrame("axle", hub.body_frame(), at_H))
         w = plant.AddRigidBody("wheel", inst, _disc(wheel.mass_kg, radius, wheel.spin_inertia_kg_m2))
+        _wheel_visuals(plant, w, radius)
         left = np.array([0.0, _side(car.layout, name), 0.0])  # the vehicle's left, in frame S
         spin.append(plant.AddJoint(RevoluteJoint("wheel_spin", parent, w.body_frame(), left)))
         carriers[name], wheels[name] = carrier, w
@@ -195,6 +203,16 @@ def _add_tyres(builder, plant, handles, tyre, carriers, wheels, friction):
         builder.Connect(handles.forces.GetOutputPort(port), tyres.GetInputPort(port))
     builder.Connect(tyres.GetOutputPort("spatial_forces"), plant.get_applied_spatial_force_input_port())
     handles.tyres = tyres
+
+
+def _wheel_visuals(plant, wheel, radius):
+    """The tyre on the wheel body (so it steers and spins in a viewer) and a light bar across it
+    (so the spin shows); viewers only."""
+    turn = RigidTransform(RollPitchYaw(math.pi / 2, 0.0, 0.0), np.zeros(3))
+    plant.RegisterVisualGeometry(wheel, turn, Cylinder(radius, TYRE_WIDTH_M), "tyre",
+                                 np.array([0.08, 0.08, 0.08, 1.0]))
+    plant.RegisterVisualGeometry(wheel, RigidTransform(), Box(1.5 * radius, TYRE_WIDTH_M * 1.02, 0.05),
+                                 "spin_mark", np.array([0.8, 0.8, 0.85, 1.0]))
 
 
 def _add_loads(builder, plant, handles, vehicle):

@@ -3,6 +3,7 @@ built scheme; .svg needs Graphviz's dot and says so when it is missing."""
 
 import shutil
 
+import numpy as np
 import pytest
 
 from savgs_drake.cli import main
@@ -126,6 +127,40 @@ def test_the_full_car_animation_is_one_offline_page_with_every_frame(tmp_path, c
     assert max(heights) - min(heights) > 1e-4
     road = next(t for t in tracks["/road"] if t["name"] == ".position")["keys"]
     assert road[-1]["value"][0] == pytest.approx(-0.5 * 100 / 3.6, rel=1e-3)
+
+
+def test_the_vehicle_animation_drives_through_the_cones_and_steers(tmp_path, capsys):
+    """The vehicle's lane change: the cones and the path on the ground, the scene moved so the
+    car stays in view (by its own distance driven: it starts 20 m before the course at 50 km/h),
+    and the front tyres, on their wheel bodies, steer (yaw) while the rear ones do not."""
+    from pydrake.common.eigen_geometry import Quaternion
+    from pydrake.math import RotationMatrix
+
+    out = tmp_path / "vehicle.html"
+    assert main(["animate", "--car", "vehicle", "--scheme", "passive", "--manoeuvre", "lane-change",
+                 "--duration", "2.0", "--out", str(out)]) == 0
+    page = out.read_text()
+    assert _offline(page)
+    objects = [c["path"] for c in _commands(page) if c["type"] == "set_object"]
+    assert sum("/drake/ground/cone_" in p for p in objects) == 12
+    assert any(p.endswith("/drake/ground/path") for p in objects)
+    tracks = _tracks(page)
+    scene = next(t for t in tracks["/drake"] if t["name"] == ".position")["keys"]
+    assert scene[-1]["value"][0] == pytest.approx(20.0 - 2.0 * 50 / 3.6, abs=0.3)
+
+    def axle_angle_deg(wheel):
+        """The largest angle between the wheel's spin axis (its frame's y, unchanged by the spin)
+        and the body's y over the frames (meshcat's quaternions are x, y, z, w)."""
+        def y_axis(path):
+            q = [k["value"] for k in next(t for t in tracks[path] if t["name"] == ".quaternion")["keys"]]
+            return [RotationMatrix(Quaternion(w, x, y, z)).matrix()[:, 1].copy() for x, y, z, w in q]
+
+        body = y_axis("/drake/visualizer/gt_vehicle_body/body")
+        return max(np.degrees(np.arccos(min(1.0, abs(float(a @ b)))))
+                   for a, b in zip(y_axis(f"/drake/visualizer/{wheel}/wheel"), body, strict=True))
+
+    assert axle_angle_deg("front_left") > 1.0  # steered by more than a degree
+    assert axle_angle_deg("rear_left") < 0.5  # the rear only cambers a little
 
 
 def test_the_quarter_car_animation_moves_its_road_patch(tmp_path, capsys, caplog):

@@ -4,8 +4,10 @@ The scheme's diagram is built with a ``MeshcatVisualizer`` on the car's ``geomet
 (the bodies' visual geometry from the SDF: body, wishbones, upright, tyre, link, strut), the run
 is recorded at ``FPS`` frames per second, and the road is drawn as the profile under the left and
 right wheels, moved backwards in the recording at the car's speed (the quarter car: a road
-patch under its tyre, moved up and down). ``Meshcat.StaticHtml`` then gives a page with
-meshcat's script inline. Nothing here runs unless asked: a normal ``simulate`` has no
+patch under its tyre, moved up and down). The vehicle drives over the ground for real: its path
+(and the lane change's cones, or the ISO road's profile) is drawn on the ground, and the whole
+scene is moved so that the car stays in the camera's view as it drives, steers and turns.
+``Meshcat.StaticHtml`` then gives a page with meshcat's script inline. Nothing here runs unless asked: a normal ``simulate`` has no
 visualizer (the geometry is registered but never evaluated).
 """
 
@@ -13,8 +15,8 @@ import contextlib
 import logging
 
 import numpy as np
-from pydrake.geometry import Box, Meshcat, Rgba
-from pydrake.math import RigidTransform
+from pydrake.geometry import Box, Cylinder, Meshcat, Rgba
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis.monitor import operating_points
@@ -64,6 +66,41 @@ def _record_path(meshcat, path, position, duration_s):
         anim.SetTransform(k, path, RigidTransform(position(k / FPS)))
 
 
+CONE_RGBA = Rgba(0.95, 0.45, 0.05, 1.0)
+PATH_RGBA = Rgba(0.2, 0.5, 0.9, 1.0)
+SCENE = "/drake"
+"""Meshcat's root of the recorded scene: the visualizer's bodies and the vehicle's ground."""
+
+
+def _vehicle_ground(meshcat, handles):
+    """The vehicle's ground under ``SCENE``: the path its driver follows, the lane change's cones
+    at each lane's ends, or (an ISO road, straight) the profile under the front wheels."""
+    from savgs_drake.diagrams.full_car import road_profiles
+    from savgs_drake.systems.full_car_plant import CORNERS, corner_layout
+
+    m, config, vehicle = handles.manoeuvre, handles.config, handles.car_handles.vehicle
+    if m.plan.path_xy is not None:
+        path = m.plan.path_xy
+        meshcat.SetLine(f"{SCENE}/ground/path", np.vstack([path.T, np.full(len(path), 0.005)]),
+                        2.0, PATH_RGBA)
+    for i, (x0, x1, centre, width) in enumerate(m.lanes):
+        for j, (x, side) in enumerate((x, side) for x in (x0, x1) for side in (-1, 1)):
+            name = f"{SCENE}/ground/cone_{i}_{j}"
+            meshcat.SetObject(name, Cylinder(0.12, 0.5), CONE_RGBA)
+            meshcat.SetTransform(name, RigidTransform(
+                RotationMatrix.MakeXRotation(np.pi / 2), [x, centre + side * (width / 2 + 0.12), 0.25]))
+    if not config.manoeuvre:
+        t, z, _ = road_profiles(config.road, vehicle.wheelbase_m)
+        s = m.initial_speed_m_per_s * t
+        keep = np.unique(np.searchsorted(s, np.arange(0.0, s[-1] + 1e-9, ROAD_POINT_SPACING_M)))
+        keep = keep[keep < len(s)]
+        layout = corner_layout(vehicle)
+        for k, c in enumerate(CORNERS[:2]):
+            pts = np.vstack([m.start_x_m + layout[c][0] + s[keep], np.full(len(keep), layout[c][1]),
+                             z[k, keep]])
+            meshcat.SetLine(f"{SCENE}/ground/{c.split('_')[1]}_track", pts, 3.0, ROAD_RGBA)
+
+
 @contextlib.contextmanager
 def _drake_log_quiet():
     """Drake's logger (spdlog, forwarded to Python's ``logging`` as ``drake``) at WARNING while the
@@ -84,12 +121,15 @@ def animate(config, out_html, prepared, *, duration_s=None, live=False, meshcat=
     also show it while it runs, at real time, on ``meshcat``'s port. Returns what was written."""
     from savgs_drake.diagrams.full_car import FullCarConfig, make_full_car_diagram
     from savgs_drake.diagrams.quarter_car import make_quarter_car_diagram
+    from savgs_drake.diagrams.vehicle import VehicleConfig, make_vehicle_diagram
 
     if meshcat is None:
         with contextlib.nullcontext() if live else _drake_log_quiet():
             meshcat = Meshcat()  # announces its port on drake's logger: said only when live
     full = isinstance(config, FullCarConfig)
-    make = make_full_car_diagram if full else make_quarter_car_diagram
+    vehicle = isinstance(config, VehicleConfig)
+    make = make_vehicle_diagram if vehicle else make_full_car_diagram if full else \
+        make_quarter_car_diagram
     diagram, handles = make(config, prepared, meshcat=meshcat)
     end = handles.duration_s if full else config.road.duration_s
     if duration_s is not None:
@@ -101,14 +141,23 @@ def animate(config, out_html, prepared, *, duration_s=None, live=False, meshcat=
         sim.set_target_realtime_rate(1.0)
     meshcat.SetCameraPose(*(CAMERA_FULL if full else CAMERA_QUARTER))
     meshcat.StartRecording(FPS, set_visualizations_while_recording=live)
-    if full:
+    if vehicle:
+        _vehicle_ground(meshcat, handles)
+        handles.advance(sim, end)
+    elif full:
         distance = _road_lines(meshcat, handles)
         handles.advance(sim, end)
     else:
         meshcat.SetObject("/road/patch", Box(0.5, 0.4, 0.02), ROAD_RGBA)
         sim.AdvanceTo(end)
     meshcat.StopRecording()
-    if full:
+    if vehicle:
+        # The camera stays; the scene moves so that the centre of mass stays under it.
+        points = operating_points(handles.loggers, context)
+        t_log, x, y = points.time_s, points["x_m"], points["y_m"]
+        _record_path(meshcat, SCENE, lambda t: [-float(np.interp(t, t_log, x)),
+                                                -float(np.interp(t, t_log, y)), 0.0], end)
+    elif full:
         _record_path(meshcat, "/road", lambda t: [-distance(t), 0.0, 0.0], end)
     else:
         points = operating_points(handles.loggers, context)
