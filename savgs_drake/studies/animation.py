@@ -7,8 +7,8 @@ right wheels, moved backwards in the recording at the car's speed (the quarter c
 patch under its tyre, moved up and down). The vehicle drives over the ground for real: its path
 (and the lane change's cones, or the ISO road's profile) is drawn on the ground, and the whole
 scene is moved so that the car stays in the camera's view as it drives, steers and turns.
-``Meshcat.StaticHtml`` then gives a page with meshcat's script inline. Nothing here runs unless asked: a normal ``simulate`` has no
-visualizer (the geometry is registered but never evaluated).
+``Meshcat.StaticHtml`` then gives a page with meshcat's script inline. Nothing here runs unless
+asked: a normal ``simulate`` has no visualizer (the geometry is registered but never evaluated).
 """
 
 import contextlib
