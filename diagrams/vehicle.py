@@ -57,6 +57,9 @@ class VehicleConfig(FullCarConfig):
     """The lane change's entry speed (ISO 3888-2's result is the highest one passed)."""
     brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2
     """The lateral acceleration the brake in a turn brakes from (the thesis's 7 m/s^2)."""
+    step_steer_road_wheel_rad: float | None = None
+    """The step steer's road-wheel angle (None: sized on the linear model for the target a_y;
+    :func:`savgs_drake.studies.vehicle.size_step_steer` finds the vehicle's own)."""
 
     def manoeuvre_profile(self):
         """The :class:`VehicleManoeuvre` of ``manoeuvre``, or on a road the straight run at the
@@ -69,6 +72,7 @@ class VehicleConfig(FullCarConfig):
         return vehicle_manoeuvre(self.manoeuvre, load_vehicle(), dynamics,
                                  lateral_acceleration_m_per_s2=self.lateral_acceleration_m_per_s2,
                                  brake_in_turn_lateral_m_per_s2=self.brake_in_turn_lateral_m_per_s2,
+                                 step_steer_road_wheel_rad=self.step_steer_road_wheel_rad,
                                  speed_kmh=self.lane_change_speed_kmh)
 
 

@@ -101,10 +101,12 @@ def _simulate_single_track(model: SingleTrackModel, t, steer, speed):
 def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
                       lateral_acceleration_m_per_s2: float = 5.0,
                       brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2,
-                      ) -> ManoeuvreProfile:
+                      step_steer_road_wheel_rad: float | None = None) -> ManoeuvreProfile:
     """The manoeuvre ``kind`` of the module docstring (``lateral_acceleration_m_per_s2``: the
     target of ``steady-cornering`` and ``step-steer``, 0.5-10 m/s^2; positive: a left turn;
-    ``brake_in_turn_lateral_m_per_s2`` the lateral acceleration ``brake-in-turn`` brakes from)."""
+    ``brake_in_turn_lateral_m_per_s2`` the lateral acceleration ``brake-in-turn`` brakes from;
+    ``step_steer_road_wheel_rad`` the step's road-wheel angle, found by the caller (None: the
+    model's steady steer for the target))."""
     if kind not in MANOEUVRES:
         raise ValueError(f"manoeuvre = {kind!r} is not one of {list(MANOEUVRES)}")
     ay_target = float(lateral_acceleration_m_per_s2)
@@ -122,7 +124,8 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
         U = STEP_STEER_SPEED_M_PER_S
         t = np.arange(0.0, 4.0 + h / 2, h)
         speed = np.full_like(t, U)
-        target = model.steady_steer_rad(ay_target, U)
+        target = model.steady_steer_rad(ay_target, U) if step_steer_road_wheel_rad is None \
+            else float(step_steer_road_wheel_rad)
         ramp_s = abs(target) * model.steering_ratio / STEERING_WHEEL_RATE_RAD_PER_S
         steer = _ramp(t, START_S, START_S + ramp_s, 0.0, target)
         windows = {"transient": (START_S, t[-1])}

@@ -7,7 +7,8 @@ vehicle itself (:func:`linear_single_track`). On the vehicle the driver closes t
 * ``steady-cornering`` (ISO 4138, constant radius): the circle of 100 m followed by pure pursuit
   (entered from a tangent straight through a clothoid), at the speed of the target a_y;
 * ``step-steer`` (ISO 7401): the steering-wheel step of the full car's profile, open loop, sized
-  on the linear model for the target a_y at 100 km/h (the achieved a_y is reported);
+  on the linear model for the target a_y at 100 km/h, or of the road-wheel angle given
+  (:func:`savgs_drake.studies.vehicle.size_step_steer` finds the one the vehicle needs);
 * ``accel-brake``: the speed profile (1 -> 75 km/h, hold, the emergency stop), straight ahead;
 * ``brake-in-turn`` (ISO 7975): the circle at 7 m/s^2 (or the a_y given), then braking with the
   steering wheel held;
@@ -227,6 +228,7 @@ def lane_change_path(vehicle: Vehicle, dynamics: VehicleDynamics, speed_m_per_s:
 def vehicle_manoeuvre(kind: str, vehicle: Vehicle, dynamics: VehicleDynamics, *,
                       lateral_acceleration_m_per_s2: float = 5.0,
                       brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2,
+                      step_steer_road_wheel_rad: float | None = None,
                       speed_kmh: float | None = None, duration_s: float = 10.0,
                       wheel_radius_m: float | None = None) -> VehicleManoeuvre:
     """The manoeuvre ``kind`` (``VEHICLE_MANOEUVRES`` or ``straight``) of the module docstring;
@@ -262,7 +264,8 @@ def vehicle_manoeuvre(kind: str, vehicle: Vehicle, dynamics: VehicleDynamics, *,
     if kind not in MANOEUVRES:
         raise ValueError(f"manoeuvre = {kind!r} is not one of {list(VEHICLE_MANOEUVRES)}")
     profile = manoeuvre_profile(kind, model, lateral_acceleration_m_per_s2=lateral_acceleration_m_per_s2,
-                                brake_in_turn_lateral_m_per_s2=brake_in_turn_lateral_m_per_s2)
+                                brake_in_turn_lateral_m_per_s2=brake_in_turn_lateral_m_per_s2,
+                                step_steer_road_wheel_rad=step_steer_road_wheel_rad)
     t, U = profile.time_s, profile.speed_m_per_s
     a = profile.longitudinal_acceleration_m_per_s2
     if kind in ("steady-cornering", "brake-in-turn"):

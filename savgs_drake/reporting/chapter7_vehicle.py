@@ -90,6 +90,17 @@ def _report(result: ChapterResult) -> list:
         rows = _attitude_rows(summary, kind, key, target)
         if rows:
             lines += [f"## {kind}: {what} ({key})", "", *table(header, rows), ""]
+    sizes = summary.get("step_steer_sizes", {})
+    if sizes:
+        lines += ["## The step steer sized on the vehicle", "",
+                  "Secant iterations on the passive vehicle from the linear model's angle "
+                  "(`size_step_steer`): every scheme then takes the same step.", "",
+                  *table(("target a_y (m/s^2)", "road-wheel step (deg)", "steady a_y reached",
+                          "runs (deg: a_y)"),
+                         [(ay, "-" if v.get("error") else f"{np.degrees(v['road_wheel_rad']):.3f}",
+                           v.get("error") or f"{v['lateral_acceleration_steady_m_per_s2']:.2f}",
+                           ", ".join(f"{np.degrees(a):.3f}: {y:.2f}" for a, y in v.get("runs", [])))
+                          for ay, v in sizes.items()]), ""]
     lines += ["## Handling figures on the vehicle", "",
               *table(("manoeuvre", "a_y", "scheme", "a_y steady (m/s^2)", "yaw rate peak (rad/s)",
                       "sideslip peak (deg)", "understeer (deg/g)", "yaw response (s)",

@@ -16,7 +16,7 @@ from savgs_drake.studies.designs import scheme_design
 from savgs_drake.studies.full_car import manoeuvre_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_ROAD_M, ChapterResult, Check, explain
-from savgs_drake.studies.vehicle import vehicle_manoeuvre_case, vehicle_road_case
+from savgs_drake.studies.vehicle import size_step_steer, vehicle_manoeuvre_case, vehicle_road_case
 
 SCHEMES = ("passive", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
 STEADY_AY = (2.0, 5.0, 7.0)
@@ -24,6 +24,15 @@ STEP_AY = (2.0, 5.0, 7.0)
 HANDLING = ("lateral_acceleration_steady_m_per_s2", "yaw_rate_peak_rad_per_s",
             "yaw_rate_response_time_s", "lateral_acceleration_peak_m_per_s2", "radius_driven_m",
             "lane_excursion_m", "gates_passed", "spun")
+
+
+def step_steer_size_case(lateral_acceleration_m_per_s2) -> dict:
+    """:func:`size_step_steer` for one target (for dask workers): its result, or ``error``, the
+    reason it could not be found (the linear model's angle is used then)."""
+    try:
+        return size_step_steer(lateral_acceleration_m_per_s2)
+    except ValueError as e:
+        return {"road_wheel_rad": None, "error": str(e)}
 
 
 def _moves(steady_ay, step_ay):
@@ -35,23 +44,29 @@ def run_chapter7_vehicle(seeds=(0, 1), length_m=FULL_ROAD_M, *, steady_ay=STEADY
                          step_ay=STEP_AY, schemes=SCHEMES, runner: Runner | None = None,
                          designs=None, beside=True):
     """The vehicle's runs (``runs["roads"]``, ``runs["manoeuvres"]``: kind -> scheme -> a_y, 0.0
-    for the manoeuvres that set none) and, ``beside``, the full car's manoeuvres
-    (``runs["full_car"]``, the same layout, no lane change)."""
+    for the manoeuvres that set none; the step steers at the road-wheel angle that gives the
+    passive vehicle each target, ``runs["step_steer_sizes"]``) and, ``beside``, the full car's
+    manoeuvres (``runs["full_car"]``, the same layout, no lane change; its step steer is the
+    linear model's, its a_y being an input)."""
     runner = runner or Runner()
     designs = designs or {s: scheme_design(s, "full").design for s in schemes}
     roads = [(road, seed, s) for road in ("A", "C") for seed in seeds for s in schemes]
     moves = [(m, ay, s) for m, ay in _moves(steady_ay, step_ay) for s in schemes]
     full = [(m, ay, s) for m, ay, s in moves if m != "lane-change"] if beside else []
-    runner.log(f"{len(roads) + len(moves)} vehicle runs and {len(full)} full-car runs on "
+    runner.log(f"step steer sized on the passive vehicle at {list(step_ay)} m/s^2; then "
+               f"{len(roads) + len(moves)} vehicle runs and {len(full)} full-car runs on "
                f"{runner.where()}")
+    sizes = dict(zip(step_ay, runner.map(step_steer_size_case, [(ay,) for ay in step_ay],
+                                         desc="step steer sizing"), strict=True))
     road_runs = runner.map(vehicle_road_case, [(r, seed, s, length_m, designs[s])
                                                for r, seed, s in roads], desc="vehicle roads")
-    move_runs = runner.map(vehicle_manoeuvre_case, [(m, ay, s, designs[s]) for m, ay, s in moves],
-                           desc="vehicle manoeuvres")
+    move_runs = runner.map(vehicle_manoeuvre_case, [
+        (m, ay, s, designs[s], sizes[ay]["road_wheel_rad"] if m == "step-steer" else None)
+        for m, ay, s in moves], desc="vehicle manoeuvres")
     full_runs = runner.map(manoeuvre_case, [(m, ay, s, designs[s]) for m, ay, s in full],
                            desc="full-car manoeuvres") if full else []
     runs = {"roads": {r: {s: [] for s in schemes} for r in ("A", "C")}, "manoeuvres": {},
-            "full_car": {}}
+            "full_car": {}, "step_steer_sizes": {str(ay): v for ay, v in sizes.items()}}
     for (road, _, s), run in zip(roads, road_runs, strict=True):
         runs["roads"][road][s].append(run)
     for key, cases, results in (("manoeuvres", moves, move_runs), ("full_car", full, full_runs)):
@@ -75,6 +90,7 @@ def summarise(runs) -> dict:
     summary = chapter7.summarise({"roads": runs["roads"], "manoeuvres": {}})
     summary["manoeuvres"] = _figures(runs["manoeuvres"])
     summary["full_car"] = _figures(runs["full_car"])
+    summary["step_steer_sizes"] = runs["step_steer_sizes"]
     return summary
 
 
@@ -104,6 +120,10 @@ def checks(summary, *, length_m=FULL_ROAD_M) -> list:
     res += [Check("vehicle: " + c.name, c.measured, c.met,
                   c.reason if c.reason and c.reason.startswith("short record") else None)
             for c in chapter7.checks(judged, length_m=length_m)]
+    for ay, size in summary.get("step_steer_sizes", {}).items():
+        if size.get("error"):
+            res.append(Check(f"vehicle step steer a_y {ay} m/s^2: the step found that gives it",
+                             size["error"], False))
     for s, by_ay in summary["manoeuvres"].get("lane-change", {}).items():
         m = by_ay["0.0"]
         res.append(Check(f"vehicle lane change (ISO 3888-2), {s}: every lane passed",

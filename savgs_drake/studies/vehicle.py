@@ -25,10 +25,13 @@ def simulate_vehicle(config, prepared) -> FullCarRun:
                              manoeuvre_figures=vehicle_manoeuvre_metrics)
 
 
-def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None):
+def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None,
+                           step_steer_road_wheel_rad=None):
     """One vehicle manoeuvre on the flat road (chapter 7 on the vehicle; plain arguments, for
     dask workers): ``lateral_acceleration_m_per_s2`` is the target of steady cornering and step
-    steer, the a_y brake-in-turn brakes from (0: the thesis's 7 m/s^2), and ignored otherwise."""
+    steer, the a_y brake-in-turn brakes from (0: the thesis's 7 m/s^2), and ignored otherwise;
+    ``step_steer_road_wheel_rad`` the step's angle (:func:`size_step_steer`; None: the linear
+    model's)."""
     from savgs_drake.diagrams.full_car import FullCarRoadConfig
     from savgs_drake.diagrams.vehicle import VehicleConfig
     from savgs_drake.studies.designs import prepare_vehicle
@@ -39,7 +42,45 @@ def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, des
         cfg.brake_in_turn_lateral_m_per_s2 = ay
     elif manoeuvre in ("steady-cornering", "step-steer"):
         cfg.lateral_acceleration_m_per_s2 = ay
+        cfg.step_steer_road_wheel_rad = step_steer_road_wheel_rad
     return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
+
+
+def size_step_steer(lateral_acceleration_m_per_s2, *, rel_tol=0.02, max_runs=5) -> dict:
+    """The step steer's road-wheel angle that gives the passive vehicle the target steady a_y
+    (the step's last second) within ``rel_tol``: secant iterations from the linear model's angle.
+    Returns ``road_wheel_rad``, ``lateral_acceleration_steady_m_per_s2`` reached and the
+    ``runs`` [(angle, a_y), ...]; raises ValueError when the vehicle spins or the target is not
+    reached in ``max_runs``."""
+    from savgs_drake.params import load_vehicle, load_vehicle_dynamics
+    from savgs_drake.systems.manoeuvre_sources import STEP_STEER_SPEED_M_PER_S
+    from savgs_drake.systems.vehicle_manoeuvres import linear_single_track
+
+    target = float(lateral_acceleration_m_per_s2)
+    model = linear_single_track(load_vehicle(), load_vehicle_dynamics())
+    runs = []
+
+    def reach(angle):
+        m = vehicle_manoeuvre_case("step-steer", target, "passive",
+                                   step_steer_road_wheel_rad=angle).metrics
+        if m["spun"]:
+            raise ValueError(f"lateral_acceleration_m_per_s2 = {target!r}: the passive vehicle "
+                             f"spins at a road-wheel step of {math.degrees(angle):.2f} deg "
+                             f"(sideslip {m['sideslip_peak_deg']:+.0f} deg); beyond its reach")
+        runs.append((angle, m["lateral_acceleration_steady_m_per_s2"]))
+        return runs[-1][1]
+
+    a0 = model.steady_steer_rad(target, STEP_STEER_SPEED_M_PER_S)
+    y0 = reach(a0)
+    a1 = a0 * target / y0
+    while abs(reach(a1) / target - 1) > rel_tol:
+        if len(runs) >= max_runs:
+            raise ValueError(f"lateral_acceleration_m_per_s2 = {target!r}: not reached within "
+                             f"{rel_tol:.0%} in {max_runs} runs ({runs})")
+        (a0, y0), (a1, y1) = runs[-2], runs[-1]
+        a1 = a1 + (target - y1) * (a1 - a0) / (y1 - y0)
+    return {"road_wheel_rad": a1, "lateral_acceleration_steady_m_per_s2": runs[-1][1],
+            "runs": runs}
 
 
 def vehicle_road_case(road, seed, scheme, length_m, design=None):

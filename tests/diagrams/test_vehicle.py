@@ -187,3 +187,16 @@ def test_the_driver_passes_the_lane_change_at_50_kmh():
     u = run.signals["forward_speed_m_per_s"]
     assert np.max(np.abs(u / (50 / 3.6) - 1)) < 0.03
     assert not run.metrics["limits_violated"]
+
+
+def test_the_step_steer_sized_on_the_vehicle_reaches_its_target():
+    """Secant iterations find the road-wheel step that gives the passive vehicle 2 m/s^2 within
+    2 %; the vehicle's gain is above the linear model's (the linear-range check's +5 %), so the
+    step is smaller than the model's."""
+    from savgs_drake.studies.vehicle import size_step_steer
+
+    size = size_step_steer(2.0)
+    assert size["lateral_acceleration_steady_m_per_s2"] == pytest.approx(2.0, rel=0.02)
+    first = size["runs"][0][0]
+    assert size["road_wheel_rad"] < first
+    assert 2 <= len(size["runs"]) <= 3
