@@ -101,6 +101,16 @@ def _report(result: ChapterResult) -> list:
                            v.get("error") or f"{v['lateral_acceleration_steady_m_per_s2']:.2f}",
                            ", ".join(f"{np.degrees(a):.3f}: {y:.2f}" for a, y in v.get("runs", [])))
                           for ay, v in sizes.items()]), ""]
+    limits = summary.get("lane_change_limits", {})
+    if limits:
+        lines += ["## ISO 3888-2: the highest entry speed passed", "",
+                  "Bisection over entry speed (`lane_change_limit_kmh`); the runs are "
+                  "speed: worst lane excursion (spun when the car lost control).", "",
+                  *table(("scheme", "passed (km/h)", "failed (km/h)", "runs"),
+                         [(s, _fmt(v["passed_kmh"], ".1f"), _fmt(v["failed_kmh"], ".1f"),
+                           ", ".join(f"{kmh:.1f}: {ex * 1e3:+.0f} mm" + (" spun" if spun else "")
+                                     for kmh, ex, spun in v["runs"]))
+                          for s, v in limits.items()]), ""]
     lines += ["## Handling figures on the vehicle", "",
               *table(("manoeuvre", "a_y", "scheme", "a_y steady (m/s^2)", "yaw rate peak (rad/s)",
                       "sideslip peak (deg)", "understeer (deg/g)", "yaw response (s)",

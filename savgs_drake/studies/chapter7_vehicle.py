@@ -16,7 +16,12 @@ from savgs_drake.studies.designs import scheme_design
 from savgs_drake.studies.full_car import manoeuvre_case
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import FULL_ROAD_M, ChapterResult, Check, explain
-from savgs_drake.studies.vehicle import size_step_steer, vehicle_manoeuvre_case, vehicle_road_case
+from savgs_drake.studies.vehicle import (
+    lane_change_limit_kmh,
+    size_step_steer,
+    vehicle_manoeuvre_case,
+    vehicle_road_case,
+)
 
 SCHEMES = ("passive", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
 STEADY_AY = (2.0, 5.0, 7.0)
@@ -42,12 +47,13 @@ def _moves(steady_ay, step_ay):
 
 def run_chapter7_vehicle(seeds=(0, 1), length_m=FULL_ROAD_M, *, steady_ay=STEADY_AY,
                          step_ay=STEP_AY, schemes=SCHEMES, runner: Runner | None = None,
-                         designs=None, beside=True):
+                         designs=None, beside=True, lane_change_limits=True):
     """The vehicle's runs (``runs["roads"]``, ``runs["manoeuvres"]``: kind -> scheme -> a_y, 0.0
     for the manoeuvres that set none; the step steers at the road-wheel angle that gives the
     passive vehicle each target, ``runs["step_steer_sizes"]``) and, ``beside``, the full car's
     manoeuvres (``runs["full_car"]``, the same layout, no lane change; its step steer is the
-    linear model's, its a_y being an input)."""
+    linear model's, its a_y being an input); ``lane_change_limits``: each scheme's highest lane
+    change speed passed (``runs["lane_change_limits"]``, :func:`lane_change_limit_kmh`)."""
     runner = runner or Runner()
     designs = designs or {s: scheme_design(s, "full").design for s in schemes}
     roads = [(road, seed, s) for road in ("A", "C") for seed in seeds for s in schemes]
@@ -65,8 +71,11 @@ def run_chapter7_vehicle(seeds=(0, 1), length_m=FULL_ROAD_M, *, steady_ay=STEADY
         for m, ay, s in moves], desc="vehicle manoeuvres")
     full_runs = runner.map(manoeuvre_case, [(m, ay, s, designs[s]) for m, ay, s in full],
                            desc="full-car manoeuvres") if full else []
+    limits = runner.map(lane_change_limit_kmh, [(s, designs[s]) for s in schemes],
+                        desc="lane change limits") if lane_change_limits else []
     runs = {"roads": {r: {s: [] for s in schemes} for r in ("A", "C")}, "manoeuvres": {},
-            "full_car": {}, "step_steer_sizes": {str(ay): v for ay, v in sizes.items()}}
+            "full_car": {}, "step_steer_sizes": {str(ay): v for ay, v in sizes.items()},
+            "lane_change_limits": {r["scheme"]: r for r in limits}}
     for (road, _, s), run in zip(roads, road_runs, strict=True):
         runs["roads"][road][s].append(run)
     for key, cases, results in (("manoeuvres", moves, move_runs), ("full_car", full, full_runs)):
@@ -91,6 +100,7 @@ def summarise(runs) -> dict:
     summary["manoeuvres"] = _figures(runs["manoeuvres"])
     summary["full_car"] = _figures(runs["full_car"])
     summary["step_steer_sizes"] = runs["step_steer_sizes"]
+    summary["lane_change_limits"] = runs["lane_change_limits"]
     return summary
 
 
@@ -133,7 +143,8 @@ def checks(summary, *, length_m=FULL_ROAD_M) -> list:
 
 def study_chapter7_vehicle(*, seeds=(0, 1), length_m=FULL_ROAD_M, steady_ay=STEADY_AY,
                            step_ay=STEP_AY, schemes=SCHEMES, runner: Runner | None = None,
-                           robustness=False, designs=None, beside=True) -> ChapterResult:
+                           robustness=False, designs=None, beside=True,
+                           lane_change_limits=True) -> ChapterResult:
     """Chapter 7 on the vehicle (:func:`run_chapter7_vehicle`), its summary and the targets.
     ``robustness`` must be False: the payload and damper rows are the full car's."""
     if robustness:
@@ -143,7 +154,8 @@ def study_chapter7_vehicle(*, seeds=(0, 1), length_m=FULL_ROAD_M, steady_ay=STEA
     runner.log("designs: the FCL's, as on the full car")
     designs = designs or {s: scheme_design(s, "full").design for s in schemes}
     runs = run_chapter7_vehicle(seeds, length_m, steady_ay=steady_ay, step_ay=step_ay,
-                                schemes=schemes, runner=runner, designs=designs, beside=beside)
+                                schemes=schemes, runner=runner, designs=designs, beside=beside,
+                                lane_change_limits=lane_change_limits)
     summary = summarise(runs)
     data = {"designs": designs, "seeds": tuple(seeds), "length_m": length_m,
             "schemes": tuple(schemes), "robustness": None}

@@ -46,6 +46,36 @@ def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, des
     return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
 
 
+def lane_change_run(scheme, speed_kmh, design=None) -> FullCarRun:
+    """The ISO 3888-2 lane change of ``scheme`` at ``speed_kmh`` (plain arguments, for dask)."""
+    from savgs_drake.diagrams.full_car import FullCarRoadConfig
+    from savgs_drake.diagrams.vehicle import VehicleConfig
+    from savgs_drake.studies.designs import prepare_vehicle
+
+    cfg = VehicleConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre="lane-change",
+                        lane_change_speed_kmh=float(speed_kmh))
+    return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
+
+
+def lane_change_limit_kmh(scheme, design=None, *, low_kmh=40.0, high_kmh=64.0, steps=4) -> dict:
+    """ISO 3888-2's result: the highest entry speed at which ``scheme`` passes every lane, by
+    bisection between ``low_kmh`` and ``high_kmh`` (``steps`` runs: resolution (high - low) /
+    2^steps; it assumes one speed divides passing from failing). Returns ``passed_kmh`` (None if
+    no speed tried passed), ``failed_kmh`` (None if none failed) and the ``runs`` [(speed,
+    excursion m, spun), ...]."""
+    lo, hi, runs = low_kmh, high_kmh, []
+    passed = failed = None
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        m = lane_change_run(scheme, mid, design).metrics
+        runs.append((mid, m["lane_excursion_m"], m["spun"]))
+        if m["gates_passed"]:
+            lo, passed = mid, mid
+        else:
+            hi, failed = mid, mid
+    return {"scheme": scheme, "passed_kmh": passed, "failed_kmh": failed, "runs": runs}
+
+
 def size_step_steer(lateral_acceleration_m_per_s2, *, rel_tol=0.02, max_runs=5) -> dict:
     """The step steer's road-wheel angle that gives the passive vehicle the target steady a_y
     (the step's last second) within ``rel_tol``: secant iterations from the linear model's angle.

@@ -200,3 +200,19 @@ def test_the_step_steer_sized_on_the_vehicle_reaches_its_target():
     first = size["runs"][0][0]
     assert size["road_wheel_rad"] < first
     assert 2 <= len(size["runs"]) <= 3
+
+
+def test_the_lane_change_limit_bisects_between_a_pass_and_a_fail(monkeypatch):
+    """The bisection on a stand-in whose lanes are passed below 53.1 km/h: four runs bracket it
+    to 1.5 km/h, the last speed passed below it and the last failed above it."""
+    import savgs_drake.studies.vehicle as sv
+
+    class Run:
+        def __init__(self, kmh):
+            self.metrics = {"gates_passed": kmh < 53.1, "lane_excursion_m": (kmh - 53.1) / 100,
+                            "spun": kmh > 60}
+
+    monkeypatch.setattr(sv, "lane_change_run", lambda scheme, kmh, design=None: Run(kmh))
+    r = sv.lane_change_limit_kmh("passive")
+    assert [k for k, _, _ in r["runs"]] == [52.0, 58.0, 55.0, 53.5]
+    assert r["passed_kmh"] == 52.0 and r["failed_kmh"] == 53.5
