@@ -54,6 +54,10 @@ LANE_MARGIN_M = 0.1
 PLAN_YAW_RAD = math.radians(25.0)
 """The yaw the lane change's path allows for at a lane's ends (its peak is ~16 deg at 50 km/h)."""
 PATH_STEP_M = 0.5
+STEADY_DRIVER = {"path_frequency_rad_per_s": 1.5, "path_damping": 1.0, "preview_time_s": 0.3}
+"""The circle's driver, ours: slower and looking further ahead than :class:`DriverPlan`'s
+defaults (the lane change's), which at 26.5 m/s on the circle leave a weakly damped weave
+(a_y +-0.5 m/s^2 over the last 3 s at 5 m/s^2, and a spin at 7); this one holds 7 m/s^2."""
 CLOTHOID_M = 30.0
 """How long the circle's entry ramps its curvature up, ours (a step in curvature makes the
 driver overshoot the target a_y)."""
@@ -274,7 +278,8 @@ def vehicle_manoeuvre(kind: str, vehicle: Vehicle, dynamics: VehicleDynamics, *,
         length = float(np.trapezoid(U, t)) + 50.0
         path, centre = _circle_path(RADIUS_M, sign, length, lead + 30.0)
         hold = profile.windows_s["braking"][0] if kind == "brake-in-turn" else math.inf
-        plan = DriverPlan(t, U, a, path_xy=path, hold_steering_from_s=hold, **common)
+        plan = DriverPlan(t, U, a, path_xy=path, hold_steering_from_s=hold, **STEADY_DRIVER,
+                          **common)
         return VehicleManoeuvre(kind, plan, float(U[0]), dict(profile.windows_s), start_x_m=-lead,
                                 circle_centre_xy=tuple(centre))
     plan = DriverPlan(t, U, a, steering_wheel_angle_rad=profile.steer_angle_rad
