@@ -26,7 +26,8 @@ from savgs_drake.studies.vehicle import (
 SCHEMES = ("passive", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
 STEADY_AY = (2.0, 5.0, 7.0)
 STEP_AY = (2.0, 5.0, 7.0)
-HANDLING = ("lateral_acceleration_steady_m_per_s2", "yaw_rate_peak_rad_per_s", "understeer_gradient_deg_per_g",
+HANDLING = ("lateral_acceleration_steady_m_per_s2", "yaw_rate_peak_rad_per_s",
+            "understeer_gradient_deg_per_g",
             "yaw_rate_response_time_s", "lateral_acceleration_peak_m_per_s2", "radius_driven_m",
             "lane_excursion_m", "gates_passed", "spun")
 
