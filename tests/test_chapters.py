@@ -50,7 +50,7 @@ def _tables_keep_their_columns(folder):
 def test_recorded_misses_and_short_records():
     """The rule the chapters apply, on made-up checks: a met check has no reason, a miss on a
     short record says so, a miss that a chapter records takes its reason, any other miss has none."""
-    for chapter in ("chapter4", "chapter5", "chapter6", "chapter7"):
+    for chapter in ("chapter4", "chapter5", "chapter6", "chapter7", "chapter7-vehicle"):
         assert recorded_misses(chapter), chapter
         assert all(p.pattern and len(why) > 40 for p, why in recorded_misses(chapter))
     assert short_record(1000.0, 1000.0, "m") is None

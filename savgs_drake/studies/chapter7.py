@@ -63,13 +63,15 @@ def run_chapter7(seeds=(0, 1), length_m=FULL_ROAD_M, *, steady_ay=STEADY_AY, ste
     return runs
 
 
-def summarise(runs):
+def summarise(runs, schemes=SCHEMES):
+    """The runs' figures: per road and seed each of ``schemes``' rms, power, limits and
+    improvement over passive; per manoeuvre, scheme and a_y the angles, power and limits."""
     roads = {}
     for road, by_scheme in runs["roads"].items():
         rows = []
         for k, p in enumerate(by_scheme["passive"]):
             row = {"seed": p.config.road.seed}
-            for s in SCHEMES:
+            for s in schemes:
                 m = by_scheme[s][k].metrics
                 row[s] = {"rms": {n: m[f"rms_{key}"] for n, key in BODY.items()},
                           "power_mean_W": m["power_mean_W"], "limits_violated": m["limits_violated"],

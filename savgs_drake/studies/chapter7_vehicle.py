@@ -97,7 +97,8 @@ def _figures(by_kind):
 def summarise(runs) -> dict:
     """Chapter 7's summary of the vehicle's runs (:func:`savgs_drake.studies.chapter7.summarise`'s
     layout, the handling figures added) and the full car's manoeuvres beside it."""
-    summary = chapter7.summarise({"roads": runs["roads"], "manoeuvres": {}})
+    summary = chapter7.summarise({"roads": runs["roads"], "manoeuvres": {}},
+                                 schemes=tuple(next(iter(runs["roads"].values()))))
     summary["manoeuvres"] = _figures(runs["manoeuvres"])
     summary["full_car"] = _figures(runs["full_car"])
     summary["step_steer_sizes"] = runs["step_steer_sizes"]

@@ -108,3 +108,30 @@ chapter7:
       the tuned pitch gains (attitude_pid.yaml) cut the braking pitch by 48 %, short of the
       thesis's ~50 %: pitch p 100 gets 59 % but brings the peak electrical power to 493 W,
       against the 500 W limit (README, chapter 7)
+chapter7-vehicle:
+  - check: '^vehicle: road A seed 0: FE-PID-SAVGS heave rms improvement >= '
+    reason: >-
+      39.5 % against 39.55 % (0.05 points), as on today's car: the vehicle rides as today's car
+      does (heave acceleration rms within 0.2 % for passive and F-SAVGS on road A), and W_trk x
+      150000 (hinf_fe_pid_savgs.yaml) trades road comfort for attitude (README, chapter 7 and the
+      vehicle)
+  - check: '^vehicle: steady cornering a_y 5\.0 m/s\^2: roll reduced'
+    reason: >-
+      the links' reach, as on today's car (PID-SAVGS's links at their limits), against a passive
+      roll 17 % larger on the vehicle (1.81 against 1.55 deg: its roll centres about 22 mm below
+      the ground and the corner masses' roll moment, analysis/roll_centre.py): PID-SAVGS takes off 1.37 deg
+      on both cars, which leaves 0.44 deg of the vehicle's; FE-PID-SAVGS trails PID-SAVGS as on
+      today's car (README, the vehicle)
+  - check: '^vehicle: step steer a_y 5\.0 m/s\^2: peak roll reduced'
+    reason: >-
+      FE-PID-SAVGS 68 % sits 11 points behind PID-SAVGS's 79 %, the W_trk x 150000 trade of road
+      comfort against attitude (hinf_fe_pid_savgs.yaml), as on today's car (58 % there); PID-SAVGS
+      meets the target with its links at their limits (README, the vehicle)
+  - check: '^vehicle: accel-brake: (pid-savgs|fe-pid-savgs) braking pitch corrected by >= '
+    reason: >-
+      the passive vehicle pitches 19 % more under braking than today's car (1.37 against 1.15
+      deg): its corners are rigid fore and aft, so the four corners' 62.5 kg decelerate at the
+      wheel centres' height and add 15 % to the pitch moment, and its peak deceleration is 8.53
+      m/s^2 against the profile's 8.0 (together 1.40 deg predicted); the PID's gains, tuned on
+      today's car to 48 % with 493 W of 500 W peak power, take off about the same 0.6 deg on both
+      cars, a smaller share of the larger pitch (README, the vehicle)
