@@ -276,7 +276,8 @@ def _parser(with_schemes: bool = True):
                      help="quarter car: simulated seconds, 0.5..600 (default per road; at least "
                           "what the road's metrics need)")
     sim.add_argument("--speed-kmh", type=_ranged("--speed-kmh", float, 1, 300), default=None,
-                     help="full car on an ISO road (default 100)")
+                     help="full car on an ISO road (default 100); the vehicle's lane change: its "
+                          "entry speed, 20..120 (default 50)")
     sim.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
                      help="full car: ISO road length (default 1000; at least 1 s of road)")
     for parser in (sim, lin):
@@ -985,6 +986,13 @@ def _simulate(args):
                           check_scored=True)
         prepared = prepare_quarter_car(cfg, use_cache=not args.no_cache)
         return simulate_quarter_car(cfg, prepared), prepared
+    lane_change_speed = None
+    if args.manoeuvre == "lane-change" and args.speed_kmh is not None:
+        # The lane change's entry speed (ISO 3888-2's result is the highest one passed).
+        lane_change_speed, args.speed_kmh = args.speed_kmh, None
+        if not 20.0 <= lane_change_speed <= 120.0:
+            raise ParameterError(f"--speed-kmh = {lane_change_speed!r} is outside the lane "
+                                 "change's allowed range 20..120")
     if road not in tuple("ABCDEFGH"):
         _refuse_flags(args, ("seed", "speed_kmh", "length_m"),
                       f"{args.manoeuvre or road} is not an ISO road" + (
@@ -1017,6 +1025,8 @@ def _simulate(args):
         raise ParameterError(f"--supervise = True does not apply: {scheme} drives no actuators")
     if args.lateral_acceleration_m_per_s2 is not None:
         cfg.lateral_acceleration_m_per_s2 = args.lateral_acceleration_m_per_s2
+    if lane_change_speed is not None:
+        cfg.lane_change_speed_kmh = lane_change_speed
     cfg.validate()
     cfg.road.check_scored()
     prepared = prepare(cfg, use_cache=not args.no_cache)

@@ -51,6 +51,11 @@ def test_linearise_json_and_save(capsys, tmp_path):
     (["trim", "--corner", "middle"], "invalid choice: 'middle'"),
     (["equivalent", "--angle-deg", "abc"], "--angle-deg = 'abc' is not a number"),
     (["linearise", "--save", "/no/such/folder/x.npz"], "folder does not exist"),
+    (["simulate", "--car", "vehicle", "--manoeuvre", "lane-change", "--speed-kmh", "10"],
+     "--speed-kmh = 10.0 is outside the lane change's allowed range 20..120"),
+    (["reproduce", "chapter5", "--car", "vehicle"], "--car = 'vehicle' does not apply to chapter5"),
+    (["animate", "--car", "full", "--manoeuvre", "lane-change", "--out", "x.html"],
+     "needs a car that steers: --car vehicle"),
 ])
 def test_bad_arguments_exit_nonzero_with_one_line(argv, needle):
     proc = subprocess.run([sys.executable, "-m", "savgs_drake.cli", *argv],
