@@ -4,9 +4,9 @@ The vehicle (:mod:`savgs_drake.systems.vehicle_plant`: 6-DOF body, Magic Formula
 driver) runs every chapter-7 case for passive, F-, FE-, PID- and FE-PID-SAVGS: ISO roads A and C
 straight at 100 km/h (seeds), steady cornering and step steer at ``STEADY_AY`` / ``STEP_AY``,
 acceleration and braking, brake-in-turn (the thesis's, from 7 m/s^2) and ISO 3888-2's lane
-change. The full car runs the same manoeuvres beside it (its roads are
-chapter 7's own report). The thesis's targets are judged on the vehicle with
-:func:`savgs_drake.studies.chapter7.checks`; a run in which the vehicle spun
+change, at 50 km/h and at each scheme's highest speed passed. The full car runs the same
+manoeuvres beside it (its roads are chapter 7's own report). The thesis's targets are judged on
+the vehicle with :func:`savgs_drake.studies.chapter7.checks`; a run in which the vehicle spun
 (:data:`savgs_drake.studies.vehicle.SPUN_SIDESLIP_DEG`) is taken out of them and reported as a
 miss of its own, with its sideslip. The designs are the FCL's, as on the full car.
 """
@@ -27,9 +27,10 @@ SCHEMES = ("passive", "f-savgs", "fe-savgs", "pid-savgs", "fe-pid-savgs")
 STEADY_AY = (2.0, 5.0, 7.0)
 STEP_AY = (2.0, 5.0, 7.0)
 HANDLING = ("lateral_acceleration_steady_m_per_s2", "yaw_rate_peak_rad_per_s",
-            "understeer_gradient_deg_per_g",
-            "yaw_rate_response_time_s", "lateral_acceleration_peak_m_per_s2", "radius_driven_m",
-            "lane_excursion_m", "gates_passed", "spun")
+            "understeer_gradient_deg_per_g", "yaw_rate_response_time_s",
+            "lateral_acceleration_peak_m_per_s2", "radius_driven_m", "lane_excursion_m",
+            "gates_passed", "spun")
+"""The vehicle's handling figures the summary keeps, beside the angles, power and limits."""
 
 
 def step_steer_size_case(lateral_acceleration_m_per_s2) -> dict:
