@@ -855,7 +855,8 @@ def _checked_scheme(args, full_default="f-savgs"):
 
 def _scheme_and_road(args):
     """``simulate``'s and ``animate``'s scheme and road (the car's defaults: the random road, road
-    A; a manoeuvre drives the full car on the flat road), each checked against ``--car``."""
+    A; a manoeuvre drives the car on the flat road, the lane change only the vehicle), each
+    checked against ``--car``."""
     from savgs_drake.diagrams.full_car import FULL_ROADS
     from savgs_drake.diagrams.quarter_car import ROADS
 
@@ -867,6 +868,8 @@ def _scheme_and_road(args):
         if args.manoeuvre and args.road is not None:
             raise ParameterError(f"--road = {args.road!r} with --manoeuvre = {args.manoeuvre!r}: "
                                  "manoeuvres run on the flat road (give one of the two)")
+        if args.car == "full" and args.manoeuvre == "lane-change":
+            raise ParameterError("--manoeuvre = 'lane-change' needs a car that steers: --car vehicle")
         road, roads = "flat" if args.manoeuvre else (args.road or "A"), FULL_ROADS
     scheme = _checked_scheme(args)
     if road not in roads:
@@ -893,8 +896,6 @@ def _animate(args):
         from savgs_drake.diagrams.vehicle import VehicleConfig
         from savgs_drake.studies.designs import prepare_full_car, prepare_vehicle
 
-        if args.car == "full" and args.manoeuvre == "lane-change":
-            raise ParameterError("--manoeuvre = 'lane-change' needs a car that steers: --car vehicle")
         config_class, prepare = (VehicleConfig, prepare_vehicle) if args.car == "vehicle" else (
             FullCarConfig, prepare_full_car)
         cfg = config_class(scheme=scheme, road=FullCarRoadConfig(
@@ -962,8 +963,6 @@ def _sweep(args):
 
 
 def _simulate(args):
-    if args.car == "full" and args.manoeuvre == "lane-change":
-        raise ParameterError("--manoeuvre = 'lane-change' needs a car that steers: --car vehicle")
     if args.car in ("full", "vehicle"):
         _refuse_flags(args, ("duration",), "the full car's record is --length-m / --speed-kmh (ISO "
                       "roads) or the manoeuvre's own")

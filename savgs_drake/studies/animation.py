@@ -49,14 +49,22 @@ def _road_lines(meshcat, handles):
         v = np.full(len(t), speed / 3.6)
     # Distance driven: the trapezoid integral of the speed.
     s = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    _front_tracks(meshcat, "/road", s, z, layout)
+    return lambda time: float(np.interp(time, t, s))
+
+
+def _front_tracks(meshcat, root, s, z, layout, x0=0.0):
+    """The road under the front wheels as the lines ``root/left_track`` and ``root/right_track``:
+    heights ``z`` (corner order) at distances ``s`` ahead of the front axle, the axle at ``x0``
+    (plus its place in ``layout``), one point every ``ROAD_POINT_SPACING_M``."""
+    from savgs_drake.systems.full_car_plant import CORNERS
+
     keep = np.unique(np.searchsorted(s, np.arange(0.0, s[-1] + 1e-9, ROAD_POINT_SPACING_M)))
     keep = keep[keep < len(s)]
-    x_front = layout["front_left"][0]
     for k, c in enumerate(CORNERS[:2]):
-        y = layout[c][1]
-        pts = np.vstack([x_front + s[keep], np.full(len(keep), y), z[k, keep]])
-        meshcat.SetLine(f"/road/{c.split('_')[1]}_track", pts, 3.0, ROAD_RGBA)
-    return lambda time: float(np.interp(time, t, s))
+        x, y = layout[c]
+        pts = np.vstack([x0 + x + s[keep], np.full(len(keep), y), z[k, keep]])
+        meshcat.SetLine(f"{root}/{c.split('_')[1]}_track", pts, 3.0, ROAD_RGBA)
 
 
 def _record_path(meshcat, path, position, duration_s):
@@ -76,7 +84,7 @@ def _vehicle_ground(meshcat, handles):
     """The vehicle's ground under ``SCENE``: the path its driver follows, the lane change's cones
     at each lane's ends, or (an ISO road, straight) the profile under the front wheels."""
     from savgs_drake.diagrams.full_car import road_profiles
-    from savgs_drake.systems.full_car_plant import CORNERS, corner_layout
+    from savgs_drake.systems.full_car_plant import corner_layout
 
     m, config, vehicle = handles.manoeuvre, handles.config, handles.car_handles.vehicle
     if m.plan.path_xy is not None:
@@ -91,14 +99,8 @@ def _vehicle_ground(meshcat, handles):
                 RotationMatrix.MakeXRotation(np.pi / 2), [x, centre + side * (width / 2 + 0.12), 0.25]))
     if not config.manoeuvre:
         t, z, _ = road_profiles(config.road, vehicle.wheelbase_m)
-        s = m.initial_speed_m_per_s * t
-        keep = np.unique(np.searchsorted(s, np.arange(0.0, s[-1] + 1e-9, ROAD_POINT_SPACING_M)))
-        keep = keep[keep < len(s)]
-        layout = corner_layout(vehicle)
-        for k, c in enumerate(CORNERS[:2]):
-            pts = np.vstack([m.start_x_m + layout[c][0] + s[keep], np.full(len(keep), layout[c][1]),
-                             z[k, keep]])
-            meshcat.SetLine(f"{SCENE}/ground/{c.split('_')[1]}_track", pts, 3.0, ROAD_RGBA)
+        _front_tracks(meshcat, f"{SCENE}/ground", m.initial_speed_m_per_s * t, z,
+                      corner_layout(vehicle), x0=m.start_x_m)
 
 
 @contextlib.contextmanager

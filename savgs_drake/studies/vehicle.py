@@ -26,12 +26,12 @@ def simulate_vehicle(config, prepared) -> FullCarRun:
 
 
 def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, design=None,
-                           step_steer_road_wheel_rad=None):
+                           step_steer_road_wheel_rad=None, lane_change_speed_kmh=None):
     """One vehicle manoeuvre on the flat road (chapter 7 on the vehicle; plain arguments, for
     dask workers): ``lateral_acceleration_m_per_s2`` is the target of steady cornering and step
     steer, the a_y brake-in-turn brakes from (0: the thesis's 7 m/s^2), and ignored otherwise;
     ``step_steer_road_wheel_rad`` the step's angle (:func:`size_step_steer`; None: the linear
-    model's)."""
+    model's); ``lane_change_speed_kmh`` the lane change's entry speed (None: its default)."""
     from savgs_drake.diagrams.full_car import FullCarRoadConfig
     from savgs_drake.diagrams.vehicle import VehicleConfig
     from savgs_drake.studies.designs import prepare_vehicle
@@ -43,17 +43,8 @@ def vehicle_manoeuvre_case(manoeuvre, lateral_acceleration_m_per_s2, scheme, des
     elif manoeuvre in ("steady-cornering", "step-steer"):
         cfg.lateral_acceleration_m_per_s2 = ay
         cfg.step_steer_road_wheel_rad = step_steer_road_wheel_rad
-    return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
-
-
-def lane_change_run(scheme, speed_kmh, design=None) -> FullCarRun:
-    """The ISO 3888-2 lane change of ``scheme`` at ``speed_kmh`` (plain arguments, for dask)."""
-    from savgs_drake.diagrams.full_car import FullCarRoadConfig
-    from savgs_drake.diagrams.vehicle import VehicleConfig
-    from savgs_drake.studies.designs import prepare_vehicle
-
-    cfg = VehicleConfig(scheme=scheme, road=FullCarRoadConfig(kind="flat"), manoeuvre="lane-change",
-                        lane_change_speed_kmh=float(speed_kmh))
+    elif manoeuvre == "lane-change" and lane_change_speed_kmh is not None:
+        cfg.lane_change_speed_kmh = float(lane_change_speed_kmh)
     return simulate_vehicle(cfg, prepare_vehicle(cfg, design=design))
 
 
@@ -67,7 +58,8 @@ def lane_change_limit_kmh(scheme, design=None, *, low_kmh=40.0, high_kmh=64.0, s
     passed = failed = None
     for _ in range(steps):
         mid = 0.5 * (lo + hi)
-        m = lane_change_run(scheme, mid, design).metrics
+        m = vehicle_manoeuvre_case("lane-change", 0.0, scheme, design,
+                                   lane_change_speed_kmh=mid).metrics
         runs.append((mid, m["lane_excursion_m"], m["spun"]))
         if m["gates_passed"]:
             lo, passed = mid, mid

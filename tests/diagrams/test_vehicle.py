@@ -212,7 +212,9 @@ def test_the_lane_change_limit_bisects_between_a_pass_and_a_fail(monkeypatch):
             self.metrics = {"gates_passed": kmh < 53.1, "lane_excursion_m": (kmh - 53.1) / 100,
                             "spun": kmh > 60}
 
-    monkeypatch.setattr(sv, "lane_change_run", lambda scheme, kmh, design=None: Run(kmh))
+    monkeypatch.setattr(sv, "vehicle_manoeuvre_case",
+                        lambda kind, ay, scheme, design=None, lane_change_speed_kmh=None:
+                        Run(lane_change_speed_kmh))
     r = sv.lane_change_limit_kmh("passive")
     assert [k for k, _, _ in r["runs"]] == [52.0, 58.0, 55.0, 53.5]
     assert r["passed_kmh"] == 52.0 and r["failed_kmh"] == 53.5
