@@ -180,7 +180,7 @@ _seed = _ranged("--seed", int, 0, 2**32 - 1, "[0, 2^32)")
 _duration = _ranged("--duration", float, 0.5, 600)
 
 
-SCHEME_COMMANDS = ("simulate", "linearise", "animate", "diagram", "sweep", "design")
+SCHEME_COMMANDS = ("simulate", "linearise", "animate", "diagram", "sweep", "design", "robust")
 """The subcommands that take ``--scheme``: only they load the scheme registry to build their
 choices and help (it imports pydrake and the syntheses, about 3 s), so ``--help``, ``road``,
 ``sdf`` and the other commands start at once."""
@@ -402,6 +402,7 @@ def _parser(with_schemes: bool = True):
                          "files (damper.road_equivalent_Ns_per_m; the packaged files for front/rear)")
     cd.add_argument("--json", action="store_true")
     _add_design_parser(sub)
+    _add_robust_parser(sub)
     sdf = sub.add_parser("sdf", help="print the rendered corner SDF")
     sdf.add_argument("--corner", choices=["front", "rear"], default="rear")
     return p
@@ -634,6 +635,70 @@ def _calibrate_damper(args):
     lines.append(f"targets (equivalent within {dcal.TOLERANCE_EQUIVALENT:.0%}, PSDs within "
                  f"{dcal.TOLERANCE_PSD_DB} dB): {'met' if check.met else 'NOT met'}")
     _print(args, data, "\n".join(lines))
+
+
+def _add_robust_parser(sub):
+    r = sub.add_parser("robust", help="structured singular value (mu) analysis of a scheme's design: "
+                       "robust stability and performance over payload, dampers, tyres and the "
+                       "actuators' lag and delay (uncertainty.yaml)")
+    r.add_argument("--car", choices=["quarter", "full"], default="full")
+    r.add_argument("--scheme", default=None,
+                   help="a scheme with a mu analysis (default fe-savgs for the full car, qa-savgs "
+                        "for the quarter car)")
+    r.add_argument("--corner", choices=["front", "rear"], default="rear",
+                   help="the quarter car's corner (default rear)")
+    r.add_argument("--payload-range", nargs=2, type=float, metavar=("KG", "KG"), default=None,
+                   help="payload added at the sprung centre of mass, kg (default 0 .. 20 %% of the "
+                        "sprung mass)")
+    r.add_argument("--damper-range", nargs=2, type=float, metavar=("A", "B"), default=None,
+                   help="x each damper's coefficient (default 0.8 1.2)")
+    r.add_argument("--frequencies", type=_ranged("--frequencies", int, 8, 2000), default=80,
+                   help="points of the log frequency grid 0.05-200 Hz (default 80)")
+    r.add_argument("--save", type=_output_file("--save", (".npz",)),
+                   help="write the mu curves against frequency to this .npz file")
+    _add_no_cache(r)
+    r.add_argument("--json", action="store_true")
+
+
+def _robust(args):
+    """Bad input (a scheme without a mu analysis, a range out of bounds) is one line on stderr and
+    exit status 2, before any work; the curves are written only after the whole analysis."""
+    import numpy as np
+
+    from savgs_drake.analysis.robust import FREQUENCIES_HZ
+    from savgs_drake.atomic import atomic_save_npz
+    from savgs_drake.diagrams import schemes
+    from savgs_drake.studies.robust import DEFAULT_SCHEME, check_ranges, robust_analysis, robust_schemes
+
+    name = args.scheme or DEFAULT_SCHEME[args.car]
+    if name not in robust_schemes(args.car):
+        schemes.get(name, args.car)  # names the registered ones if it is not one
+        raise ParameterError(f"--scheme = {name!r} has no mu analysis; allowed for --car "
+                             f"{args.car}: {robust_schemes(args.car)}")
+    check_ranges(args.payload_range, args.damper_range)
+    if args.car == "full" and args.corner != "rear":
+        raise ParameterError(f"--corner = {args.corner!r} applies only with --car quarter")
+    grid = np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], args.frequencies)
+    res = robust_analysis(name, args.car, corner=args.corner, payload_range_kg=args.payload_range,
+                          damper_range=args.damper_range, frequencies_hz=grid,
+                          use_cache=not args.no_cache)
+    data = res.as_json()
+    if args.save is not None:
+        atomic_save_npz(args.save, **res.curves())
+        data["saved"] = str(args.save)
+    wc = (f"{data['worst_case_performance']:.3f}" if data["worst_case_payload_stable"]
+          else "unstable")
+    text = (f"{name} ({args.car} car): mu_RS peak {data['mu_rs_peak']:.3f} at "
+            f"{data['mu_rs_peak_frequency_hz']:.3g} Hz (lower bound {data['mu_rs_lower_peak']:.3f}; "
+            f"all blocks complex {data['mu_rs_complex_peak']:.3f}): "
+            f"{'robustly stable' if data['robustly_stable'] else 'NOT proven robustly stable'}\n"
+            f"mu_RP peak {data['mu_rp_peak']:.3f} at {data['mu_rp_peak_frequency_hz']:.3g} Hz "
+            f"(nominal performance {data['nominal_performance']:.3f} of gamma): robust performance "
+            f"{'met' if data['robust_performance'] else 'not met'}\n"
+            f"worst-case payload {data['worst_case_payload_kg']:.1f} kg in "
+            f"{data['payload_range_kg'][0]:g}..{data['payload_range_kg'][1]:g} kg "
+            f"(weighted norm {wc} of gamma)")
+    _print(args, data, text)
 
 
 def _add_design_parser(sub):
@@ -1047,6 +1112,7 @@ _COMMANDS = {
     "calibrate": _cmd_calibrate,
     "calibrate-damper": _calibrate_damper,
     "design": _design,
+    "robust": _robust,
     "qecl": _equivalent_model,
     "fecl": _equivalent_model,
     "sdf": _cmd_sdf,

@@ -81,6 +81,11 @@ class Scheme:
     speed_dependent: bool = False
     """Its design depends on the forward speed: a simulation asks for it at the road's speed
     (:attr:`DesignRequest.speed_kmh`)."""
+    robust: Callable | None = None
+    """``robust(design, request: DesignRequest, uncertainty) -> RobustCase``: the design's closed
+    loop with its uncertainty pulled out, for ``savgs-drake robust``
+    (:mod:`savgs_drake.analysis.robust`; ``uncertainty`` an
+    :class:`~savgs_drake.analysis.robust.UncertaintyRequest`); None: no mu analysis."""
 
     def fits(self, car: str) -> bool:
         return car in self.cars

@@ -34,8 +34,16 @@ def add(rig, design):
     return add_fe_loop(rig, design.fe, pid_references_through_beta)
 
 
+def robust(design, request, uncertainty):
+    """The ride loop's H-infinity design (the attitude PID acts on top of it and is not in N)."""
+    from savgs_drake.analysis.robust import full_car_case
+
+    return full_car_case("fe-pid-savgs (H-infinity part)", design.fe.hinf, design.fe.fecl,
+                         uncertainty)
+
+
 SCHEME = Scheme(name="fe-pid-savgs", cars=("full",), add=add,
                 design=lambda request: fe_pid_savgs_design(request.weights or None),
-                design_type=FePidSavgsDesign, weights_file="hinf_fe_pid_savgs.yaml",
+                design_type=FePidSavgsDesign, robust=robust, weights_file="hinf_fe_pid_savgs.yaml",
                 measurements=tuple(dict.fromkeys(FE_MEASUREMENTS + PID_MEASUREMENTS)),
                 summary="FE-SAVGS for the ride with the attitude PID's references through beta")

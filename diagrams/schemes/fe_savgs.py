@@ -19,11 +19,18 @@ def _zero_references(rig):
     return ref.get_output_port()
 
 
+def robust(design, request, uncertainty):
+    from savgs_drake.analysis.robust import full_car_case
+
+    return full_car_case("fe-savgs", design.hinf, design.fecl, uncertainty)
+
+
 def add(rig, design):
     return add_fe_loop(rig, design, _zero_references)
 
 
 SCHEME = Scheme(name="fe-savgs", cars=("full",), add=add,
                 design=lambda request: fe_savgs_design(request.weights or None),
-                design_type=FeSavgsDesign, weights_file="hinf_fe_savgs.yaml", measurements=FE_MEASUREMENTS,
+                design_type=FeSavgsDesign, robust=robust, weights_file="hinf_fe_savgs.yaml",
+                measurements=FE_MEASUREMENTS,
                 summary="H-infinity on the hand-derived FECL through the alpha/beta link conversion")

@@ -19,10 +19,20 @@ def design(request):
     return quarter_car_design(request.corner, request.weights or None)
 
 
+def robust(design, request, uncertainty):
+    """The controller on the corner's QECL (its road-equivalent damper, as the design's)."""
+    from savgs_drake.analysis.robust import quarter_car_case
+    from savgs_drake.linear.qecl import corner_qecl
+    from savgs_drake.synthesis.recipes import design_corner
+
+    return quarter_car_case("qa-savgs", design, corner_qecl(design_corner(request.corner)).parameters,
+                            uncertainty)
+
+
 def add(rig, design):
     return add_corner_link_reference(rig, "qa_savgs_hinf", design)
 
 
 SCHEME = Scheme(name="qa-savgs", cars=("quarter",), add=add, design=design, design_type=HinfDesign,
-                weights_file="hinf_quarter_car.yaml", measurements=MEASUREMENTS,
+                robust=robust, weights_file="hinf_quarter_car.yaml", measurements=MEASUREMENTS,
                 summary="H-infinity on the corner's sprung acceleration and suspension deflection")

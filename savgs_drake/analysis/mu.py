@@ -97,7 +97,8 @@ def mu_lower_bound(M, structure: Structure, *, iterations: int = 200, tol: float
     The power iteration on the complex blocks (b = M a, z = M^H w; each block's a_i, w_i aligned
     with b_i, z_i at their norms), Delta_i = w_i a_i^H / (|a_i| |w_i|) / beta; a real block's
     phase then projected to the real line and the structure's scale found on it by the
-    eigenvalues of M Delta (the largest real, positive one)."""
+    eigenvalues of M Delta (the largest real, positive one). A mixed structure also tries its
+    complex blocks alone (the real ones zero)."""
     M = _check(M, structure)
     rng = np.random.default_rng(seed)
     best = (0.0, None)
@@ -105,6 +106,19 @@ def mu_lower_bound(M, structure: Structure, *, iterations: int = 200, tol: float
         found = _power_iteration(M, structure, rng, iterations, tol)
         if found[0] > best[0]:
             best = found
+    kinds = {kind for _, kind in structure.blocks}
+    if kinds == {REAL, COMPLEX}:
+        # The projection to real blocks rarely leaves a real eigenvalue: the complex blocks alone
+        # (the real ones at zero, a member of the set) give a bound too.
+        idx = np.concatenate([np.arange(s.start, s.stop) for s, kind in structure.slices()
+                              if kind == COMPLEX])
+        sub = Structure(tuple(b for b in structure.blocks if b[1] == COMPLEX))
+        bound, delta = mu_lower_bound(M[np.ix_(idx, idx)], sub, iterations=iterations, tol=tol,
+                                      starts=starts, seed=seed)
+        if bound > best[0]:
+            full = np.zeros((structure.n, structure.n), complex)
+            full[np.ix_(idx, idx)] = delta
+            best = (bound, full)
     return best
 
 

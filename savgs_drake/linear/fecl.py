@@ -153,8 +153,10 @@ class Fecl:
                         output_names=np.array(self.outputs))
 
 
-def fecl(p: FeclParameters | None = None) -> Fecl:
-    """The FECL of the module docstring for parameters ``p`` (default: :func:`fecl_parameters`)."""
+def fecl(p: FeclParameters | None = None, *, dampers: dict | None = None) -> Fecl:
+    """The FECL of the module docstring for parameters ``p`` (default: :func:`fecl_parameters`);
+    ``dampers``: corner -> c_eq (N s/m) for corners whose damper differs from its axle's (the
+    robust analysis varies each one, :mod:`savgs_drake.linear.uncertainty`)."""
     p = p or fecl_parameters()
     n = len(CORNERS)
     iv, ius, ils, ilt, ilin = 0, 3, 3 + n, 3 + 2 * n, 3 + 3 * n  # state blocks
@@ -163,6 +165,7 @@ def fecl(p: FeclParameters | None = None) -> Fecl:
     Mb = np.array([p.ms, p.Iyy, p.Ixx])
     for i, c in enumerate(CORNERS):
         x, y, mu, k, cd, kt, ct = p.corner(c)
+        cd = (dampers or {}).get(c, cd)
         g = np.array([1.0, -x, y])  # body point height per (z_CM, theta, phi)
         # dl_si' = g . body rates - z_ui'  (row of d(dl_s)/dt in x, and its input part: none)
         dls_rate = np.zeros(nx)

@@ -19,7 +19,7 @@ import numpy as np
 from savgs_drake.analysis.kinematics import equivalent_properties
 from savgs_drake.atomic import atomic_save_npz
 from savgs_drake.linear import lti
-from savgs_drake.params import load_corner
+from savgs_drake.params import Corner, load_corner
 from savgs_drake.systems.corner_plant import make_corner_plant
 
 STATE_NAMES = ["sprung_velocity_m_per_s", "unsprung_velocity_m_per_s", "suspension_deflection_m",
@@ -71,10 +71,10 @@ class Qecl:
                         output_names=np.array(OUTPUT_NAMES))
 
 
-def corner_qecl(corner: str = "rear", angle_deg: float = 90.0) -> Qecl:
-    """The QECL of the quarter-car ``corner`` (its YAML masses and tyre, k_eq, c_eq and alpha from
-    the Drake kinematics at ``angle_deg``)."""
-    params = load_corner(corner)
+def corner_qecl(corner: "str | Corner" = "rear", angle_deg: float = 90.0) -> Qecl:
+    """The QECL of the quarter-car ``corner`` (a name or its :class:`~savgs_drake.params.Corner`:
+    its masses and tyre, k_eq, c_eq and alpha from the Drake kinematics at ``angle_deg``)."""
+    params = corner if isinstance(corner, Corner) else load_corner(corner)
     eq = equivalent_properties(make_corner_plant(params)[1], angle_deg, table_step_deg=90.0)
     p = {"ms": params.sprung_mass_kg, "mu": params.unsprung_mass_kg, "k_eq": eq.k_eq_N_per_m,
          "c_eq": eq.c_eq_Ns_per_m, "kt": params.tyre.stiffness_N_per_m,

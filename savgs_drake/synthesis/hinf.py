@@ -368,21 +368,25 @@ def solve_hinf(P: control.StateSpace, nmeas: int, ncon: int, gamma_max: float,
     return HinfSolution(K, gamma, gamma_opt, cl, iterations, dropped)
 
 
-def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
+def generalised_plant(lin: LinearCorner, w: QuarterCarWeights, *, channels: int = 0):
     """The weighted generalised plant of Fig 4.5 on the SI linearisation (see module docstring).
 
     Returns ``(P, G)``: P with inputs [w1, w2, n1, n2, u] and outputs [z1, z2, z3, z4, y1, y2];
-    G the SI plant (with the inner-loop lag when ``inner_loop_lag_hz`` > 0)."""
-    cm, cm_s = w.units.deflection_m, w.units.road_rate_m_per_s
-    G = control.ss(lin.A, lin.B[:, :3], lin.C[:3], lin.D[:3, :3])
+    G the SI plant (with the inner-loop lag when ``inner_loop_lag_hz`` > 0). ``channels`` > 0:
+    ``lin``'s first ``channels`` inputs and outputs are an uncertainty's (an
+    :class:`~savgs_drake.linear.uncertainty.UncertainModel`'s w and z, SI), passed through as P's
+    first inputs and outputs (and G's)."""
+    cm, cm_s, r = w.units.deflection_m, w.units.road_rate_m_per_s, channels
+    G = control.ss(lin.A, lin.B[:, :r + 3], lin.C[:r + 3], lin.D[:r + 3, :r + 3])
     if w.link_washout_hz > 0:
         G = with_link_washout(G, w.link_washout_hz)
-    G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s)
+    G = actuation_model(G, w.inner_loop_lag_hz, w.loop_delay_s, k=r + 2)
     # Thesis units: inputs [road rate cm/s, force N, link rate rad/s], outputs [cm, m/s^2, cm].
-    Su = np.diag([cm_s * w.w_dist1, w.w_dist2, 1.0])
-    Sy = np.diag([1 / cm, 1.0, 1 / cm])
+    Su = np.diag([1.0] * r + [cm_s * w.w_dist1, w.w_dist2, 1.0])
+    Sy = np.diag([1.0] * r + [1 / cm, 1.0, 1 / cm])
+    wd, zd = [f"wD{k}" for k in range(r)], [f"zD{k}" for k in range(r)]
     Gth = control.ss(G.A, G.B @ Su, Sy @ G.C, Sy @ G.D @ Su,
-                     inputs=["w1", "w2", "u"], outputs=["tyre", "acc", "susp"])
+                     inputs=wd + ["w1", "w2", "u"], outputs=zd + ["tyre", "acc", "susp"])
 
     def named(zpk: Zpk, inp, out):
         sys = zpk.ss()
@@ -395,8 +399,8 @@ def generalised_plant(lin: LinearCorner, w: QuarterCarWeights):
     eps = w.measurement_noise
     noise = control.ss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)), eps * np.eye(2),
                        inputs=["e1", "e2"], outputs=["n1", "n2"])
-    P = control.interconnect(blocks + [noise], inplist=["w1", "w2", "e1", "e2", "u"],
-                             outlist=["z1", "z2", "z3", "z4", "y1", "y2"], check_unused=False)
+    P = control.interconnect(blocks + [noise], inplist=wd + ["w1", "w2", "e1", "e2", "u"],
+                             outlist=zd + ["z1", "z2", "z3", "z4", "y1", "y2"], check_unused=False)
     return control.ss(P.A, P.B, P.C, P.D), G
 
 

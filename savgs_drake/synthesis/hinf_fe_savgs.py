@@ -184,12 +184,16 @@ def fecl_closed_loop(model: Fecl, design: "FeDesign") -> control.StateSpace:
     return control.ss(cl.A, cl.B, cl.C, cl.D)
 
 
-def generalised_plant(model: Fecl, w: FeWeights) -> control.StateSpace:
+def generalised_plant(model: Fecl, w: FeWeights, *, channels: int = 0) -> control.StateSpace:
     """P with inputs [d1..d10, e1..e11 (measurement noise), a1..a4 (actuator disturbance),
-    u1..u4] and outputs [z1..z15, y1..y11]."""
-    n = N_CORNERS
-    A = leak_unreachable_integrators(model.A, model.B[:, n + 2:], 2 * np.pi * w.road_warp_leak_hz)
-    G = control.ss(A, model.B, model.C, model.D, inputs=FECL_SIGNALS_IN, outputs=FECL_SIGNALS_OUT)
+    u1..u4] and outputs [z1..z15, y1..y11]. ``channels`` > 0: ``model``'s first ``channels``
+    inputs and outputs are an uncertainty's (an :class:`~savgs_drake.linear.uncertainty.
+    UncertainModel`'s w and z), passed through as P's first inputs and outputs."""
+    n, r = N_CORNERS, channels
+    A = leak_unreachable_integrators(model.A, model.B[:, r + n + 2:], 2 * np.pi * w.road_warp_leak_hz)
+    wd, zd = [f"wD{k}" for k in range(r)], [f"zD{k}" for k in range(r)]
+    G = control.ss(A, model.B, model.C, model.D, inputs=wd + FECL_SIGNALS_IN,
+                   outputs=zd + FECL_SIGNALS_OUT)
     blocks = [G]
     lag = _actuator_lag(w)
     for i in range(n):
@@ -216,10 +220,10 @@ def generalised_plant(model: Fecl, w: FeWeights) -> control.StateSpace:
     z = ([f"zact{i}" for i in range(n)] + [f"ztrk{i}" for i in range(n)]
          + [f"ztd{i}" for i in range(n)] + ["zaz", "zth", "zph"])
     P = control.interconnect(blocks + [noise] + sums,
-                             inplist=[f"d{i}" for i in range(2 * n + 2)]
+                             inplist=wd + [f"d{i}" for i in range(2 * n + 2)]
                              + [f"e{i}" for i in range(N_MEASUREMENTS)] + [f"a{i}" for i in range(n)]
                              + [f"u{i}" for i in range(n)],
-                             outlist=z + [f"y{i}" for i in range(N_MEASUREMENTS)],
+                             outlist=zd + z + [f"y{i}" for i in range(N_MEASUREMENTS)],
                              check_unused=False)
     return control.ss(P.A, P.B, P.C, P.D)
 
