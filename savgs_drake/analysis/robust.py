@@ -207,6 +207,49 @@ def _refined_peak(N, f, values, bound) -> tuple:
     return (float(-res.fun), float(math.exp(res.x))) if -res.fun > best[0] else best
 
 
+def allpass_realisation(value: complex, w_rad: float) -> control.StateSpace:
+    """A stable real-rational scalar of constant gain |``value``| equal to ``value`` at
+    s = j ``w_rad``: +-|value| (a - s) / (a + s), its H-infinity norm |value| (a real value: a
+    constant)."""
+    mag, phase = abs(value), float(np.angle(value))
+    if mag == 0.0 or abs(math.sin(phase)) < 1e-12:
+        return control.ss([], [], [], [[float(np.real(value))]])
+    sign = 1.0
+    if phase > 0:  # -(a - s)/(a + s) has phase pi - 2 atan(w / a)
+        sign, phase = -1.0, phase - math.pi
+    a = w_rad / math.tan(-phase / 2.0)
+    return control.ss(control.tf([-sign * mag, sign * mag * a], [1.0, a]))
+
+
+def destabilising_perturbation(case: RobustCase, frequency_hz: float) -> tuple:
+    """(mu lower bound, Delta(s)): the power iteration's perturbation at ``frequency_hz`` realised
+    as a real-rational Delta(s) of the case's structure (each complex scalar an all-pass of its
+    gain, :func:`allpass_realisation`; each real one a constant) with ||Delta||_inf = 1 / bound:
+    closing it around N's uncertainty channels puts a pole at j 2 pi ``frequency_hz``."""
+    r = case.n_real + case.n_actuators
+    w = 2 * np.pi * float(frequency_hz)
+    M = _response(case.N, np.array([w]))[0][:r, :r]
+    bound, delta = mu_lower_bound(M, case.rs_structure(), starts=8)
+    if delta is None:
+        raise ArithmeticError(f"no destabilising perturbation found at {frequency_hz:g} Hz")
+    blocks = [allpass_realisation(complex(delta[k, k]), w) for k in range(r)]
+    return bound, control.append(*blocks)
+
+
+def close_uncertainty(case: RobustCase, Delta: control.StateSpace) -> control.StateSpace:
+    """N with ``Delta`` closed around its uncertainty channels (upper LFT): inputs d, outputs e."""
+    return _upper_lft(case.N, Delta, case.n_real + case.n_actuators)
+
+
+def _upper_lft(N: control.StateSpace, Delta: control.StateSpace, r: int) -> control.StateSpace:
+    # F_u(N, Delta) = F_l of N with its channel order swapped.
+    m, p = N.ninputs, N.noutputs
+    ins = list(range(r, m)) + list(range(r))
+    outs = list(range(r, p)) + list(range(r))
+    Ns = control.ss(N.A, N.B[:, ins], N.C[outs], N.D[np.ix_(outs, ins)])
+    return Ns.lft(Delta, nu=r, ny=r)
+
+
 def worst_case_payload(case: RobustCase) -> tuple:
     """(payload kg, weighted norm / gamma): the payload of the case's range (the other parameters
     nominal) with the largest weighted closed-loop norm; inf when a payload destabilises."""
@@ -342,5 +385,6 @@ def full_car_case(label: str, design, model, request: UncertaintyRequest) -> Rob
                             payload_offset_kg=q.ms)
 
 
-__all__ = ["RobustCase", "RobustResult", "UncertaintyRequest", "analyse", "closed_loop_case",
+__all__ = ["RobustCase", "RobustResult", "UncertaintyRequest", "allpass_realisation", "analyse",
+           "close_uncertainty", "closed_loop_case", "destabilising_perturbation",
            "full_car_case", "quarter_car_case", "worst_case_payload"]

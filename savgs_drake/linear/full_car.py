@@ -27,7 +27,7 @@ FCL_OUTPUTS = ([f"{c}_sprung_acceleration_m_per_s2" for c in CORNERS]
 def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
                        time_step_s: float = None, road_input: str = "rate",
                        rate_filter_hz: float = 100.0, front=None, rear=None,
-                       loop_closure: str = "ball"):
+                       loop_closure: str = "ball", payload_kg: float = 0.0):
     """FCL: Drake's linearisation of the velocity-driven full car at the trim, reduced to a
     continuous model as the corner's (:mod:`savgs_drake.linear.corner`): inputs ``FCL_INPUTS``, outputs
     ``FCL_OUTPUTS``; the four road heights become (integrator) states.
@@ -36,12 +36,13 @@ def linearise_full_car(angle_deg: float = 90.0, *, cutoff_hz: float = 100.0,
     disturbances, seed 5.3.2) and feeds the tyre-damping road-rate path through a filtered
     derivative s / (s / (2 pi rate_filter_hz) + 1): no integrator the controller cannot reach.
     ``front``, ``rear``: corner parameters instead of the packaged ones (e.g. a damper coefficient
-    equivalent on a given road)."""
+    equivalent on a given road); ``payload_kg``: added at the sprung centre of mass (the springs
+    not re-set, :func:`savgs_drake.params.varied_vehicle`)."""
     if road_input not in ("rate", "height"):
         raise ValueError(f"road_input = {road_input!r} is not one of ['rate', 'height']")
     h = time_step_s or LINEARISATION_TIME_STEP_S
     tr = trim_full_car(angle_deg, link_drive="velocity", time_step_s=h, front=front, rear=rear,
-                       loop_closure=loop_closure)
+                       loop_closure=loop_closure, payload_kg=payload_kg)
     harness, context = linearisation_harness(
         tr.diagram, [f"{c}_road_height_m" for c in CORNERS] + FCL_INPUTS, FCL_OUTPUTS,
         zero_inputs=("longitudinal_acceleration_m_per_s2", "lateral_acceleration_m_per_s2"))

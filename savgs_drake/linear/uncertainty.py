@@ -11,9 +11,14 @@ parameters p (the hand-derived QECL and FECL: :mod:`savgs_drake.linear.qecl`,
 2. S_mid = S(every t at its middle) and, per parameter, S_k = (S(t_k high) - S(t_k low)) / 2, the
    others at their middle. S is checked to be affine: at delta_k = 1/2 the model must equal
    S_mid + S_k / 2 within 1e-9 (relative), else ValueError names the parameter;
-3. S_k = L_k R_k by its SVD (rank r_k: the rows the parameter enters), so
-   S(delta) = S_mid + sum_k delta_k L_k R_k, exactly: the LFT with inputs [w, u], outputs [z, y],
-   z = R [x; u], w = Delta z, Delta = diag(delta_k I_{r_k}), no feedthrough from w to z.
+3. S_k = L_k R_k by its SVD (rank r_k: the rows the parameter enters);
+4. a force's coefficient divided by an inertia (c / m_s) is a product of two deltas:
+   S_jk = delta_j delta_k L_j X_jk R_k, the inertia's channel reading the force's
+   (z_j = R_j [x; u] + X_jk w_k, a feedthrough from w to z that is nilpotent). Any other product
+   (two forces, two inertias, three parameters) is refused;
+5. so S(delta) = S_mid + sum_k delta_k L_k R_k + sum_jk delta_j delta_k L_j X_jk R_k, exactly:
+   the LFT with inputs [w, u], outputs [z, y], w = Delta z, Delta = diag(delta_k I_{r_k}),
+   checked against the builder at three points inside the box.
 
 A parameter entering r_k > 1 rows (a payload's mass in the heave equation and the heave
 acceleration output) gives a repeated real scalar; the mu bound (SLICOT AB13MD) takes real blocks
@@ -115,8 +120,8 @@ class Parameter:
         return (self._t(self.high) - self._t(self.low)) / 2
 
     def delta(self, value: float) -> float:
-        """The normalised delta of a physical ``value`` (-1 and 1 at the range's ends; in the
-        reciprocal form -1 is ``high``)."""
+        """The normalised delta of a physical ``value`` (-1 at ``low``, 1 at ``high``, in either
+        form)."""
         return (self._t(value) - self.t_mid) / self.t_half
 
     def value(self, delta: float) -> float:
@@ -165,12 +170,14 @@ class UncertainModel:
     def with_deltas(self, deltas) -> tuple:
         """(A, B, C, D) of the model with Delta = diag(``deltas``) closed (w = Delta z)."""
         r = self.n_channels
-        d = np.diag(np.asarray(deltas, dtype=float))
-        # No w -> z feedthrough, so closing is explicit.
-        A = self.A + self.B[:, :r] @ d @ self.C[:r]
-        B = self.B[:, r:] + self.B[:, :r] @ d @ self.D[:r, r:]
-        C = self.C[r:] + self.D[r:, :r] @ d @ self.C[:r]
-        D = self.D[r:, r:] + self.D[r:, :r] @ d @ self.D[:r, r:]
+        # w = Delta (C1 x + D11 w + D12 u); D11 (a force read by an inertia's channel) is
+        # nilpotent, so I - Delta D11 is invertible.
+        X = np.linalg.solve(np.eye(r) - np.diag(np.asarray(deltas, float)) @ self.D[:r, :r],
+                            np.diag(np.asarray(deltas, float)))
+        A = self.A + self.B[:, :r] @ X @ self.C[:r]
+        B = self.B[:, r:] + self.B[:, :r] @ X @ self.D[:r, r:]
+        C = self.C[r:] + self.D[r:, :r] @ X @ self.C[:r]
+        D = self.D[r:, r:] + self.D[r:, :r] @ X @ self.D[:r, r:]
         return A, B, C, D
 
     def at(self, values: dict | None = None) -> tuple:
@@ -183,37 +190,72 @@ def parametric_lft(build, parameters: list, fixed: dict | None = None) -> Uncert
     :class:`Parameter`), the rest of ``build``'s keywords in ``fixed``; see the module docstring."""
     fixed = dict(fixed or {})
 
-    def stack(values):
+    def stack(deltas):
+        values = {p.name: p.value(d) for p, d in zip(parameters, deltas, strict=True)}
         A, B, C, D = build(**fixed, **values)
         return np.block([[A, B], [C, D]]), A.shape[0], B.shape[1]
 
-    mid = {p.name: p.value(0.0) for p in parameters}
-    S0, n, m = stack(mid)
+    n_par = len(parameters)
+
+    def at(**set_deltas):
+        d = np.zeros(n_par)
+        for k, v in set_deltas.items():
+            d[int(k[1:])] = v
+        return stack(d)[0]
+
+    S0, n, m = stack(np.zeros(n_par))
     scale = max(np.abs(S0).max(), 1e-300)
-    Ls, Rs, blocks, start = [], [], [], 0
-    for p in parameters:
-        hi, _, _ = stack({**mid, p.name: p.value(1.0)})
-        lo, _, _ = stack({**mid, p.name: p.value(-1.0)})
-        half, _, _ = stack({**mid, p.name: p.value(0.5)})
-        Sk = (hi - lo) / 2
-        if np.abs(half - (S0 + Sk / 2)).max() > AFFINE_RTOL * scale:
+    singles, Ls, Rs = [], [], []
+    for k, p in enumerate(parameters):
+        Sk = (at(**{f"k{k}": 1.0}) - at(**{f"k{k}": -1.0})) / 2
+        if np.abs(at(**{f"k{k}": 0.5}) - (S0 + Sk / 2)).max() > AFFINE_RTOL * scale:
             raise ValueError(f"the model is not affine in {p.name} ({p.form} form): it cannot be "
                              "pulled out exactly as one real block")
-        U, s, Vh = np.linalg.svd(Sk)
-        r = int(np.sum(s > RANK_RTOL * max(s[0], 1e-300))) if s.size else 0
+        U, sv, Vh = np.linalg.svd(Sk)
+        r = int(np.sum(sv > RANK_RTOL * max(sv[0], 1e-300))) if sv.size else 0
         if r == 0:
             raise ValueError(f"the model does not depend on {p.name}")
-        Ls.append(U[:, :r] * np.sqrt(s[:r]))
-        Rs.append(np.sqrt(s[:r])[:, None] * Vh[:r])
-        blocks.append(Block(p, start, r))
-        start += r
+        singles.append(Sk)
+        Ls.append(U[:, :r] * np.sqrt(sv[:r]))
+        Rs.append(np.sqrt(sv[:r])[:, None] * Vh[:r])
+    # Products of an inertia's reciprocal and a force's coefficient (c / m): the inertia's block
+    # reads the force's channel (a feedthrough from w_force to z_inertia).
+    coupling = {}
+    for j in range(n_par):
+        for k in range(j + 1, n_par):
+            Sjk = (at(**{f"k{j}": 1.0, f"k{k}": 1.0}) - at(**{f"k{j}": 1.0, f"k{k}": -1.0})
+                   - at(**{f"k{j}": -1.0, f"k{k}": 1.0}) + at(**{f"k{j}": -1.0, f"k{k}": -1.0})) / 4
+            if np.abs(Sjk).max() <= AFFINE_RTOL * scale:
+                continue
+            forms = (parameters[j].form, parameters[k].form)
+            if sorted(forms) != ["reciprocal", "value"]:
+                raise ValueError(f"the model couples {parameters[j].name} and {parameters[k].name} "
+                                 "(both in the same form): no LFT of independent blocks")
+            outer, inner = (j, k) if forms[0] == "reciprocal" else (k, j)
+            X = np.linalg.pinv(Ls[outer]) @ Sjk @ np.linalg.pinv(Rs[inner])
+            if np.abs(Ls[outer] @ X @ Rs[inner] - Sjk).max() > AFFINE_RTOL * scale:
+                raise ValueError(f"the coupling of {parameters[outer].name} and "
+                                 f"{parameters[inner].name} does not pass through their channels")
+            coupling[outer, inner] = X
+    blocks, start = [], 0
+    for p, R in zip(parameters, Rs, strict=True):
+        blocks.append(Block(p, start, R.shape[0]))
+        start += R.shape[0]
     L, R = np.hstack(Ls), np.vstack(Rs)
+    D11 = np.zeros((start, start))
+    for (outer, inner), X in coupling.items():
+        bo, bi = blocks[outer], blocks[inner]
+        D11[bo.start:bo.start + bo.size, bi.start:bi.start + bi.size] = X
     A0, B0, C0, D0 = S0[:n, :n], S0[:n, n:], S0[n:, :n], S0[n:, n:]
-    A = A0
-    B = np.hstack([L[:n], B0])
-    C = np.vstack([R[:, :n], C0])
-    D = np.block([[np.zeros((start, start)), R[:, n:]], [L[n:], D0]])
-    return UncertainModel(A, B, C, D, blocks, start)
+    model = UncertainModel(A0, np.hstack([L[:n], B0]), np.vstack([R[:, :n], C0]),
+                           np.block([[D11, R[:, n:]], [L[n:], D0]]), blocks, start)
+    # The whole box, not just each parameter alone: a few fixed points against the builder.
+    for d in np.random.default_rng(0).uniform(-1.0, 1.0, (3, n_par)):
+        A, B, C, D = model.with_deltas(np.repeat(d, [b.size for b in blocks]))
+        if np.abs(np.block([[A, B], [C, D]]) - stack(d)[0]).max() > 1e3 * AFFINE_RTOL * scale:
+            raise ValueError("the model is not multi-affine in its parameters (a product of more "
+                             "than an inertia and a force): no exact LFT")
+    return model
 
 
 def fecl_parameters_lft(p, ranges: UncertaintyRanges, payload_kg: tuple | None = None,
