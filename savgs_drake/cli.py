@@ -302,7 +302,9 @@ def _parser(with_schemes: bool = True):
     for parser in (sim, lin):
         _add_no_cache(parser)
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
-    rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7"])
+    rep.add_argument("chapter", choices=["chapter4", "chapter5", "chapter6", "chapter7", "robustness"],
+                     help="a thesis chapter, or robustness: the mu analysis and the worst case "
+                          "over payload 0..300 kg of the FE and mu designs (road A, 300 m)")
     rep.add_argument("--out", type=_output_folder("--out"), default=None,
                      help="output folder (default out/<chapter>, out/chapter7-vehicle)")
     rep.add_argument("--car", choices=["full", "vehicle"], default="full",
@@ -499,6 +501,8 @@ def _cmd_reproduce(args):
     if args.car == "vehicle" and args.chapter != "chapter7":
         raise ParameterError(f"--car = 'vehicle' does not apply to {args.chapter}: only chapter7 "
                              "runs on the vehicle")
+    if args.chapter == "robustness" and args.no_robustness:
+        raise ParameterError("--no-robustness = True does not apply to robustness")
     if args.car == "vehicle" and not args.no_robustness:
         args.no_robustness = True  # the payload and damper rows are the full car's
     args.out = args.out or Path("out") / (args.chapter + ("-vehicle" if args.car == "vehicle" else ""))
@@ -552,6 +556,15 @@ def _reproduce(chapter, out, args, runner):
     """The chapter's study (``study_chapterN``, run by ``runner``) and its report written into
     the folder ``out`` (``write_chapterN``); returns what metrics.json holds."""
     seeds = tuple(args.seeds)
+    if chapter == "robustness":
+        from savgs_drake.reporting.worst_case import write_robustness
+        from savgs_drake.studies.robustness import ROBUSTNESS_LENGTH_M
+        from savgs_drake.studies.worst_case import study_robustness
+
+        result = study_robustness(seeds=seeds, length_m=min(args.length_m, ROBUSTNESS_LENGTH_M),
+                                  runner=runner)
+        runner.log(f"figures and report into {args.out}")
+        return write_robustness(out, result)
     if chapter == "chapter4":
         if args.no_robustness:
             raise ParameterError("--no-robustness = True does not apply: chapter 4 has no "

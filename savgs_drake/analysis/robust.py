@@ -65,6 +65,20 @@ class RobustCase:
     request: "UncertaintyRequest"
     weight: object
     """The actuators' :class:`~savgs_drake.linear.uncertainty.ActuatorWeight`."""
+    P: control.StateSpace = None
+    """The uncertain generalised plant N = F_l(P, K) closes: inputs [w_par, w_act, d, u],
+    outputs [z_par, z_act, e, y]."""
+    n_measurements: int = 0
+    n_controls: int = 0
+
+    def with_controller(self, K: control.StateSpace, label: str | None = None) -> "RobustCase":
+        """The same uncertain plant closed by another controller ``K``."""
+        return closed_loop_case(label or self.label, self.P, K, self.model, self.request,
+                                ncon=self.n_controls, nmeas=self.n_measurements,
+                                n_perf_out=self.n_performance_out, n_perf_in=self.n_performance_in,
+                                gamma=self.gamma, weight=self.weight,
+                                payload_parameter=self.payload_parameter,
+                                payload_offset_kg=self.payload_offset_kg, augmented=True)
 
     @property
     def n_real(self):
@@ -287,18 +301,22 @@ def _payload_inertias(case: RobustCase, mass_value: float) -> dict:
 
 def closed_loop_case(label, P_delta, K, model: UncertainModel, request: "UncertaintyRequest", *,
                      ncon, nmeas, n_perf_out, n_perf_in, gamma, weight, payload_parameter,
-                     payload_offset_kg) -> RobustCase:
+                     payload_offset_kg, augmented: bool = False) -> RobustCase:
     """The :class:`RobustCase` of a generalised plant ``P_delta`` (first inputs and outputs the
     model's real channels) and the design's controller ``K`` (the K of F_l(P, K)); the actuator
-    blocks added with ``weight`` (:func:`actuator_weight`)."""
+    blocks added with ``weight`` (:func:`actuator_weight`). ``augmented``: ``P_delta`` already
+    has them (a case's own :attr:`RobustCase.P`)."""
     r = model.n_channels
-    Pa = with_input_uncertainty(P_delta, weight.ss(), ncon)
-    # Order the channels [w_par, w_act, d] / [z_par, z_act, e]: with_input_uncertainty put the
-    # actuators first.
-    m, p = Pa.ninputs, Pa.noutputs
-    in_order = list(range(ncon, ncon + r)) + list(range(ncon)) + list(range(ncon + r, m))
-    out_order = list(range(ncon, ncon + r)) + list(range(ncon)) + list(range(ncon + r, p))
-    Pa = control.ss(Pa.A, Pa.B[:, in_order], Pa.C[out_order], Pa.D[np.ix_(out_order, in_order)])
+    if augmented:
+        Pa = P_delta
+    else:
+        Pa = with_input_uncertainty(P_delta, weight.ss(), ncon)
+        # Order the channels [w_par, w_act, d] / [z_par, z_act, e]: with_input_uncertainty put
+        # the actuators first.
+        m, p = Pa.ninputs, Pa.noutputs
+        in_order = list(range(ncon, ncon + r)) + list(range(ncon)) + list(range(ncon + r, m))
+        out_order = list(range(ncon, ncon + r)) + list(range(ncon)) + list(range(ncon + r, p))
+        Pa = control.ss(Pa.A, Pa.B[:, in_order], Pa.C[out_order], Pa.D[np.ix_(out_order, in_order)])
     N = lft(Pa, K, nmeas, ncon)
     N = control.ss(N.A, N.B, N.C, N.D)
     nch = r + ncon
@@ -317,7 +335,7 @@ def closed_loop_case(label, P_delta, K, model: UncertainModel, request: "Uncerta
         return control.ss(A2, B2, C2, D2)
 
     return RobustCase(label, N, model, ncon, n_perf_out, n_perf_in, gamma, plant_for,
-                      payload_parameter, payload_offset_kg, request, weight)
+                      payload_parameter, payload_offset_kg, request, weight, Pa, nmeas, ncon)
 
 
 @dc.dataclass(frozen=True)

@@ -72,3 +72,25 @@ def envelope_figure(plt, run, limits, actuator, path, title=None):
         ax.set_title(title)
     fig.tight_layout()
     atomic_savefig(fig, path, dpi=100)
+
+
+def mu_figure(plt, curves_by_scheme: dict, path, title: str):
+    """One panel per scheme: mu against frequency, robust stability's mixed upper bound, the same
+    with every block complex, its lower bound, and robust performance's mixed upper bound
+    (``curves_by_scheme[scheme]``: :meth:`savgs_drake.analysis.robust.RobustResult.curves`)."""
+    n = len(curves_by_scheme)
+    fig, axes = plt.subplots(n, 1, figsize=(7, 2.6 * n), sharex=True, squeeze=False)
+    for ax, (scheme, c) in zip(axes[:, 0], curves_by_scheme.items(), strict=True):
+        f = c["frequency_hz"]
+        ax.semilogx(f, c["mu_rs_upper"], label="RS, mixed upper", lw=1.2)
+        ax.semilogx(f, c["mu_rs_complex_upper"], "--", label="RS, all complex", lw=0.9)
+        ax.semilogx(f, c["mu_rs_lower"], ":", label="RS, lower", lw=0.9)
+        ax.semilogx(f, c["mu_rp_upper"], label="RP, mixed upper", lw=1.2)
+        ax.axhline(1.0, color="k", lw=0.6)
+        ax.set_ylabel(f"{scheme}\nmu", fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    axes[-1, 0].set_xlabel("frequency (Hz)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    atomic_savefig(fig, path, dpi=100)

@@ -52,9 +52,11 @@ def pole_summary(cl) -> dict:
             "least_damping_ratio": float(min(osc)) if osc else None}
 
 
-def variation_case(scheme, payload_kg, damper_scale, road, seed, length_m, design=None) -> dict:
+def variation_case(scheme, payload_kg, damper_scale, road, seed, length_m, design=None,
+                   poles=True) -> dict:
     """One scheme at one variation on ISO road ``road`` (a top-level function of plain arguments,
-    for dask workers): the road figures and, for SAVGS schemes, the closed loop's poles."""
+    for dask workers): the road figures and, for SAVGS schemes (unless ``poles`` is False), the
+    closed loop's poles."""
     cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(kind=road, seed=seed, length_m=length_m),
                         payload_kg=payload_kg, damper_scale=damper_scale)
     prepared = prepare_full_car(cfg, design=design)
@@ -63,7 +65,7 @@ def variation_case(scheme, payload_kg, damper_scale, road, seed, length_m, desig
     out = {"scheme": scheme, "payload_kg": payload_kg, "damper_scale": damper_scale,
            "rms": {k: m[f"rms_{k}"] for k in BODY}, "limits_violated": m["limits_violated"],
            "violations": m["violations"], "link_angle_range_deg": m["link_angle_range_deg"]}
-    if design is not None:
+    if design is not None and poles:
         for key, damper in (("poles", "linear"), ("poles_at_rest", "nonlinear")):
             out[key] = pole_summary(closed_loop("full", scheme, damper_model=damper, design=design,
                                                 payload_kg=payload_kg, damper_scale=damper_scale))

@@ -29,7 +29,7 @@ import numpy as np
 
 from savgs_drake.linear.fecl import Fecl
 from savgs_drake.params import _check, _positive, load_model_yaml
-from savgs_drake.synthesis.hinf import PeakGain, Zpk, solve_hinf, verification_json
+from savgs_drake.synthesis.hinf import PeakGain, Zpk, lft, peak_gain, solve_hinf, verification_json
 
 N_CORNERS = 4
 N_MEASUREMENTS = 11
@@ -234,11 +234,26 @@ def design_fe_savgs(model: Fecl, weights: FeWeights | None = None) -> FeDesign:
     P = generalised_plant(model, w)
     sol = solve_hinf(P, nmeas=N_MEASUREMENTS, ncon=N_CORNERS, gamma_max=w.gamma_max,
                      label="the full car (FECL, FE-SAVGS)")
+    return FeDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, implemented_controller(sol.K, w),
+                    P, w, sol.closed_loop, sol.iterations,
+                    sol.unstable_poles_dropped)
+
+
+def implemented_controller(K_inf: control.StateSpace, w: FeWeights) -> control.StateSpace:
+    """:attr:`FeDesign.K` of a controller ``K_inf`` of the generalised plant: the tracking
+    errors' leaky integrators (the measurements M of P) put in front."""
     integ = control.ss([[-2 * np.pi * w.tracking_integrator_leak_hz]], [[1.0]],
                        [[w.tracking_integrator_gain]], [[0.0]])
     one = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]])
     pre = control.append(*([integ] * N_CORNERS + [one] * (N_MEASUREMENTS - N_CORNERS)))
-    K = control.series(pre, sol.K)
-    return FeDesign(float(sol.gamma), float(sol.gamma_opt), sol.K, control.ss(K.A, K.B, K.C, K.D),
-                    P, w, sol.closed_loop, sol.iterations,
-                    sol.unstable_poles_dropped)
+    K = control.series(pre, K_inf)
+    return control.ss(K.A, K.B, K.C, K.D)
+
+
+def with_controller(design: FeDesign, K_inf: control.StateSpace, iterations: int) -> FeDesign:
+    """``design`` with another controller ``K_inf`` of its generalised plant (a mu design): its
+    implemented K and its nominal closed loop measured again; gamma stays the design's (the
+    performance level the other controller is scored against)."""
+    cl = peak_gain(lft(design.P, K_inf, N_MEASUREMENTS, N_CORNERS))
+    return dc.replace(design, K_inf=K_inf, K=implemented_controller(K_inf, design.weights),
+                      closed_loop=cl, iterations=iterations, unstable_poles_dropped=0)

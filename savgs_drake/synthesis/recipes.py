@@ -53,9 +53,10 @@ from savgs_drake.synthesis.h2_preview import (
     load_preview_params,
 )
 from savgs_drake.synthesis.hinf import DESIGN_RELAXATION, HinfDesign, design_quarter_car, load_weights
-from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights
+from savgs_drake.synthesis.hinf_fe_savgs import FeDesign, design_fe_savgs, load_fe_weights, with_controller
 from savgs_drake.synthesis.hinf_full_car import design_full_car, load_full_car_weights
 from savgs_drake.synthesis.mpc_design import design_mpc, load_mpc_params
+from savgs_drake.synthesis.mu_synthesis import MuSynthesis, dk_iteration
 from savgs_drake.systems.corner_plant import make_corner_plant
 from savgs_drake.systems.full_car_plant import full_car_corner_params
 from savgs_drake.systems.link_conversion import ConversionTable
@@ -256,6 +257,40 @@ def q2_savgs_design(weights: str | Path | None = None) -> Q2SavgsDesign:
 
 
 @dc.dataclass
+class FeMuSavgsDesign(FeSavgsDesign):
+    """FE-MU-SAVGS: FE-SAVGS's framework (FECL, conversion tables) with the D-K design
+    (:mod:`savgs_drake.synthesis.mu_synthesis`) in place of the H-infinity one: ``hinf`` holds
+    the mu controller on the same generalised plant, ``h_infinity`` the design it started from."""
+
+    mu: MuSynthesis = None
+    h_infinity: FeDesign = None
+
+
+def fe_mu_savgs_design(weights: str | Path | None = None, uncertainty: str | Path | None = None, *,
+                       fe: FeSavgsDesign | None = None) -> FeMuSavgsDesign:
+    """mu-synthesis from FE-SAVGS of ``weights`` (or ``fe``, already computed) over the
+    uncertainty of ``uncertainty`` (None: ``uncertainty.yaml``; payload 0..+20 % of the sprung
+    mass, dampers 0.8..1.2): D-K with the actuators' blocks in the K steps, accepted by the mixed
+    mu_RP over every block (:func:`~savgs_drake.synthesis.mu_synthesis.dk_iteration`)."""
+    from savgs_drake.analysis.robust import UncertaintyRequest, full_car_case
+    from savgs_drake.linear.uncertainty import load_uncertainty
+
+    fe = fe or fe_savgs_design(weights)
+    case = full_car_case("fe-mu-savgs", fe.hinf, fe.fecl, UncertaintyRequest(load_uncertainty(uncertainty)))
+    mu = dk_iteration(case, fe.hinf.K_inf, gamma_max=fe.hinf.weights.gamma_max,
+                      real_blocks=MU_REAL_BLOCKS_IN_K_STEP, label="the full car (FECL, FE-MU-SAVGS)")
+    hinf = with_controller(fe.hinf, mu.K, iterations=len(mu.steps) - 1)
+    return FeMuSavgsDesign(hinf, fe.tables, fe.fecl, mu, fe.hinf)
+
+
+MU_REAL_BLOCKS_IN_K_STEP = False
+"""The D-K K steps see the actuators' complex blocks only: with the real parameters scaled as
+complex ones too, the K steps lowered the all-complex bound and raised the mixed mu_RP the
+acceptance measures (measured: QA-SAVGS 1.164 -> 1.170 at the first step, FE-SAVGS 1.106 ->
+1.280); with the actuators only, both cars' mixed mu_RP fell (README, "Robust by design")."""
+
+
+@dc.dataclass
 class FePidSavgsDesign:
     """FE-PID-SAVGS (seed 7.1): the FE-SAVGS design and the attitude PID's gains."""
 
@@ -270,3 +305,11 @@ def fe_pid_savgs_design(weights: str | Path | None = None, pid: str | Path | Non
     with the PID gains of ``pid`` (None: ``attitude_pid.yaml``)."""
     return FePidSavgsDesign(fe or fe_savgs_design(weights or models_dir() / "hinf_fe_pid_savgs.yaml"),
                             load_attitude_pid(pid))
+
+
+def fe_mu_pid_savgs_design(weights: str | Path | None = None, pid: str | Path | None = None,
+                           uncertainty: str | Path | None = None) -> FePidSavgsDesign:
+    """FE-MU-PID-SAVGS: FE-PID-SAVGS with the mu design (:func:`fe_mu_savgs_design`) from its
+    own FE set (``hinf_fe_pid_savgs.yaml`` unless ``weights``) in place of the H-infinity one."""
+    fe = fe_savgs_design(weights or models_dir() / "hinf_fe_pid_savgs.yaml")
+    return FePidSavgsDesign(fe_mu_savgs_design(uncertainty=uncertainty, fe=fe), load_attitude_pid(pid))
