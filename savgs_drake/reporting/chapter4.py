@@ -15,6 +15,7 @@ from savgs_drake.params import load_actuator, load_corner, load_inner_loop
 from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_table, table
+from savgs_drake.reporting.robustness import mu_lines
 from savgs_drake.studies.chapter4 import CASES, FRONTIER_ACT3_SCALES, FRONTIER_BUDGETS_RAD_PER_S, THESIS
 from savgs_drake.studies.results import ChapterResult
 from savgs_drake.synthesis.hinf import lft
@@ -197,10 +198,14 @@ def write_chapter4(out_dir, result: ChapterResult) -> dict:
     _save(fig, out / "fig4_16_envelope.png")
     report = _report_md(summary, result.checks, design, d["seeds"], frontier, chosen,
                         d["damper_equivalents"], d.get("beside"), d.get("limits"))
+    mu = d.get("mu") or {}
+    report += "\n".join(["", *mu_lines(mu, out, payload="the corner's payload 0..+20 %",
+                                         model="the rear corner's QECL")])
     return write_report(out, "Chapter 4 reproduced", report,
                         {"design": design.as_json(), "summary": summary, "frontier": frontier,
                          "chosen": chosen, "beside": d.get("beside"), "limits": d.get("limits"),
-                         "damper_equivalents": d["damper_equivalents"]},
+                         "damper_equivalents": d["damper_equivalents"],
+                         "mu": {s: m["json"] for s, m in mu.items()}},
                         result.checks)
 
 

@@ -106,7 +106,7 @@ def write_chapter5(out_dir, result: ChapterResult) -> dict:
     refs = d["passive_references"]
     report = _report(summary, result.checks, design, d["seeds"], d["length_m"], refs,
                      d["designs"], d["preview_gain"])
-    return write_report(out, "Chapter 5 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+    return write_report(out, "Chapter 5 reproduced", report + "\n".join(["", *robustness_markdown(rob, out)]),
                         {"design": design.as_json(), "summary": summary, "passive_references": refs,
                          "frontier": frontier, "preview_gain": d["preview_gain"],
                          "beside_designs": {s: d["designs"][s].as_json() for s in BESIDE},

@@ -43,7 +43,7 @@ def write_chapter6(out_dir, result: ChapterResult) -> dict:
                     out / "fig6_14_envelope_road_C.png", f"FE-SAVGS, road C seed {seeds[0]}")
     rob = d["robustness"]
     report = _report(summary, result.checks, designs, seeds, d["length_m"])
-    return write_report(out, "Chapter 6 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+    return write_report(out, "Chapter 6 reproduced", report + "\n".join(["", *robustness_markdown(rob, out)]),
                         {"designs": {"f-savgs": designs["f-savgs"].as_json(),
                                      "fe-savgs": designs["fe-savgs"].hinf.as_json()},
                          "summary": summary, "robustness": None if rob is None else rob["rows"]},

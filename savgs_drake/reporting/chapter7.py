@@ -65,7 +65,7 @@ def write_chapter7(out_dir, result: ChapterResult) -> dict:
                     f"{last}, acceleration and braking")
     rob = d["robustness"]
     report = _report(summary, result.checks, seeds, d["length_m"])
-    return write_report(out, "Chapter 7 reproduced", report + "\n".join(["", *robustness_markdown(rob)]),
+    return write_report(out, "Chapter 7 reproduced", report + "\n".join(["", *robustness_markdown(rob, out)]),
                         {"summary": summary, "robustness": None if rob is None else rob["rows"]},
                         result.checks)
 

@@ -13,10 +13,11 @@ def _tau(t):
     return f"{t:.3g}" if t > 0 else f"grows {-t:.3g}"
 
 
-def robustness_markdown(section) -> list:
+def robustness_markdown(section, out_dir=None) -> list:
     """The report section of a :func:`savgs_drake.studies.robustness.robustness_section` (its
-    ``rows``, ``road``, ``seed``, ``length_m``): the table and the reading of the poles; no lines
-    for None (the table skipped)."""
+    ``rows``, ``road``, ``seed``, ``length_m``, ``mu``): the table, the reading of the poles and
+    the mu analysis (its figure ``fig_mu.png`` drawn into ``out_dir``); no lines for None (the
+    table skipped)."""
     if section is None:
         return []
     rows, road, seed, length_m = (section[k] for k in ("rows", "road", "seed", "length_m"))
@@ -54,4 +55,42 @@ def robustness_markdown(section) -> list:
                      + f"; stable at {sum(p['stable'] for p in mine)} of {len(mine)} points "
                      f"({sum(r['poles_at_rest']['stable'] for r in rows if r['scheme'] == s)} "
                      "with the damper at rest).")
+    return lines + ["", *mu_lines(section.get("mu") or {}, out_dir)]
+
+
+def mu_lines(mu: dict, out_dir, *, payload="payload 0..+20 % (mass, pitch and roll inertia)",
+             model="its synthesis model (the FECL)") -> list:
+    """The mu section of a report: the table of ``mu`` (scheme -> :func:`savgs_drake.studies.
+    robust.mu_case`'s result) and, with ``out_dir``, its figure ``fig_mu.png``."""
+    if not mu:
+        return []
+    from savgs_drake.reporting.figures import mu_figure, pyplot
+
+    lines = ["## Structured singular value", "",
+             f"The closed loop of each design on {model} with {payload}, the dampers x0.8..1.2 and "
+             "the tyres x0.9..1.1 as real blocks and each actuator's lag and delay as a complex one "
+             "(`uncertainty.yaml`; `savgs-drake robust`). mu_RS < 1: stable over all of it; "
+             "mu_RP < 1: the design's own weighted norm below its gamma over all of it.", "",
+             *mu_table(mu)]
+    if out_dir is not None:
+        mu_figure(pyplot(), {s: m["curves"] for s, m in mu.items()}, out_dir / "fig_mu.png",
+                  "mu against frequency")
+        lines += ["", "![mu against frequency](fig_mu.png)"]
     return lines + [""]
+
+
+def mu_table(mu: dict) -> list:
+    """A table of the mu analyses (``scheme -> {"json": RobustResult.as_json()}``)."""
+    rows = []
+    for s, m in mu.items():
+        j = m["json"]
+        rows.append((s, f"{j['mu_rs_peak']:.3f} @ {j['mu_rs_peak_frequency_hz']:.3g} Hz",
+                     f"{j['mu_rs_lower_peak']:.3f}", f"{j['mu_rs_complex_peak']:.3f}",
+                     f"{j['mu_rp_peak']:.3f} @ {j['mu_rp_peak_frequency_hz']:.3g} Hz",
+                     f"{j['nominal_performance']:.3f}",
+                     f"{j['worst_case_payload_kg']:.0f} kg"
+                     + ("" if j["worst_case_payload_stable"] else " (unstable)"),
+                     "yes" if j["robustly_stable"] else "NO"))
+    return table(("scheme", "mu_RS (mixed)", "lower", "all complex", "mu_RP (mixed)",
+                  "nominal ||.||/gamma", "worst payload", "robustly stable"), rows)
+

@@ -7,24 +7,9 @@ from savgs_drake.reporting.figures import mu_figure
 from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import report_dir, write_report
 from savgs_drake.reporting.markdown import checks_list, table
+from savgs_drake.reporting.robustness import mu_table
 from savgs_drake.studies.results import ChapterResult
 from savgs_drake.studies.worst_case import AXES
-
-
-def mu_table(mu: dict) -> list:
-    """A table of the mu analyses (``scheme -> {"json": RobustResult.as_json()}``)."""
-    rows = []
-    for s, m in mu.items():
-        j = m["json"]
-        rows.append((s, f"{j['mu_rs_peak']:.3f} @ {j['mu_rs_peak_frequency_hz']:.3g} Hz",
-                     f"{j['mu_rs_lower_peak']:.3f}", f"{j['mu_rs_complex_peak']:.3f}",
-                     f"{j['mu_rp_peak']:.3f} @ {j['mu_rp_peak_frequency_hz']:.3g} Hz",
-                     f"{j['nominal_performance']:.3f}",
-                     f"{j['worst_case_payload_kg']:.0f} kg"
-                     + ("" if j["worst_case_payload_stable"] else " (unstable)"),
-                     "yes" if j["robustly_stable"] else "NO"))
-    return table(("scheme", "mu_RS (mixed)", "lower", "all complex", "mu_RP (mixed)",
-                  "nominal ||.||/gamma", "worst payload", "robustly stable"), rows)
 
 
 def _improvement_figure(plt, rows, path, title):

@@ -28,6 +28,7 @@ from savgs_drake.studies.quarter_car import (
     simulate_quarter_car,
 )
 from savgs_drake.studies.results import ChapterResult, Check, explain, short_record
+from savgs_drake.studies.robust import MU_FREQUENCIES, mu_case
 from savgs_drake.synthesis.h2_bound import h2_frontier
 from savgs_drake.synthesis.hinf import design_quarter_car, load_weights
 from savgs_drake.synthesis.recipes import design_damper_Ns_per_m, design_linearisation
@@ -370,7 +371,7 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     targets. ``setup``: the rear corner's :func:`chapter4_setup`, computed here when None.
     ``data``: ``design``, ``setup``, ``seeds``, ``frontier``, ``chosen`` (:func:`chosen_design`),
     ``beside`` (:func:`run_beside`: H2-, FUZZY- and MPC-SAVGS), ``limits`` (:func:`run_limits`)
-    and ``damper_equivalents``."""
+    ``damper_equivalents`` and ``mu`` (QA-SAVGS's :func:`savgs_drake.studies.robust.mu_case`)."""
     runner = runner or Runner()
     runner.log("design: QA-SAVGS on the road-equivalent linearisation (from the design cache "
                "unless an input changed)")
@@ -383,9 +384,11 @@ def study_chapter4(*, seeds=(0, 1, 2), durations=None, runner: Runner | None = N
     chosen = chosen_design(runs, summary, setup.linearisation)
     beside = run_beside(runs, durations, runner=runner, setup=setup)
     limits = run_limits(beside_designs(setup), (durations or {}).get("bump"), runner=runner)
+    runner.log("mu analysis of QA-SAVGS on the rear corner's QECL")
+    mu = mu_case("qa-savgs", "quarter", None, None, MU_FREQUENCIES)
     data = {"design": setup.design, "setup": setup, "seeds": tuple(seeds), "frontier": frontier,
             "chosen": chosen, "beside": beside, "limits": limits,
-            "damper_equivalents": damper_equivalents(runs)}
+            "damper_equivalents": damper_equivalents(runs), "mu": {"qa-savgs": mu}}
     return ChapterResult("chapter4", runs, summary,
                          checks(summary, chosen, beside["h2-savgs"])
                          + explain("chapter4", limit_checks(limits, _short(summary, "bump"))),

@@ -135,3 +135,12 @@ chapter7-vehicle:
       m/s^2 against the profile's 8.0 (together 1.40 deg predicted); the PID's gains, tuned on
       today's car to 48 % with 493 W of 500 W peak power, take off about the same 0.6 deg on both
       cars, a smaller share of the larger pitch (README, the vehicle)
+
+robustness:
+  - check: '^fe-mu-pid-savgs: mixed mu_RP below fe-pid-savgs'
+    reason: >-
+      D-K accepted no step, so the design is FE-PID-SAVGS's own: its K steps lowered the mixed
+      mu_RP by 0.5 % (1.051 -> 1.046 on the D-K grid), under the 1 % that pays for 40 more
+      controller states. FE-PID-SAVGS's RP peak sits at 1.1 Hz, where the payload's real block
+      sets it; the K steps see only the actuators' complex blocks, and with the real blocks
+      scaled as complex ones they raised the mixed bound instead (README, "Robust by design")

@@ -63,3 +63,17 @@ def robust_analysis(scheme: str | None = None, car: str = "full", *, corner: str
     got = scheme_design(name, car, corner=corner, use_cache=use_cache)
     case = spec.robust(got.design, schemes.DesignRequest(car=car, corner=str(corner)), request)
     return analyse(case, FREQUENCIES_HZ if frequencies_hz is None else frequencies_hz)
+
+
+MU_FREQUENCIES = 40
+"""Points of the mu grid in the reports' studies (0.05-200 Hz; each peak refined between its
+neighbours)."""
+
+
+def mu_case(scheme: str, car: str, payload_range_kg, damper_range, frequencies: int) -> dict:
+    """One scheme's mu analysis on a log grid of ``frequencies`` points (a top-level function of
+    plain arguments, for dask workers): ``scheme``, its ``json`` and its ``curves``."""
+    grid = np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], frequencies)
+    res = robust_analysis(scheme, car, payload_range_kg=payload_range_kg,
+                          damper_range=damper_range, frequencies_hz=grid)
+    return {"scheme": scheme, "json": res.as_json(), "curves": res.curves()}

@@ -33,6 +33,7 @@ from savgs_drake.studies.designs import prepare_full_car
 from savgs_drake.studies.full_car import simulate_full_car
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.results import Check, short_record
+from savgs_drake.studies.robust import MU_FREQUENCIES, mu_case, robust_schemes
 
 BOX = ((0.0, 1.0), (0.0, 0.8), (0.0, 1.2), (0.2, 0.8), (0.2, 1.2))
 """(payload share of the sprung mass, damper scale): the nominal car, then the box's corners."""
@@ -129,12 +130,19 @@ def robustness_checks(rows, *, length_m=None) -> list:
 def robustness_section(schemes, designs, *, seeds, length_m, runner: Runner | None = None) -> dict:
     """What a chapter adds (chapters 5-7) for its ``schemes`` on road A, the chapter's first seed,
     ``min(length_m, ROBUSTNESS_LENGTH_M)``: ``rows`` (:func:`robustness_rows`), ``checks``
-    (:func:`robustness_checks`) and the ``road``, ``seed`` and ``length_m`` they ran on
-    (:func:`savgs_drake.reporting.robustness.robustness_markdown` formats them)."""
+    (:func:`robustness_checks`), the ``road``, ``seed`` and ``length_m`` they ran on, and ``mu``:
+    the mu analysis of each scheme that has one (:func:`savgs_drake.studies.robust.mu_case`,
+    ``uncertainty.yaml``'s box) (:func:`savgs_drake.reporting.robustness.robustness_markdown`
+    formats them)."""
     runner = runner or Runner()
     length = min(length_m, ROBUSTNESS_LENGTH_M)
     savgs = [s for s in schemes if s != "passive"]
     runner.log(f"robustness: {len(savgs)} scheme(s) and passive at {len(BOX)} payload / damper points")
     rows = robustness_rows(savgs, designs, seed=seeds[0], length_m=length, runner=runner)
+    with_mu = [s for s in savgs if s in robust_schemes("full")]
+    mu = []
+    if with_mu:
+        runner.log(f"robustness: mu of {', '.join(with_mu)}")
+        mu = runner.map(mu_case, [(s, "full", None, None, MU_FREQUENCIES) for s in with_mu], desc="mu")
     return {"rows": rows, "checks": robustness_checks(rows, length_m=length), "road": "A",
-            "seed": seeds[0], "length_m": length}
+            "seed": seeds[0], "length_m": length, "mu": {m["scheme"]: m for m in mu}}

@@ -11,6 +11,7 @@ mu analysis over the payload range 0 .. max(:data:`PAYLOADS_KG`)
 
 from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.studies.parallel import Runner
+from savgs_drake.studies.robust import MU_FREQUENCIES, mu_case
 from savgs_drake.studies.robustness import BODY, variation_case
 
 PAYLOADS_KG = (0.0, 75.0, 150.0, 225.0, 300.0)
@@ -58,24 +59,6 @@ def worst_case_summary(rows) -> dict:
     return out
 
 
-MU_FREQUENCIES = 40
-"""Points of the mu grid in this study (0.05-200 Hz; each peak refined between neighbours)."""
-
-
-def mu_case(scheme: str, payload_range_kg, damper_range, frequencies: int) -> dict:
-    """One scheme's mu analysis (a top-level function of plain arguments, for dask workers):
-    its JSON and its curves."""
-    import numpy as np
-
-    from savgs_drake.analysis.robust import FREQUENCIES_HZ
-    from savgs_drake.studies.robust import robust_analysis
-
-    grid = np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], frequencies)
-    res = robust_analysis(scheme, "full", payload_range_kg=payload_range_kg,
-                          damper_range=damper_range, frequencies_hz=grid)
-    return {"scheme": scheme, "json": res.as_json(), "curves": res.curves()}
-
-
 def study_robustness(*, seeds=(0,), length_m=300.0, runner: Runner | None = None,
                      schemes=SCHEMES, payloads=PAYLOADS_KG, dampers=DAMPERS,
                      mu_frequencies: int = MU_FREQUENCIES):
@@ -86,7 +69,7 @@ def study_robustness(*, seeds=(0,), length_m=300.0, runner: Runner | None = None
     (:func:`worst_case_rows`); the targets as :class:`Check` s. A
     :class:`~savgs_drake.studies.results.ChapterResult` named ``robustness``."""
     from savgs_drake.studies.designs import scheme_design
-    from savgs_drake.studies.results import ChapterResult
+    from savgs_drake.studies.results import ChapterResult, explain
 
     runner = runner or Runner()
     runner.log(f"designs: {', '.join(schemes)}")
@@ -94,8 +77,8 @@ def study_robustness(*, seeds=(0,), length_m=300.0, runner: Runner | None = None
     box = tuple((float(min(v)), float(max(v))) if min(v) < max(v) else None
                 for v in (payloads, dampers))
     runner.log(f"mu: {len(schemes)} scheme(s), the default box and the study's")
-    cases = [(s, None, None, mu_frequencies) for s in schemes] + [(s, *box, mu_frequencies)
-                                                                  for s in schemes]
+    cases = [(s, "full", None, None, mu_frequencies) for s in schemes] + [
+        (s, "full", *box, mu_frequencies) for s in schemes]
     mus = runner.map(mu_case, cases, desc="mu")
     mu = {"default": {m["scheme"]: m for m in mus[:len(schemes)]},
           "wide": {m["scheme"]: m for m in mus[len(schemes):]}}
@@ -103,7 +86,7 @@ def study_robustness(*, seeds=(0,), length_m=300.0, runner: Runner | None = None
     rows = worst_case_rows(schemes, designs, payloads=payloads, dampers=dampers, seed=seeds[0],
                            length_m=length_m, runner=runner)
     summary = worst_case_summary(rows)
-    return ChapterResult("robustness", {}, summary, robustness_checks(summary, mu),
+    return ChapterResult("robustness", {}, summary, explain("robustness", robustness_checks(summary, mu)),
                          {"rows": rows, "mu": mu, "seed": seeds[0], "length_m": length_m,
                           "payloads_kg": tuple(payloads), "dampers": tuple(dampers),
                           "designs": {s: _design_json(d) for s, d in designs.items()}})
