@@ -42,7 +42,7 @@ def test_full_car_benchmark_refuses_an_unknown_scheme_in_one_line(capsys):
 
 
 def test_systems_benchmark_times_every_python_system():
-    out = _load("bench_systems").measure(steps=20, repeats=1)
+    out = _load("bench_systems").measure(steps=20, repeats=3)  # min of 3: a preempted batch
     for key in ("suspension_forces_us", "link_drives_us", "inner_loop_law_x4_us",
                 "link_conversion_us", "attitude_pid_us"):
         assert out[key] > 0.0, key

@@ -80,7 +80,8 @@ def test_chapter4_short(tmp_path, chapter4_setup):
             "fig4_7_controller_bode.png", "fig_plant_bode.png", "fig4_8_sine.png",
             "fig4_9_road_profile.png", "fig4_10_random.png", "fig4_11_random_psd.png",
             "fig4_12_bump.png", "fig4_13_force_sine.png", "fig_force_random.png",
-            "fig4_15_force_random_psd.png", "fig4_16_envelope.png", "fig_frontier.png"} == names
+            "fig4_15_force_random_psd.png", "fig4_16_envelope.png", "fig_frontier.png",
+            "fig_mu.png"} == names
     _met_or_explained(result, tmp_path)
     _tables_keep_their_columns(tmp_path)
     report = (tmp_path / "report.md").read_text()
@@ -102,6 +103,8 @@ def test_chapter4_short(tmp_path, chapter4_setup):
     assert beside["mpc-savgs"]["design"]["verified"] and "## MPC-SAVGS" in report
     assert [r["bump_height_m"] for r in data["limits"]] == [0.05, 0.08, 0.10]
     assert any("cm bump: MPC-SAVGS beats H2-SAVGS" in c.name for c in result.checks)
+    # QA-SAVGS's mu analysis on the corner's QECL: robustly stable, in the report and the metrics.
+    assert data["mu"]["qa-savgs"]["robustly_stable"] and "## Structured singular value" in report
 
 
 def test_chapter5_short(tmp_path, full_car_designs):

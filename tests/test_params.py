@@ -18,6 +18,7 @@ from savgs_drake.params import (
     load_vehicle_dynamics,
     models_dir,
 )
+from savgs_drake.linear.uncertainty import load_uncertainty
 from savgs_drake.synthesis.h2_design import load_h2_weights
 from savgs_drake.synthesis.h2_full_car import load_h2_full_car_weights
 from savgs_drake.synthesis.h2_preview import load_preview_params
@@ -51,6 +52,7 @@ LOADERS = {  # every packaged model file and the loader that reads it
     "road_sensor": load_road_sensor,
     "vehicle_dynamics": load_vehicle_dynamics,
     "tyre_mf_205_60r15": load_magic_formula_tyre,
+    "uncertainty": load_uncertainty,
 }
 
 

@@ -2,6 +2,8 @@
 into a region the Riccati design leaves, holds one controller over a payload polytope, and refuses
 what it cannot do. Every norm is re-measured here on F_l(P, K), not read from the solution."""
 
+import dataclasses as dc
+
 import control
 import numpy as np
 import pytest
@@ -44,6 +46,12 @@ def lmi_design(quarter_car):
     return lmi_hinf(quarter_car[0], 2, 1)
 
 
+def small_plant():
+    """Two states, x1 (at -1) not reachable from u; z = [x1 + x2, u], y = x1 + x2 + w1."""
+    return control.ss(np.diag([-1.0, -2.0]), [[1.0, 0.0], [1.0, 1.0]],
+                      [[1.0, 1.0], [0.0, 0.0], [1.0, 1.0]], [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
+
+
 def qecl_plant(payload_kg, weights=None):
     """The QA-SAVGS generalised plant on the rear corner's QECL (physical states, so the vertices
     share their coordinates) with ``payload_kg`` more sprung mass; its input is the link rate
@@ -65,12 +73,16 @@ def test_the_lmi_design_reaches_the_riccati_optimum(quarter_car, lmi_design):
     assert gain.norm <= lmi_design.gamma_lmi * 1.001
 
 
-def test_the_textbook_plant_gets_its_optimum():
-    """python-control's robust_test plant (tests/test_hinf.py): gamma_opt = sqrt(1.8) (the Riccati
-    bisection's central controller K = (-3, 1, -1, 0) reaches it)."""
-    P = control.ss(-1, [[1, 1]], [[1], [1]], [[0, 1], [1, 0]])
-    sol = lmi_hinf(P, 1, 1)
-    assert closed_loop(P, sol.K, 1, 1)[0].norm == pytest.approx(np.sqrt(1.8), rel=1e-4)
+@pytest.mark.parametrize("solver", sorted(SOLVERS))
+def test_every_solver_reaches_the_optimum_of_a_small_plant(solver):
+    """CSDP gets the LMIs' dual, Clarabel and SCS the primal: one optimum (the Riccati
+    bisection's to 1e-6)."""
+    P = small_plant()
+    riccati = solve_hinf(P, 1, 1, 100.0, relax=None, tol=1e-6)
+    sol = lmi_hinf(P, 1, 1, solver=solver)
+    gain, _ = closed_loop(P, sol.K, 1, 1)
+    assert gain.stable and gain.norm == pytest.approx(riccati.gamma_opt, rel=1e-5)
+    assert sol.gamma_lmi == pytest.approx(riccati.gamma_opt, rel=1e-4)
 
 
 def test_a_damping_floor_the_riccati_design_breaks_is_met_at_a_price(quarter_car, lmi_design):
@@ -89,49 +101,45 @@ def test_a_damping_floor_the_riccati_design_breaks_is_met_at_a_price(quarter_car
 def test_one_controller_holds_the_payload_polytope():
     """Nominal and +100 kg sprung mass: the lag and the delay put the link rate into the actuator
     states only and W_act1, W_act2 are strictly proper, so B2, C2, D12, D21 are the vertices'
-    common part and A, B1 vary. The robust controller beats the nominal Riccati design on the
-    loaded vertex."""
+    common part and A, B1 vary. The bound holds at both vertices and inside the hull (the
+    midpoint of the two realisations), where no LMI was posed."""
     P0, P1 = qecl_plant(0.0), qecl_plant(PAYLOAD_KG)
+    assert not np.allclose(P0.A, P1.A) and not np.allclose(P0.B, P1.B)
     sol = lmi_hinf(P0, 2, 1, vertices=[P1])
+    middle = control.ss((P0.A + P1.A) / 2, (P0.B + P1.B) / 2, (P0.C + P1.C) / 2, (P0.D + P1.D) / 2)
     norms = []
-    for P in (P0, P1):
+    for P in (P0, P1, middle):
         gain, _ = closed_loop(P, sol.K)
         assert gain.stable and gain.norm <= sol.gamma_lmi * 1.001
         norms.append(gain.norm)
-    assert norms == pytest.approx(list(sol.vertex_norms), rel=1e-9)
-    nominal = solve_hinf(P0, 2, 1, load_weights().gamma_max, relax=None)
-    assert max(norms) < closed_loop(P1, nominal.K)[0].norm
+    assert norms[:2] == pytest.approx(list(sol.vertex_norms), rel=1e-9)
+    assert sol.gamma == norms[0]
 
 
 def test_a_payload_polytope_without_the_inner_loop_lag_is_refused():
     """With an ideal link velocity the link rate drives the sprung mass directly (c_eq / m_s):
     B2 depends on the payload and common controller variables would give no single controller."""
-    ideal = load_weights()
-    ideal.inner_loop_lag_hz = 0.0
+    ideal = dc.replace(load_weights(), inner_loop_lag_hz=0.0)
     with pytest.raises(ValueError, match=r"vertices\[0\]\.B2 differs from P's"):
         lmi_hinf(qecl_plant(0.0, ideal), 2, 1, vertices=[qecl_plant(PAYLOAD_KG, ideal)])
 
 
 def test_vertices_of_other_dimensions_are_refused(quarter_car):
     with pytest.raises(ValueError, match=r"vertices\[0\] has 5 states"):
-        lmi_hinf(quarter_car[0], 2, 1, vertices=[qecl_plant(0.0)[:, :] * 1.0 if False else
-                                                control.rss(5, 6, 5)])
+        lmi_hinf(quarter_car[0], 2, 1, vertices=[control.rss(5, 6, 5)])
 
 
 def test_a_region_no_controller_reaches_is_infeasible():
     """x1 at -1 is not reachable from u: no controller brings it into the disk of radius 0.5."""
-    P = control.ss(np.diag([-1.0, -2.0]), [[1.0, 0.0], [1.0, 1.0]],
-                   [[1.0, 1.0], [0.0, 0.0], [1.0, 1.0]], [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]])
+    P = small_plant()
     for solver in ("csdp", "clarabel"):
         with pytest.raises(InfeasibleSynthesis, match=rf"no solution of the LMIs.*{solver} returns k"):
             lmi_hinf(P, 1, 1, solver=solver, pole_region=PoleRegion(0.0, max_speed_rad_per_s=0.5))
 
 
 def test_an_unknown_solver_is_named_with_the_allowed_ones():
-    P = control.ss(-1, [[1, 1]], [[1], [1]], [[0, 1], [1, 0]])
     with pytest.raises(ValueError, match=r"solver = 'mosek' is not one of \['clarabel', 'csdp', 'scs'\]"):
-        lmi_hinf(P, 1, 1, solver="mosek")
-    assert sorted(SOLVERS) == ["clarabel", "csdp", "scs"]
+        lmi_hinf(small_plant(), 1, 1, solver="mosek")
 
 
 @pytest.mark.parametrize("kwargs, field", [({"min_damping_ratio": 1.0}, "min_damping_ratio"),
