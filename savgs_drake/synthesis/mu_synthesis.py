@@ -61,7 +61,6 @@ class MuStep:
     """The K step's verified gamma on the D-scaled plant (0 for the starting design)."""
     mu_rp_peak: float
     """Mixed mu_RP peak of the step's controller on the grid."""
-    mu_rs_peak: float
     accepted: bool
     controller_order: int
 
@@ -90,13 +89,18 @@ def _complex_rp_structure(case: RobustCase, r: int) -> Structure:
     return Structure(tuple([(1, COMPLEX)] * r + [(size, COMPLEX)]))
 
 
-def _mixed_peaks(case: RobustCase, frequencies_hz) -> tuple:
-    """(mu_RP, mu_RS): the mixed upper bounds' peaks on the grid."""
-    rp, rs = case.rp_structure(), case.rs_structure()
+def _mixed_rp_peak(case: RobustCase, frequencies_hz) -> float:
+    """The mixed upper bound of mu_RP: its peak on the grid."""
+    structure = case.rp_structure()
+    Nw = _response(case.N, 2 * np.pi * np.asarray(frequencies_hz))
+    return max(mu_upper_bound(_rp_matrix(M, case), structure)[0] for M in Nw)
+
+
+def _mixed_rs_peak(case: RobustCase, frequencies_hz) -> float:
+    structure = case.rs_structure()
     r = case.n_real + case.n_actuators
     Nw = _response(case.N, 2 * np.pi * np.asarray(frequencies_hz))
-    return (max(mu_upper_bound(_rp_matrix(M, case), rp)[0] for M in Nw),
-            max(mu_upper_bound(M[:r, :r], rs)[0] for M in Nw))
+    return max(mu_upper_bound(M[:r, :r], structure)[0] for M in Nw)
 
 
 def d_scales(case: RobustCase, frequencies_hz, channels) -> tuple:
@@ -202,8 +206,8 @@ def dk_iteration(case: RobustCase, K0: control.StateSpace, *, gamma_max: float,
     channels = list(range(0 if real_blocks else case.n_real, case.n_real + case.n_actuators))
     gamma0 = case.gamma
     current = case.with_controller(K0)
-    best_K, (best_mu, best_rs) = K0, _mixed_peaks(current, f)
-    steps = [MuStep(0, 0.0, best_mu, best_rs, True, K0.nstates)]
+    best_K, best_mu = K0, _mixed_rp_peak(current, f)
+    steps = [MuStep(0, 0.0, best_mu, True, K0.nstates)]
     for it in range(1, iterations + 1):
         d, mu_c = d_scales(current, f, channels)
         D = [fit_d_scale(2 * np.pi * f, d[:, i], (mu_c / mu_c.max()) ** FIT_WEIGHT_POWER,
@@ -214,14 +218,15 @@ def dk_iteration(case: RobustCase, K0: control.StateSpace, *, gamma_max: float,
                          label=f"{label}, D-K step {it}")
         candidate = case.with_controller(sol.K)
         stable = bool(np.all(np.linalg.eigvals(candidate.N.A).real < 0))
-        mu, rs = _mixed_peaks(candidate, f) if stable else (math.inf, math.inf)
+        mu = _mixed_rp_peak(candidate, f) if stable else math.inf
         accepted = stable and mu < best_mu * (1 - IMPROVEMENT)
-        steps.append(MuStep(it, float(sol.gamma), float(mu), float(rs), accepted, sol.K.nstates))
+        steps.append(MuStep(it, float(sol.gamma), float(mu), accepted, sol.K.nstates))
         if not stable:
             break
         if accepted:
-            best_K, best_mu, best_rs = sol.K, mu, rs
+            best_K, best_mu = sol.K, mu
         current = candidate
-    nominal = case.with_controller(best_K)
-    norm = peak_gain(nominal.plant_for(nominal.model.deltas())).norm
-    return MuSynthesis(best_K, steps, float(best_mu), float(best_rs), float(norm), float(gamma0))
+    final = case.with_controller(best_K)
+    norm = peak_gain(final.plant_for(final.model.deltas())).norm
+    return MuSynthesis(best_K, steps, float(best_mu), float(_mixed_rs_peak(final, f)), float(norm),
+                       float(gamma0))

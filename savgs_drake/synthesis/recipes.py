@@ -278,11 +278,17 @@ def fe_mu_savgs_design(weights: str | Path | None = None, uncertainty: str | Pat
     fe = fe or fe_savgs_design(weights)
     case = full_car_case("fe-mu-savgs", fe.hinf, fe.fecl, UncertaintyRequest(load_uncertainty(uncertainty)))
     mu = dk_iteration(case, fe.hinf.K_inf, gamma_max=fe.hinf.weights.gamma_max,
-                      real_blocks=MU_REAL_BLOCKS_IN_K_STEP, label="the full car (FECL, FE-MU-SAVGS)")
+                      iterations=FE_DK_ITERATIONS, real_blocks=MU_REAL_BLOCKS_IN_K_STEP,
+                      label="the full car (FECL, FE-MU-SAVGS)")
     hinf = with_controller(fe.hinf, mu.K, iterations=len(mu.steps) - 1)
     return FeMuSavgsDesign(hinf, fe.tables, fe.fecl, mu, fe.hinf)
 
 
+FE_DK_ITERATIONS = 1
+"""One D-K step for the full car: a second did not lower the mixed mu_RP (measured on the D-K
+grid: FE-SAVGS 1.129 -> 1.097 at the first step, 1.151 at the second; FE-PID-SAVGS 1.051 ->
+1.046 -> 1.048; with four steps and an earlier fit weighting FE-SAVGS went 1.106 -> 1.082 ->
+1.131 -> 1.200 -> 1.150), and each step costs ~35 s on the 58-state plant."""
 MU_REAL_BLOCKS_IN_K_STEP = False
 """The D-K K steps see the actuators' complex blocks only: with the real parameters scaled as
 complex ones too, the K steps lowered the all-complex bound and raised the mixed mu_RP the

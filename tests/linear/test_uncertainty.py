@@ -22,7 +22,7 @@ from savgs_drake.linear.uncertainty import (
     qecl_lft,
     with_input_uncertainty,
 )
-from savgs_drake.params import ParameterError, models_dir, varied_corner
+from savgs_drake.params import ParameterError, load_corner, models_dir, varied_corner
 from savgs_drake.synthesis.recipes import design_corner
 
 
@@ -171,3 +171,22 @@ def test_bad_ranges_are_refused_naming_the_key(tmp_path, ranges):
     bad.write_text(text.replace("damper_scale: [0.8, 1.2]", "damper_scale: [1.2, 0.8]"))
     with pytest.raises(ParameterError, match=r"damper_scale\[1\]"):
         load_uncertainty(bad)
+
+
+def test_the_full_car_dampers_move_the_body_modes_as_the_drake_cars(ranges):
+    """Every damper at x1.2 (its blocks at their high ends) raises the FECL's heave, pitch and
+    roll damping ratios by the ratios Drake's linearisation of the car with those dampers shows,
+    within 3 %, and leaves their frequencies within 1 % of the same shift."""
+    from savgs_drake.linear.full_car import linearise_full_car
+
+    p = fecl_parameters(90.0)
+    U = fecl_parameters_lft(p, ranges)
+    stiff = {f"{c}_damper_Ns_per_m": 1.2 * (p.c_f if c.startswith("front") else p.c_r)
+             for c in ("front_left", "front_right", "rear_left", "rear_right")}
+    drake = [_body_modes(linearise_full_car(90.0, front=varied_corner(load_corner("front"), damper_scale=s),
+                                            rear=varied_corner(load_corner("rear"), damper_scale=s)).A, 4.0)
+             for s in (1.0, 1.2)]
+    ours = [_body_modes(U.at(v)[0], 4.0) for v in ({}, stiff)]
+    for (fd0, zd0), (fd1, zd1), (fo0, zo0), (fo1, zo1) in zip(*drake, *ours, strict=True):
+        assert zo1 / zo0 == pytest.approx(zd1 / zd0, rel=0.03)
+        assert fo1 / fo0 == pytest.approx(fd1 / fd0, rel=0.01)
