@@ -3,6 +3,7 @@
 import pytest
 from pydrake.common.yaml import yaml_load
 
+from savgs_drake.linear.uncertainty import load_uncertainty
 from savgs_drake.params import (
     ParameterError,
     load_actuator,
@@ -18,7 +19,6 @@ from savgs_drake.params import (
     load_vehicle_dynamics,
     models_dir,
 )
-from savgs_drake.linear.uncertainty import load_uncertainty
 from savgs_drake.synthesis.h2_design import load_h2_weights
 from savgs_drake.synthesis.h2_full_car import load_h2_full_car_weights
 from savgs_drake.synthesis.h2_preview import load_preview_params
