@@ -107,13 +107,13 @@ def test_chapter4_short(tmp_path, chapter4_setup):
     assert data["mu"]["qa-savgs"]["robustly_stable"] and "## Structured singular value" in report
 
 
-def test_chapter5_short(tmp_path, full_car_designs):
+def test_chapter5_short(tmp_path, q1_designs, f_design):
     from savgs_drake.reporting.chapter5 import write_chapter5
-    from savgs_drake.studies.chapter5 import PREVIEWS, study_chapter5
+    from savgs_drake.studies.chapter5 import PREVIEWS, chapter5_designs, study_chapter5
     from savgs_drake.studies.robustness import BOX
 
     result = study_chapter5(seeds=(0,), length_m=30.0, bump_duration_s=1.5, runner=QUIET,
-                            designs=full_car_designs)
+                            designs=chapter5_designs())  # its own schemes' (the run's cache)
     data = write_chapter5(tmp_path, result)
     names = {p.name for p in tmp_path.iterdir()}
     assert {"report.md", "report.html", "metrics.json", "fig5_7_acc_psd_road_C.png",
