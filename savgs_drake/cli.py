@@ -676,24 +676,16 @@ def _add_robust_parser(sub):
 def _robust(args):
     """Bad input (a scheme without a mu analysis, a range out of bounds) is one line on stderr and
     exit status 2, before any work; the curves are written only after the whole analysis."""
-    import numpy as np
-
-    from savgs_drake.analysis.robust import FREQUENCIES_HZ
+    from savgs_drake.analysis.robust import frequency_grid
     from savgs_drake.atomic import atomic_save_npz
-    from savgs_drake.diagrams import schemes
-    from savgs_drake.studies.robust import DEFAULT_SCHEME, check_ranges, robust_analysis, robust_schemes
+    from savgs_drake.studies.robust import check_ranges, robust_analysis, robust_scheme
 
-    name = args.scheme or DEFAULT_SCHEME[args.car]
-    if name not in robust_schemes(args.car):
-        schemes.get(name, args.car)  # names the registered ones if it is not one
-        raise ParameterError(f"--scheme = {name!r} has no mu analysis; allowed for --car "
-                             f"{args.car}: {robust_schemes(args.car)}")
+    name = robust_scheme(args.scheme, args.car).name
     check_ranges(args.payload_range, args.damper_range)
     if args.car == "full" and args.corner != "rear":
         raise ParameterError(f"--corner = {args.corner!r} applies only with --car quarter")
-    grid = np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], args.frequencies)
     res = robust_analysis(name, args.car, corner=args.corner, payload_range_kg=args.payload_range,
-                          damper_range=args.damper_range, frequencies_hz=grid,
+                          damper_range=args.damper_range, frequencies_hz=frequency_grid(args.frequencies),
                           use_cache=not args.no_cache)
     data = res.as_json()
     if args.save is not None:

@@ -27,7 +27,9 @@ def test_the_worst_case_study_end_to_end(tmp_path, fe_design):
     assert {c.name.split(":")[0] for c in result.checks} == {"fe-savgs"}
     data = write_robustness(tmp_path, result)
     assert (tmp_path / "mu_wide_box.png").stat().st_size > 0
-    assert "worst heave" in (tmp_path / "report.md").read_text()
+    # The report's table gives the measured worst case and where it sits.
+    assert (f"{worst['improvement_pct']:+.1f} % ({worst['payload_kg']:g} kg, "
+            f"x{worst['damper_scale']:g})") in (tmp_path / "report.md").read_text()
     assert json.loads((tmp_path / "metrics.json").read_text())["checks"] == data["checks"]
 
 

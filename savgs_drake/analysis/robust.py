@@ -33,6 +33,7 @@ from savgs_drake.linear.uncertainty import (
     UncertainModel,
     UncertaintyRanges,
     actuator_weight,
+    close_channels,
     fecl_parameters_lft,
     qecl_lft,
     with_input_uncertainty,
@@ -69,7 +70,11 @@ class RobustCase:
     """The uncertain generalised plant N = F_l(P, K) closes: inputs [w_par, w_act, d, u],
     outputs [z_par, z_act, e, y]."""
     n_measurements: int = 0
-    n_controls: int = 0
+
+    @property
+    def n_controls(self) -> int:
+        """One actuator block per control."""
+        return self.n_actuators
 
     def with_controller(self, K: control.StateSpace, label: str | None = None) -> "RobustCase":
         """The same uncertain plant closed by another controller ``K``."""
@@ -99,15 +104,32 @@ def _response(N: control.StateSpace, w_rad: np.ndarray) -> np.ndarray:
     return np.moveaxis(np.atleast_3d(resp), -1, 0)
 
 
-def _rp_matrix(Nw: np.ndarray, case: RobustCase) -> np.ndarray:
-    """N(j w) with e scaled by 1 / gamma and padded square for the performance block."""
-    r = case.n_real + case.n_actuators
+def _rp_matrix(Nw: np.ndarray, case: RobustCase, r: int | None = None) -> np.ndarray:
+    """N(j w) (its first ``r`` rows and columns uncertainty channels, all of the case's when
+    None) with e scaled by 1 / gamma and padded square for the performance block."""
+    r = case.n_real + case.n_actuators if r is None else r
     M = Nw.copy()
     M[r:] /= case.gamma
     size = max(case.n_performance_out, case.n_performance_in)
     out = np.zeros((r + size, r + size), complex)
     out[:M.shape[0], :M.shape[1]] = M
     return out
+
+
+def rs_bound(case: RobustCase, M: np.ndarray) -> float:
+    """The mixed upper bound of mu_RS at one frequency (``M`` = N(j w))."""
+    r = case.n_real + case.n_actuators
+    return mu_upper_bound(M[:r, :r], case.rs_structure())[0]
+
+
+def rp_bound(case: RobustCase, M: np.ndarray) -> float:
+    """The mixed upper bound of mu_RP at one frequency (``M`` = N(j w))."""
+    return mu_upper_bound(_rp_matrix(M, case), case.rp_structure())[0]
+
+
+def frequency_grid(points: int) -> np.ndarray:
+    """A log grid of ``points`` over :data:`FREQUENCIES_HZ`' span (Hz)."""
+    return np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], int(points))
 
 
 @dc.dataclass
@@ -173,22 +195,15 @@ def analyse(case: RobustCase, frequencies_hz=FREQUENCIES_HZ) -> RobustResult:
     f = np.asarray(frequencies_hz, dtype=float)
     stable = bool(np.all(np.linalg.eigvals(case.N.A).real < 0))
     r = case.n_real + case.n_actuators
-    rs_s, rs_c, rp_s = case.rs_structure(), case.rs_structure(True), case.rp_structure()
+    rs_s, rs_c = case.rs_structure(), case.rs_structure(True)
     Nw = _response(case.N, 2 * np.pi * f)
     mu_rs, mu_c, mu_lo, mu_rp = (np.zeros(len(f)) for _ in range(4))
-
-    def rs(M):
-        return mu_upper_bound(M[:r, :r], rs_s)[0]
-
-    def rp(M):
-        return mu_upper_bound(_rp_matrix(M, case), rp_s)[0]
-
     for k, M in enumerate(Nw):
-        mu_rs[k], mu_rp[k] = rs(M), rp(M)
+        mu_rs[k], mu_rp[k] = rs_bound(case, M), rp_bound(case, M)
         mu_c[k] = mu_upper_bound(M[:r, :r], rs_c)[0]
         mu_lo[k] = mu_lower_bound(M[:r, :r], rs_s, starts=4)[0]
-    rs_peak, rp_peak = (_refined_peak(case.N, f, values, bound)
-                        for values, bound in ((mu_rs, rs), (mu_rp, rp)))
+    rs_peak, rp_peak = (_refined_peak(case.N, f, values, lambda M, b=bound: b(case, M))
+                        for values, bound in ((mu_rs, rs_bound), (mu_rp, rp_bound)))
     nominal = case.plant_for(case.model.deltas())
     nominal_perf = peak_gain(nominal).norm / case.gamma
     wc_kg, wc_norm = worst_case_payload(case)
@@ -319,23 +334,17 @@ def closed_loop_case(label, P_delta, K, model: UncertainModel, request: "Uncerta
         Pa = control.ss(Pa.A, Pa.B[:, in_order], Pa.C[out_order], Pa.D[np.ix_(out_order, in_order)])
     N = lft(Pa, K, nmeas, ncon)
     N = control.ss(N.A, N.B, N.C, N.D)
-    nch = r + ncon
+    keep_in = list(range(r)) + list(range(r + ncon, N.ninputs))
+    keep_out = list(range(r)) + list(range(r + ncon, N.noutputs))
+    # N without the actuator channels (actuators nominal): its real channels then closed.
+    N_par = (N.A, N.B[:, keep_in], N.C[keep_out], N.D[np.ix_(keep_out, keep_in)])
 
     def plant_for(deltas):
         """Close the real channels at ``deltas`` (actuators nominal): d -> e."""
-        A, B, C, D = N.A, N.B, N.C, N.D
-        d = np.diag(np.asarray(deltas, float))
-        # N's w -> z feedthrough D11 may not vanish (the controller's D); close w = d z.
-        D11 = D[:r, :r]
-        X = np.linalg.solve(np.eye(r) - d @ D11, d)
-        A2 = A + B[:, :r] @ X @ C[:r]
-        B2 = B[:, nch:] + B[:, :r] @ X @ D[:r, nch:]
-        C2 = C[nch:] + D[nch:, :r] @ X @ C[:r]
-        D2 = D[nch:, nch:] + D[nch:, :r] @ X @ D[:r, nch:]
-        return control.ss(A2, B2, C2, D2)
+        return control.ss(*close_channels(*N_par, deltas))
 
     return RobustCase(label, N, model, ncon, n_perf_out, n_perf_in, gamma, plant_for,
-                      payload_parameter, payload_offset_kg, request, weight, Pa, nmeas, ncon)
+                      payload_parameter, payload_offset_kg, request, weight, Pa, nmeas)
 
 
 @dc.dataclass(frozen=True)

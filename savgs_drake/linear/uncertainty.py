@@ -169,20 +169,22 @@ class UncertainModel:
 
     def with_deltas(self, deltas) -> tuple:
         """(A, B, C, D) of the model with Delta = diag(``deltas``) closed (w = Delta z)."""
-        r = self.n_channels
-        # w = Delta (C1 x + D11 w + D12 u); D11 (a force read by an inertia's channel) is
-        # nilpotent, so I - Delta D11 is invertible.
-        X = np.linalg.solve(np.eye(r) - np.diag(np.asarray(deltas, float)) @ self.D[:r, :r],
-                            np.diag(np.asarray(deltas, float)))
-        A = self.A + self.B[:, :r] @ X @ self.C[:r]
-        B = self.B[:, r:] + self.B[:, :r] @ X @ self.D[:r, r:]
-        C = self.C[r:] + self.D[r:, :r] @ X @ self.C[:r]
-        D = self.D[r:, r:] + self.D[r:, :r] @ X @ self.D[:r, r:]
-        return A, B, C, D
+        # D11 (a force read by an inertia's channel) is nilpotent: I - Delta D11 is invertible.
+        return close_channels(self.A, self.B, self.C, self.D, deltas)
 
     def at(self, values: dict | None = None) -> tuple:
         """(A, B, C, D) at physical ``values`` (name -> value; the nominal for the others)."""
         return self.with_deltas(self.deltas(values))
+
+
+def close_channels(A, B, C, D, deltas) -> tuple:
+    """(A, B, C, D) with its first len(``deltas``) inputs w and outputs z closed by the static
+    w = diag(``deltas``) z: w = (I - Delta D11)^-1 Delta (C1 x + D12 u)."""
+    r = len(deltas)
+    d = np.diag(np.asarray(deltas, dtype=float))
+    X = np.linalg.solve(np.eye(r) - d @ D[:r, :r], d)
+    return (A + B[:, :r] @ X @ C[:r], B[:, r:] + B[:, :r] @ X @ D[:r, r:],
+            C[r:] + D[r:, :r] @ X @ C[:r], D[r:, r:] + D[r:, :r] @ X @ D[:r, r:])
 
 
 def parametric_lft(build, parameters: list, fixed: dict | None = None) -> UncertainModel:

@@ -3,6 +3,7 @@ result): ``report.md`` and ``report.html`` (the mu analysis per scheme at the de
 box, the worst case over payload on road A, the targets), ``metrics.json`` and the figures (mu
 against frequency; the improvement against payload)."""
 
+from savgs_drake.atomic import atomic_savefig
 from savgs_drake.reporting.figures import mu_figure
 from savgs_drake.reporting.figures import pyplot as _plt
 from savgs_drake.reporting.html import report_dir, write_report
@@ -30,8 +31,6 @@ def _improvement_figure(plt, rows, path, title):
     axes[-1].set_xlabel("payload (kg)")
     fig.suptitle(title)
     fig.tight_layout()
-    from savgs_drake.atomic import atomic_savefig
-
     atomic_savefig(fig, path, dpi=100)
 
 

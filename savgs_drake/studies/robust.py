@@ -15,6 +15,7 @@ from savgs_drake.analysis.robust import (
     RobustResult,
     UncertaintyRequest,
     analyse,
+    frequency_grid,
 )
 from savgs_drake.linear.uncertainty import load_uncertainty
 from savgs_drake.params import DAMPER_SCALE_RANGE, MAX_PAYLOAD_KG, ParameterError
@@ -42,6 +43,20 @@ def robust_schemes(car: str) -> list:
     return [n for n in schemes.names(car) if schemes.get(n).robust is not None]
 
 
+def robust_scheme(scheme: str | None, car: str):
+    """The registered :class:`~savgs_drake.diagrams.schemes.Scheme` ``scheme`` (default
+    fe-savgs / qa-savgs) for ``car``; ParameterError naming what is allowed unless it fits the
+    car and has a mu analysis."""
+    from savgs_drake.diagrams import schemes
+
+    name = scheme or DEFAULT_SCHEME[car]
+    spec = schemes.get(name, car)
+    if spec.robust is None:
+        raise ParameterError(f"--scheme = {name!r} has no mu analysis; allowed for --car {car}: "
+                             f"{robust_schemes(car)}")
+    return spec
+
+
 def robust_analysis(scheme: str | None = None, car: str = "full", *, corner: str = "rear",
                     payload_range_kg=None, damper_range=None, frequencies_hz=None,
                     uncertainty: str | Path | None = None, use_cache: bool = True) -> RobustResult:
@@ -52,11 +67,8 @@ def robust_analysis(scheme: str | None = None, car: str = "full", *, corner: str
     from savgs_drake.diagrams import schemes
     from savgs_drake.studies.designs import scheme_design
 
-    name = scheme or DEFAULT_SCHEME[car]
-    spec = schemes.get(name, car)
-    if spec.robust is None:
-        raise ParameterError(f"--scheme = {name!r} has no mu analysis; allowed for car = {car!r}: "
-                             f"{robust_schemes(car)}")
+    spec = robust_scheme(scheme, car)
+    name = spec.name
     check_ranges(payload_range_kg, damper_range)
     request = UncertaintyRequest(load_uncertainty(uncertainty), payload_range_kg and tuple(payload_range_kg),
                                  damper_range and tuple(damper_range))
@@ -73,7 +85,6 @@ neighbours)."""
 def mu_case(scheme: str, car: str, payload_range_kg, damper_range, frequencies: int) -> dict:
     """One scheme's mu analysis on a log grid of ``frequencies`` points (a top-level function of
     plain arguments, for dask workers): ``scheme``, its ``json`` and its ``curves``."""
-    grid = np.geomspace(FREQUENCIES_HZ[0], FREQUENCIES_HZ[-1], frequencies)
     res = robust_analysis(scheme, car, payload_range_kg=payload_range_kg,
-                          damper_range=damper_range, frequencies_hz=grid)
+                          damper_range=damper_range, frequencies_hz=frequency_grid(frequencies))
     return {"scheme": scheme, "json": res.as_json(), "curves": res.curves()}

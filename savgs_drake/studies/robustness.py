@@ -80,11 +80,23 @@ def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0,
     point, with ``improvement_pct`` (heave, pitch, roll) on the passive car with the same
     variation."""
     sprung = load_vehicle().sprung_mass_kg
-    points = [(share * sprung, scale) for share, scale in BOX]
+    rows = variation_rows(schemes, designs, [(share * sprung, scale) for share, scale in BOX],
+                          road=road, seed=seed, length_m=length_m, runner=runner, desc="robustness")
+    for r in rows:
+        r["payload_share"] = r["payload_kg"] / sprung
+    return rows
+
+
+def variation_rows(schemes, designs, points, *, road, seed, length_m, runner: Runner | None = None,
+                   poles=True, desc="variations") -> list:
+    """Every SAVGS scheme of ``schemes`` and the passive car at every (payload kg, damper scale)
+    of ``points`` (:func:`variation_case`, run by ``runner``): one row per scheme and point, with
+    ``passive_rms`` and ``improvement_pct`` (heave, pitch, roll) on the passive car with the same
+    variation."""
     savgs = [s for s in schemes if s != "passive"]
-    cases = [(s, p, d, road, seed, length_m, designs.get(s)) for p, d in points
+    cases = [(s, p, d, road, seed, length_m, designs.get(s), poles) for p, d in points
              for s in ("passive", *savgs)]
-    results = (runner or Runner()).map(variation_case, cases, desc="robustness")
+    results = (runner or Runner()).map(variation_case, cases, desc=desc)
     passive = {(r["payload_kg"], r["damper_scale"]): r for r in results if r["scheme"] == "passive"}
     rows = []
     for r in results:
@@ -93,7 +105,6 @@ def robustness_rows(schemes, designs, *, road="A", seed=0, length_m=300.0,
         p = passive[(r["payload_kg"], r["damper_scale"])]
         r["passive_rms"] = p["rms"]
         r["improvement_pct"] = {k.split("_")[0]: improvement_pct(p["rms"][k], r["rms"][k]) for k in BODY}
-        r["payload_share"] = r["payload_kg"] / sprung
         rows.append(r)
     return rows
 

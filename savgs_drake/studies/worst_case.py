@@ -9,10 +9,9 @@ mu analysis over the payload range 0 .. max(:data:`PAYLOADS_KG`)
 (:func:`savgs_drake.studies.robust.robust_analysis`).
 """
 
-from savgs_drake.analysis.metrics import improvement_pct
 from savgs_drake.studies.parallel import Runner
 from savgs_drake.studies.robust import MU_FREQUENCIES, mu_case
-from savgs_drake.studies.robustness import BODY, variation_case
+from savgs_drake.studies.robustness import variation_rows
 
 PAYLOADS_KG = (0.0, 75.0, 150.0, 225.0, 300.0)
 DAMPERS = (0.8, 1.0, 1.2)
@@ -25,19 +24,8 @@ def worst_case_rows(schemes, designs, *, payloads=PAYLOADS_KG, dampers=DAMPERS, 
     """Every scheme and the passive car at every payload x damper point on ``road``: one row per
     scheme and point with ``improvement_pct`` (heave, pitch, roll) over the same passive car."""
     points = [(float(p), float(d)) for p in payloads for d in dampers]
-    cases = [(s, p, d, road, seed, length_m, designs.get(s), False) for p, d in points
-             for s in ("passive", *schemes)]
-    results = (runner or Runner()).map(variation_case, cases, desc="worst case")
-    passive = {(r["payload_kg"], r["damper_scale"]): r for r in results if r["scheme"] == "passive"}
-    rows = []
-    for r in results:
-        if r["scheme"] == "passive":
-            continue
-        p = passive[(r["payload_kg"], r["damper_scale"])]
-        r["passive_rms"] = p["rms"]
-        r["improvement_pct"] = {k.split("_")[0]: improvement_pct(p["rms"][k], r["rms"][k]) for k in BODY}
-        rows.append(r)
-    return rows
+    return variation_rows(schemes, designs, points, road=road, seed=seed, length_m=length_m,
+                          runner=runner, poles=False, desc="worst case")
 
 
 def worst_case_summary(rows) -> dict:

@@ -33,7 +33,7 @@ import numpy as np
 import scipy.optimize
 
 from savgs_drake.analysis.mu import COMPLEX, Structure, mu_upper_bound
-from savgs_drake.analysis.robust import RobustCase, _response, _rp_matrix
+from savgs_drake.analysis.robust import RobustCase, _response, _rp_matrix, rp_bound, rs_bound
 from savgs_drake.synthesis.hinf import peak_gain, solve_hinf
 
 DK_FREQUENCIES_HZ = np.geomspace(1e-3, 150.0, 32)
@@ -91,16 +91,11 @@ def _complex_rp_structure(case: RobustCase, r: int) -> Structure:
 
 def _mixed_rp_peak(case: RobustCase, frequencies_hz) -> float:
     """The mixed upper bound of mu_RP: its peak on the grid."""
-    structure = case.rp_structure()
-    Nw = _response(case.N, 2 * np.pi * np.asarray(frequencies_hz))
-    return max(mu_upper_bound(_rp_matrix(M, case), structure)[0] for M in Nw)
+    return max(rp_bound(case, M) for M in _response(case.N, 2 * np.pi * np.asarray(frequencies_hz)))
 
 
 def _mixed_rs_peak(case: RobustCase, frequencies_hz) -> float:
-    structure = case.rs_structure()
-    r = case.n_real + case.n_actuators
-    Nw = _response(case.N, 2 * np.pi * np.asarray(frequencies_hz))
-    return max(mu_upper_bound(M[:r, :r], structure)[0] for M in Nw)
+    return max(rs_bound(case, M) for M in _response(case.N, 2 * np.pi * np.asarray(frequencies_hz)))
 
 
 def d_scales(case: RobustCase, frequencies_hz, channels) -> tuple:
@@ -113,12 +108,8 @@ def d_scales(case: RobustCase, frequencies_hz, channels) -> tuple:
     structure = _complex_rp_structure(case, len(channels))
     Nw = _response(case.N, 2 * np.pi * np.asarray(frequencies_hz))
     out, mu = np.zeros((len(Nw), len(channels))), np.zeros(len(Nw))
-    size = max(case.n_performance_out, case.n_performance_in)
     for k, M in enumerate(Nw):
-        sub = M[np.ix_(keep_out, keep)].copy()
-        sub[len(channels):] /= case.gamma
-        square = np.zeros((len(channels) + size,) * 2, complex)
-        square[:sub.shape[0], :sub.shape[1]] = sub
+        square = _rp_matrix(M[np.ix_(keep_out, keep)], case, len(channels))
         mu[k], d, _ = mu_upper_bound(square, structure)
         out[k] = d[:len(channels)] / d[-1]
     return out, mu
