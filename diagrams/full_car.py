@@ -36,11 +36,12 @@ from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import (
     Prepared,
     Rig,
+    check_road_system,
     connect_references,
     export_inputs,
     road_output_ports,
 )
-from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE
+from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, DEFAULT_TIME_STEP_S, LOOP_CLOSURES
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.link_drives import LinkDrives, split_drive_signals
@@ -54,9 +55,11 @@ from savgs_drake.systems.road_sources import (
 )
 from savgs_drake.systems.sensor_loss import SensorLoss
 from savgs_drake.systems.single_track import SingleTrackModel
+from savgs_drake.systems.suspension_forces import DAMPER_MODELS
 
+from savgs_drake import validate as check
 from savgs_drake.analysis.monitor import LogBook
-from savgs_drake.faults import Fault
+from savgs_drake.faults import Fault, check_fault_times, link_lock_samples
 from savgs_drake.params import (
     Actuator,
     Corner,
@@ -121,13 +124,19 @@ class FullCarRoadConfig:
     bump_duration_s: float = 4.0
     start_s: float = 0.5
 
+    def __post_init__(self):
+        self.validate()
+
     def validate(self):
-        if self.kind not in FULL_ROADS:
-            raise ParameterError(f"road = {self.kind!r} is not one of {list(FULL_ROADS)}")
-        if not 1.0 <= self.speed_kmh <= 300.0:
-            raise ParameterError(f"speed_kmh = {self.speed_kmh!r} is outside the allowed range [1, 300]")
-        if not 10.0 <= self.length_m <= 1e5:
-            raise ParameterError(f"length_m = {self.length_m!r} is outside the allowed range [10, 100000]")
+        check.choice("road", self.kind, FULL_ROADS)
+        check.seed("seed", self.seed)
+        check.number("speed_kmh", self.speed_kmh, 1.0, 300.0)
+        check.number("length_m", self.length_m, 10.0, 1e5)
+        check.number("bump_height_m", self.bump_height_m)
+        check.positive("bump_width_m", self.bump_width_m)
+        check.positive("bump_speed_kmh", self.bump_speed_kmh, 300.0)
+        check.positive("bump_duration_s", self.bump_duration_s)
+        check.non_negative("start_s", self.start_s)
         return self
 
     def check_scored(self):
@@ -179,11 +188,30 @@ class FullCarConfig:
     MANOEUVRES: typing.ClassVar[tuple] = MANOEUVRES
     """The manoeuvres this car runs."""
 
+    def __post_init__(self):
+        self._check_fields()
+
+    def _check_fields(self):
+        """Each field's type and own range (cheap: no registry, no file, no manoeuvre)."""
+        check.instance("scheme", self.scheme, str, "a scheme name (str)")
+        check.instance("road", self.road, FullCarRoadConfig, "a FullCarRoadConfig")
+        check.choice("damper_model", self.damper_model, DAMPER_MODELS)
+        check.instance("inner_profile", self.inner_profile, str, "a profile name or YAML path (str)")
+        check.instance("hinf_weights", self.hinf_weights, str, "a weights YAML path (str) or ''")
+        if self.manoeuvre != "":
+            check.choice("manoeuvre", self.manoeuvre, self.MANOEUVRES)
+        check.number("lateral_acceleration_m_per_s2", self.lateral_acceleration_m_per_s2)
+        check.number("payload_kg", self.payload_kg)
+        check.number("damper_scale", self.damper_scale)
+        check.items("faults", self.faults, nonempty=False)
+        check.boolean("supervise", self.supervise)
+
     @property
     def supervised(self) -> bool:
         return schemes.get(self.scheme, "full").actuated and bool(self.faults or self.supervise)
 
     def validate(self):
+        self._check_fields()
         schemes.get(self.scheme, "full")
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
@@ -195,6 +223,12 @@ class FullCarConfig:
             if self.road.kind != "flat":
                 raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
+            try:  # its own ranges (the target lateral acceleration), before any work
+                self.manoeuvre_profile()
+            except ParameterError:
+                raise
+            except ValueError as err:
+                raise ParameterError(str(err)) from None
         return self
 
     def _validate_faults(self):
@@ -210,9 +244,8 @@ class FullCarConfig:
                 raise ParameterError(f"fault = {f!r} is not a savgs_drake.faults.Fault "
                                      "(parse_fault('KIND:TARGET:TIME') makes one)")
             f.validate(measured_signals(self.scheme))
-            if f.time_s >= duration:
-                raise ParameterError(f"fault = {str(f)!r}: time {f.time_s:g} s is not inside the "
-                                     f"run (0 to {duration:g} s)")
+        # on the plant's grid (the default step; simulate_full_car checks the plant's own)
+        check_fault_times(self.faults, DEFAULT_TIME_STEP_S, duration)
 
     def car_params(self, front=None, rear=None) -> dict:
         """The simulated car as ``make_full_car_plant`` keywords: the payload (at the sprung
@@ -253,6 +286,10 @@ class FullCarParams:
     def load(cls, config: "FullCarConfig", *, front: Corner | None = None,
              rear: Corner | None = None,
              loop_closure: str = DEFAULT_LOOP_CLOSURE) -> "FullCarParams":
+        check.instance("config", config, FullCarConfig)
+        check.optional_instance("front", front, Corner, "a Corner (load_corner('front')) or None")
+        check.optional_instance("rear", rear, Corner, "a Corner (load_corner('rear')) or None")
+        check.choice("loop_closure", loop_closure, LOOP_CLOSURES)
         config.validate()
         car = config.car_params(front, rear)
         return cls(front=car["front"], rear=car["rear"], vehicle=load_vehicle(),
@@ -293,23 +330,26 @@ class FullCarDiagramHandles:
         """How long the case runs: the manoeuvre's, else the road's."""
         return self.manoeuvre.duration_s if self.manoeuvre is not None else self.config.road.duration_s
 
-    @property
-    def link_locks(self) -> list:
-        """``(time_s, corner)`` at which a link is locked in the plant, in time order: a jam (the
-        gearbox seizes) or a lost bus (the spring-applied holding brake engages at once)."""
-        return sorted((f.time_s, f.target) for f in self.config.faults
-                      if f.kind in ("link-jam", "power-loss"))
-
     def advance(self, simulator, t_end_s: float):
         """``simulator.AdvanceTo(t_end_s)``, locking each faulted link (Drake's ``Joint.Lock``:
-        exact in the SAP solver, velocity set to zero) when its time comes."""
-        plant = self.car_handles.plant
-        for t, corner in self.link_locks:
+        exact in the SAP solver, velocity set to zero) at its fault's first plant sample
+        (:func:`savgs_drake.faults.link_lock_samples`), so the simulator stops only on the plant's
+        grid and the logs keep one sample per step (issue 25: a stop between samples logged an
+        extra one, and the PSD of the whole run moved by 10x). The locks of one sample are made at
+        one stop (a second ``AdvanceTo`` to the same time would take a step of zero length: a
+        repeated sample, and the second lock after that sample's update); a lock at sample 0 is
+        made before the first step, so the link is held from the trim."""
+        car = self.car_handles
+        plant = car.plant
+        for k, corners in link_lock_samples(self.config.faults, car.time_step_s):
+            t = k * car.time_step_s
             if t >= t_end_s:
                 break
-            simulator.AdvanceTo(t)
-            joint = plant.GetJointByName("single_link_pivot", self.car_handles.instances[corner])
-            joint.Lock(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()))
+            if k > 0:
+                simulator.AdvanceTo(t)
+            plant_context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+            for corner in corners:
+                plant.GetJointByName("single_link_pivot", car.instances[corner]).Lock(plant_context)
         simulator.AdvanceTo(t_end_s)
 
     def start(self, context):
@@ -499,7 +539,12 @@ def make_full_car_diagram(config: FullCarConfig, prepared: Prepared, *, road=Non
     ``build``: the car (:data:`FULL_CAR`, or the vehicle's,
     :data:`savgs_drake.diagrams.vehicle.VEHICLE`). Returns ``(diagram, handles)``; call
     ``handles.start(context)`` before simulating."""
+    check.instance("config", config, FullCarConfig)
     config.validate()
+    check.instance("prepared", prepared, Prepared, "a Prepared (prepare_full_car(config) makes one)")
+    check_road_system("road", road, exported=True)
+    check.boolean("open_loop", open_loop)
+    check.instance("build", build, CarBuild, "a CarBuild (FULL_CAR or diagrams.vehicle.VEHICLE)")
     if open_loop and config.supervised:
         raise ValueError("open_loop = True breaks the loop the fault supervisor sits in: build "
                          "it without faults")

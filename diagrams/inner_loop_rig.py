@@ -22,7 +22,9 @@ from savgs_drake.systems.actuated_corner import (
     ActuatedCornerHandles,
     make_actuated_corner,
 )
+from savgs_drake.systems.corner_plant import check_plant_options
 
+from savgs_drake import validate as check
 from savgs_drake.analysis.monitor import add_actuator_logging
 from savgs_drake.params import Actuator, Corner, InnerLoop
 
@@ -39,6 +41,18 @@ def make_inner_loop_rig(params: Corner, actuator: Actuator, inner: InnerLoop,
                         damper_model: str = "nonlinear", time_step_s: float = 1e-3):
     """Build the rig for a sampled reference (linear interpolation between samples).
     Returns ``(diagram, handles)``; every actuator signal is logged at every step."""
+    check.instance("params", params, Corner)
+    check.instance("actuator", actuator, Actuator)
+    check.instance("inner", inner, InnerLoop)
+    check_plant_options(link_drive="torque", damper_model=damper_model, time_step_s=time_step_s)
+    check.finite_array("reference_time_s", reference_time_s, min_length=2)
+    check.finite_array("reference_rad", reference_rad)
+    t = np.asarray(reference_time_s, float)
+    if t.ndim != 1 or np.size(reference_rad) != len(t):
+        raise check.ParameterError(f"reference_rad has {np.size(reference_rad)} samples and "
+                                   f"reference_time_s {t.size}: give one angle per time")
+    if not np.all(np.diff(t) > 0):
+        raise check.ParameterError("reference_time_s must be strictly increasing")
     builder = DiagramBuilder()
     corner, handles = make_actuated_corner(params, actuator, inner, damper_model=damper_model,
                                            time_step_s=time_step_s)

@@ -27,6 +27,7 @@ from savgs_drake.diagrams._viewer import add_visualizer
 from savgs_drake.diagrams.rig import (
     Prepared,
     Rig,
+    check_road_system,
     connect_references,
     export_inputs,
     road_output_ports,
@@ -43,7 +44,9 @@ from savgs_drake.systems.road_sources import (
     sine_force,
     smoothed_bump,
 )
+from savgs_drake.systems.suspension_forces import DAMPER_MODELS
 
+from savgs_drake import validate as check
 from savgs_drake.analysis.monitor import LOGGED, LogBook
 from savgs_drake.params import (
     Actuator,
@@ -81,13 +84,21 @@ class RoadConfig:
     start_s: float = 0.5
     """Bump and force-sine start time (the run begins at the trim)."""
 
+    def __post_init__(self):
+        self.validate()
+
     def validate(self):
-        if self.kind not in ROADS:
-            raise ParameterError(f"road = {self.kind!r} is not one of {list(ROADS)}")
-        if not 0.5 <= self.duration_s <= 600.0:
-            raise ParameterError(f"duration_s = {self.duration_s!r} is outside the allowed range [0.5, 600]")
-        if not 0 <= self.seed < 2**32:
-            raise ParameterError(f"seed = {self.seed!r} is outside the allowed range [0, 2^32)")
+        check.choice("road", self.kind, ROADS)
+        check.number("duration_s", self.duration_s, 0.5, 600.0)
+        check.seed("seed", self.seed)
+        check.number("sine_amplitude_m", self.sine_amplitude_m)
+        check.positive("sine_frequency_hz", self.sine_frequency_hz)
+        check.number("bump_height_m", self.bump_height_m)
+        check.positive("bump_width_m", self.bump_width_m)
+        check.positive("bump_speed_m_per_s", self.bump_speed_m_per_s)
+        check.number("force_amplitude_N", self.force_amplitude_N)
+        check.positive("force_frequency_hz", self.force_frequency_hz)
+        check.non_negative("start_s", self.start_s)
         return self
 
     @property
@@ -127,7 +138,24 @@ class QuarterCarConfig:
     payload_kg: float = 0.0
     """Extra sprung mass on the simulated corner, its spring set for the nominal one."""
 
+    def __post_init__(self):
+        self._check_fields()
+
+    def _check_fields(self):
+        check.instance("scheme", self.scheme, str, "a scheme name (str)")
+        check.instance("road", self.road, RoadConfig, "a RoadConfig")
+        check.instance("corner", self.corner, str, "'front', 'rear' or a corner YAML path (str)")
+        if self.corner not in ("front", "rear") and not self.corner.lower().endswith((".yaml", ".yml")):
+            raise ParameterError(f"corner = {self.corner!r} is not one of ['front', 'rear'] or a "
+                                 "corner YAML path")
+        check.choice("damper_model", self.damper_model, DAMPER_MODELS)
+        check.instance("inner_profile", self.inner_profile, str, "a profile name or YAML path (str)")
+        check.instance("hinf_weights", self.hinf_weights, str, "a weights YAML path (str) or ''")
+        check.number("damper_scale", self.damper_scale)
+        check.number("payload_kg", self.payload_kg)
+
     def validate(self):
+        self._check_fields()
         schemes.get(self.scheme, "quarter")
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
@@ -151,6 +179,7 @@ class QuarterCarParams:
 
     @classmethod
     def load(cls, config: "QuarterCarConfig") -> "QuarterCarParams":
+        check.instance("config", config, QuarterCarConfig)
         config.validate()
         return cls(config.corner_params(), load_actuator(), load_inner_loop(config.inner_profile))
 
@@ -253,7 +282,12 @@ def make_quarter_car_diagram(config: QuarterCarConfig, prepared: Prepared, *, ro
     scheme's references and the drive's are exported instead of connected
     (:func:`savgs_drake.diagrams.rig.connect_references`). Returns ``(diagram, handles)``; call
     ``handles.start(context)`` before simulating."""
+    check.instance("config", config, QuarterCarConfig)
     config.validate()
+    check.instance("prepared", prepared, Prepared, "a Prepared (prepare_quarter_car(config) makes one)")
+    check_road_system("road", road, exported=True)
+    check_road_system("force", force)
+    check.boolean("open_loop", open_loop)
     scheme = schemes.get(config.scheme, "quarter")
     params, trim, design = prepared.params, prepared.trim, prepared.design
     if not isinstance(params, QuarterCarParams):

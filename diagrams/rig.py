@@ -14,8 +14,10 @@ import math
 import typing
 from collections.abc import Callable
 
+from pydrake.systems.framework import System
 from pydrake.systems.primitives import PassThrough
 
+from savgs_drake import validate as check
 from savgs_drake.analysis.monitor import LogBook
 
 
@@ -119,6 +121,15 @@ def connect_references(builder, references, drive_input, *, open_loop: bool = Fa
         builder.Connect(references, drive_input)
 
 
+def check_road_system(name: str, system, *, exported: bool = False):
+    """``system`` if it is None or a Drake System (or, ``exported``, a str: the builder checks
+    it is ``"exported"``), else ParameterTypeError naming ``name``."""
+    if system is None or isinstance(system, System) or (exported and isinstance(system, str)):
+        return system
+    allowed = "a Drake System, None or 'exported'" if exported else "a Drake System or None"
+    raise check.ParameterTypeError(f"{name} = {check._shown(system)} is not {allowed}")
+
+
 def export_inputs(builder, names, size: int) -> list:
     """Each of ``names`` as an input port of the diagram being built (``size`` rows, through a
     ``PassThrough``); returns the output ports the car is connected to."""
@@ -134,6 +145,8 @@ def road_output_ports(system, size: int) -> list:
     """A road System's height and height-rate output ports: those named ``road_height_m`` and
     ``road_height_rate_m_per_s``, else its first two outputs (a ``pydrake`` ``Sine``'s value and
     first derivative); each must have ``size`` rows (one per wheel)."""
+    check.instance("system", system, System, "a Drake System")
+    check.integer("size", size, 1)
     names = [system.get_output_port(k).get_name() for k in range(system.num_output_ports())]
     if {"road_height_m", "road_height_rate_m_per_s"} <= set(names):
         ports = [system.GetOutputPort("road_height_m"), system.GetOutputPort("road_height_rate_m_per_s")]

@@ -30,6 +30,7 @@ from savgs_drake.diagrams.full_car import (
     FullCarParams,
     make_full_car_diagram,
 )
+from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.systems.full_car_plant import CORNERS
 from savgs_drake.systems.magic_formula_tyres import SIGNALS as TYRE_SIGNALS
 from savgs_drake.systems.manoeuvre_sources import BRAKE_IN_TURN_LATERAL_M_PER_S2
@@ -42,6 +43,7 @@ from savgs_drake.systems.vehicle_motion import SIGNALS as MOTION_SIGNALS
 from savgs_drake.systems.vehicle_plant import make_vehicle_plant
 from savgs_drake.systems.virtual_driver import VirtualDriver
 
+from savgs_drake import validate as check
 from savgs_drake.params import VehicleDynamics, load_vehicle, load_vehicle_dynamics
 
 DRIVER_SIGNALS = ("steering_wheel_angle_rad", "drive_torque_Nm", "brake_torque_Nm")
@@ -60,6 +62,12 @@ class VehicleConfig(FullCarConfig):
     step_steer_road_wheel_rad: float | None = None
     """The step steer's road-wheel angle (None: sized on the linear model for the target a_y;
     :func:`savgs_drake.studies.vehicle.size_step_steer` finds the vehicle's own)."""
+
+    def _check_fields(self):
+        super()._check_fields()
+        check.number("lane_change_speed_kmh", self.lane_change_speed_kmh, 1.0, 300.0)
+        check.number("brake_in_turn_lateral_m_per_s2", self.brake_in_turn_lateral_m_per_s2)
+        check.optional_number("step_steer_road_wheel_rad", self.step_steer_road_wheel_rad)
 
     def manoeuvre_profile(self):
         """The :class:`VehicleManoeuvre` of ``manoeuvre``, or on a road the straight run at the
@@ -146,6 +154,8 @@ def make_vehicle_diagram(config: VehicleConfig, prepared, *, road=None, meshcat=
                          open_loop: bool = False):
     """:func:`make_full_car_diagram` on the vehicle (``prepared``:
     :func:`savgs_drake.studies.designs.prepare_vehicle`)."""
+    check.instance("config", config, VehicleConfig)
+    check.instance("prepared", prepared, Prepared, "a Prepared (prepare_vehicle(config) makes one)")
     if not isinstance(prepared.params, VehicleParams):
         raise TypeError(f"prepared.params = {type(prepared.params).__name__}: a VehicleParams "
                         "(prepare_vehicle(config)) is needed")

@@ -1,10 +1,17 @@
 """Atomic writers: every output goes through a temporary file in the same folder and a rename, so a
 reader never sees a half-written file; a study's whole folder is written beside its target and
 moved in at the end (:func:`atomic_folder`), so an interrupted run leaves the previous set whole.
-Files get the usual mode (0666 less the umask), not the temporary file's 0600."""
+Files get the usual mode (0666 less the umask), not the temporary file's 0600.
+
+Temporary names are ``.savgs-tmp-<pid>-<random><suffix>`` (files) and ``.savgs-tmp-<pid>-<random>``
+(folders): short whatever the target's name (a legal 255-byte name still has room for them), and
+recognisably ours. A writer killed outright (SIGKILL, power loss) cannot remove its temporary; the
+next write into the same folder removes every one of ours whose process is gone
+(:func:`remove_stale_temporaries`), and nothing else."""
 
 import contextlib
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
@@ -22,10 +29,70 @@ def _file_mode() -> int:
     return 0o666 & ~_umask()
 
 
+TEMPORARY_PREFIX = ".savgs-tmp-"
+"""The start of every temporary name of this module (then ``<pid>-``)."""
+_OURS = re.compile(re.escape(TEMPORARY_PREFIX) + r"(\d+)-")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder: Path) -> list[Path]:
+    """Remove the temporaries of this module in ``folder`` whose writing process no longer runs
+    (a killed ``--save``); returns what was removed. Names of any other form are never touched."""
+    removed = []
+    with contextlib.suppress(OSError):
+        for item in Path(folder).iterdir():
+            m = _OURS.match(item.name)
+            if m is None or int(m.group(1)) == os.getpid() or _alive(int(m.group(1))):
+                continue
+            with contextlib.suppress(OSError):
+                if item.is_dir() and not item.is_symlink():
+                    shutil.rmtree(item)
+                else:
+                    item.unlink()
+                removed.append(item)
+    return removed
+
+
+def _prefix() -> str:
+    return f"{TEMPORARY_PREFIX}{os.getpid()}-"
+
+
+def check_writable(path: Path) -> str | None:
+    """Why the atomic writers could not write ``path`` (None if they can): a dangling symbolic
+    link, a name longer than the file system allows, or a folder where no temporary file can be
+    made. Checked before any work; creates and removes one temporary file."""
+    path = Path(path)
+    if path.is_symlink() and not path.exists():
+        return f"it is a symbolic link to {os.readlink(path)!r}, which does not exist"
+    try:
+        limit = os.pathconf(path.parent, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    if len(os.fsencode(path.name)) > limit:
+        return f"the file name is {len(os.fsencode(path.name))} bytes, over the {limit} allowed"
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_prefix(), suffix=path.suffix)
+    except OSError as err:
+        return f"cannot write in {str(path.parent)!r} ({err.strerror or err})"
+    os.close(fd)
+    os.remove(tmp)
+    return None
+
+
 @contextlib.contextmanager
 def _temporary_beside(path: Path, suffix: str):
     """A hidden temporary file name beside ``path`` (removed unless renamed onto ``path``)."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=suffix)
+    remove_stale_temporaries(path.parent)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_prefix(), suffix=suffix)
     os.close(fd)
     try:
         yield tmp
@@ -73,14 +140,20 @@ def atomic_folder(out: Path):
     """Yield a new hidden folder beside ``out`` to write a whole output set into; on success its
     files move into ``out`` (a rename of the folder when ``out`` does not exist yet; otherwise
     file by file, replacing the previous run's and leaving any other file there alone); on any
-    exception, Ctrl-C included, the folder is removed and ``out`` is left as it was."""
+    exception, Ctrl-C included, the folder is removed and ``out`` is left as it was. Folders
+    missing on the way to ``out`` are made only on success (the temporary one sits in the
+    nearest existing folder on the same file system)."""
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
+    base = out.parent  # the nearest existing folder: nothing is created before success
+    while not base.exists():
+        base = base.parent
+    remove_stale_temporaries(base)
+    tmp = Path(tempfile.mkdtemp(dir=base, prefix=_prefix()))
     try:
         yield tmp
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's is 0700
         if not out.exists():
+            out.parent.mkdir(parents=True, exist_ok=True)
             os.replace(tmp, out)
         else:
             for item in sorted(tmp.iterdir()):

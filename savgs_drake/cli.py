@@ -19,7 +19,8 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   ``heave_m``, ``pitch_angle_rad``, ``roll_angle_rad``); ``--fault KIND:TARGET:TIME``
   (repeatable: ``link-jam:CORNER:T``, ``power-loss:CORNER:T``, ``sensor-loss:SIGNAL:T``) injects a
   fault into a SAVGS scheme and adds ``faults``, ``fault_detected_s``, ``fault_cause``,
-  ``failed_corners`` and ``lost_measurement``; ``--supervise`` adds them without a fault;
+  ``failed_corners`` (every failed corner) and ``lost_measurement`` (and ``lost_measurements``,
+  every lost one, when a sensor was lost); ``--supervise`` adds them without a fault;
 * ``report [--out DIR]``: trim and linearisation of both corners, table + plots;
 * ``equivalent --corner {front,rear} [--angle-deg 90]``: R_SD, alpha, k_eq, c_eq, alpha/beta tables;
 * ``trim --corner {front,rear} [--angle-deg 90]``: link holding torque, tyre force, residual;
@@ -49,21 +50,24 @@ Subcommands (``--json`` prints machine-readable output with stable keys):
   holds the generalised plant and the controller of the LFT;
 * ``sdf --corner {front,rear}``: print the rendered SDF of a corner.
 
-Bad arguments (a flag's value, an output path that cannot be written, a parameter file) exit with
-status 2 and one line naming the parameter, its value and what is allowed, before any work; a run
-that fails (divergence, a failed trim, an infeasible synthesis) exits 1 with one line; Ctrl-C
-exits 130 without a traceback.
+Bad arguments (a flag's value, an output path that cannot be written, a parameter file, work
+estimated over an hour without ``--long-run``, a scheduler that does not answer as one, a closed
+standard output) exit with status 2 and one line naming the parameter, its value and what is
+allowed, before any work; a run that fails (divergence, a failed trim, an infeasible synthesis)
+exits 1 with one line; Ctrl-C and SIGTERM exit 130 with one line, from the first instruction on.
 """
 
 import argparse
 import contextlib
+import io
 import json
+import math
+import os
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from savgs_drake.params import ParameterError
+from savgs_drake.errors import ParameterError
+from savgs_drake.studies.work import check_work
 
 
 class _Parser(argparse.ArgumentParser):
@@ -87,6 +91,19 @@ def _ranged(flag, cast, low, high, high_text=None):
         return value
 
     return parse
+
+
+def _lateral_acceleration(text):
+    """An argparse type: the manoeuvres' target lateral acceleration, in their own range
+    (``LATERAL_ACCELERATION_RANGE_M_PER_S2``, either sign)."""
+    from savgs_drake.systems.manoeuvre_sources import LATERAL_ACCELERATION_RANGE_M_PER_S2 as RANGE
+
+    flag = "--lateral-acceleration-m-per-s2"
+    value = _ranged(flag, float, -RANGE[1], RANGE[1])(text)
+    if abs(value) < RANGE[0]:
+        raise argparse.ArgumentTypeError(f"{flag} = {value!r} is outside the allowed range "
+                                         f"{RANGE[0]:g} <= |a_y| <= {RANGE[1]:g}")
+    return value
 
 
 def _fault(text):
@@ -118,13 +135,18 @@ def _output_file(flag, suffixes):
 
     def parse(text):
         path = Path(text)
+        if len(os.fsencode(path.name)) > 255:  # before asking the file system anything about it
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: the file name is "
+                                             f"{len(os.fsencode(path.name))} bytes, over the 255 allowed")
         if not text or path.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r} is a folder; give a {allowed} file name")
         if path.suffix.lower() not in suffixes:
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: the file name must end in {allowed}")
         if not path.parent.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: folder does not exist")
-        why = _probe_folder(path.parent)
+        from savgs_drake.atomic import check_writable
+
+        why = check_writable(path)
         if why:
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
         return path
@@ -144,6 +166,9 @@ def _output_folder(flag):
             raise argparse.ArgumentTypeError(f"{flag} = {text!r} is a file, not a folder")
         base = path
         while not base.exists():
+            if base.is_symlink():
+                raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {str(base)!r} is a symbolic "
+                                                 f"link to {os.readlink(base)!r}, which does not exist")
             base = base.parent
         if not base.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {str(base)!r} is a file, not a folder")
@@ -266,9 +291,9 @@ def _parser(with_schemes: bool = True):
                                              "brake-in-turn", "lane-change"], default=None,
                      help="full car, vehicle: a manoeuvre on the flat road instead of --road "
                           "(lane-change: ISO 3888-2, the vehicle only)")
-    sim.add_argument("--lateral-acceleration-m-per-s2", type=_ranged(
-        "--lateral-acceleration-m-per-s2", float, -10, 10), default=None,
-                     help="steady-cornering, step-steer: the target a_y, 0.5 <= |a_y| <= 10 (default 5)")
+    sim.add_argument("--lateral-acceleration-m-per-s2", type=_lateral_acceleration, default=None,
+                     help="steady-cornering, step-steer: the target a_y, 0.5 <= |a_y| <= 10, "
+                          "positive a left turn (default 5)")
     sim.add_argument("--seed", type=_seed, default=None,
                      help="random roads (quarter: random, force-random; full: ISO classes): the "
                           "road's seed (default 0)")
@@ -299,6 +324,8 @@ def _parser(with_schemes: bool = True):
     sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
+    sim.add_argument("--long-run", action="store_true",
+                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
     for parser in (sim, lin):
         _add_no_cache(parser)
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
@@ -310,10 +337,11 @@ def _parser(with_schemes: bool = True):
     rep.add_argument("--car", choices=["full", "vehicle"], default="full",
                      help="chapter7: today's car or the vehicle (6-DOF on Magic Formula tyres, its "
                           "manoeuvres beside today's car's)")
-    rep.add_argument("--seeds", type=_seed, nargs="+", default=[0, 1, 2],
-                     help="random-road seeds (default 0 1 2)")
-    rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=1000.0,
-                     help="chapters 5-7: ISO road length (default 1000)")
+    rep.add_argument("--seeds", type=_seed, nargs="+", default=None,
+                     help="random-road seeds (default 0 1 2; robustness: one seed, default 0)")
+    rep.add_argument("--length-m", type=_ranged("--length-m", float, 10, 1e5), default=None,
+                     help="chapters 5-7: ISO road length (default 1000); robustness: the worst "
+                          "case's road A (default 300)")
     rep.add_argument("--workers", type=_ranged("--workers", int, 1, 256), default=None,
                      help="processes of the local dask cluster (default: one per core; 1 = serial)")
     rep.add_argument("--scheduler", default=None,
@@ -321,6 +349,8 @@ def _parser(with_schemes: bool = True):
     rep.add_argument("--no-robustness", action="store_true",
                      help="chapters 5-7: skip the payload / damper robustness table")
     rep.add_argument("--json", action="store_true")
+    rep.add_argument("--long-run", action="store_true",
+                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
     an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
                         "write one HTML file that replays it offline in a browser")
     an.add_argument("--car", choices=["quarter", "full", "vehicle"], default="full",
@@ -341,6 +371,8 @@ def _parser(with_schemes: bool = True):
     an.add_argument("--out", type=_output_file("--out", (".html",)), required=True,
                     help="the HTML file to write")
     _add_no_cache(an)
+    an.add_argument("--long-run", action="store_true",
+                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
     dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
                         "as .dot, or drawn to .svg by Graphviz's dot")
     dg.add_argument("--car", choices=["quarter", "full"], default="full")
@@ -374,6 +406,8 @@ def _parser(with_schemes: bool = True):
     sw.add_argument("--out", type=_output_file("--out", (".json",)), default=None,
                     help="write the rows to this .json file (once every case has run)")
     sw.add_argument("--json", action="store_true")
+    sw.add_argument("--long-run", action="store_true",
+                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
     road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
     road.add_argument("--length-m", type=_ranged("--length-m", float, 1.0, 1e5), default=1000.0)
@@ -418,7 +452,7 @@ def _not_finite(data, key=""):
     elif isinstance(data, list | tuple):
         children = ((f"{key}[{i}]", v) for i, v in enumerate(data))
     else:
-        return key if isinstance(data, float) and not np.isfinite(data) else None
+        return key if isinstance(data, float) and not math.isfinite(data) else None
     return next((bad for path, v in children if (bad := _not_finite(v, path))), None)
 
 
@@ -505,8 +539,15 @@ def _cmd_reproduce(args):
         raise ParameterError("--no-robustness = True does not apply to robustness")
     if args.car == "vehicle" and not args.no_robustness:
         args.no_robustness = True  # the payload and damper rows are the full car's
+    if args.chapter == "chapter4" and args.no_robustness:
+        raise ParameterError("--no-robustness = True does not apply: chapter 4 has no "
+                             "robustness table")
+    _reproduce_defaults(args)
     args.out = args.out or Path("out") / (args.chapter + ("-vehicle" if args.car == "vehicle" else ""))
     from savgs_drake.studies.parallel import Runner, default_workers
+
+    _check_scheduler_flags(args)
+    _check_reproduce_work(args)
 
     runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
                     progress_bar=sys.stderr.isatty(),
@@ -521,7 +562,66 @@ def _cmd_reproduce(args):
     _print(args, data["checks"], f"{text}\n\nwritten to {args.out}/report.md")
 
 
+def _check_scheduler_flags(args):
+    """``--scheduler``: not with ``--workers`` (the scheduler's workers run the cases), and a dask
+    scheduler that answers (:func:`~savgs_drake.studies.parallel.check_scheduler`)."""
+    if args.scheduler is None:
+        return
+    if args.workers is not None:
+        raise ParameterError(f"--workers = {args.workers!r} with --scheduler: the scheduler's own "
+                             "workers run the cases; give one of the two")
+    from savgs_drake.studies.parallel import check_scheduler
+
+    check_scheduler(args.scheduler, flag="--scheduler")
+
+
+def _reproduce_defaults(args):
+    """``--seeds`` and ``--length-m`` of ``reproduce``, each refused where the job has no use for
+    it (chapter 4's durations are fixed; the robustness worst case runs on one seed) and
+    otherwise the job's default when not given."""
+    from savgs_drake.studies.robustness import ROBUSTNESS_LENGTH_M
+
+    if args.chapter == "chapter4" and args.length_m is not None:
+        raise ParameterError(f"--length-m = {args.length_m!r} does not apply: chapter 4's "
+                             "quarter-car runs have fixed durations (chapters 5-7, robustness)")
+    if args.chapter == "robustness":
+        if args.seeds is not None and len(args.seeds) > 1:
+            raise ParameterError(f"--seeds = {' '.join(map(str, args.seeds))}: the robustness "
+                                 "worst case runs on one road; give one seed")
+        args.seeds = args.seeds or [0]
+        args.length_m = args.length_m or ROBUSTNESS_LENGTH_M
+    args.seeds = args.seeds or [0, 1, 2]
+    args.length_m = args.length_m or 1000.0
+
+
+def _check_reproduce_work(args):
+    """The chapters whose road length is a flag (5, 6, 7, the vehicle's 7): their ISO-road cases
+    (roads A and C x seeds x the chapter's schemes) at the road's default speed, against the work
+    limit (:func:`~savgs_drake.studies.work.check_work`); the bumps and manoeuvres are short."""
+    if args.chapter == "chapter4":
+        return  # fixed durations
+    import importlib
+
+    from savgs_drake.diagrams.full_car import FullCarRoadConfig
+    from savgs_drake.studies.parallel import default_workers
+
+    road = FullCarRoadConfig(kind="A", length_m=args.length_m)
+    if args.chapter == "robustness":  # the worst case: passive and each scheme at every point
+        from savgs_drake.studies import worst_case as wc
+
+        cases = len(wc.PAYLOADS_KG) * len(wc.DAMPERS) * (len(wc.SCHEMES) + 1)
+    else:
+        module = "chapter7_vehicle" if args.car == "vehicle" else args.chapter
+        cases = 2 * len(args.seeds) * len(importlib.import_module(f"savgs_drake.studies.{module}").SCHEMES)
+    workers = 1 if args.scheduler else (args.workers or default_workers())
+    check_work(f"{cases} road cases of --length-m = {args.length_m:g} at "
+               f"{road.forward_speed_kmh:g} km/h", args.car, cases * road.duration_s,
+               workers=workers, long_run=args.long_run)
+
+
 def _cmd_road(args):
+    import numpy as np
+
     from savgs_drake.atomic import atomic_write_text
     from savgs_drake.systems.road_sources import iso8608_tracks
 
@@ -558,17 +658,13 @@ def _reproduce(chapter, out, args, runner):
     seeds = tuple(args.seeds)
     if chapter == "robustness":
         from savgs_drake.reporting.worst_case import write_robustness
-        from savgs_drake.studies.robustness import ROBUSTNESS_LENGTH_M
         from savgs_drake.studies.worst_case import study_robustness
 
-        result = study_robustness(seeds=seeds, length_m=min(args.length_m, ROBUSTNESS_LENGTH_M),
+        result = study_robustness(seeds=seeds, length_m=args.length_m,
                                   runner=runner)
         runner.log(f"figures and report into {args.out}")
         return write_robustness(out, result)
     if chapter == "chapter4":
-        if args.no_robustness:
-            raise ParameterError("--no-robustness = True does not apply: chapter 4 has no "
-                                 "robustness table")
         from savgs_drake.reporting.chapter4 import write_chapter4
         from savgs_drake.studies.chapter4 import study_chapter4
 
@@ -902,6 +998,17 @@ def _closed_loop(args):
                        f"{data['max_abs_eigenvalue']:.6f}); least-damped modes:\n{modes}{text}")
 
 
+def _case_seconds(cfg) -> float:
+    """Simulated seconds of a full-car or vehicle config's case."""
+    return cfg.manoeuvre_profile().duration_s if cfg.manoeuvre else cfg.road.duration_s
+
+
+def _road_flags(cfg) -> str:
+    if cfg.manoeuvre:
+        return f"--manoeuvre {cfg.manoeuvre}"
+    return f"--length-m = {cfg.road.length_m:g} at --speed-kmh = {cfg.road.forward_speed_kmh:g}"
+
+
 def _refuse_flags(args, flags, why):
     """ParameterError naming the first of ``flags`` (attribute names) that was given."""
     for name in flags:
@@ -972,6 +1079,15 @@ def _animate(args):
             kind=road, seed=args.seed or 0, length_m=args.length_m or 200.0),
             manoeuvre=args.manoeuvre or "")
         cfg.validate()
+        case_s = _case_seconds(cfg)
+        check_work(_road_flags(cfg), args.car, min(case_s, args.duration or case_s),
+                   long_run=args.long_run)
+        if args.duration is not None and args.duration > case_s:
+            raise ParameterError(
+                f"--duration = {args.duration!r} is longer than the case ({case_s:g} s of "
+                + (f"--manoeuvre {cfg.manoeuvre}" if cfg.manoeuvre else
+                   f"road: --length-m {cfg.road.length_m:g} at {cfg.road.forward_speed_kmh:g} km/h")
+                + f"); give at most {case_s:g}" + ("" if cfg.manoeuvre else " or a longer road"))
         prepared = prepare(cfg, use_cache=not args.no_cache)
     out = animate(cfg, args.out, prepared, duration_s=args.duration, live=args.live)
     print(f"{args.car} car, {scheme}: {out['frames']} frames over {out['duration_s']:g} s "
@@ -1011,6 +1127,10 @@ def _sweep(args):
     seeds = list(range(args.seed_count)) if args.seed_count else (args.seeds or [0])
     configs = sweep_configs(args.scheme, args.road, seeds, args.speed_kmh, args.length_m,
                             payload_kg=args.payload_kg, damper_scale=args.damper_scale)
+    _check_scheduler_flags(args)
+    workers = 1 if args.scheduler else (args.workers or default_workers())
+    check_work(f"{len(configs)} cases of --length-m = {args.length_m:g}", "full",
+               sum(c.road.duration_s for c in configs), workers=workers, long_run=args.long_run)
     rows = sweep(configs, runner=Runner(workers=args.workers or default_workers(),
                                         scheduler=args.scheduler, progress_bar=sys.stderr.isatty()))
     failed = [r for r in rows if not r["ok"]]
@@ -1053,6 +1173,8 @@ def _simulate(args):
         cfg = case_config(scheme, road, seed=args.seed or 0, duration_s=args.duration,
                           damper_scale=args.damper_scale, payload_kg=args.payload_kg,
                           check_scored=True)
+        check_work(f"--duration = {cfg.road.duration_s:g}", "quarter", cfg.road.duration_s,
+                   long_run=args.long_run)
         prepared = prepare_quarter_car(cfg, use_cache=not args.no_cache)
         return simulate_quarter_car(cfg, prepared), prepared
     lane_change_speed = None
@@ -1098,6 +1220,7 @@ def _simulate(args):
         cfg.lane_change_speed_kmh = lane_change_speed
     cfg.validate()
     cfg.road.check_scored()
+    check_work(_road_flags(cfg), args.car, _case_seconds(cfg), long_run=args.long_run)
     prepared = prepare(cfg, use_cache=not args.no_cache)
     return simulate(cfg, prepared), prepared
 
@@ -1125,34 +1248,91 @@ _COMMANDS = {
 """Each subcommand's handler (``args`` from :func:`_parser`)."""
 
 
+PROGRESS_COMMANDS = ("simulate", "animate")
+"""The one-run subcommands that show their simulation's progress bar on a terminal (the studies
+show a bar of their cases instead)."""
+
+
 def _run(args):
-    _COMMANDS[args.command](args)
+    from savgs_drake.studies.progress import shown
+
+    with shown(args.command in PROGRESS_COMMANDS and sys.stderr.isatty()):
+        _COMMANDS[args.command](args)
+
+
+def _closed_stdout() -> str | None:
+    """Why nothing printed would reach anyone (None if standard output is open): started with it
+    closed (``>&-``), Python leaves ``sys.stdout`` None and print() drops every line."""
+    if sys.stdout is None:
+        return "standard output is closed (started with >&-?): the results would be lost"
+    try:
+        os.fstat(sys.stdout.fileno())
+    except (AttributeError, io.UnsupportedOperation):
+        pass  # an in-memory stream (a test's capture): open
+    except (OSError, ValueError):  # a bad descriptor, or a closed file object
+        return "standard output is closed: the results would be lost"
+    return None
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else list(argv)
-    args = _parser(with_schemes=_subcommand(argv) in SCHEME_COMMANDS).parse_args(argv)
+    """The command line (module docstring): exit status 0, 1 (a failed run), 2 (bad input,
+    before any work) or 130 (Ctrl-C or SIGTERM, from the first instruction on)."""
     import signal
 
-    import matplotlib
-
+    # First, while the parser imports the scheme registry (pydrake, ~2 s) and nothing is written
+    # yet: Ctrl-C or SIGTERM exits at once with one line (an exception raised inside a C
+    # extension's import would surface as ImportError and a traceback). Then, for the work:
     # SIGTERM unwinds like Ctrl-C, so temporary files and folders are removed on the way out.
-    with contextlib.suppress(ValueError):  # only the main thread may set it
-        signal.signal(signal.SIGTERM, signal.default_int_handler)
+    def _at_start(signum, frame):
+        os.write(2, b"savgs-drake: interrupted\n")
+        os._exit(130)
 
-    matplotlib.use("Agg")  # files only; the library never selects a backend (notebooks show inline)
+    with contextlib.suppress(ValueError):  # only the main thread may set them
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, _at_start)
+    command = "savgs-drake"
     try:
+        argv = sys.argv[1:] if argv is None else list(argv)
+        # Files only: the CLI never opens a window, whatever MPLBACKEND says (a bad value would
+        # otherwise break the first import of matplotlib, which only plotting commands do).
+        os.environ["MPLBACKEND"] = "Agg"
+        if "matplotlib" in sys.modules:
+            sys.modules["matplotlib"].use("Agg")
+        args = _parser(with_schemes=_subcommand(argv) in SCHEME_COMMANDS).parse_args(argv)
+        command = f"savgs-drake {args.command}"
+        why = _closed_stdout()
+        if why:
+            raise ParameterError(why)
+        _unwinding_signals()
         _run(args)
+        sys.stdout.flush()
     except ParameterError as err:  # bad input: the parameter, its value, what is allowed
-        print(f"savgs-drake {args.command}: error: {err}", file=sys.stderr)
+        print(f"{command}: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader (| head) went away: say so once, write nothing more
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print(f"{command}: error: standard output was closed by its reader; output lost",
+              file=sys.stderr)
+        return 1
     except (ValueError, RuntimeError, OSError) as err:  # detected failure of the run itself
-        print(f"savgs-drake {args.command}: error: {err}", file=sys.stderr)
+        print(f"{command}: error: {err}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print(f"savgs-drake {args.command}: interrupted", file=sys.stderr)
+        print(f"{command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        _unwinding_signals()  # argparse's own exit included
     return 0
+
+
+def _unwinding_signals():
+    """Ctrl-C and SIGTERM raise KeyboardInterrupt (the work's temporaries are removed)."""
+    import signal
+
+    with contextlib.suppress(ValueError):  # only the main thread may set them
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGTERM, signal.default_int_handler)
 
 
 if __name__ == "__main__":

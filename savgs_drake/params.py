@@ -28,6 +28,8 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
+from savgs_drake.errors import ParameterError  # noqa: F401  (re-exported: users import it from here)
+
 GRAVITY_M_PER_S2 = 9.81
 
 HARDPOINT_NAMES = ("A", "B", "C", "D", "E", "G", "H")
@@ -36,11 +38,6 @@ MEMBERS = (("A", "B", "lower wishbone"), ("C", "D", "upper wishbone"), ("B", "D"
            ("A", "E", "lower wishbone (strut eye)"), ("B", "H", "upright (wheel centre)"))
 """Rigid members between hardpoints; none may be shorter than ``MIN_MEMBER_LENGTH_M``."""
 MIN_MEMBER_LENGTH_M = 0.01
-
-
-class ParameterError(ValueError):
-    """A parameter file is missing a key, has an unknown one, or a value is outside its allowed range;
-    the message names the file and the key (and the value and the range)."""
 
 
 def _check(key: str, value: float, low: float, high: float, *, low_open=False, high_open=False):
@@ -54,6 +51,117 @@ def _check(key: str, value: float, low: float, high: float, *, low_open=False, h
 
 def _positive(key, value, high=math.inf):
     _check(key, value, 0.0, high, low_open=True, high_open=math.isinf(high))
+
+
+@dc.dataclass(frozen=True)
+class Range:
+    """The physical range of one parameter: ``low`` .. ``high`` (inclusive) in ``unit`` (the SI
+    unit its name carries), and ``why`` the bounds are what they are."""
+
+    low: float
+    high: float
+    unit: str
+    why: str
+
+
+PHYSICAL_RANGES = {
+    # One corner of a passenger car (city car to a heavy SUV), dotted keys as in the corner files.
+    # The bounds are an order of magnitude wider than typical where the models still describe the
+    # car, so that every packaged file and every study's variation (damper x0.5..3, the full car's
+    # corner shares of its sprung mass) loads; what lies outside is a typing or unit error.
+    "corner": {
+        "sprung_mass_kg": Range(50.0, 1100.0, "kg",
+                                "a quarter of a 400 kg microcar's body to a quarter of a 3000 kg "
+                                "SUV's at a 70 % axle share; a payload is payload_kg"),
+        "payload_kg": Range(0.0, 1000.0, "kg", "MAX_PAYLOAD_KG: what the variations may add"),
+        "unsprung_mass_kg": Range(10.0, 200.0, "kg",
+                                  "a small car's wheel, hub and brake (~25 kg) to a solid-axle "
+                                  "truck corner (~150 kg)"),
+        "wishbone_mass_kg": Range(0.01, 20.0, "kg",
+                                  "a numerical stand-in for the massless linkage (>= 0.01 keeps the "
+                                  "mass matrix regular) up to a steel arm"),
+        "spring_stiffness_N_per_m": Range(1.0e4, 1.0e6, "N/m",
+                                          "the strut spring, 10 N/mm (a soft spring on a short "
+                                          "lever) to 1000 N/mm (a race spring at a 0.5 strut "
+                                          "ratio); 92 and 158 N/mm in Table 3.5"),
+        "sprung_cm_m.0": Range(-2.0, 2.0, "m", "within a car's half-width of the wheel centre"),
+        "sprung_cm_m.1": Range(-2.0, 2.0, "m", "within a car's height of the ground"),
+        "damper.linear_Ns_per_m": Range(300.0, 6.0e4, "N s/m",
+                                        "the strut damper's coefficient: 300 N s/m (a worn damper "
+                                        "at the wheel) to 60 kN s/m (a stiff damper at a 0.4 strut "
+                                        "ratio, x3 for the damper sweeps)"),
+        "damper.linear_fraction": Range(0.05, 1.0, "1", "c / c0: 1 is a linear damper; Table 3.4: 0.41"),
+        "damper.knee_speed_m_per_s": Range(0.005, 2.0, "m/s",
+                                           "a digressive valve opens between a few mm/s and 1 m/s "
+                                           "of stroke speed"),
+        "damper.high_speed_slope_ratio": Range(0.0, 1.0, "1", "blow-off slope / c0"),
+        "damper.road_equivalent_Ns_per_m": Range(100.0, 1.5e5, "N s/m",
+                                                 "between the blow-off slope and c0 of a damper in "
+                                                 "range"),
+        "tyre.stiffness_N_per_m": Range(5.0e4, 1.0e6, "N/m",
+                                        "vertical stiffness of a passenger tyre: ~150 kN/m (a "
+                                        "high-profile tyre) to ~400 kN/m (run-flat); 275 kN/m in "
+                                        "Table 3.5"),
+        "tyre.damping_Ns_per_m": Range(0.0, 5000.0, "N s/m",
+                                       "a tyre's structural damping is a few hundred N s/m "
+                                       "(Table 3.5: 300)"),
+        "tyre.radius_m": Range(0.2, 0.6, "m", "13-inch city-car tyres (0.27 m) to SUV tyres (0.4 m)"),
+        "link.length_m": Range(0.003, 0.1, "m",
+                               "the SAVGS single link: 11 and 15 mm (Table 3.6); beyond 0.1 m it "
+                               "is no longer a short link at the strut top"),
+        "link.inertia_kg_m2": Range(0.001, 5.0, "kg m^2",
+                                    "the link with the reflected rotor and gearbox (Table 3.6: "
+                                    "0.16 kg m^2)"),
+        "link.mass_kg": Range(0.01, 5.0, "kg", "a small steel link (the 6 kg actuator is sprung)"),
+        "link.trim_angle_deg": Range(0.0, 180.0, "deg", "the link's half turn, shortest to longest strut"),
+        "link.velocity_servo_damping_Nms_per_rad": Range(1.0, 1.0e7, "N m s/rad",
+                                                         "a numerical stiffness of the ideal drive"),
+        "link.lock_bandwidth_hz": Range(0.01, 100.0, "Hz", "a numerical hold of the passive link"),
+        **{f"hardpoints_m.{p}.{i}": Range(-2.0, 2.0, "m", "within a car's size of frame S's origin")
+           for p in HARDPOINT_NAMES for i in (0, 1)},
+        "bump_stop_m": Range(0.02, 0.3, "m", "wheel travel of a passenger car in bump"),
+        "rebound_stop_m": Range(0.02, 0.3, "m", "wheel travel of a passenger car in rebound"),
+    },
+    # The car of Table 3.5 and its kind: city car to large SUV.
+    "vehicle": {
+        "sprung_mass_kg": Range(400.0, 3500.0, "kg",
+                                "a microcar's body to a large SUV's with MAX_PAYLOAD_KG on board"),
+        "unsprung_mass_front_kg": Range(10.0, 200.0, "kg", "per corner, as a corner's unsprung mass"),
+        "unsprung_mass_rear_kg": Range(10.0, 200.0, "kg", "per corner, as a corner's unsprung mass"),
+        "wheelbase_m": Range(1.5, 4.5, "m", "a microcar (1.8 m) to a long limousine (3.9 m)"),
+        "cm_height_m": Range(0.2, 1.2, "m", "a sports car (0.35 m) to a tall SUV (0.8 m)"),
+        "front_weight_fraction": Range(0.25, 0.75, "1",
+                                       "rear-engined (0.38) to front-heavy front-drive (0.65) cars"),
+        "track_front_m": Range(1.0, 2.2, "m", "a microcar (1.3 m) to a wide supercar (1.7 m)"),
+        "track_rear_m": Range(1.0, 2.2, "m", "a microcar (1.3 m) to a wide supercar (1.7 m)"),
+        "Ixx_kg_m2": Range(50.0, 3000.0, "kg m^2", "roll: m k^2, k 0.3..1 m over the mass range"),
+        "Iyy_kg_m2": Range(200.0, 15000.0, "kg m^2", "pitch: m k^2, k 0.7..2 m"),
+        "Izz_kg_m2": Range(200.0, 15000.0, "kg m^2", "yaw: m k^2, k 0.7..2 m"),
+    },
+}
+"""The physical range of every number of a corner file and of the vehicle file, checked at load
+(:func:`check_physical`). Dotted keys as in the files; ``.0`` / ``.1`` index a pair [y, z]."""
+
+
+def check_physical(obj, table: str, keys=None):
+    """ParameterError (``key = value unit is outside the allowed range [low, high] unit (why)``) for
+    the first number of ``obj`` outside its range in :data:`PHYSICAL_RANGES` ``[table]``."""
+    for key, r in PHYSICAL_RANGES[table].items():
+        if keys is not None and key not in keys:
+            continue
+        value = obj
+        for part in key.split("."):
+            value = value[int(part)] if part.isdigit() else getattr(value, part)
+        value = float(value)
+        if not (math.isfinite(value) and r.low <= value <= r.high):
+            name = re.sub(r"\.(\d)$", r"[\1]", key)
+            raise ParameterError(f"{name} = {value!r} {r.unit} is outside the allowed range "
+                                 f"[{r.low:g}, {r.high:g}] {r.unit} ({r.why})")
+
+
+WHEEL_CENTRE_TOLERANCE_M = 0.005
+"""How far the wheel centre H may sit from one tyre radius above frame S's origin (on the ground
+under the undeflected tyre): rounding of a file's numbers, not a different tyre."""
 
 
 @dc.dataclass
@@ -216,6 +324,18 @@ class Corner:
     """Extra sprung mass at ``sprung_cm_m`` that the spring is *not* set for: the spring's free
     length comes from ``sprung_mass_kg`` alone, so a payload lowers the corner (a model choice
     no packaged file carries: 0; :func:`varied_corner` sets it)."""
+    bump_stop_m: float = 0.09
+    """Wheel travel from the design pose, upward relative to the chassis (jounce of H in frame S),
+    at which the bump stop is reached. The corner files carry no stops; this is ours, from the SDF
+    kinematics of both packaged corners (:class:`~savgs_drake.analysis.kinematics.CornerKinematics`):
+    at 0.09 m the lower wishbone has turned 12.7 deg and the strut has shortened 56 mm (R_SD 0.64
+    front, 0.66 rear), the sprung reference point is still 19 mm above the wheel centre (0.109 m at
+    the design pose) and the loop closes with R_SD > 0 to 0.17 m; a sports car's bump travel is
+    60-100 mm. Every quarter-car and full-car run checks it (a file may set it)."""
+    rebound_stop_m: float = 0.10
+    """Wheel travel from the design pose, downward relative to the chassis, at which the rebound
+    stop is reached (ours, as ``bump_stop_m``: at 0.10 m the lower wishbone has turned 14.4 deg
+    and the strut has lengthened 57-59 mm; a passenger car's droop is 80-120 mm)."""
 
     def validate(self) -> "Corner":
         if self.name not in ("front", "rear"):
@@ -234,6 +354,12 @@ class Corner:
         self.link.validate()
         hp = self.hardpoints_m
         hp.validate()
+        check_physical(self, "corner")
+        if abs(hp.H[1] - self.tyre.radius_m) > WHEEL_CENTRE_TOLERANCE_M:
+            raise ParameterError(
+                f"hardpoints_m.H[1] = {hp.H[1]!r} m must be the tyre radius (tyre.radius_m = "
+                f"{self.tyre.radius_m!r} m, within {WHEEL_CENTRE_TOLERANCE_M:g} m): frame S's "
+                "origin is on the ground under the undeflected tyre")
         for a, b, member in MEMBERS:
             gap = math.dist(getattr(hp, a), getattr(hp, b))
             if gap < MIN_MEMBER_LENGTH_M:
@@ -433,6 +559,7 @@ class Vehicle:
                 _check(f.name, value, 0.0, 1.0, low_open=True, high_open=True)
             else:
                 _positive(f.name, value, 1e7)
+        check_physical(self, "vehicle")
         return self
 
     @property

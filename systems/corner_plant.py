@@ -60,10 +60,13 @@ from savgs_drake.systems.suspension_forces import (
     split_signals,
 )
 
+from savgs_drake import validate as check
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, models_dir
 
 LINK_DRIVES = ("torque", "velocity")
 DEFAULT_TIME_STEP_S = 1e-3
+MAX_TIME_STEP_S = 5e-3
+"""The longest plant step allowed (the corner's and the cars' discrete SAP plants)."""
 FORCE_OUTPUTS = ("suspension_deflection_m", "suspension_deflection_rate_m_per_s",
                  "tyre_deflection_m", "tyre_force_N", "strut_length_m", "strut_rate_m_per_s",
                  "strut_force_N", "damper_force_N")
@@ -207,6 +210,8 @@ def render_sdf(params: Corner, *, link_drive: str = "torque", mounted: bool = Fa
     ``ball`` (upper wishbone body and a ball constraint at D) or ``bushing`` (no upper wishbone
     body: its mass lumped half at C on the chassis, half at D on the hub; the caller adds the C-D
     spring-damper, :func:`add_loop_closure`). ``tyre_on_hub``: as :func:`corner_visuals`."""
+    check.instance("params", params, Corner)
+    check.choice("link_drive", link_drive, LINK_DRIVES)
     if loop_closure not in LOOP_CLOSURES:
         raise ValueError(f"loop_closure = {loop_closure!r} is not one of {list(LOOP_CLOSURES)}")
     g = CornerGeometry.from_params(params)
@@ -354,12 +359,25 @@ def corner_linkage(plant, instance, params: Corner, geometry: CornerGeometry,
 def rigid_corner_plant(params: Corner):
     """A bare finalised MultibodyPlant of the corner with the ball-constrained (rigid) loop, for
     kinematics and the design-pose balance, whatever loop closure the simulated plant uses."""
+    check.instance("params", params, Corner)
     plant = MultibodyPlant(DEFAULT_TIME_STEP_S)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     plant.mutable_gravity_field().set_gravity_vector([0, 0, -GRAVITY_M_PER_S2])
     Parser(plant).AddModelsFromString(render_sdf(params), "sdf")
     plant.Finalize()
     return plant
+
+
+def check_plant_options(*, link_drive: str, damper_model: str, time_step_s: float,
+                        loop_closure: str = DEFAULT_LOOP_CLOSURE):
+    """ParameterError (TypeError for a wrong type) unless the plant options are allowed: the
+    checks of :func:`make_corner_plant` and of the cars' plants
+    (:func:`savgs_drake.systems.full_car_plant.make_full_car_plant`, the vehicle's), in one place
+    so a car refuses exactly what the corner refuses."""
+    check.choice("link_drive", link_drive, LINK_DRIVES)
+    check.choice("damper_model", damper_model, DAMPER_MODELS)
+    check.positive("time_step_s", time_step_s, MAX_TIME_STEP_S)
+    check.choice("loop_closure", loop_closure, LOOP_CLOSURES)
 
 
 def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_model: str = "linear",
@@ -373,12 +391,9 @@ def make_corner_plant(params: Corner, *, link_drive: str = "torque", damper_mode
     The spring free length is chosen so that the design pose is the static equilibrium with the
     link at its trim angle (the thesis's nominal equilibrium, seed 3.1.6).
     """
-    if link_drive not in LINK_DRIVES:
-        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
-    if damper_model not in DAMPER_MODELS:
-        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
-    if not (0.0 < time_step_s <= 5e-3):
-        raise ValueError(f"time_step_s = {time_step_s!r} is outside the allowed range (0, 0.005]")
+    check_plant_options(link_drive=link_drive, damper_model=damper_model, time_step_s=time_step_s,
+                        loop_closure=loop_closure)
+    check.instance("params", params, Corner, "a Corner (load_corner('rear') gives one)")
     params.validate()
     geometry = CornerGeometry.from_params(params)
     builder = DiagramBuilder()

@@ -35,11 +35,18 @@ Fall-back, latched (the supervisor never returns to normal by itself):
   to 90 deg (the passive car's geometry) at ``SAFE_RETURN_DEG_PER_S``, inside the limits, and the
   inner loop holds it there.
 
+After the first detection the supervisor keeps watching (issue 25): a link that does not follow its
+safe return (a second jam, a lost bus after a lost sensor) fails too, by the same test, and its
+drive is disabled (its reference goes on to 90 deg, unread by a disabled drive); every
+measurement lost, at any time, is recorded. The detection time and the cause stay the first
+fault's.
+
 Before detection the references pass through, except that a non-finite one is replaced by the last
 finite one: nothing non-finite reaches the drives, even at the sample of detection. Discrete state:
 [detection time (s, inf before), cause (``CAUSES`` index), first non-finite measurement index (-1)],
-then per corner [standstill time (s), failed (0/1), link angle (rad; the latest sample's until
-detection, then frozen), last finite reference (rad)]. Double and AutoDiffXd.
+then per corner [standstill time (s), failed (0; 1 at the first detection, held at its link
+angle; 2 after it), link angle (rad; the latest sample's until detection, then frozen), last
+finite reference (rad)], then per measurement [lost (0/1)]. Double and AutoDiffXd.
 """
 
 import math
@@ -66,6 +73,7 @@ def FaultSupervisor_(T):
                        initial_angles_rad, converter=None):
             LeafSystem_[T].__init__(self, converter)
             self._args = (num_corners, num_measurements)
+            self.num_measurements = num_measurements
             self._kw = dict(time_step_s=time_step_s, angle_min_rad=angle_min_rad,
                             angle_max_rad=angle_max_rad, safe_angle_rad=safe_angle_rad,
                             initial_angles_rad=tuple(initial_angles_rad))
@@ -80,6 +88,7 @@ def FaultSupervisor_(T):
             x0 = [math.inf, 0.0, -1.0]
             for a in initial_angles_rad:
                 x0 += [0.0, 0.0, a, a]
+            x0 += [0.0] * num_measurements
             self._state = self.DeclareDiscreteState(np.array(x0))
             self.DeclarePeriodicDiscreteUpdateEvent(time_step_s, 0.0, self._update)
             self.DeclareVectorOutputPort(
@@ -101,6 +110,12 @@ def FaultSupervisor_(T):
             i = HEADER_STATES + STATES_PER_CORNER * k
             return x[i:i + STATES_PER_CORNER]
 
+        def _safe_return(self, start, t, t_det):
+            """The reference of a healthy corner after detection: from ``start`` to the safe angle
+            at the safe rate."""
+            step = self._rate * (t - t_det)
+            return start + sclip(self._safe - start, -step, step)
+
         def _out_ref(self, context, output):
             x = self._x(context)
             t_det = value_of(x[0])
@@ -109,11 +124,10 @@ def FaultSupervisor_(T):
             for k in range(self.num_corners):
                 _, failed, start, last = self._corner(x, k)
                 if math.isfinite(t_det):
-                    if failed > 0.5:
+                    if 0.5 < failed < 1.5:  # failed at the detection: held where it stopped
                         out.append(start)
                     else:
-                        step = self._rate * (context.get_time() - t_det)
-                        out.append(start + sclip(self._safe - start, -step, step))
+                        out.append(self._safe_return(start, context.get_time(), t_det))
                 else:
                     out.append(refs[k] if math.isfinite(value_of(refs[k])) else last)
             output.SetFromVector(np.array(out, dtype=float if T is float else object))
@@ -126,16 +140,29 @@ def FaultSupervisor_(T):
         def _out_detected(self, context, output):
             output.SetFromVector([1.0 if math.isfinite(value_of(self._x(context)[0])) else 0.0])
 
+        def _stalled(self, timer, ref, theta, w):
+            """The standstill timer after this sample, and whether it confirms a failed link."""
+            still = abs(value_of(w)) < STALL_SPEED_RAD_PER_S
+            off = abs(value_of(ref - theta)) > math.radians(STALL_ERROR_DEG)
+            timer = timer + self._h if (still and off) else 0.0 * timer
+            return timer, value_of(timer) >= STALL_CONFIRM_S - 1e-12
+
+        def _lost(self, x, bad):
+            """The per-measurement lost flags, with the measurements ``bad`` of this sample."""
+            flags = x[HEADER_STATES + STATES_PER_CORNER * self.num_corners:]
+            return [1.0 if i in bad else f for i, f in enumerate(flags)]
+
         def _update(self, context, discrete_state):
             x = self._x(context)
-            if math.isfinite(value_of(x[0])):
-                return  # latched
             t = context.get_time()
-            refs = self._ref.Eval(context).tolist()
             theta = self._theta.Eval(context).tolist()
             w = self._w.Eval(context).tolist()
             meas = [value_of(m) for m in self._meas.Eval(context).tolist()]
             bad = [i for i, m in enumerate(meas) if not math.isfinite(m)]
+            if math.isfinite(value_of(x[0])):
+                self._update_latched(x, t, theta, w, bad, discrete_state)
+                return
+            refs = self._ref.Eval(context).tolist()
             bad_ref = [k for k, r in enumerate(refs) if not math.isfinite(value_of(r))]
             cause = 2 if (bad or bad_ref) else 0
             new = [x[0], x[1], float(bad[0]) if bad else -1.0]
@@ -143,16 +170,33 @@ def FaultSupervisor_(T):
             for k in range(self.num_corners):
                 timer, failed, start, last = self._corner(x, k)
                 ref = sclip(refs[k], self._lo, self._hi) if k not in bad_ref else last
-                still = abs(value_of(w[k])) < STALL_SPEED_RAD_PER_S
-                off = abs(value_of(ref - theta[k])) > math.radians(STALL_ERROR_DEG)
-                timer = timer + self._h if (still and off) else 0.0 * timer
-                if value_of(timer) >= STALL_CONFIRM_S - 1e-12:
+                timer, stalled = self._stalled(timer, ref, theta[k], w[k])
+                if stalled:
                     failed, cause = 1.0, 1 if cause == 0 else cause
                 corners.append([timer, failed, theta[k], refs[k] if k not in bad_ref else last])
             if cause:
                 new[0], new[1] = t, float(cause)
             for c in corners:
                 new.extend(c)
+            new.extend(self._lost(x, bad))
+            discrete_state.get_mutable_vector(self._state).SetFromVector(
+                np.array(new, dtype=float if T is float else object))
+
+        def _update_latched(self, x, t, theta, w, bad, discrete_state):
+            """After detection: the detection time, the cause and each corner's angle and last
+            reference stay; a healthy corner whose link does not follow its safe return fails
+            (state 2: its drive off); the standstill timers run on and every lost measurement is
+            flagged."""
+            new = list(x[:HEADER_STATES])
+            for k in range(self.num_corners):
+                timer, failed, start, last = self._corner(x, k)
+                if failed < 0.5:
+                    ref = sclip(self._safe_return(start, t, value_of(x[0])), self._lo, self._hi)
+                    timer, stalled = self._stalled(timer, ref, theta[k], w[k])
+                    if stalled:
+                        failed = 2.0
+                new.extend([timer, failed, start, last])
+            new.extend(self._lost(x, bad))
             discrete_state.get_mutable_vector(self._state).SetFromVector(
                 np.array(new, dtype=float if T is float else object))
 
@@ -163,13 +207,21 @@ FaultSupervisor = FaultSupervisor_[None]
 
 
 def supervisor_report(supervisor, context, corners, measurement_names) -> dict:
-    """What ``supervisor`` (in the root ``context``) detected: ``fault_detected_s`` (None when
-    nothing), ``fault_cause`` and the ``failed_corners`` / ``lost_measurement`` it blamed."""
+    """What ``supervisor`` (in the root ``context``) detected: ``fault_detected_s`` (the first
+    detection; None when nothing), ``fault_cause`` (the first fault's), every corner it switched
+    off (``failed_corners``, in ``corners`` order), the first measurement lost
+    (``lost_measurement``) and every one lost (``lost_measurements``, in ``measurement_names``
+    order; included only when one was: a run with none reports as before)."""
     x = supervisor.GetMyContextFromRoot(context).get_discrete_state(0).CopyToVector()
     t_det, cause, bad = float(x[0]), CAUSES[int(x[1])], int(x[2])
     failed = [c for k, c in enumerate(corners)
               if x[HEADER_STATES + STATES_PER_CORNER * k + 1] > 0.5]
-    return {"fault_detected_s": t_det if math.isfinite(t_det) else None,
-            "fault_cause": None if cause == "none" else cause,
-            "failed_corners": failed,
-            "lost_measurement": measurement_names[bad] if bad >= 0 else None}
+    flags = x[HEADER_STATES + STATES_PER_CORNER * len(corners):]
+    report = {"fault_detected_s": t_det if math.isfinite(t_det) else None,
+              "fault_cause": None if cause == "none" else cause,
+              "failed_corners": failed,
+              "lost_measurement": measurement_names[bad] if bad >= 0 else None}
+    if bad >= 0:
+        report["lost_measurements"] = [n for n, f in zip(measurement_names, flags, strict=True)
+                                       if f > 0.5]
+    return report

@@ -62,16 +62,17 @@ from savgs_drake.systems.corner_plant import (
     DEFAULT_LOOP_CLOSURE,
     DEFAULT_TIME_STEP_S,
     FORCE_OUTPUTS,
-    LINK_DRIVES,
     CornerGeometry,
     add_loop_closure,
+    check_plant_options,
     corner_linkage,
     render_sdf,
     rigid_corner_plant,
     spring_free_length,
 )
-from savgs_drake.systems.suspension_forces import DAMPER_MODELS, Mount, SuspensionForces, split_signals
+from savgs_drake.systems.suspension_forces import Mount, SuspensionForces, split_signals
 
+from savgs_drake import validate as check
 from savgs_drake.params import (
     GRAVITY_M_PER_S2,
     Corner,
@@ -175,13 +176,17 @@ class CarStart:
 
 
 def start_car(vehicle, front, rear, *, link_drive, damper_model, time_step_s, payload_kg,
-              body_template: str = "gt_body.sdf") -> CarStart:
-    """The arguments checked and a discrete SAP plant with the body of ``body_template`` parsed
-    (the full car's and the vehicle's builders start alike)."""
-    if link_drive not in LINK_DRIVES:
-        raise ValueError(f"link_drive = {link_drive!r} is not one of {list(LINK_DRIVES)}")
-    if damper_model not in DAMPER_MODELS:
-        raise ValueError(f"damper_model = {damper_model!r} is not one of {list(DAMPER_MODELS)}")
+              body_template: str = "gt_body.sdf",
+              loop_closure: str = DEFAULT_LOOP_CLOSURE) -> CarStart:
+    """The arguments checked (the plant options as the corner's, :func:`check_plant_options`)
+    and a discrete SAP plant with the body of ``body_template`` parsed (the full car's and the
+    vehicle's builders start alike)."""
+    check_plant_options(link_drive=link_drive, damper_model=damper_model, time_step_s=time_step_s,
+                        loop_closure=loop_closure)
+    check.optional_instance("vehicle", vehicle, Vehicle, "a Vehicle (load_vehicle()) or None")
+    check.optional_instance("front", front, Corner, "a Corner (load_corner('front')) or None")
+    check.optional_instance("rear", rear, Corner, "a Corner (load_corner('rear')) or None")
+    check.number("payload_kg", payload_kg)
     vehicle = (vehicle or load_vehicle()).validate()
     params = full_car_corner_params(vehicle, front or load_corner("front"), rear or load_corner("rear"))
     loaded = varied_vehicle(vehicle, payload_kg=payload_kg)
@@ -256,7 +261,7 @@ def make_full_car_plant(vehicle: Vehicle = None, front: Corner = None, rear: Cor
     centre of mass that the springs were not set for (their free lengths stay ``vehicle``'s, so
     the car sits lower; the D'Alembert loads of manoeuvres carry it)."""
     car = start_car(vehicle, front, rear, link_drive=link_drive, damper_model=damper_model,
-                    time_step_s=time_step_s, payload_kg=payload_kg)
+                    time_step_s=time_step_s, payload_kg=payload_kg, loop_closure=loop_closure)
     vehicle, params, loaded, layout = car.vehicle, car.params, car.loaded, car.layout
     builder, plant, scene_graph = car.builder, car.plant, car.scene_graph
     instances, geometry = {}, {}

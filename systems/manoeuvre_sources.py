@@ -38,6 +38,8 @@ from pydrake.trajectories import PiecewisePolynomial
 from savgs_drake.systems.road_sources import SOURCE_STEP_S, trajectory_source
 from savgs_drake.systems.single_track import SingleTrack, SingleTrackModel
 
+from savgs_drake import validate as check
+
 MANOEUVRES = ("steady-cornering", "step-steer", "accel-brake", "brake-in-turn")
 RADIUS_M = 100.0
 STEP_STEER_SPEED_M_PER_S = 100.0 / 3.6
@@ -98,6 +100,10 @@ def _simulate_single_track(model: SingleTrackModel, t, steer, speed):
     return [np.interp(t, log.sample_times(), log.data()[0]) for log in logs]
 
 
+LATERAL_ACCELERATION_RANGE_M_PER_S2 = (0.5, 10.0)
+"""The allowed |target lateral acceleration| of ``steady-cornering`` and ``step-steer`` (m/s^2)."""
+
+
 def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
                       lateral_acceleration_m_per_s2: float = 5.0,
                       brake_in_turn_lateral_m_per_s2: float = BRAKE_IN_TURN_LATERAL_M_PER_S2,
@@ -109,10 +115,16 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
     model's steady steer for the target))."""
     if kind not in MANOEUVRES:
         raise ValueError(f"manoeuvre = {kind!r} is not one of {list(MANOEUVRES)}")
+    check.instance("model", model, SingleTrackModel)
+    check.number("lateral_acceleration_m_per_s2", lateral_acceleration_m_per_s2)
+    check.number("brake_in_turn_lateral_m_per_s2", brake_in_turn_lateral_m_per_s2)
+    check.optional_number("step_steer_road_wheel_rad", step_steer_road_wheel_rad,
+                          -math.pi / 2, math.pi / 2, allowed="[-pi/2, pi/2]")
     ay_target = float(lateral_acceleration_m_per_s2)
-    if kind in ("steady-cornering", "step-steer") and not 0.5 <= abs(ay_target) <= 10.0:
+    low, high = LATERAL_ACCELERATION_RANGE_M_PER_S2
+    if kind in ("steady-cornering", "step-steer") and not low <= abs(ay_target) <= high:
         raise ValueError(f"lateral_acceleration_m_per_s2 = {ay_target!r} is outside the allowed range "
-                         "0.5 <= |a_y| <= 10")
+                         f"{low:g} <= |a_y| <= {high:g}")
     h = SOURCE_STEP_S
     if kind == "steady-cornering":
         U = math.sqrt(abs(ay_target) * RADIUS_M)
@@ -169,6 +181,7 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
 def manoeuvre_source(profile: ManoeuvreProfile):
     """The Drake source of ``profile``: a Diagram with the two acceleration output ports (first-order
     hold between the samples, the end values held beyond them)."""
+    check.instance("profile", profile, ManoeuvreProfile, "a ManoeuvreProfile (manoeuvre_profile makes one)")
     builder = DiagramBuilder()
     values = np.vstack([profile.longitudinal_acceleration_m_per_s2,
                         profile.lateral_acceleration_m_per_s2])

@@ -45,8 +45,10 @@ import math
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer, TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
+from pydrake.trajectories import PiecewisePolynomial, Trajectory
 from scipy.signal import butter, lfilter
+
+from savgs_drake import validate as check
 
 SOURCE_STEP_S = 1e-3
 """Knot spacing of the analytic sources (the plant step): the plant samples its inputs at the
@@ -58,6 +60,9 @@ def trajectory_source(trajectory: PiecewisePolynomial, value_name: str,
     """A Drake ``TrajectorySource`` of ``trajectory`` (held at its end values beyond its span, rates
     zero there) with its value exported as ``value_name`` and, if given, its time derivative as
     ``rate_name``. Native and scalar-convertible (AutoDiffXd)."""
+    check.instance("trajectory", trajectory, Trajectory, "a pydrake Trajectory")
+    check.instance("value_name", value_name, str, "a port name (str)")
+    check.optional_instance("rate_name", rate_name, str, "a port name (str) or None")
     rows = trajectory.rows()
     builder = DiagramBuilder()
     order = 0 if rate_name is None else 1
@@ -88,31 +93,40 @@ def _trajectory(t_s, values, rates=None) -> PiecewisePolynomial:
     return PiecewisePolynomial.CubicHermite(t_s, values, np.atleast_2d(np.asarray(rates, float)))
 
 
+def _check_samples(t_s, name, values, rate_name, rates):
+    check.finite_array("t_s", t_s)
+    check.finite_array(name, values)
+    if rates is not None:
+        check.finite_array(rate_name, rates)
+
+
 def road_source(t_s, z_m, rate_m_per_s=None) -> Diagram:
     """Road heights ``z_m`` (one row per wheel, or 1-D) sampled at ``t_s``: outputs
     ``road_height_m`` and ``road_height_rate_m_per_s``. Without ``rate_m_per_s`` the profile is
     linearly interpolated and the rate is the slope of the current interval (height and rate
     consistent); with it, cubic Hermite through the exact heights and rates at the samples."""
+    _check_samples(t_s, "z_m", z_m, "rate_m_per_s", rate_m_per_s)
     return trajectory_source(_trajectory(t_s, z_m, rate_m_per_s), "road_height_m",
                              "road_height_rate_m_per_s")
 
 
 def force_source(t_s, force_N, rate_N_per_s=None) -> Diagram:
     """A sampled force: output ``external_force_N`` (interpolated as in :func:`road_source`)."""
+    _check_samples(t_s, "force_N", force_N, "rate_N_per_s", rate_N_per_s)
     return trajectory_source(_trajectory(t_s, force_N, rate_N_per_s), "external_force_N")
 
 
 def knots(duration_s: float, step_s: float = SOURCE_STEP_S) -> np.ndarray:
     """Sample times 0, step, ..., covering ``duration_s``."""
-    if not duration_s > 0:
-        raise ValueError(f"duration_s = {duration_s!r} is outside the allowed range (0, inf)")
+    check.positive("duration_s", duration_s)
+    check.positive("step_s", step_s)
     return np.arange(int(math.ceil(duration_s / step_s - 1e-9)) + 1) * step_s
 
 
 def sine(t_s, amplitude: float, frequency_hz: float):
     """A sin(2 pi f t) and its rate at ``t_s`` (seed 3.3.1)."""
-    if not frequency_hz > 0:
-        raise ValueError(f"frequency_hz = {frequency_hz!r} is outside the allowed range (0, inf)")
+    check.number("amplitude", amplitude)
+    check.positive("frequency_hz", frequency_hz)
     w = 2 * math.pi * frequency_hz
     return amplitude * np.sin(w * t_s), amplitude * w * np.cos(w * t_s)
 
@@ -121,10 +135,10 @@ def smoothed_bump(t_s, height_m: float, width_m: float, speed_m_per_s: float,
                   start_s: float = 0.0):
     """Seed eq. 3.5 at ``t_s``: h_b/2 (1 - cos(2 pi V (t - t0) / w_b)) for 0 <= t - t0 <= w_b / V,
     zero elsewhere; returns (height, rate)."""
-    if not width_m > 0:
-        raise ValueError(f"width_m = {width_m!r} is outside the allowed range (0, inf)")
-    if not speed_m_per_s > 0:
-        raise ValueError(f"speed_m_per_s = {speed_m_per_s!r} is outside the allowed range (0, inf)")
+    check.number("height_m", height_m)
+    check.positive("width_m", width_m)
+    check.positive("speed_m_per_s", speed_m_per_s)
+    check.number("start_s", start_s)
     tau = np.asarray(t_s, float) - start_s
     on = (tau >= 0.0) & (tau <= width_m / speed_m_per_s)
     k = 2 * math.pi * speed_m_per_s / width_m
@@ -133,6 +147,8 @@ def smoothed_bump(t_s, height_m: float, width_m: float, speed_m_per_s: float,
 
 
 def bump_duration_s(width_m: float, speed_m_per_s: float) -> float:
+    check.positive("width_m", width_m)
+    check.positive("speed_m_per_s", speed_m_per_s)
     return width_m / speed_m_per_s
 
 
@@ -140,6 +156,10 @@ def sine_force(t_s, amplitude_N: float = 2132.0, frequency_hz: float = 2.8, star
                cycles: float = 1.0):
     """``cycles`` cycles of F0 sin(2 pi f (t - t0)) from ``start_s``, zero elsewhere; returns
     (force, rate)."""
+    check.number("amplitude_N", amplitude_N)
+    check.positive("frequency_hz", frequency_hz)
+    check.number("start_s", start_s)
+    check.positive("cycles", cycles)
     tau = np.asarray(t_s, float) - start_s
     on = (tau >= 0.0) & (tau <= cycles / frequency_hz)
     f, fd = sine(tau, amplitude_N, frequency_hz)
@@ -156,9 +176,26 @@ class RandomRoadApproach1:
     tyre_radius_m: float = 0.341
     sample_s: float = 2.5e-4
 
+    def __post_init__(self):
+        check.positive("speed_m_per_s", self.speed_m_per_s)
+        check.positive("alpha_rad_s_per_m2", self.alpha_rad_s_per_m2)
+        check.non_negative("sigma_m", self.sigma_m)
+        check.positive("tyre_radius_m", self.tyre_radius_m)
+        check.positive("sample_s", self.sample_s)
+
+
+def _check_random(seed, duration_s, sample_s):
+    check.seed("seed", seed)
+    check.positive("duration_s", duration_s)
+    if round(duration_s / sample_s) < 1:
+        raise check.ParameterError(f"duration_s = {duration_s!r} is shorter than one sample "
+                                   f"(sample_s = {sample_s!r})")
+
 
 def ou_profile(seed: int, duration_s: float, p: RandomRoadApproach1):
     """Unfiltered approach-1 road z(t): exact discretisation of dz/dt = -alpha V z + w."""
+    check.instance("p", p, RandomRoadApproach1)
+    _check_random(seed, duration_s, p.sample_s)
     a = p.alpha_rad_s_per_m2 * p.speed_m_per_s
     n = int(round(duration_s / p.sample_s)) + 1
     t = np.arange(n) * p.sample_s
@@ -174,6 +211,9 @@ def ou_profile(seed: int, duration_s: float, p: RandomRoadApproach1):
 def rigid_ring_filter(x_m: np.ndarray, z_m: np.ndarray, radius_m: float) -> np.ndarray:
     """Height of the centre of a rigid ring rolling over the profile, minus its radius: the envelope
     max over the ring's footprint of z(xi) - (R - sqrt(R^2 - (xi - x)^2))."""
+    check.finite_array("x_m", x_m, min_length=2)
+    check.finite_array("z_m", z_m)
+    check.positive("radius_m", radius_m)
     dx = x_m[1] - x_m[0]
     # The ring touches within sqrt(2 R dz) of the centre line; 0.15 m covers 3 cm of relief.
     half = int(min(radius_m, 0.15) / dx)
@@ -190,6 +230,8 @@ def random_road_profile(seed: int, duration_s: float, p: RandomRoadApproach1 = N
                         *, geometric_filter: bool = True):
     """Approach-1 road (t, z) for ``seed``, through the rigid-ring filter unless disabled, shifted
     to start at zero height (the stationary process keeps its statistics; only its mean moves)."""
+    check.optional_instance("p", p, RandomRoadApproach1, "a RandomRoadApproach1 or None")
+    check.boolean("geometric_filter", geometric_filter)
     p = p or RandomRoadApproach1()
     t, z = ou_profile(seed, duration_s, p)
     if geometric_filter:
@@ -201,6 +243,12 @@ def random_force_profile(seed: int, duration_s: float, *, rms_N: float = 400.0,
                          cutoff_hz: float = 10.0, sample_s: float = 1e-3):
     """A seeded random force: white noise through a 2nd-order Butterworth low-pass, scaled to
     ``rms_N``."""
+    check.positive("sample_s", sample_s)
+    _check_random(seed, duration_s, sample_s)
+    check.non_negative("rms_N", rms_N)
+    nyquist = 0.5 / sample_s
+    check.number("cutoff_hz", cutoff_hz, 0.0, nyquist, low_open=True, high_open=True,
+                 allowed=f"(0, {nyquist:g}), below the Nyquist frequency 1 / (2 sample_s)")
     n = int(round(duration_s / sample_s)) + 1
     rng = np.random.default_rng(seed)
     b, a = butter(2, cutoff_hz * 2 * sample_s)
@@ -214,8 +262,7 @@ ISO8608_CLASSES = "ABCDEFGH"
 
 def iso8608_gd_n0(road_class: str) -> float:
     """G_d(n0 = 0.1 cycles/m) = 1e-6 * 2^(2k), k = 2 (A) .. 9 (H) (seed 3.3.3), m^3."""
-    if road_class not in ISO8608_CLASSES:
-        raise ValueError(f"road_class = {road_class!r} is not one of {list(ISO8608_CLASSES)}")
+    check.choice("road_class", road_class, ISO8608_CLASSES)
     k = ISO8608_CLASSES.index(road_class) + 2
     return 1e-6 * 2.0 ** (2 * k)
 
@@ -231,8 +278,15 @@ def iso8608_profile(road_class: str, length_m: float, seed, *, dx_m: float = 0.0
     int or a numpy SeedSequence), n_i from ``n_min`` to ``n_max`` in steps ``dn`` (seed 3.3.3:
     dn 0.005, n0 0.1, waviness 2; the sum starts at ISO 8608's 0.011 cycles/m). The profile starts
     at zero height. Returns (x, h)."""
-    if not length_m > 0:
-        raise ValueError(f"length_m = {length_m!r} is outside the allowed range (0, inf)")
+    check.choice("road_class", road_class, ISO8608_CLASSES)
+    check.positive("length_m", length_m)
+    check.seed("seed", seed, sequence_ok=True)
+    check.positive("dx_m", dx_m)
+    check.positive("n_min", n_min)
+    check.number("n_max", n_max, n_min, math.inf, low_open=True)
+    check.positive("dn", dn)
+    check.number("waviness", waviness)
+    check.positive("n0", n0)
     n = np.arange(n_min, n_max + 1e-12, dn)
     amp = np.sqrt(2 * iso8608_gd_n0(road_class) * (n / n0) ** (-waviness) * dn)
     phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, len(n))
@@ -246,6 +300,10 @@ def iso8608_profile(road_class: str, length_m: float, seed, *, dx_m: float = 0.0
 def iso8608_tracks(road_class: str, length_m: float, seed: int, *, dx_m: float = 0.01):
     """Independent left and right ISO 8608 tracks (phases from two children of ``seed``'s
     SeedSequence). Returns (x, left, right)."""
+    check.choice("road_class", road_class, ISO8608_CLASSES)
+    check.positive("length_m", length_m)
+    check.seed("seed", seed)
+    check.positive("dx_m", dx_m)
     left_seq, right_seq = np.random.SeedSequence(seed).spawn(2)
     x, left = iso8608_profile(road_class, length_m, left_seq, dx_m=dx_m)
     _, right = iso8608_profile(road_class, length_m, right_seq, dx_m=dx_m)
@@ -254,4 +312,5 @@ def iso8608_tracks(road_class: str, length_m: float, seed: int, *, dx_m: float =
 
 def delayed(t_s: np.ndarray, z_m: np.ndarray, delay_s: float) -> np.ndarray:
     """``z`` delayed by ``delay_s`` (rear wheels: wheelbase / V), zero before it arrives."""
+    check.non_negative("delay_s", delay_s)
     return np.interp(t_s - delay_s, t_s, z_m, left=0.0)

@@ -38,6 +38,7 @@ from savgs_drake.systems.manoeuvre_sources import (
 from savgs_drake.systems.single_track import SingleTrackModel
 from savgs_drake.systems.virtual_driver import DriverPlan
 
+from savgs_drake import validate as check
 from savgs_drake.params import (
     GRAVITY_M_PER_S2,
     SingleTrackParams,
@@ -65,6 +66,7 @@ driver overshoot the target a_y)."""
 
 def static_tyre_loads_N(vehicle: Vehicle) -> tuple:
     """(front, rear) static load of one tyre, N (Table 3.5)."""
+    check.instance("vehicle", vehicle, Vehicle)
     g = GRAVITY_M_PER_S2
     return ((vehicle.corner_sprung_mass_front_kg + vehicle.unsprung_mass_front_kg) * g,
             (vehicle.corner_sprung_mass_rear_kg + vehicle.unsprung_mass_rear_kg) * g)
@@ -74,6 +76,8 @@ def linear_single_track(vehicle: Vehicle, dynamics: VehicleDynamics) -> SingleTr
     """The single-track model of the vehicle: its mass, yaw inertia and axles, each axle's
     cornering stiffness twice the Magic Formula's slope at its static tyre load, the steering
     ratio of ``dynamics``."""
+    check.instance("vehicle", vehicle, Vehicle)
+    check.instance("dynamics", dynamics, VehicleDynamics)
     tyre = dynamics.tyre()
     front, rear = (2 * -slip_stiffness(tyre, fz)[1] for fz in static_tyre_loads_N(vehicle))
     return SingleTrackModel.of(vehicle, SingleTrackParams(front, rear, dynamics.steering.ratio))
@@ -125,6 +129,7 @@ def _straight_path(length, lead=20.0):
 
 def vehicle_width_m(vehicle: Vehicle) -> float:
     """The GT's width over its front tyres: the front track plus one tyre's width."""
+    check.instance("vehicle", vehicle, Vehicle)
     return vehicle.track_front_m + TYRE_WIDTH_M
 
 
@@ -150,6 +155,7 @@ class Footprint:
     @classmethod
     def of(cls, vehicle: Vehicle) -> Footprint:
         """The GT's: from each axle ``BODY_OVERHANG_M`` on, as wide as :func:`vehicle_width_m`."""
+        check.instance("vehicle", vehicle, Vehicle)
         a = vehicle.wheelbase_m * (1.0 - vehicle.front_weight_fraction)
         return cls(a + BODY_OVERHANG_M, vehicle.wheelbase_m - a + BODY_OVERHANG_M,
                    vehicle_width_m(vehicle))
@@ -176,6 +182,11 @@ def lane_change_path(vehicle: Vehicle, dynamics: VehicleDynamics, speed_m_per_s:
     course."""
     from scipy import sparse
     from scipy.optimize import linprog
+
+    check.instance("vehicle", vehicle, Vehicle)
+    check.instance("dynamics", dynamics, VehicleDynamics)
+    check.positive("speed_m_per_s", speed_m_per_s)
+    check.non_negative("margin_m", margin_m)
 
     lanes, body = lane_change_lanes(vehicle), Footprint.of(vehicle)
     dx = PATH_STEP_M
@@ -239,6 +250,17 @@ def vehicle_manoeuvre(kind: str, vehicle: Vehicle, dynamics: VehicleDynamics, *,
     ``speed_kmh`` is the straight run's and the lane change's (None: 100 km/h and
     ``LANE_CHANGE_SPEED_KMH``), ``duration_s`` the straight run's; ``wheel_radius_m`` the driver's
     rolling radius (the packaged rear corner's tyre radius by default)."""
+    if kind != "straight":
+        check.choice("manoeuvre", kind, VEHICLE_MANOEUVRES)
+    check.instance("vehicle", vehicle, Vehicle)
+    check.instance("dynamics", dynamics, VehicleDynamics)
+    check.number("lateral_acceleration_m_per_s2", lateral_acceleration_m_per_s2)
+    check.number("brake_in_turn_lateral_m_per_s2", brake_in_turn_lateral_m_per_s2)
+    check.optional_number("step_steer_road_wheel_rad", step_steer_road_wheel_rad,
+                          -math.pi / 2, math.pi / 2, allowed="[-pi/2, pi/2]")
+    check.optional_number("speed_kmh", speed_kmh, 1.0, 300.0)
+    check.positive("duration_s", duration_s)
+    check.optional_number("wheel_radius_m", wheel_radius_m, 0.0, 2.0, low_open=True)
     wheel = dynamics.wheel
     radius = wheel_radius_m or load_corner("rear").tyre.radius_m
     mass = (vehicle.sprung_mass_kg + 2 * (vehicle.unsprung_mass_front_kg

@@ -58,9 +58,28 @@ BAD = [  # (argv with {tmp} for the test's folder, what the one line must name)
     (["simulate", "--car", "full", "--scheme", "fe-savgs", "--fault",
       "sensor-loss:rear_left_suspension_deflection_m:1"], "is not one this scheme measures"),
     (["simulate", "--car", "full", "--length-m", "100", "--fault", "link-jam:rear_left:5"],
-     "is not inside the run"),
+     "not before the end of the run"),
     (["simulate", "--car", "quarter", "--fault", "link-jam:rear_left:1"], "--fault ="),
     (["simulate", "--car", "full", "--scheme", "passive", "--supervise"], "--supervise"),
+    # issue 25, class 5: refused before the run, not after it
+    (["simulate", "--car", "full", "--manoeuvre", "steady-cornering",
+      "--lateral-acceleration-m-per-s2", "0.2"], "0.5 <= |a_y| <= 10"),
+    (["animate", "--car", "full", "--road", "A", "--length-m", "30", "--duration", "5",
+      "--out", "{tmp}/a.html"], "--duration = 5.0 is longer than the case (1.08 s"),
+    (["road", "--save", "{tmp}/" + "r" * 252 + ".csv"], "256 bytes, over the 255 allowed"),
+    (["reproduce", "chapter4", "--no-robustness", "--out", "{tmp}/a/b/c"], "--no-robustness"),
+    (["reproduce", "chapter4", "--length-m", "500"], "--length-m = 500.0 does not apply"),
+    (["reproduce", "robustness", "--seeds", "3", "4"], "give one seed"),
+    (["reproduce", "chapter5", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
+     "--workers = 2 with --scheduler"),
+    (["sweep", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--workers = 2 with --scheduler"),
+    # class 6: work estimated over the limit needs --long-run; a scheduler that cannot answer
+    (["simulate", "--car", "full", "--speed-kmh", "1", "--length-m", "100000"],
+     "360000 s of simulation, about 50.0 h"),
+    (["sweep", "--seed-count", "40", "--length-m", "100000", "--workers", "2"], "--long-run"),
+    (["reproduce", "chapter5", "--length-m", "100000", "--out", "{tmp}/a/b"], "--long-run"),
+    (["sweep", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler = 'tcp://127.0.0.1:1': cannot connect"),
+    (["reproduce", "chapter5", "--scheduler", "http://x"], "is not a dask scheduler address"),
 ]
 
 

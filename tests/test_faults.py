@@ -201,7 +201,7 @@ def test_a_fault_must_fit_the_scheme_and_the_run(fe_case):
             (FullCarConfig(scheme="fe-savgs", road=road,
                            faults=(parse_fault("sensor-loss:heave_m:1"),)), "not one this scheme"),
             (FullCarConfig(scheme="fe-savgs", road=road, faults=(parse_fault("link-jam:rear_left:9"),)),
-             "not inside the run"),
+             "is not before the end of the run"),
             (FullCarConfig(scheme="fe-savgs", road=road, faults=("link-jam:rear_left:1",)),
              "is not a savgs_drake.faults.Fault")):
         with pytest.raises(ParameterError, match=match):

@@ -36,6 +36,28 @@ def wk_weighted(acc, dt):
     return signal.lfilter(b, a, acc)
 
 
+def sample_step_s(t) -> float:
+    """The sample step of the record ``t`` (s): ``t[1] - t[0]``, once every step is that one (to
+    1e-6 of it; the last may be shorter, where the run ends between two samples). ValueError
+    naming ``time_s`` otherwise: a repeated or an extra sample (a simulator stop off the plant's
+    grid) would give a zero step or a sampling rate the record does not have, and every spectrum
+    and filter of the run with it (issue 25)."""
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or len(t) < 2:
+        raise ValueError(f"time_s has shape {t.shape}: a record needs at least two samples")
+    dt = float(t[1] - t[0])
+    steps = np.diff(t)
+    tol = 1e-6 * abs(dt)
+    bad = ~(np.abs(steps - dt) <= tol)
+    bad[-1] = not 0.0 < steps[-1] <= dt + tol
+    if not dt > 0.0 or bad.any():
+        k = int(np.argmax(bad)) if bad.any() else 0
+        raise ValueError(f"time_s is not on one sample grid: the step from t = {t[k]:.9g} s is "
+                         f"{steps[k]:.6g} s, the record's first is {dt:.6g} s (a repeated or an "
+                         "extra sample)")
+    return dt
+
+
 def rms(x):
     return float(np.sqrt(np.mean(np.square(x))))
 
@@ -69,8 +91,9 @@ def settling_time(t, x, t_start, fraction=0.05):
 
 def ride_metrics(t, acc, tyre, susp, link_angle_rad):
     """RCI, max |a|, RHI, tyre deflection peak-to-peak, suspension travel range, Wk rms, link
-    angle range. Deflections relative to their first sample (the trim)."""
-    dt = float(t[1] - t[0])
+    angle range. Deflections relative to their first sample (the trim). ``t`` on one sample grid
+    (:func:`sample_step_s`)."""
+    dt = sample_step_s(t)
     tyre_dev = tyre - tyre[0]
     susp_dev = susp - susp[0]
     return {
@@ -91,8 +114,9 @@ def full_car_ride_metrics(t, signals, corners) -> dict:
     sprung acceleration), tyre-deflection peak and rms (RHI) from the trim, suspension travel range,
     mean PSD of the sprung acceleration over 1.5-2.5 Hz (None on a record under 1 s) and link angle
     range (deg); the rms heave, pitch and roll accelerations and the MCI (seed eq. 5.2-5.3: rms of
-    the root-sum-square of pitch and roll accelerations)."""
-    sig, dt = signals, float(t[1] - t[0])
+    the root-sum-square of pitch and roll accelerations). ``t`` on one sample grid
+    (:func:`sample_step_s`)."""
+    sig, dt = signals, sample_step_s(t)
     m = {"rci_m_per_s2": [rms(sig[f"{c}_sprung_acceleration_m_per_s2"]) for c in corners]}
     m["tyre_deflection_peak_m"] = [
         float(np.max(np.abs(sig[f"{c}_tyre_deflection_m"] - sig[f"{c}_tyre_deflection_m"][0])))

@@ -249,3 +249,45 @@ def plot_envelope(points_list, limits: ActuatorLimits, actuator: Actuator, label
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, markerscale=6)
     return ax
+
+
+def suspension_travel_m(corner, deflection_m, pitch_rad=None, roll_rad=None, mirror: float = 1.0):
+    """``(travel_m, height_m)``: the wheel centre H's travel relative to the chassis from the design
+    pose (jounce, positive in bump: what the stops limit) and the height of the sprung reference
+    point ``sprung_cm_m`` over H in the chassis frame S, from the logged ``suspension_deflection_m``
+    (the vertical z_cm - z_H).
+
+    On a slider (the quarter car: ``pitch_rad`` None) the two are the same vertical. On the full
+    car's body the logged deflection is in the world's vertical; with the body pitched by theta and
+    rolled by phi it is cos(theta) (sin(phi) m (y_cm - y_H) + cos(phi) (z_cm - z_H)) in S
+    (:mod:`savgs_drake.systems.suspension_forces`, ``mirror`` m = -1 on the right), solved for
+    z_cm - z_H with H's lateral place at the design pose (its scrub over the travel moves the
+    result by less than 0.1 mm at 3 deg of roll)."""
+    d = np.asarray(deflection_m, dtype=float)
+    (cm_y, cm_z), (h_y, h_z) = corner.sprung_cm_m, corner.hardpoints_m.H
+    if pitch_rad is None:
+        height = d
+    else:
+        height = ((d / np.cos(pitch_rad) - np.sin(roll_rad) * mirror * (cm_y - h_y))
+                  / np.cos(roll_rad))
+    return (cm_z - h_z) - height, height
+
+
+def check_travel(name: str, time_s, travel_m, height_m, corner) -> list:
+    """One line per breach in ``travel_m`` of ``corner``'s bump or rebound stop, and one if the
+    body's reference point goes below the wheel centre (``height_m`` < 0), each naming the corner
+    ``name``, the worst value, the stop and the first time."""
+    t = np.asarray(time_s)
+    out = []
+    for what, beyond, worst, stop in (
+            ("bump", travel_m > corner.bump_stop_m, float(np.max(travel_m)), corner.bump_stop_m),
+            ("rebound", -travel_m > corner.rebound_stop_m, float(-np.min(travel_m)),
+             corner.rebound_stop_m)):
+        if beyond.any():
+            out.append(f"{name}: suspension travel {worst:.4g} m in {what} passes the {what} stop "
+                       f"at {stop:.4g} m (first at t = {t[int(np.argmax(beyond))]:.4f} s)")
+    below = height_m < 0
+    if below.any():
+        out.append(f"{name}: the body's reference point is {-float(np.min(height_m)):.4g} m below "
+                   f"the wheel centre (first at t = {t[int(np.argmax(below))]:.4f} s)")
+    return out

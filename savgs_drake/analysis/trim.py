@@ -14,7 +14,13 @@ from pydrake.systems.framework import Context, Diagram
 
 from savgs_drake.analysis.kinematics import CornerKinematics, TrimError
 from savgs_drake.params import GRAVITY_M_PER_S2, Corner, ParameterError, load_corner
-from savgs_drake.systems.corner_plant import CornerHandles, make_corner_plant
+from savgs_drake.systems.corner_plant import (
+    CornerGeometry,
+    CornerHandles,
+    make_corner_plant,
+    rigid_corner_plant,
+    spring_free_length,
+)
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.suspension_forces import SIGNALS
 
@@ -111,6 +117,27 @@ def zero_inputs(diagram: Diagram, context: Context):
         port.FixValue(context, np.zeros(port.size()))
 
 
+MAX_SPRING_COMPRESSION_SHARE = 0.5
+"""The static compression a strut's spring may carry at the design pose, as a share of the strut's
+design length E-F: a coil spring shorter than its strut cannot be compressed by half the strut's
+length (the packaged corners: 0.07 front, 0.06 rear). Beyond it the spring is too soft for the
+corner's load and its free length comes out metres (a 1 N/m spring: 5.2 km)."""
+
+
+def check_spring(params: Corner, free_length_m: float, strut_force_N: float):
+    """ParameterError unless the corner's spring, set for its design pose, is compressed there by
+    more than nothing and at most :data:`MAX_SPRING_COMPRESSION_SHARE` of the strut's length."""
+    compression = strut_force_N / params.spring_stiffness_N_per_m
+    design_length = free_length_m - compression
+    if not 0.0 < compression <= MAX_SPRING_COMPRESSION_SHARE * design_length:
+        raise ParameterError(
+            f"{params.name} corner: the spring (spring_stiffness_N_per_m = "
+            f"{params.spring_stiffness_N_per_m:g} N/m) carries the design strut force "
+            f"{strut_force_N:.4g} N with a static compression {compression:.4g} m, outside (0, "
+            f"{MAX_SPRING_COMPRESSION_SHARE:g} x the strut's {design_length:.4g} m]: its free length "
+            f"{free_length_m:.4g} m is not a spring that carries this corner")
+
+
 def _check_angle(angle_deg):
     if not (0.0 <= angle_deg <= 180.0):
         raise ValueError(f"angle_deg = {angle_deg!r} is outside the allowed range [0, 180]")
@@ -167,6 +194,7 @@ def trim_context(root: Diagram, context: Context, handles: CornerHandles, angle_
         raise ParameterError(
             f"{params.name} corner: installation ratio R_SD = {ratio:.3g} at link angle "
             f"{angle_deg} deg; the strut must shorten in jounce (R_SD > 0): check hardpoints_m")
+    check_spring(params, handles.spring_free_length_m, handles.design_strut_force_N)
     q = np.zeros(plant.num_positions())
     for joint, i in qi.items():
         q[i] = q_rigid[rigid.q_index[joint]]
@@ -253,6 +281,8 @@ def trim_full_car(link_angle_deg: float = 90.0, *, link_drive: str = "velocity",
     context = diagram.CreateDefaultContext()
     zero_inputs(diagram, context)
     plant = h.plant
+    for p in h.corner_params.values():
+        check_spring(p, *spring_free_length(rigid_corner_plant(p), CornerGeometry.from_params(p), p))
     pc = plant.GetMyMutableContextFromRoot(context)
     nq, nv = plant.num_positions(), plant.num_velocities()
     q0 = np.zeros(nq)

@@ -15,7 +15,7 @@ SUFFIXES = (".dot", ".svg")
 
 def check_can_draw(path: Path):
     """ParameterError (before any work) when ``path`` is ``.svg`` and ``dot`` is missing."""
-    if Path(path).suffix == ".svg" and shutil.which("dot") is None:
+    if Path(path).suffix.lower() == ".svg" and shutil.which("dot") is None:
         raise ParameterError(f"--out = '{path}' needs Graphviz's dot, which is not installed "
                              "(apt-get install graphviz), or write the .dot file instead "
                              f"(--out {Path(path).with_suffix('.dot')})")
@@ -44,7 +44,7 @@ def write_diagram_picture(diagram, path: Path, *, max_depth: int | None = None,
         max_depth=max_depth)
     if not loggers:
         dot = without_loggers(dot)
-    if path.suffix == ".dot":
+    if path.suffix.lower() == ".dot":
         atomic_write_text(path, dot)
         return path
     svg = subprocess.run(["dot", "-Tsvg"], input=dot, capture_output=True, text=True, check=False)

@@ -21,6 +21,7 @@ from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis.monitor import operating_points
 from savgs_drake.atomic import atomic_write_text
+from savgs_drake.studies.progress import simulation_progress
 
 FPS = 30.0
 CAMERA_FULL = ([-3.0, -3.6, 1.6], [0.2, 0.0, 0.35])
@@ -143,15 +144,16 @@ def animate(config, out_html, prepared, *, duration_s=None, live=False, meshcat=
         sim.set_target_realtime_rate(1.0)
     meshcat.SetCameraPose(*(CAMERA_FULL if full else CAMERA_QUARTER))
     meshcat.StartRecording(FPS, set_visualizations_while_recording=live)
-    if vehicle:
-        _vehicle_ground(meshcat, handles)
-        handles.advance(sim, end)
-    elif full:
-        distance = _road_lines(meshcat, handles)
-        handles.advance(sim, end)
-    else:
-        meshcat.SetObject("/road/patch", Box(0.5, 0.4, 0.02), ROAD_RGBA)
-        sim.AdvanceTo(end)
+    with simulation_progress(sim, end, f"{config.scheme} (recording)"):
+        if vehicle:
+            _vehicle_ground(meshcat, handles)
+            handles.advance(sim, end)
+        elif full:
+            distance = _road_lines(meshcat, handles)
+            handles.advance(sim, end)
+        else:
+            meshcat.SetObject("/road/patch", Box(0.5, 0.4, 0.02), ROAD_RGBA)
+            sim.AdvanceTo(end)
     meshcat.StopRecording()
     if vehicle:
         # The camera stays; the scene moves so that the centre of mass stays under it.

@@ -5,11 +5,20 @@ import dataclasses as dc
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
+from savgs_drake import validate as check
 from savgs_drake.analysis import metrics as mt
-from savgs_drake.analysis.monitor import OperatingPoints, check_limits, operating_points
+from savgs_drake.analysis.monitor import (
+    OperatingPoints,
+    check_limits,
+    check_travel,
+    operating_points,
+    suspension_travel_m,
+)
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.diagrams.rig import Prepared
+from savgs_drake.faults import check_fault_times
 from savgs_drake.studies.designs import prepare_full_car
+from savgs_drake.studies.progress import simulation_progress
 from savgs_drake.studies.quarter_car import raise_if_diverged
 from savgs_drake.systems.fault_supervisor import supervisor_report
 from savgs_drake.systems.full_car_plant import CORNERS
@@ -31,13 +40,21 @@ def simulate_full_car(config, prepared: Prepared, *, road=None, make_diagram=Non
     (:func:`make_full_car_diagram`). ``make_diagram`` and ``manoeuvre_figures`` (the car's
     builder and its manoeuvre metrics, ``(manoeuvre, time_s, signals, trim) -> dict``): the full
     car's by default, the vehicle's for :func:`savgs_drake.studies.vehicle.simulate_vehicle`."""
+    check.instance("config", config, FullCarConfig)
+    check.instance("prepared", prepared, Prepared, "a Prepared (prepare_full_car(config) makes one)")
+    for name, f in (("make_diagram", make_diagram), ("manoeuvre_figures", manoeuvre_figures)):
+        if f is not None and not callable(f):
+            raise check.ParameterTypeError(f"{name} = {f!r} is not a function or None")
     make_diagram = make_diagram or make_full_car_diagram
     manoeuvre_figures = manoeuvre_figures or manoeuvre_metrics
     diagram, handles = make_diagram(config, prepared, road=road)
+    check_fault_times(config.faults, handles.car_handles.time_step_s, handles.duration_s)
     trim = prepared.trim
     context = diagram.CreateDefaultContext()
     handles.start(context)
-    handles.advance(Simulator(diagram, context), handles.duration_s)
+    simulator = Simulator(diagram, context)
+    with simulation_progress(simulator, handles.duration_s, f"{config.scheme}"):
+        handles.advance(simulator, handles.duration_s)
     pts = operating_points(handles.loggers, context)
     sig, t = pts.signals, pts.time_s
     raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig, [f"{c}_" for c in CORNERS])
@@ -66,7 +83,27 @@ def simulate_full_car(config, prepared: Prepared, *, road=None, make_diagram=Non
             peaks.append(rep.max_power_W)  # the check's: sampled and end-of-step power
         m.update(power_mean_W=means, power_peak_W=peaks, limits_violated=bool(violations),
                  violations=violations)
+    m.update(full_car_travel_metrics(t, sig, prepared.params, m["violations"]))
     return FullCarRun(config, t, sig, m)
+
+
+def full_car_travel_metrics(time_s, signals, params, violations) -> dict:
+    """Every corner's suspension travel against its stops (the quarter car's
+    :func:`~savgs_drake.studies.quarter_car.travel_metrics`, per corner in ``CORNERS`` order):
+    the travel of the wheel centre relative to the body, from the logged deflection and the
+    body's pitch and roll (:func:`~savgs_drake.analysis.monitor.suspension_travel_m`)."""
+    violations = list(violations)
+    bump, rebound = [], []
+    for c in CORNERS:
+        corner = params.front if c.startswith("front") else params.rear
+        travel, height = suspension_travel_m(
+            corner, signals[f"{c}_suspension_deflection_m"], signals["pitch_angle_rad"],
+            signals["roll_angle_rad"], mirror=1.0 if c.endswith("left") else -1.0)
+        violations += check_travel(c, time_s, travel, height, corner)
+        bump.append(float(np.max(travel)))
+        rebound.append(float(-np.min(travel)))
+    return {"limits_violated": bool(violations), "violations": violations,
+            "suspension_travel_bump_m": bump, "suspension_travel_rebound_m": rebound}
 
 
 def _peak(x):

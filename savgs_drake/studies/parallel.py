@@ -44,6 +44,77 @@ class CaseFailure:
         return f"case {self.index}: {self.error_type}: {self.message}"
 
 
+SCHEDULER_TIMEOUT_S = 10.0
+"""How long an existing scheduler may take to accept the connection and to send its handshake
+(:func:`check_scheduler`), and (x3) dask's own connect in the run."""
+HANDSHAKE_MAX_BYTES = 1 << 20
+"""The largest first message a dask scheduler is believed to send (its handshake is ~100 bytes)."""
+
+
+def _recv_exactly(sock, n: int, deadline: float) -> bytes:
+    import time
+
+    data = b""
+    while len(data) < n:
+        sock.settimeout(max(1e-3, deadline - time.monotonic()))
+        chunk = sock.recv(n - len(data))
+        if not chunk:
+            raise ConnectionError("the connection was closed")
+        data += chunk
+    return data
+
+
+def check_scheduler(address: str, *, flag: str = "scheduler", timeout_s: float | None = None) -> str:
+    """``address`` (``tcp://HOST:PORT`` or ``HOST:PORT``) as dask's ``tcp://`` form, once a dask
+    scheduler there has answered: its handshake (a length-prefixed msgpack frame that the
+    scheduler sends first) read within ``timeout_s`` (None: ``SCHEDULER_TIMEOUT_S``) and
+    decoded. ParameterError, one line naming ``flag``, for a malformed address, a refused or
+    timed-out connection, a server that accepts and stays silent (dask's own connect would wait
+    forever), and one that speaks another protocol (dask would take its first 8 bytes for a
+    frame length: 3 EiB for "HTTP/1.1")."""
+    import re
+    import socket
+    import struct
+    import time
+
+    m = re.fullmatch(r"(?:tcp://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})", address or "")
+    if m is None or not 0 < int(m.group(2)) < 65536:
+        raise ParameterError(f"{flag} = {address!r} is not a dask scheduler address "
+                             "(tcp://HOST:PORT, PORT 1..65535)")
+    host, port = m.group(1).strip("[]"), int(m.group(2))
+    timeout_s = SCHEDULER_TIMEOUT_S if timeout_s is None else timeout_s
+    deadline = time.monotonic() + timeout_s
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout_s)
+    except OSError as err:
+        raise ParameterError(f"{flag} = {address!r}: cannot connect "
+                             f"({err.strerror or err.__class__.__name__})") from None
+    with sock:
+        try:
+            (size,) = struct.unpack("<Q", _recv_exactly(sock, 8, deadline))
+            if not 0 < size <= HANDSHAKE_MAX_BYTES:
+                raise ParameterError(f"{flag} = {address!r} answers, but not as a dask scheduler "
+                                     f"(its first message claims {size} bytes)")
+            body = _recv_exactly(sock, size, deadline)
+        except TimeoutError:
+            raise ParameterError(f"{flag} = {address!r} accepted the connection but sent nothing "
+                                 f"a dask scheduler sends within {timeout_s:g} s") from None
+        except OSError as err:
+            raise ParameterError(f"{flag} = {address!r}: the connection failed during the "
+                                 f"handshake ({err})") from None
+    try:
+        from distributed.protocol import loads
+        from distributed.protocol.utils import unpack_frames
+
+        info = loads(unpack_frames(body))
+    except Exception:  # noqa: BLE001 - anything undecodable is not a scheduler's handshake
+        info = None
+    if not isinstance(info, dict) or "pickle-protocol" not in info:
+        raise ParameterError(f"{flag} = {address!r} answers, but not as a dask scheduler "
+                             "(its first message is not a dask handshake)")
+    return f"tcp://{m.group(1)}:{port}"
+
+
 def default_workers() -> int:
     return max(1, os.cpu_count() or 1)
 
@@ -194,7 +265,8 @@ def _run_on_cluster(fn, cases, workers, scheduler, keep, bar):
                                    dashboard_address=None, env=WORKER_ENV, silence_logs=quiet,
                                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
             stack.callback(cluster.close)
-        client = Client(cluster if cluster is not None else scheduler)
+        client = Client(cluster if cluster is not None else scheduler,
+                        timeout=3 * SCHEDULER_TIMEOUT_S)
         stack.callback(client.close)
         with bar:
             done = [client.submit(fn, *case, pure=False) for case in cases]

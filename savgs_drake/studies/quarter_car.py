@@ -5,11 +5,13 @@ import dataclasses as dc
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
+from savgs_drake import validate as check
 from savgs_drake.analysis import metrics
-from savgs_drake.analysis.monitor import check_limits, operating_points
+from savgs_drake.analysis.monitor import check_limits, check_travel, operating_points, suspension_travel_m
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
+from savgs_drake.studies.progress import simulation_progress
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
                      "suspension_deflection_m": 2.0}
@@ -43,8 +45,10 @@ def case_config(scheme: str, road: str, *, seed: int = 0, duration_s: float | No
                 check_scored: bool = False, **road_kwargs) -> QuarterCarConfig:
     """The config of one chapter-4 case (``road``'s default duration unless ``duration_s``);
     ``check_scored``: refuse (ParameterError) a record too short for the case's metrics."""
-    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s or DEFAULT_DURATIONS_S.get(road, 10.0),
-                    **road_kwargs)
+    check.boolean("check_scored", check_scored)
+    if duration_s is None:
+        duration_s = DEFAULT_DURATIONS_S.get(road, 10.0) if isinstance(road, str) else 10.0
+    rc = RoadConfig(kind=road, seed=seed, duration_s=duration_s, **road_kwargs)
     if check_scored:
         rc.check_scored()
     return QuarterCarConfig(scheme=scheme, road=rc, hinf_weights=hinf_weights,
@@ -69,7 +73,8 @@ def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=N
     context = diagram.CreateDefaultContext()
     handles.start(context)
     sim = Simulator(diagram, context)
-    sim.AdvanceTo(config.road.duration_s)
+    with simulation_progress(sim, config.road.duration_s, f"{config.scheme}"):
+        sim.AdvanceTo(config.road.duration_s)
     points = operating_points(handles.loggers, context)
     sig = points.signals
     raise_if_diverged(f"{config.scheme} on {config.road.kind}", sig)
@@ -77,6 +82,7 @@ def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=N
     m = metrics.ride_metrics(t, sig["sprung_acceleration_m_per_s2"], sig["tyre_deflection_m"],
                              sig["suspension_deflection_m"], sig["link_angle_rad"])
     m.update(_actuator_metrics(points, prepared.params, handles))
+    m.update(travel_metrics(t, sig, prepared.params.corner, m["violations"]))
     road = config.road
     scored = road.duration_s >= road.min_duration_s  # else the figures below are None
     if road.kind == "sine" and not scored:
@@ -95,6 +101,18 @@ def simulate_quarter_car(config: QuarterCarConfig, prepared: Prepared, *, road=N
             t, sig["sprung_acceleration_m_per_s2"], road.start_s) if scored else None
     m.update(scheme=config.scheme, road=road.kind, seed=road.seed, duration_s=road.duration_s)
     return QuarterCarRun(config, t, sig, m, handles.design)
+
+
+def travel_metrics(time_s, signals, corner, violations) -> dict:
+    """The suspension travel of a quarter-car run against its stops: the largest travel in bump
+    and in rebound from the design pose (m), and ``limits_violated`` / ``violations`` with every
+    breach of a stop (or the body's reference point below the wheel centre) added to
+    ``violations``: the stops are limits of every run, passive or active."""
+    travel, height = suspension_travel_m(corner, signals["suspension_deflection_m"])
+    violations = violations + check_travel(corner.name, time_s, travel, height, corner)
+    return {"limits_violated": bool(violations), "violations": violations,
+            "suspension_travel_bump_m": float(np.max(travel)),
+            "suspension_travel_rebound_m": float(-np.min(travel))}
 
 
 def _actuator_metrics(points, params, handles):

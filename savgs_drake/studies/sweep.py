@@ -11,6 +11,7 @@ end.
 
 import itertools
 
+from savgs_drake import validate as check
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig
 from savgs_drake.studies.designs import prepare_full_car, scheme_design
 from savgs_drake.studies.full_car import simulate_full_car
@@ -28,6 +29,11 @@ def sweep_configs(schemes, road, seeds, speeds_kmh, length_m, *, payload_kg=0.0,
                   damper_scale=1.0) -> list:
     """Every case's validated :class:`FullCarConfig`, schemes outermost, then speeds, then seeds;
     ParameterError (before any run) for one that cannot be scored."""
+    schemes = check.items("schemes", schemes)
+    for s in schemes:
+        check.instance("schemes", s, str, "a list of scheme names (str)")
+    seeds = check.items("seeds", seeds)
+    speeds_kmh = check.items("speeds_kmh", speeds_kmh)
     out = []
     for scheme, speed, seed in itertools.product(schemes, speeds_kmh, seeds):
         cfg = FullCarConfig(scheme=scheme, road=FullCarRoadConfig(
@@ -40,6 +46,7 @@ def sweep_configs(schemes, road, seeds, speeds_kmh, length_m, *, payload_kg=0.0,
 
 def sweep_case(config: FullCarConfig, design=None) -> dict:
     """One case's scalar figures (a top-level function, for dask workers)."""
+    check.instance("config", config, FullCarConfig)
     m = simulate_full_car(config, prepare_full_car(config, design=design)).metrics
     return {k: m[k] for k in FIGURES}
 
@@ -48,6 +55,10 @@ def sweep(configs, *, runner: Runner | None = None) -> list:
     """Run ``configs`` (:func:`sweep_configs`) with ``runner`` (serial when None); one row per
     case: ``scheme``, ``road``, ``seed``, ``speed_kmh``, ``ok`` and the ``FIGURES``, or ``ok``
     False and ``error``."""
+    configs = check.items("configs", configs)
+    for c in configs:
+        check.instance("configs", c, FullCarConfig, "a list of FullCarConfig (sweep_configs makes it)")
+    check.optional_instance("runner", runner, Runner, "a Runner or None")
     runner = runner or Runner()
     designs = {}
     for cfg in configs:
