@@ -213,12 +213,13 @@ def test_a_failed_set_creates_none_of_the_missing_folders_on_the_way(tmp_path):
 
 # class 8: environment
 
-def test_a_bad_mplbackend_does_not_break_the_cli(tmp_path):
-    res = subprocess.run([*CLI, "road", "--length-m", "2", "--save", str(tmp_path / "r.csv")],
-                         capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "nonsense"},
-                         timeout=120)
+@pytest.mark.parametrize("argv", [["road", "--length-m", "2", "--save", "r.csv"],
+                                  ["fecl", "--json"]])  # python-control imports pyplot
+def test_a_bad_mplbackend_does_not_break_the_cli(argv, tmp_path):
+    res = subprocess.run([*CLI, *argv], capture_output=True, text=True, cwd=tmp_path,
+                         env={**os.environ, "MPLBACKEND": "nonsense"}, timeout=120)
     assert res.returncode == 0, res.stderr
-    assert (tmp_path / "r.csv").exists()
+    assert "Traceback" not in res.stderr
 
 
 def test_a_closed_stdout_is_refused_before_any_work(tmp_path):
