@@ -1248,13 +1248,13 @@ _COMMANDS = {
 """Each subcommand's handler (``args`` from :func:`_parser`)."""
 
 
-PROGRESS_COMMANDS = ("simulate", "animate")
-"""The one-run subcommands that show their simulation's progress bar on a terminal (the studies
-show a bar of their cases instead)."""
+PROGRESS_COMMANDS = ("simulate", "animate", "robust")
+"""The one-run subcommands that show their progress bar on a terminal (the simulation's, the mu
+analysis's frequencies; the studies show a bar of their cases instead)."""
 
 
 def _run(args):
-    from savgs_drake.studies.progress import shown
+    from savgs_drake.progress import shown
 
     with shown(args.command in PROGRESS_COMMANDS and sys.stderr.isatty()):
         _COMMANDS[args.command](args)

@@ -93,7 +93,7 @@ def test_a_long_run_is_estimated_and_refused_unless_asked_for():
 
 
 def test_the_progress_bar_shows_and_changes_no_bit_of_the_run(capsys):
-    from savgs_drake.studies import progress
+    from savgs_drake import progress
     from savgs_drake.studies.designs import prepare_quarter_car
     from savgs_drake.studies.quarter_car import case_config, simulate_quarter_car
 

@@ -38,6 +38,7 @@ from savgs_drake.linear.uncertainty import (
     qecl_lft,
     with_input_uncertainty,
 )
+from savgs_drake.progress import steps
 from savgs_drake.synthesis.hinf import lft, peak_gain
 
 FREQUENCIES_HZ = np.geomspace(0.05, 200.0, 80)
@@ -198,7 +199,7 @@ def analyse(case: RobustCase, frequencies_hz=FREQUENCIES_HZ) -> RobustResult:
     rs_s, rs_c = case.rs_structure(), case.rs_structure(True)
     Nw = _response(case.N, 2 * np.pi * f)
     mu_rs, mu_c, mu_lo, mu_rp = (np.zeros(len(f)) for _ in range(4))
-    for k, M in enumerate(Nw):
+    for k, M in enumerate(steps(Nw, len(f), f"mu of {case.label}", "frequency")):
         mu_rs[k], mu_rp[k] = rs_bound(case, M), rp_bound(case, M)
         mu_c[k] = mu_upper_bound(M[:r, :r], rs_c)[0]
         mu_lo[k] = mu_lower_bound(M[:r, :r], rs_s, starts=4)[0]

@@ -21,7 +21,7 @@ from pydrake.systems.analysis import Simulator
 
 from savgs_drake.analysis.monitor import operating_points
 from savgs_drake.atomic import atomic_write_text
-from savgs_drake.studies.progress import simulation_progress
+from savgs_drake.progress import simulation_progress
 
 FPS = 30.0
 CAMERA_FULL = ([-3.0, -3.6, 1.6], [0.2, 0.0, 0.35])

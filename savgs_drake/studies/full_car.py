@@ -17,8 +17,8 @@ from savgs_drake.analysis.monitor import (
 from savgs_drake.diagrams.full_car import FullCarConfig, FullCarRoadConfig, make_full_car_diagram
 from savgs_drake.diagrams.rig import Prepared
 from savgs_drake.faults import check_fault_times
+from savgs_drake.progress import simulation_progress
 from savgs_drake.studies.designs import prepare_full_car
-from savgs_drake.studies.progress import simulation_progress
 from savgs_drake.studies.quarter_car import raise_if_diverged
 from savgs_drake.systems.fault_supervisor import supervisor_report
 from savgs_drake.systems.full_car_plant import CORNERS

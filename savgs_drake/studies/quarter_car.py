@@ -10,8 +10,8 @@ from savgs_drake.analysis import metrics
 from savgs_drake.analysis.monitor import check_limits, check_travel, operating_points, suspension_travel_m
 from savgs_drake.diagrams.quarter_car import QuarterCarConfig, RoadConfig, make_quarter_car_diagram
 from savgs_drake.diagrams.rig import Prepared
+from savgs_drake.progress import simulation_progress
 from savgs_drake.studies.inner_loop import SimulationDiverged, energy_balance
-from savgs_drake.studies.progress import simulation_progress
 
 DIVERGENCE_BOUNDS = {"sprung_acceleration_m_per_s2": 500.0, "tyre_deflection_m": 0.5,
                      "suspension_deflection_m": 2.0}

@@ -1,5 +1,6 @@
-"""A progress bar on one simulation, in simulated seconds (tqdm on standard error), for runs long
-enough that silence looks like a hang.
+"""Progress bars (tqdm on standard error) for work long enough that silence looks like a hang:
+one simulation, in simulated seconds (:func:`simulation_progress`), or a long loop that is not a
+simulation (:func:`steps`: the mu analysis's frequencies).
 
 Off unless a caller turns it on for a block (:func:`shown`; the CLI does on a terminal), so
 library calls, tests and dask workers print nothing. The bar rides on Drake's simulator monitor,
@@ -55,3 +56,13 @@ def simulation_progress(simulator, end_s: float, desc: str = "simulating"):
     finally:
         simulator.clear_monitor()
         bar.close()
+
+
+def steps(iterable, total: int, desc: str, unit: str = "step"):
+    """``iterable`` as it is, or inside :func:`shown` with a bar of its ``total`` items (a long
+    loop that is not a simulation: the mu analysis's frequencies)."""
+    if not _SHOWN.get():
+        return iterable
+    from tqdm import tqdm
+
+    return tqdm(iterable, total=total, desc=desc, unit=unit, leave=False, file=sys.stderr)
