@@ -45,7 +45,12 @@ from savgs_drake.systems.corner_plant import DEFAULT_LOOP_CLOSURE, DEFAULT_TIME_
 from savgs_drake.systems.fault_supervisor import FaultSupervisor
 from savgs_drake.systems.full_car_plant import CORNERS, make_full_car_plant
 from savgs_drake.systems.link_drives import LinkDrives, split_drive_signals
-from savgs_drake.systems.manoeuvre_sources import MANOEUVRES, manoeuvre_profile, manoeuvre_source
+from savgs_drake.systems.manoeuvre_sources import (
+    MANOEUVRES,
+    check_lateral_acceleration,
+    manoeuvre_profile,
+    manoeuvre_source,
+)
 from savgs_drake.systems.road_sources import (
     delayed,
     iso8608_tracks,
@@ -216,19 +221,11 @@ class FullCarConfig:
         self.road.validate()
         check_variation(self.payload_kg, self.damper_scale)
         self._validate_faults()
-        if self.manoeuvre:
-            if self.manoeuvre not in self.MANOEUVRES:
-                raise ParameterError(f"manoeuvre = {self.manoeuvre!r} is not one of "
-                                     f"{list(self.MANOEUVRES)}")
+        if self.manoeuvre:  # its name is checked with the fields
             if self.road.kind != "flat":
                 raise ParameterError(f"road = {self.road.kind!r} with manoeuvre = {self.manoeuvre!r}: "
                                  "manoeuvres run on the flat road")
-            try:  # its own ranges (the target lateral acceleration), before any work
-                self.manoeuvre_profile()
-            except ParameterError:
-                raise
-            except ValueError as err:
-                raise ParameterError(str(err)) from None
+            check_lateral_acceleration(self.manoeuvre, self.lateral_acceleration_m_per_s2)
         return self
 
     def _validate_faults(self):

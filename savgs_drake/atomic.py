@@ -66,26 +66,41 @@ def _prefix() -> str:
     return f"{TEMPORARY_PREFIX}{os.getpid()}-"
 
 
-def check_writable(path: Path) -> str | None:
-    """Why the atomic writers could not write ``path`` (None if they can): a dangling symbolic
-    link, a name longer than the file system allows, or a folder where no temporary file can be
-    made. Checked before any work; creates and removes one temporary file."""
+def name_too_long(path: Path) -> str | None:
+    """Why ``path``'s file name is not one the file system takes (None if it is): over its byte
+    limit (``PC_NAME_MAX`` of the folder, 255 where it cannot say). Asks nothing about ``path``
+    itself, on which the file system would raise."""
     path = Path(path)
-    if path.is_symlink() and not path.exists():
-        return f"it is a symbolic link to {os.readlink(path)!r}, which does not exist"
     try:
         limit = os.pathconf(path.parent, "PC_NAME_MAX")
     except (OSError, ValueError):
         limit = 255
-    if len(os.fsencode(path.name)) > limit:
-        return f"the file name is {len(os.fsencode(path.name))} bytes, over the {limit} allowed"
+    size = len(os.fsencode(path.name))
+    return f"the file name is {size} bytes, over the {limit} allowed" if size > limit else None
+
+
+def probe_folder(folder: Path, suffix: str = "") -> str | None:
+    """Why no file can be written in the existing folder ``folder`` (None if one can): creates
+    and removes one temporary file of this module's naming."""
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_prefix(), suffix=path.suffix)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=_prefix(), suffix=suffix)
     except OSError as err:
-        return f"cannot write in {str(path.parent)!r} ({err.strerror or err})"
+        return f"cannot write in {str(folder)!r} ({err.strerror or err})"
     os.close(fd)
     os.remove(tmp)
     return None
+
+
+def check_writable(path: Path) -> str | None:
+    """Why the atomic writers could not write ``path`` (None if they can): a name longer than the
+    file system allows, a dangling symbolic link, or a folder where no temporary file can be
+    made. Checked before any work."""
+    path = Path(path)
+    if why := name_too_long(path):
+        return why
+    if path.is_symlink() and not path.exists():
+        return f"it is a symbolic link to {os.readlink(path)!r}, which does not exist"
+    return probe_folder(path.parent, path.suffix)
 
 
 @contextlib.contextmanager

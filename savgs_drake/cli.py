@@ -95,15 +95,15 @@ def _ranged(flag, cast, low, high, high_text=None):
 
 def _lateral_acceleration(text):
     """An argparse type: the manoeuvres' target lateral acceleration, in their own range
-    (``LATERAL_ACCELERATION_RANGE_M_PER_S2``, either sign)."""
-    from savgs_drake.systems.manoeuvre_sources import LATERAL_ACCELERATION_RANGE_M_PER_S2 as RANGE
+    (:func:`~savgs_drake.systems.manoeuvre_sources.check_lateral_acceleration`)."""
+    from savgs_drake.systems.manoeuvre_sources import check_lateral_acceleration
 
     flag = "--lateral-acceleration-m-per-s2"
-    value = _ranged(flag, float, -RANGE[1], RANGE[1])(text)
-    if abs(value) < RANGE[0]:
-        raise argparse.ArgumentTypeError(f"{flag} = {value!r} is outside the allowed range "
-                                         f"{RANGE[0]:g} <= |a_y| <= {RANGE[1]:g}")
-    return value
+    value = _ranged(flag, float, -math.inf, math.inf)(text)
+    try:
+        return check_lateral_acceleration("steady-cornering", value, name=flag)
+    except ParameterError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
 
 
 def _fault(text):
@@ -117,35 +117,23 @@ def _fault(text):
         raise argparse.ArgumentTypeError(f"--{err}") from None
 
 
-def _probe_folder(folder: Path) -> str | None:
-    """Why nothing can be written in the existing folder ``folder`` (None if a file can)."""
-    import tempfile
-
-    try:
-        with tempfile.TemporaryFile(dir=folder):
-            return None
-    except OSError as err:
-        return f"cannot write in {str(folder)!r} ({err.strerror or err})"
-
-
 def _output_file(flag, suffixes):
     """An argparse type for an output file: checked before any work (a file name ending in one of
     ``suffixes`` in an existing folder one can write in, not a folder)."""
     allowed = " or ".join(suffixes)
 
     def parse(text):
+        from savgs_drake.atomic import check_writable, name_too_long
+
         path = Path(text)
-        if len(os.fsencode(path.name)) > 255:  # before asking the file system anything about it
-            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: the file name is "
-                                             f"{len(os.fsencode(path.name))} bytes, over the 255 allowed")
+        if why := name_too_long(path):  # first: the file system raises on such a name
+            raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
         if not text or path.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r} is a folder; give a {allowed} file name")
         if path.suffix.lower() not in suffixes:
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: the file name must end in {allowed}")
         if not path.parent.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: folder does not exist")
-        from savgs_drake.atomic import check_writable
-
         why = check_writable(path)
         if why:
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
@@ -172,7 +160,9 @@ def _output_folder(flag):
             base = base.parent
         if not base.is_dir():
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {str(base)!r} is a file, not a folder")
-        why = _probe_folder(base)
+        from savgs_drake.atomic import probe_folder
+
+        why = probe_folder(base)
         if why:
             raise argparse.ArgumentTypeError(f"{flag} = {text!r}: {why}")
         return path
@@ -192,6 +182,12 @@ def _scheme_help(default_quarter="qa-savgs", default_full="f-savgs") -> str:
         return " | ".join(f"{n} (default)" if n == default else n for n in _schemes(car))
 
     return f"quarter: {listed('quarter', default_quarter)}; full: {listed('full', default_full)}"
+
+
+def _add_long_run(parser):
+    parser.add_argument("--long-run", action="store_true",
+                        help="run even when the work is estimated over the 1 h limit "
+                             "(savgs_drake/studies/work.py)")
 
 
 def _add_no_cache(parser):
@@ -324,8 +320,7 @@ def _parser(with_schemes: bool = True):
     sim.add_argument("--save", type=_output_file("--save", (".npz",)), default=None,
                      help="write every logged signal (port names, SI) with time_s to this .npz file")
     sim.add_argument("--json", action="store_true")
-    sim.add_argument("--long-run", action="store_true",
-                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
+    _add_long_run(sim)
     for parser in (sim, lin):
         _add_no_cache(parser)
     rep = sub.add_parser("reproduce", help="reproduce a thesis chapter (report, metrics, figures)")
@@ -349,8 +344,7 @@ def _parser(with_schemes: bool = True):
     rep.add_argument("--no-robustness", action="store_true",
                      help="chapters 5-7: skip the payload / damper robustness table")
     rep.add_argument("--json", action="store_true")
-    rep.add_argument("--long-run", action="store_true",
-                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
+    _add_long_run(rep)
     an = sub.add_parser("animate", help="run a case with Drake's MeshcatVisualizer recording and "
                         "write one HTML file that replays it offline in a browser")
     an.add_argument("--car", choices=["quarter", "full", "vehicle"], default="full",
@@ -371,8 +365,7 @@ def _parser(with_schemes: bool = True):
     an.add_argument("--out", type=_output_file("--out", (".html",)), required=True,
                     help="the HTML file to write")
     _add_no_cache(an)
-    an.add_argument("--long-run", action="store_true",
-                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
+    _add_long_run(an)
     dg = sub.add_parser("diagram", help="the block diagram of a scheme: Drake's GetGraphvizString "
                         "as .dot, or drawn to .svg by Graphviz's dot")
     dg.add_argument("--car", choices=["quarter", "full"], default="full")
@@ -406,8 +399,7 @@ def _parser(with_schemes: bool = True):
     sw.add_argument("--out", type=_output_file("--out", (".json",)), default=None,
                     help="write the rows to this .json file (once every case has run)")
     sw.add_argument("--json", action="store_true")
-    sw.add_argument("--long-run", action="store_true",
-                    help="run even when the work is estimated over the 1 h limit (studies/work.py)")
+    _add_long_run(sw)
     road = sub.add_parser("road", help="write an ISO 8608 road profile (left and right tracks)")
     road.add_argument("--class", dest="road_class", choices=list("ABCDEFGH"), default="C")
     road.add_argument("--length-m", type=_ranged("--length-m", float, 1.0, 1e5), default=1000.0)
@@ -544,12 +536,12 @@ def _cmd_reproduce(args):
                              "robustness table")
     _reproduce_defaults(args)
     args.out = args.out or Path("out") / (args.chapter + ("-vehicle" if args.car == "vehicle" else ""))
-    from savgs_drake.studies.parallel import Runner, default_workers
+    from savgs_drake.studies.parallel import Runner
 
     _check_scheduler_flags(args)
     _check_reproduce_work(args)
 
-    runner = Runner(workers=args.workers or default_workers(), scheduler=args.scheduler,
+    runner = Runner(workers=_workers(args), scheduler=args.scheduler,
                     progress_bar=sys.stderr.isatty(),
                     log=lambda msg: print(f"[{args.chapter}] {msg}", file=sys.stderr, flush=True))
     from savgs_drake.atomic import atomic_folder
@@ -603,7 +595,6 @@ def _check_reproduce_work(args):
     import importlib
 
     from savgs_drake.diagrams.full_car import FullCarRoadConfig
-    from savgs_drake.studies.parallel import default_workers
 
     road = FullCarRoadConfig(kind="A", length_m=args.length_m)
     if args.chapter == "robustness":  # the worst case: passive and each scheme at every point
@@ -613,10 +604,17 @@ def _check_reproduce_work(args):
     else:
         module = "chapter7_vehicle" if args.car == "vehicle" else args.chapter
         cases = 2 * len(args.seeds) * len(importlib.import_module(f"savgs_drake.studies.{module}").SCHEMES)
-    workers = 1 if args.scheduler else (args.workers or default_workers())
     check_work(f"{cases} road cases of --length-m = {args.length_m:g} at "
                f"{road.forward_speed_kmh:g} km/h", args.car, cases * road.duration_s,
-               workers=workers, long_run=args.long_run)
+               workers=_workers(args), long_run=args.long_run)
+
+
+def _workers(args) -> int:
+    """The processes that run a study's cases: ``--workers`` (default one per core), 1 as the
+    estimate's share with a ``--scheduler`` (its workers are unknown here; Runner ignores it)."""
+    from savgs_drake.studies.parallel import default_workers
+
+    return 1 if args.scheduler else (args.workers or default_workers())
 
 
 def _cmd_road(args):
@@ -1084,10 +1082,9 @@ def _animate(args):
                    long_run=args.long_run)
         if args.duration is not None and args.duration > case_s:
             raise ParameterError(
-                f"--duration = {args.duration!r} is longer than the case ({case_s:g} s of "
-                + (f"--manoeuvre {cfg.manoeuvre}" if cfg.manoeuvre else
-                   f"road: --length-m {cfg.road.length_m:g} at {cfg.road.forward_speed_kmh:g} km/h")
-                + f"); give at most {case_s:g}" + ("" if cfg.manoeuvre else " or a longer road"))
+                f"--duration = {args.duration!r} is longer than the case ({case_s:g} s: "
+                f"{_road_flags(cfg)}); give at most {case_s:g}"
+                + ("" if cfg.manoeuvre else " or a longer road"))
         prepared = prepare(cfg, use_cache=not args.no_cache)
     out = animate(cfg, args.out, prepared, duration_s=args.duration, live=args.live)
     print(f"{args.car} car, {scheme}: {out['frames']} frames over {out['duration_s']:g} s "
@@ -1119,7 +1116,7 @@ def _diagram(args):
 
 
 def _sweep(args):
-    from savgs_drake.studies.parallel import Runner, default_workers
+    from savgs_drake.studies.parallel import Runner
     from savgs_drake.studies.sweep import sweep, sweep_configs
 
     if args.seeds is not None and args.seed_count is not None:
@@ -1128,11 +1125,11 @@ def _sweep(args):
     configs = sweep_configs(args.scheme, args.road, seeds, args.speed_kmh, args.length_m,
                             payload_kg=args.payload_kg, damper_scale=args.damper_scale)
     _check_scheduler_flags(args)
-    workers = 1 if args.scheduler else (args.workers or default_workers())
+    workers = _workers(args)
     check_work(f"{len(configs)} cases of --length-m = {args.length_m:g}", "full",
                sum(c.road.duration_s for c in configs), workers=workers, long_run=args.long_run)
-    rows = sweep(configs, runner=Runner(workers=args.workers or default_workers(),
-                                        scheduler=args.scheduler, progress_bar=sys.stderr.isatty()))
+    rows = sweep(configs, runner=Runner(workers=workers, scheduler=args.scheduler,
+                                        progress_bar=sys.stderr.isatty()))
     failed = [r for r in rows if not r["ok"]]
     if args.out is not None:
         from savgs_drake.atomic import atomic_write_text

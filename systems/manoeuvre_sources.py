@@ -39,6 +39,7 @@ from savgs_drake.systems.road_sources import SOURCE_STEP_S, trajectory_source
 from savgs_drake.systems.single_track import SingleTrack, SingleTrackModel
 
 from savgs_drake import validate as check
+from savgs_drake.errors import ParameterError
 
 MANOEUVRES = ("steady-cornering", "step-steer", "accel-brake", "brake-in-turn")
 RADIUS_M = 100.0
@@ -102,6 +103,20 @@ def _simulate_single_track(model: SingleTrackModel, t, steer, speed):
 
 LATERAL_ACCELERATION_RANGE_M_PER_S2 = (0.5, 10.0)
 """The allowed |target lateral acceleration| of ``steady-cornering`` and ``step-steer`` (m/s^2)."""
+TARGETED_MANOEUVRES = ("steady-cornering", "step-steer")
+"""The manoeuvres that take a target lateral acceleration."""
+
+
+def check_lateral_acceleration(kind: str, value: float,
+                               name: str = "lateral_acceleration_m_per_s2") -> float:
+    """``value`` if ``kind`` takes no target or ``value`` is in
+    ``LATERAL_ACCELERATION_RANGE_M_PER_S2`` (either sign); ParameterError naming ``name`` otherwise
+    (cheap: a config checks it before any profile is built)."""
+    low, high = LATERAL_ACCELERATION_RANGE_M_PER_S2
+    if kind in TARGETED_MANOEUVRES and not low <= abs(value) <= high:
+        raise ParameterError(f"{name} = {value!r} is outside the allowed range "
+                             f"{low:g} <= |a_y| <= {high:g}")
+    return value
 
 
 def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
@@ -120,11 +135,7 @@ def manoeuvre_profile(kind: str, model: SingleTrackModel, *,
     check.number("brake_in_turn_lateral_m_per_s2", brake_in_turn_lateral_m_per_s2)
     check.optional_number("step_steer_road_wheel_rad", step_steer_road_wheel_rad,
                           -math.pi / 2, math.pi / 2, allowed="[-pi/2, pi/2]")
-    ay_target = float(lateral_acceleration_m_per_s2)
-    low, high = LATERAL_ACCELERATION_RANGE_M_PER_S2
-    if kind in ("steady-cornering", "step-steer") and not low <= abs(ay_target) <= high:
-        raise ValueError(f"lateral_acceleration_m_per_s2 = {ay_target!r} is outside the allowed range "
-                         f"{low:g} <= |a_y| <= {high:g}")
+    ay_target = check_lateral_acceleration(kind, float(lateral_acceleration_m_per_s2))
     h = SOURCE_STEP_S
     if kind == "steady-cornering":
         U = math.sqrt(abs(ay_target) * RADIUS_M)
